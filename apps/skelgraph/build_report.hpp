@@ -1,0 +1,24 @@
+#pragma once
+// What build and demo print and write about a finished build.
+
+#include "skelgraph/graph.hpp"
+#include "skelgraph/skeleton.hpp"
+
+#include <functional>
+#include <string>
+
+namespace skelgraph::cli {
+
+/// A progress line on stderr (only when stderr is a terminal and not --quiet).
+std::function<void(const BuildProgress&)> progressPrinter();
+
+/// Puts "load" first in meta.timings_s and adds it to "total".
+void addLoadTiming(GraphMeta& meta, double load_s);
+
+/// {"counts": {...}, "timings_s": {...}} as JSON text.
+std::string statsJson(const SkeletonGraph& graph);
+
+/// A short human summary on stderr.
+void printSummary(const SkeletonGraph& graph, const std::string& output);
+
+}  // namespace skelgraph::cli

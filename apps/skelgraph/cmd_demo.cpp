@@ -1,0 +1,58 @@
+#include "build_report.hpp"
+#include "cli_common.hpp"
+#include "commands.hpp"
+
+#include "skelgraph/graph_io.hpp"
+#include "skelgraph/io.hpp"
+#include "skelgraph/pipeline.hpp"
+#include "skelgraph/scenes.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+
+namespace skelgraph::cli {
+
+namespace {
+
+struct DemoArgs {
+  std::string out = "demo_out";
+  std::uint64_t seed = 1;
+};
+
+void runDemo(const DemoArgs& args) {
+  std::filesystem::create_directories(args.out);
+  const auto t0 = std::chrono::steady_clock::now();
+  SceneOptions options;
+  options.seed = args.seed;
+  const Scene scene = generateScene("maze", options);
+  const double gen_s = secondsSince(t0);
+  const std::string map_path = args.out + "/maze.pcd";
+  savePcd(scene.cloud, map_path);
+  note("generated a 60 m maze (" + std::to_string(scene.cloud.size()) + " points) -> " + map_path);
+
+  PipelineOptions pipeline;
+  pipeline.bounds = scene.bounds;
+  pipeline.map_name = map_path;
+  pipeline.build.on_progress = progressPrinter();
+  BuildResult result = buildFromCloud(scene.cloud, preset(scene.preset), pipeline);
+  addLoadTiming(result.graph.meta, gen_s);
+  const std::string graph_path = args.out + "/graph.json";
+  saveGraph(result.graph, graph_path);
+  printSummary(result.graph, graph_path);
+  note("next: skelgraph plan " + graph_path + " --map " + map_path + " --from x,y,z --to x,y,z");
+}
+
+}  // namespace
+
+void registerDemoCommand(CLI::App& app) {
+  auto args = std::make_shared<DemoArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "demo", "Generate the built-in 60 m maze, build its skeleton, write the files.\n"
+              "Example: skelgraph demo --out demo_out");
+  cmd->add_option("--out", args->out, "output directory (created if missing)");
+  cmd->add_option("--seed", args->seed, "maze seed");
+  cmd->callback([args] { runDemo(*args); });
+}
+
+}  // namespace skelgraph::cli

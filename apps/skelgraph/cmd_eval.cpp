@@ -1,0 +1,202 @@
+// skelgraph eval: the quality report of a graph against its map, as text or JSON.
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+
+#include "skelgraph/evaluate.hpp"
+#include "skelgraph/graph_io.hpp"
+#include "skelgraph/io.hpp"
+#include "skelgraph/kdtree_map.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+
+namespace skelgraph::cli {
+
+namespace {
+
+struct EvalArgs {
+  std::string graph;
+  std::string map;
+  double margin = -1;  // negative: the graph's search_margin
+  std::size_t queries = 100;
+  std::uint64_t seed = 1;
+  std::size_t samples = 2000;
+  double grid = 0;
+  double clearance_weight = 0;
+  bool json = false;
+};
+
+// NaN (an undefined fraction or median) becomes null.
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+nlohmann::json pointJson(const Vec3& p) { return nlohmann::json::array({p.x(), p.y(), p.z()}); }
+
+nlohmann::json offendersJson(const std::vector<Offender>& list, bool edges) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const Offender& o : list) {
+    nlohmann::json j;
+    j["id"] = o.id;
+    if (edges) {
+      j["source"] = o.source;
+      j["target"] = o.target;
+    }
+    j["position"] = pointJson(o.position);
+    j["clearance_m"] = o.clearance;
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
+nlohmann::json reportJson(const EvalReport& r) {
+  nlohmann::json j;
+  j["margin_m"] = r.margin;
+  j["grid_resolution_m"] = r.grid_resolution;
+  j["counts"] = {{"nodes", r.nodes},
+                 {"gates", r.gates},
+                 {"edges", r.edges},
+                 {"components", r.components},
+                 {"largest_component", r.largest_component}};
+  j["validity"] = {{"valid_vertex_fraction", number(r.valid_vertex_fraction)},
+                   {"valid_edge_fraction", number(r.valid_edge_fraction)},
+                   {"invalid_vertices", r.invalid_vertices},
+                   {"invalid_edges", r.invalid_edges},
+                   {"worst_vertices", offendersJson(r.worst_vertices, false)},
+                   {"worst_edges", offendersJson(r.worst_edges, true)}};
+  nlohmann::json uncovered = nlohmann::json::array();
+  for (const Vec3& p : r.uncovered_examples) uncovered.push_back(pointJson(p));
+  j["free_space"] = {{"grid_dims", r.grid_dims},
+                     {"free_cells", r.grid_free_cells},
+                     {"component_cells", r.component_cells}};
+  j["coverage"] = {{"fraction", number(r.coverage)},
+                   {"samples", r.coverage_samples},
+                   {"covered", r.covered_samples},
+                   {"uncovered_examples", std::move(uncovered)}};
+  nlohmann::json failures = nlohmann::json::object();
+  for (const auto& [reason, count] : r.failures) failures[reason] = count;
+  j["queries"] = {{"count", r.queries},
+                  {"found", r.queries_found},
+                  {"success_rate", number(r.success_rate)},
+                  {"median_length_ratio", number(r.median_length_ratio)},
+                  {"max_length_ratio", number(r.max_length_ratio)},
+                  {"median_time_us", number(r.median_query_time_us)},
+                  {"median_grid_time_us", number(r.median_grid_query_time_us)},
+                  {"failures", std::move(failures)}};
+  nlohmann::json timings = nlohmann::json::object();
+  for (const auto& [phase, seconds] : r.timings_s) timings[phase] = seconds;
+  j["timings_s"] = std::move(timings);
+  return j;
+}
+
+std::string format(const char* pattern, ...) __attribute__((format(printf, 1, 2)));
+std::string format(const char* pattern, ...) {
+  char buffer[512];
+  va_list list;
+  va_start(list, pattern);
+  std::vsnprintf(buffer, sizeof buffer, pattern, list);
+  va_end(list);
+  return buffer;
+}
+
+std::string percent(double fraction) {
+  return std::isfinite(fraction) ? format("%.1f%%", 100 * fraction) : "n/a";
+}
+
+std::string fixed(double v, int digits) {
+  return std::isfinite(v) ? format("%.*f", digits, v) : "n/a";
+}
+
+std::string reportText(const EvalReport& r, double max_segment) {
+  std::string s;
+  s += format("graph: %zu vertices (%zu nodes, %zu gates), %zu edges, %zu components "
+              "(largest %zu vertices)\n",
+              r.nodes + r.gates, r.nodes, r.gates, r.edges, r.components, r.largest_component);
+  s += format("margin %.3f m; grid %.3f m, %zu x %zu x %zu cells, %zu free, %zu in the graph's "
+              "free component\n",
+              r.margin, r.grid_resolution, r.grid_dims[0], r.grid_dims[1], r.grid_dims[2],
+              r.grid_free_cells, r.component_cells);
+  s += "validity: " + percent(r.valid_vertex_fraction) + " of vertices (" +
+       std::to_string(r.invalid_vertices) + " below the margin), " +
+       percent(r.valid_edge_fraction) + " of edges (" + std::to_string(r.invalid_edges) +
+       " below)\n";
+  for (const Offender& o : r.worst_vertices) {
+    s += format("  vertex %u at (%.2f, %.2f, %.2f): clearance %.3f m\n", o.id, o.position.x(),
+                o.position.y(), o.position.z(), o.clearance);
+  }
+  for (const Offender& o : r.worst_edges) {
+    s += format("  edge %u {%u, %u}: clearance %.3f m at (%.2f, %.2f, %.2f)\n", o.id, o.source,
+                o.target, o.clearance, o.position.x(), o.position.y(), o.position.z());
+  }
+  s += "coverage: " + percent(r.coverage) + " of " + std::to_string(r.coverage_samples) +
+       " free points see a vertex within " + fixed(max_segment, 1) + " m\n";
+  s += "queries: " + std::to_string(r.queries_found) + "/" + std::to_string(r.queries) +
+       " found (" + percent(r.success_rate) + "); length graph/grid median " +
+       fixed(r.median_length_ratio, 3) + ", max " + fixed(r.max_length_ratio, 3) + "\n";
+  s += "  median time: graph " + fixed(r.median_query_time_us, 1) + " us, grid " +
+       fixed(r.median_grid_query_time_us, 1) + " us\n";
+  if (!r.failures.empty()) {
+    s += "  failures:";
+    for (const auto& [reason, count] : r.failures) s += " " + reason + " " + std::to_string(count);
+    s += "\n";
+  }
+  s += "timings:";
+  for (const auto& [phase, seconds] : r.timings_s) s += format(" %s %.2f s", phase.c_str(), seconds);
+  s += "\n";
+  return s;
+}
+
+void runEval(const EvalArgs& args) {
+  // A malformed graph throws here; main reports it and exits with 2.
+  const SkeletonGraph graph = loadGraph(args.graph);
+  const KdTreeMap map(loadPointCloud(args.map));
+  EvalOptions options;
+  if (args.margin >= 0) options.margin = args.margin;
+  options.queries = args.queries;
+  options.seed = args.seed;
+  options.coverage_samples = args.samples;
+  options.grid_resolution = args.grid;
+  options.clearance_weight = args.clearance_weight;
+  const EvalReport report = evaluate(graph, map, options);
+  if (args.json) {
+    std::cout << reportJson(report).dump(2) << "\n";
+  } else {
+    std::cout << reportText(report, options.max_segment);
+  }
+}
+
+}  // namespace
+
+void registerEvalCommand(CLI::App& app) {
+  auto args = std::make_shared<EvalArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "eval",
+      "Evaluate a graph against its map: validity of vertices and edges, coverage of the\n"
+      "free space, and random queries planned on the graph and on a 26-connected grid.\n"
+      "Example: skelgraph eval graph.json --map maze.pcd --queries 200 --json");
+  cmd->add_option("GRAPH", args->graph, "graph file (.json)")->required();
+  cmd->add_option("--map", args->map, "the map the graph was built from (.pcd or .ply)")
+      ->required();
+  cmd->add_option("--margin", args->margin,
+                  "required clearance in m (default: the graph's search_margin)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--queries", args->queries, "random start/goal pairs (default 100)");
+  cmd->add_option("--seed", args->seed, "random seed (same seed, same samples; default 1)");
+  cmd->add_option("--samples", args->samples, "free points tested for coverage (default 2000)");
+  cmd->add_option("--grid", args->grid,
+                  "grid resolution in m (default: the graph's resolution, else 0.2)")
+      ->check(CLI::NonNegativeNumber)
+      ->type_name("RES");
+  cmd->add_option("--clearance-weight", args->clearance_weight,
+                  "clearance weight of the graph planner (see plan)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--json", args->json, "print the report as JSON");
+  cmd->callback([args] { runEval(*args); });
+}
+
+}  // namespace skelgraph::cli

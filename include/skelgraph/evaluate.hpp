@@ -1,0 +1,97 @@
+#pragma once
+// Quality report of a skeleton graph against its map: structure, validity of vertices and
+// edges, coverage of the free space, and planning quality against a grid A* baseline.
+
+#include "skelgraph/distance_map.hpp"
+#include "skelgraph/graph.hpp"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace skelgraph {
+
+struct EvalOptions {
+  /// Required clearance (m). Unset: graphSearchMargin(graph).
+  std::optional<double> margin;
+  std::size_t queries = 100;             ///< random start/goal pairs planned on both planners
+  std::uint64_t seed = 1;                ///< same seed, same samples
+  /// Side (m) of the grid cells for the free component and the baseline. 0: the graph's
+  /// "resolution" param, else 0.2 m.
+  double grid_resolution = 0;
+  std::size_t coverage_samples = 2000;   ///< random free points tested for coverage
+  double max_segment = 6.0;              ///< m, longest segment that counts as "sees a vertex"
+  double edge_sample_step = 0.05;        ///< m, spacing of the clearance samples on edges
+  std::size_t max_offenders = 10;        ///< worst vertices/edges listed
+  double clearance_weight = 0;           ///< passed to the GraphPlanner
+  std::size_t max_grid_cells = 200'000'000;
+};
+
+/// A vertex or edge closer to an obstacle than the margin.
+struct Offender {
+  std::uint32_t id = 0;      ///< vertex id, or edge index into graph.edges
+  std::uint32_t source = 0;  ///< edge ends (the vertex id twice for a vertex)
+  std::uint32_t target = 0;
+  Vec3 position = Vec3::Zero();  ///< the vertex, or the edge sample of least clearance
+  double clearance = 0;          ///< m
+};
+
+struct EvalReport {
+  double margin = 0;
+  double grid_resolution = 0;
+
+  // --- structure ---
+  std::size_t nodes = 0;
+  std::size_t gates = 0;
+  std::size_t edges = 0;
+  std::size_t components = 0;
+  std::size_t largest_component = 0;  ///< vertices in it
+
+  // --- validity: clearance >= margin ---
+  std::size_t invalid_vertices = 0;
+  std::size_t invalid_edges = 0;
+  double valid_vertex_fraction = 0;
+  double valid_edge_fraction = 0;  ///< 1 when there are no edges
+  std::vector<Offender> worst_vertices;  ///< lowest clearance first
+  std::vector<Offender> worst_edges;
+
+  // --- free space: 26-connected free grid component of the largest graph component ---
+  std::array<std::size_t, 3> grid_dims{};
+  std::size_t grid_free_cells = 0;
+  std::size_t component_cells = 0;  ///< 0 when no vertex of the largest component is in a free cell
+
+  // --- coverage: free points with a clear segment of at most max_segment to a vertex ---
+  // (free: uniform in the bounds, in the free component, and at least margin + 1 mm from
+  // obstacles, the 1 mm being segmentClear's tolerance; queries draw their ends the same way)
+  std::size_t coverage_samples = 0;  ///< points drawn (fewer than asked if the space is tiny)
+  std::size_t covered_samples = 0;
+  double coverage = 0;               ///< covered / samples; NaN without samples
+  std::vector<Vec3> uncovered_examples;  ///< up to max_offenders points that saw no vertex
+
+  // --- queries: random pairs in the free component, graph planner vs grid A* ---
+  std::size_t queries = 0;
+  std::size_t queries_found = 0;
+  double success_rate = 0;        ///< NaN without queries
+  double median_length_ratio = 0; ///< graph length (shortcut) / grid length; NaN if none found
+  double max_length_ratio = 0;
+  double median_query_time_us = 0;       ///< graph planner, attachment included
+  double median_grid_query_time_us = 0;  ///< baseline
+  /// How the failed graph queries failed: toString(PlanStatus) -> count.
+  std::vector<std::pair<std::string, std::size_t>> failures;
+
+  /// Phase -> seconds (validity, grid, coverage, queries).
+  std::vector<std::pair<std::string, double>> timings_s;
+};
+
+/// Evaluates the graph against the map (which must be the one the graph was built from).
+/// Deterministic for a seed apart from the timings. Throws std::invalid_argument for an
+/// empty graph, a graph without valid meta.bounds, invalid options, or a grid larger than
+/// options.max_grid_cells.
+EvalReport evaluate(const SkeletonGraph& graph, const DistanceMap& map,
+                    const EvalOptions& options = {});
+
+}  // namespace skelgraph

@@ -1,0 +1,25 @@
+#pragma once
+// Graph file formats. JSON is canonical and loads back losslessly.
+
+#include "skelgraph/graph.hpp"
+
+#include <string>
+
+namespace skelgraph {
+
+/// Serialises to the skelgraph JSON format (see README "Graph file").
+std::string graphToJson(const SkeletonGraph& graph, bool include_timings = true);
+
+/// Parses the JSON format; throws std::runtime_error saying what is wrong (missing fields,
+/// dangling or duplicate ids, non-finite positions).
+SkeletonGraph graphFromJson(const std::string& text);
+
+/// File versions. Writing is atomic (temporary file, then rename).
+void saveGraph(const SkeletonGraph& graph, const std::string& path, bool include_timings = true);
+SkeletonGraph loadGraph(const std::string& path);
+
+/// Writes `content` to `path` atomically: a temporary file beside it, then rename, so a
+/// failure never leaves a partial file. Throws std::runtime_error.
+void writeFileAtomically(const std::string& path, const std::string& content);
+
+}  // namespace skelgraph

@@ -1,0 +1,26 @@
+#pragma once
+// One call for the common case (like small_gicp's registration helper): a point cloud in,
+// a skeleton graph out, with bounds and start chosen automatically when not given.
+
+#include "skelgraph/skeleton.hpp"
+
+#include <optional>
+#include <string>
+
+namespace skelgraph {
+
+struct PipelineOptions {
+  std::optional<Aabb> bounds;  ///< default: the cloud's bounding box
+  std::optional<Vec3> start;   ///< default: findStart()
+  std::string map_name;        ///< recorded in the graph's meta.map
+  BuildOptions build;
+};
+
+/// Indexes the cloud (k-d tree), picks bounds and start if needed, builds the skeleton.
+/// meta.timings_s gets "index", "start_search", "expansion" and "total" (seconds).
+/// Throws std::invalid_argument for an empty cloud, invalid params or bounds, or when no
+/// free start point exists.
+BuildResult buildFromCloud(const PointCloud& cloud, const SkeletonParams& params,
+                           const PipelineOptions& options = {});
+
+}  // namespace skelgraph

@@ -1,0 +1,149 @@
+#pragma once
+// Path planning on a skeleton graph (GraphPlanner), and the occupancy-grid A* baseline the
+// paper compares it with (GridPlanner, Table II). Both answer many queries after one set-up
+// and return the same PlanResult.
+
+#include "skelgraph/distance_map.hpp"
+#include "skelgraph/graph.hpp"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace skelgraph {
+
+/// Why a query has no path (Found when it has one).
+enum class PlanStatus : std::uint8_t {
+  Found,
+  InvalidPoint,        ///< start or goal has a NaN or infinite coordinate
+  StartOutsideBounds,  ///< start outside the graph's (or grid's) bounds
+  GoalOutsideBounds,
+  StartInObstacle,  ///< start closer than the margin to an obstacle (grid: its cell is blocked)
+  GoalInObstacle,
+  StartNotConnected,  ///< no collision-free segment from the start to any nearby vertex
+  GoalNotConnected,
+  Unreachable,  ///< start and goal lie in different components (graph or free grid)
+};
+
+/// Stable snake_case name ("start_in_obstacle"), used in the CLI's JSON.
+const char* toString(PlanStatus status);
+
+struct PlanResult {
+  bool found = false;
+  PlanStatus reason = PlanStatus::Found;
+  std::string message;          ///< what went wrong, for people; empty when found
+  std::vector<Vec3> waypoints;  ///< start, ..., goal; a single point when start == goal
+  double length_m = 0;          ///< along the waypoints (after shortcutting)
+  double raw_length_m = 0;      ///< along the path before shortcutting
+  double time_us = 0;           ///< wall time of the query, attachment included
+};
+
+/// The clearance the graph was built with: its meta param "search_margin", or the
+/// SkeletonParams default when the graph does not say.
+double graphSearchMargin(const SkeletonGraph& graph);
+
+/// A numeric parameter from the graph's meta by name; nullopt if absent or not a number.
+std::optional<double> graphParam(const SkeletonGraph& graph, std::string_view name);
+
+struct GraphPlannerOptions {
+  /// Required clearance (m) of the start, the goal and every segment the planner adds.
+  /// Unset: graphSearchMargin(graph).
+  std::optional<double> margin;
+  /// w (m) in the edge cost  length * (1 + w / clearance_edge), where clearance_edge is the
+  /// smaller of the two endpoints' distances to the nearest obstacle (measured in the
+  /// planner's map at construction, floored at 1 mm). 0 = shortest paths. Larger values trade
+  /// length for distance from obstacles: an edge whose ends have clearance c costs 1 + w/c
+  /// times its length.
+  double clearance_weight = 0;
+  /// Replace runs of waypoints by straight segments that keep the margin (string pulling).
+  bool shortcut = true;
+  /// Waypoints ahead that the shortcut from each waypoint considers: it jumps to the
+  /// farthest visible one among the goal and the next `shortcut_window` waypoints. 0: all of
+  /// them (exact greedy farthest-visible, quadratic in the path length at worst). Each check
+  /// walks the segment through the map, which is most of a query's time; on the test scenes
+  /// 4 gives lengths within 1-3% of 0 for half to two thirds of the work.
+  std::size_t shortcut_window = 4;
+};
+
+/// A path between two vertices, as vertex ids.
+struct VertexPath {
+  bool found = false;
+  std::vector<std::uint32_t> vertices;  ///< from, ..., to
+  double cost = 0;                      ///< sum of edge costs (= length when weight is 0)
+  double length_m = 0;                  ///< sum of Euclidean edge lengths
+};
+
+/// Plans on a skeleton graph. Start and goal are joined to the graph by a collision-free
+/// segment to one of their nearest vertices (the nearest visible one; if that lands in a
+/// different component from the other end, a visible vertex in the other end's component is
+/// tried), then exact A* runs on the graph and the path is shortcut.
+///
+/// Keeps a reference to `map`, which must outlive the planner. Queries reuse internal
+/// buffers, so one planner must not be used from two threads at once.
+class GraphPlanner {
+ public:
+  /// Throws std::invalid_argument for an edge naming no vertex, a non-finite vertex position,
+  /// a negative margin or clearance weight.
+  GraphPlanner(const SkeletonGraph& graph, const DistanceMap& map,
+               const GraphPlannerOptions& options = {});
+  ~GraphPlanner();
+  GraphPlanner(GraphPlanner&&) noexcept;
+  GraphPlanner& operator=(GraphPlanner&&) noexcept;
+
+  PlanResult plan(const Vec3& start, const Vec3& goal);
+  /// Same, writing into `result` so that its buffers are reused across queries.
+  void plan(const Vec3& start, const Vec3& goal, PlanResult& result);
+
+  /// Exact least-cost path between two vertices (A*). Throws std::out_of_range for bad ids.
+  VertexPath shortestPath(std::uint32_t from, std::uint32_t to);
+
+  double margin() const;
+  const GraphPlannerOptions& options() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+struct GridPlannerOptions {
+  /// Refuse grids with more cells than this (memory: about 5 bytes per cell, plus the cells
+  /// a query visits).
+  std::size_t max_cells = 200'000'000;
+};
+
+/// A* on a 26-connected occupancy grid over the bounds: a cell is free when the clearance
+/// at its centre is at least the margin; steps cost their Euclidean length; the heuristic is
+/// the 3D octile distance. A diagonal step also needs the cells it passes between to be free,
+/// so a path never slips between two blocked cells. Waypoints are the start, the cell centres
+/// where the path turns, and the goal.
+///
+/// Keeps a reference to `map` (for the start/goal checks), which must outlive the planner.
+class GridPlanner {
+ public:
+  /// Computes the occupancy of every cell. Throws std::invalid_argument for invalid bounds,
+  /// resolution or margin, or a grid of more than options.max_cells cells.
+  GridPlanner(const DistanceMap& map, const Aabb& bounds, double resolution, double margin,
+              const GridPlannerOptions& options = {});
+  ~GridPlanner();
+  GridPlanner(GridPlanner&&) noexcept;
+  GridPlanner& operator=(GridPlanner&&) noexcept;
+
+  PlanResult plan(const Vec3& start, const Vec3& goal);
+
+  std::array<std::size_t, 3> dims() const;
+  std::size_t cellCount() const;
+  std::size_t freeCellCount() const;
+  double resolution() const;
+  double margin() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace skelgraph

@@ -1,0 +1,61 @@
+#pragma once
+// The paper's algorithm: build the sparse topological skeleton graph of the free space of a
+// map (Chen et al., IROS 2022, Alg. 1). One facade call; the stages live in src/skeleton.
+
+#include "skelgraph/distance_map.hpp"
+#include "skelgraph/graph.hpp"
+#include "skelgraph/params.hpp"
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace skelgraph {
+
+/// A node's star-shaped polyhedron (for export and viewing): vertex positions and
+/// triangles with outward orientation.
+struct NodePolyhedron {
+  std::uint32_t vertex_id = 0;  ///< the node's id in the graph
+  Vec3 center = Vec3::Zero();   ///< centre the polyhedron is star-shaped about
+  std::vector<Vec3> vertices;
+  std::vector<std::array<std::uint32_t, 3>> facets;
+};
+
+/// Progress report for long builds (the CLI shows it; the library never prints).
+struct BuildProgress {
+  std::size_t nodes = 0;
+  std::size_t frontiers_pending = 0;
+  double elapsed_s = 0;
+};
+
+struct BuildOptions {
+  /// Called now and then during the build; may be empty.
+  std::function<void(const BuildProgress&)> on_progress;
+  /// Keep each node's polyhedron in the result (memory: ~5 kB per node).
+  bool keep_polyhedra = false;
+  /// Receives one line per processed frontier (what was tried, what happened); for
+  /// debugging a skeleton. Empty: no trace is formatted at all.
+  std::function<void(const std::string&)> on_trace;
+};
+
+struct BuildResult {
+  SkeletonGraph graph;  ///< meta holds counts, stats, timings (expansion), params, bounds, start
+  std::vector<NodePolyhedron> polyhedra;
+};
+
+/// Builds the skeleton of the free space of `map` inside `bounds`, growing from `start`.
+/// Throws std::invalid_argument for invalid params/bounds, or a start outside the bounds or
+/// closer than search_margin to an obstacle.
+BuildResult buildSkeleton(const DistanceMap& map, const Aabb& bounds, const Vec3& start,
+                          const SkeletonParams& params, const BuildOptions& options = {});
+
+/// Picks a start automatically: the free point of largest clearance on a coarse lattice over
+/// the bounds (spacing max(0.5 m, 2 x resolution)) which, when floor checks are on, has a
+/// floor below it within max_ray_length. Returns nullopt if no lattice point is free.
+std::optional<Vec3> findStart(const DistanceMap& map, const Aabb& bounds,
+                              const SkeletonParams& params);
+
+}  // namespace skelgraph

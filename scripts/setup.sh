@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs the Debian packages skelgraph needs (only the missing ones), then configures and
+# builds into build/ (or $SKELGRAPH_BUILD_DIR). Quick when repeated.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PACKAGES=(build-essential cmake ninja-build pkg-config
+  libeigen3-dev libnanoflann-dev libqhull-dev libpcl-dev
+  libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libgtest-dev libgmock-dev)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "skelgraph setup: installing ${missing[*]}" >&2
+  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+BUILD_DIR="${SKELGRAPH_BUILD_DIR:-build}"
+BUILD_TYPE="${SKELGRAPH_BUILD_TYPE:-Release}"
+if [ ! -f "$BUILD_DIR/build.ninja" ]; then
+  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BUILD_TYPE" ${SKELGRAPH_CMAKE_ARGS:-} >/dev/null
+fi
+cmake --build "$BUILD_DIR" -j "${SKELGRAPH_JOBS:-2}"

@@ -1,0 +1,99 @@
+// loadPointCloud: checks the file, reads its header ourselves, lets PCL decode the body and
+// converts the result. Every failure becomes one std::runtime_error "<path>: <problem>".
+
+#include "io/cloud2_to_points.hpp"
+#include "io/pcd_header.hpp"
+#include "io/ply_header.hpp"
+#include "skelgraph/io.hpp"
+
+#include <pcl/console/print.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <stdexcept>
+
+namespace skelgraph {
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace io_detail;
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  return ext;
+}
+
+void checkFile(const std::string& path) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (!fs::exists(st)) throw std::runtime_error("file not found");
+  if (fs::is_directory(st)) throw std::runtime_error("is a directory, not a point-cloud file");
+  if (!fs::is_regular_file(st)) throw std::runtime_error("not a regular file");
+  if (fs::file_size(path) == 0) throw std::runtime_error("empty file (0 bytes)");
+}
+
+PointCloud loadPcd(const std::string& path, LoadReport& report) {
+  const PcdHeader header = readPcdHeader(path);
+  report.format = "pcd-" + header.encoding;
+  if (header.points == 0) throw std::runtime_error("zero points (header says POINTS 0)");
+  checkPcdBody(header, path);
+  pcl::PCLPointCloud2 blob;
+  if (pcl::PCDReader().read(path, blob) < 0)
+    throw std::runtime_error("corrupt data (PCL could not decode the " + header.encoding +
+                             " body)");
+  return cloud2ToPoints(blob, header.points, report);
+}
+
+// Meshes are accepted: their vertices are loaded as points and the faces ignored. Sampling
+// the faces (for coarse meshes whose vertices are far apart) is not done yet.
+PointCloud loadPly(const std::string& path, LoadReport& report) {
+  const PlyHeader header = readPlyHeader(path);
+  report.format = "ply";
+  const PlyElement* vertex = header.vertex();
+  if (!vertex) throw std::runtime_error("no vertex element, so no x/y/z fields");
+  for (const char* axis : {"x", "y", "z"}) {
+    const auto p = std::find_if(vertex->properties.begin(), vertex->properties.end(),
+                                [&](const PlyProperty& q) { return q.name == axis; });
+    if (p == vertex->properties.end())
+      throw std::runtime_error(std::string("no x/y/z fields (vertex has no property ") + axis +
+                               ")");
+    if (!p->count_type.empty() || (p->type != "float32" && p->type != "float64"))
+      throw std::runtime_error(std::string("field ") + axis + " is " +
+                               (p->count_type.empty() ? p->type : "a list") +
+                               "; x/y/z must be float32 or float64");
+  }
+  if (vertex->count == 0) throw std::runtime_error("zero points (element vertex 0)");
+  checkPlyBody(header, path);
+  pcl::PCLPointCloud2 blob;
+  if (pcl::PLYReader().read(path, blob) < 0)
+    throw std::runtime_error("corrupt data (PCL could not decode the " + header.format + " body)");
+  return cloud2ToPoints(blob, vertex->count, report);
+}
+
+}  // namespace
+
+PointCloud loadPointCloud(const std::string& path, LoadReport* report) {
+  // The library never prints; PCL would write its own errors to stderr before we throw ours.
+  // (This is PCL's process-wide setting: it also quiets PCL for the rest of the program.)
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  LoadReport local;
+  LoadReport& r = report ? *report : local;
+  r = LoadReport{};
+  try {
+    checkFile(path);
+    const std::string ext = lowerExtension(path);
+    if (ext == ".pcd") return loadPcd(path, r);
+    if (ext == ".ply") return loadPly(path, r);
+    throw std::runtime_error("unsupported extension '" + ext + "' (expected .pcd or .ply)");
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+}
+
+}  // namespace skelgraph

@@ -1,0 +1,62 @@
+// The free space the evaluation samples from: the grid component the graph lives in.
+
+#include "plan/evaluate_internal.hpp"
+#include "plan/random01.hpp"
+
+#include <algorithm>
+
+namespace skelgraph::plan {
+
+FreeComponent findFreeComponent(const EvalContext& context) {
+  const SkeletonGraph& graph = *context.graph;
+  FreeComponent out{OccupancyGrid(*context.map, graph.meta.bounds, context.resolution,
+                                  context.margin, context.options->max_grid_cells),
+                    {},
+                    {}};
+  out.member.assign(out.grid.cellCount(), 0);
+  // Breadth-first flood fill; `cells` doubles as the queue.
+  for (std::size_t v = 0; v < graph.vertices.size(); ++v) {
+    if (context.component_of[v] != context.largest_component) continue;
+    const auto cell = out.grid.cellOf(graph.vertices[v].position);
+    if (!cell || !out.grid.isFree(*cell) || out.member[*cell] != 0) continue;
+    out.member[*cell] = 1;
+    out.cells.push_back(*cell);
+  }
+  for (std::size_t head = 0; head < out.cells.size(); ++head) {
+    out.grid.forEachStep(out.cells[head], [&](std::size_t next, double, const auto&) {
+      if (out.member[next] != 0) return;
+      out.member[next] = 1;
+      out.cells.push_back(next);
+    });
+  }
+  // Sorted so that sampling does not depend on the order the seeds were found in.
+  std::sort(out.cells.begin(), out.cells.end());
+  return out;
+}
+
+FreePointSampler::FreePointSampler(const FreeComponent& free_space, const EvalContext& context,
+                                   std::uint64_t seed)
+    : free_(&free_space), context_(&context), rng_(seed) {}
+
+std::optional<Vec3> FreePointSampler::next() {
+  const std::size_t n = free_->cells.size();
+  if (n == 0) return std::nullopt;
+  // A uniform cell, then a uniform point in it, is uniform over the component's volume;
+  // points beyond the bounds (in the last, partial cells) or too close to obstacles are
+  // drawn again. "Too close" includes segmentClear's tolerance: a point within it of the
+  // margin could see nothing at all, and would count against coverage and the planner.
+  constexpr int kMaxAttempts = 10000;
+  const Aabb& bounds = context_->graph->meta.bounds;
+  const double side = free_->grid.resolution();
+  for (int attempt = 0; attempt < kMaxAttempts; ++attempt) {
+    const auto pick = std::min(n - 1, std::size_t(uniform01(rng_) * double(n)));
+    const Vec3 corner = free_->grid.center(free_->cells[pick]) - Vec3::Constant(0.5 * side);
+    const Vec3 p = uniformInBox(rng_, corner, Vec3::Constant(side));
+    if (bounds.contains(p) && context_->map->distance(p) >= context_->margin + kSegmentTolerance) {
+      return p;
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace skelgraph::plan

@@ -1,0 +1,66 @@
+#pragma once
+// The phases of evaluate(), one file each.
+
+#include "plan/occupancy_grid.hpp"
+#include "plan/vertex_index.hpp"
+#include "skelgraph/evaluate.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <vector>
+
+namespace skelgraph::plan {
+
+/// segmentClear's default tolerance: a segment needs this much slack over the margin.
+constexpr double kSegmentTolerance = 1e-3;
+
+/// Settings every phase needs, resolved from EvalOptions and the graph.
+struct EvalContext {
+  const SkeletonGraph* graph;
+  const DistanceMap* map;
+  const EvalOptions* options;
+  double margin;
+  double resolution;
+  std::vector<std::uint32_t> component_of;  ///< graph component of each vertex
+  std::uint32_t largest_component;
+};
+
+/// Vertices and edges whose clearance is below the margin.
+void evaluateValidity(const EvalContext& context, EvalReport& report);
+
+/// The free grid cells 26-connected (as the grid planner moves) to the cells of the
+/// largest graph component's vertices.
+struct FreeComponent {
+  OccupancyGrid grid;
+  std::vector<std::uint8_t> member;  ///< per grid cell
+  std::vector<std::size_t> cells;    ///< the member cells
+};
+FreeComponent findFreeComponent(const EvalContext& context);
+
+/// Uniform random points of the bounds that lie in the free component's cells and keep the
+/// margin (plus kSegmentTolerance). Gives up (nullopt) after many misses, which only a sliver of free space causes.
+class FreePointSampler {
+ public:
+  FreePointSampler(const FreeComponent& free_space, const EvalContext& context,
+                   std::uint64_t seed);
+  std::optional<Vec3> next();
+
+ private:
+  const FreeComponent* free_;
+  const EvalContext* context_;
+  std::mt19937_64 rng_;
+};
+
+/// Fraction of free points that see a vertex within max_segment.
+void evaluateCoverage(const EvalContext& context, const FreeComponent& free_space,
+                      const VertexIndex& index, EvalReport& report);
+
+/// Random queries planned on the graph and on the grid.
+void evaluateQueries(const EvalContext& context, const FreeComponent& free_space,
+                     EvalReport& report);
+
+/// Median of the values (NaN if none); reorders them.
+double median(std::vector<double>& values);
+
+}  // namespace skelgraph::plan

@@ -1,0 +1,77 @@
+// Queries: the graph planner against the grid A* baseline on random pairs.
+
+#include "plan/evaluate_internal.hpp"
+#include "plan/grid_plan.hpp"
+#include "skelgraph/planner.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <limits>
+
+namespace skelgraph::plan {
+
+void evaluateQueries(const EvalContext& context, const FreeComponent& free_space,
+                     EvalReport& report) {
+  const EvalOptions& options = *context.options;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  report.success_rate = report.median_length_ratio = report.max_length_ratio = nan;
+  report.median_query_time_us = report.median_grid_query_time_us = nan;
+
+  GraphPlannerOptions planner_options;
+  planner_options.margin = context.margin;
+  planner_options.clearance_weight = options.clearance_weight;
+  GraphPlanner planner(*context.graph, *context.map, planner_options);
+  GridAStar grid_search(free_space.grid);
+  // Its own stream, so that the pairs do not change with the number of coverage samples.
+  FreePointSampler sampler(free_space, context, options.seed ^ 0x9e3779b97f4a7c15ull);
+
+  std::vector<double> ratios;
+  std::vector<double> times;
+  std::vector<double> grid_times;
+  std::array<std::size_t, 16> failures{};
+  PlanResult graph_result;
+  for (std::size_t q = 0; q < options.queries; ++q) {
+    const auto start = sampler.next();
+    auto goal = sampler.next();
+    // Pairs in one cell say nothing about either planner; draw the goal again.
+    for (int retry = 0; start && goal && retry < 100 &&
+                        free_space.grid.cellOf(*start) == free_space.grid.cellOf(*goal);
+         ++retry) {
+      goal = sampler.next();
+    }
+    if (!start || !goal) break;
+
+    PlanResult grid_result;
+    const auto t0 = std::chrono::steady_clock::now();
+    planOnGrid(free_space.grid, grid_search, *context.map, *start, *goal, grid_result);
+    const auto t1 = std::chrono::steady_clock::now();
+    // Both ends are in one free component, so the grid finds a path; skip the pair if not.
+    if (!grid_result.found || !(grid_result.length_m > 0)) continue;
+
+    ++report.queries;
+    grid_times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    planner.plan(*start, *goal, graph_result);
+    times.push_back(graph_result.time_us);
+    if (graph_result.found) {
+      ++report.queries_found;
+      ratios.push_back(graph_result.length_m / grid_result.length_m);
+    } else {
+      ++failures[std::size_t(graph_result.reason)];
+    }
+  }
+  for (std::size_t s = 0; s < failures.size(); ++s) {
+    if (failures[s] > 0) {
+      report.failures.emplace_back(toString(static_cast<PlanStatus>(s)), failures[s]);
+    }
+  }
+  if (report.queries > 0) {
+    report.success_rate = double(report.queries_found) / double(report.queries);
+  }
+  if (!ratios.empty()) report.max_length_ratio = *std::max_element(ratios.begin(), ratios.end());
+  report.median_length_ratio = median(ratios);
+  report.median_query_time_us = median(times);
+  report.median_grid_query_time_us = median(grid_times);
+}
+
+}  // namespace skelgraph::plan

@@ -1,0 +1,126 @@
+#include "plan/occupancy_grid.hpp"
+
+#include "plan/format.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace skelgraph::plan {
+
+OccupancyGrid::OccupancyGrid(const DistanceMap& map, const Aabb& bounds, double resolution,
+                             double margin, std::size_t max_cells)
+    : bounds_(bounds), resolution_(resolution), margin_(margin) {
+  if (!bounds.min.allFinite() || !bounds.max.allFinite() || !bounds.isValid()) {
+    throw std::invalid_argument("occupancy grid: bounds " + formatPoint(bounds.min) + " - " +
+                                formatPoint(bounds.max) + " are not a valid box");
+  }
+  if (!(resolution > 0) || !std::isfinite(resolution)) {
+    throw std::invalid_argument("occupancy grid: resolution must be > 0, got " +
+                                std::to_string(resolution));
+  }
+  if (!(margin >= 0) || !std::isfinite(margin)) {
+    throw std::invalid_argument("occupancy grid: margin must be >= 0, got " +
+                                std::to_string(margin));
+  }
+  double cells = 1;
+  for (int a = 0; a < 3; ++a) {
+    const double n = std::max(1.0, std::ceil(bounds.extent()[a] / resolution - 1e-9));
+    cells *= n;
+    dims_[std::size_t(a)] = n < 1e12 ? std::size_t(n) : 0;
+  }
+  // Ids of visited cells are 32-bit in the search, hence the second bound.
+  if (cells > double(max_cells) || cells >= 4294967295.0) {
+    throw std::invalid_argument(
+        "occupancy grid of " + std::to_string(dims_[0]) + " x " + std::to_string(dims_[1]) +
+        " x " + std::to_string(dims_[2]) + " cells at resolution " + formatMetres(resolution) +
+        " exceeds the limit of " + std::to_string(max_cells) + " cells; use a coarser resolution");
+  }
+  buildMoves();
+  computeOccupancy(map);
+}
+
+void OccupancyGrid::buildMoves() {
+  std::size_t i = 0;
+  for (int dz = -1; dz <= 1; ++dz) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0 && dz == 0) continue;
+        Move& m = moves_[i++];
+        m.delta = {dx, dy, dz};
+        const auto linear = [&](int x, int y, int z) {
+          return std::ptrdiff_t(x) +
+                 std::ptrdiff_t(dims_[0]) * (std::ptrdiff_t(y) + std::ptrdiff_t(dims_[1]) * z);
+        };
+        m.offset = linear(dx, dy, dz);
+        m.length = resolution_ * std::sqrt(double(dx * dx + dy * dy + dz * dz));
+        // The cells passed between are the partial moves: every non-empty proper subset of
+        // the move's non-zero components.
+        m.side_count = 0;
+        for (int mask = 1; mask < 7; ++mask) {
+          const int sx = (mask & 1) ? dx : 0;
+          const int sy = (mask & 2) ? dy : 0;
+          const int sz = (mask & 4) ? dz : 0;
+          const bool proper = (sx != dx || sy != dy || sz != dz);
+          const bool distinct_nonzero = ((mask & 1) == 0 || dx != 0) &&
+                                        ((mask & 2) == 0 || dy != 0) && ((mask & 4) == 0 || dz != 0);
+          if (proper && distinct_nonzero) m.sides[m.side_count++] = linear(sx, sy, sz);
+        }
+      }
+    }
+  }
+}
+
+void OccupancyGrid::computeOccupancy(const DistanceMap& map) {
+  free_.assign(dims_[0] * dims_[1] * dims_[2], 0);
+  free_count_ = 0;
+  for (std::size_t z = 0; z < dims_[2]; ++z) {
+    for (std::size_t y = 0; y < dims_[1]; ++y) {
+      const std::size_t row = index(0, y, z);
+      for (std::size_t x = 0; x < dims_[0];) {
+        const double d = map.distance(center(row + x));
+        // The distance is 1-Lipschitz: cells within |d - margin| along the row are on the
+        // same side of the margin, so one query settles a run of them.
+        const bool is_free = d >= margin_;
+        const double slack = is_free ? d - margin_ : margin_ - d;
+        std::size_t run = 1;
+        if (std::isfinite(slack)) {
+          const double cells = std::floor(slack / resolution_);
+          // Strictly inside for blocked cells: a cell at exactly the margin is free.
+          const double extra = is_free ? cells : std::ceil(slack / resolution_) - 1;
+          run += std::size_t(std::max(0.0, std::min(extra, double(dims_[0]))));
+        } else {
+          run = dims_[0];
+        }
+        const std::size_t end = std::min(dims_[0], x + run);
+        for (; x < end; ++x) {
+          free_[row + x] = is_free ? 1 : 0;
+          free_count_ += is_free ? 1 : 0;
+        }
+      }
+    }
+  }
+}
+
+std::optional<std::size_t> OccupancyGrid::cellOf(const Vec3& p) const {
+  std::array<std::size_t, 3> c{};
+  for (int a = 0; a < 3; ++a) {
+    const double f = std::floor((p[a] - bounds_.min[a]) / resolution_);
+    if (!(f >= 0)) return std::nullopt;
+    auto i = std::size_t(std::min(f, 1e15));
+    // A point exactly on bounds.max belongs to the last cell.
+    if (i >= dims_[std::size_t(a)]) {
+      if (p[a] > bounds_.max[a]) return std::nullopt;
+      i = dims_[std::size_t(a)] - 1;
+    }
+    c[std::size_t(a)] = i;
+  }
+  return index(c[0], c[1], c[2]);
+}
+
+Vec3 OccupancyGrid::center(std::size_t cell) const {
+  const auto c = coords(cell);
+  return bounds_.min + resolution_ * Vec3(double(c[0]) + 0.5, double(c[1]) + 0.5, double(c[2]) + 0.5);
+}
+
+}  // namespace skelgraph::plan

@@ -1,0 +1,592 @@
+#include "skeleton/builder.hpp"
+
+#include "skeleton/floor_check.hpp"
+#include "skeleton/geometry.hpp"
+#include "skelgraph/clearance.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+
+namespace skelgraph::detail {
+
+namespace {
+
+std::string formatPoint(const Vec3& p) {
+  std::ostringstream s;
+  s << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return s.str();
+}
+
+Vec3 facetCentroid(const Polyhedron& poly, std::uint32_t f) {
+  const auto& t = poly.facets[f];
+  return (poly.vertices[t[0]] + poly.vertices[t[1]] + poly.vertices[t[2]]) / 3.0;
+}
+
+// Cell size of the polyhedron grid: a quarter of a ray keeps both the cells a ray crosses and
+// the triangles per cell few.
+double polyhedronCellSize(const SkeletonParams& params) {
+  return std::max(0.5, params.max_ray_length / 4.0);
+}
+
+}  // namespace
+
+SkeletonBuilder::SkeletonBuilder(const DistanceMap& map, const Aabb& bounds,
+                                 const SkeletonParams& params, const BuildOptions& options)
+    : params_(params),
+      options_(options),
+      field_(map, bounds, params_),
+      polyhedra_(polyhedronCellSize(params_)),
+      mesh_(makeDirectionMesh(params_.sampling_density)) {}
+
+std::uint32_t SkeletonBuilder::addVertex(VertexKind kind, const Vec3& p) {
+  adjacency_.emplace_back();
+  return graph_.addVertex(kind, p);
+}
+
+bool SkeletonBuilder::linked(std::uint32_t a, std::uint32_t b) const {
+  return adjacency_[a].count(b) > 0;
+}
+
+void SkeletonBuilder::link(std::uint32_t a, std::uint32_t b) {
+  if (a == b || linked(a, b)) return;
+  adjacency_[a].insert(b);
+  adjacency_[b].insert(a);
+  graph_.addEdge(a, b);
+}
+
+std::uint32_t SkeletonBuilder::viaVertex(std::uint32_t node_id) {
+  if (nodes_[node_id].via_vertex < 0) {
+    const auto v = addVertex(VertexKind::Gate, nodes_[node_id].origin);
+    nodes_[node_id].via_vertex = v;
+    link(nodes_[node_id].vertex, v);
+    ++stats_.intermediate_vertices;
+  }
+  return std::uint32_t(nodes_[node_id].via_vertex);
+}
+
+bool SkeletonBuilder::pointClear(const Vec3& p) const {
+  return field_.distance(p) - params_.search_margin >= 1e-3;
+}
+
+bool SkeletonBuilder::segmentClearOfObstacles(const Vec3& a, const Vec3& b) const {
+  return segmentClear(field_, a, b, params_.search_margin);
+}
+
+bool SkeletonBuilder::floorOk(const Vec3& p, double reference_floor, double* floor_out) const {
+  const auto h = floorHeightBelow(field_, p, params_.max_ray_length);
+  if (!h) return false;
+  if (std::isfinite(reference_floor) && std::abs(*h - reference_floor) > params_.max_height_diff) {
+    return false;
+  }
+  if (floor_out) *floor_out = *h;
+  return true;
+}
+
+// Frontier verification (paper Sec. IV-B; ALGORITHM.md "Processing a frontier").
+std::optional<Vec3> SkeletonBuilder::verify(const Vec3& origin, const Vec3& dir) const {
+  const double m = params_.search_margin;
+  const Vec3 start = origin + 2 * m * dir;
+  if (field_.distance(start) < m || polyhedra_.near(start, m)) return std::nullopt;
+  const double cutoff = params_.max_expansion_ray_length;
+  const RayVertex ray = castOneRay(field_, polyhedra_, start, dir, cutoff - 2 * m);
+  Vec3 candidate;
+  if (!ray.black) {
+    candidate = origin + dir * (0.5 * cutoff);
+  } else {
+    const double hit_distance = 2 * m + ray.length;
+    if (hit_distance <= params_.frontier_creation_threshold) return std::nullopt;
+    candidate = origin + dir * (0.5 * hit_distance);
+  }
+  if (!field_.bounds().contains(candidate) || !pointClear(candidate) ||
+      polyhedra_.near(candidate, 0.0)) {
+    return std::nullopt;
+  }
+  return candidate;
+}
+
+std::optional<std::pair<SkeletonBuilder::Growth, Vec3>> SkeletonBuilder::verifyWithFallbacks(
+    std::uint32_t frontier_id) {
+  const FrontierRecord& fr = frontiers_[frontier_id];
+  const Polyhedron& poly = polyhedra_[fr.owner];
+  const Frontier& g = fr.geometry;
+  const std::uint32_t pf = g.projection_facet;
+  std::vector<std::pair<Vec3, Vec3>> tries = {{g.center, g.normal},
+                                              {facetCentroid(poly, pf), g.normal},
+                                              {g.center, poly.normals[pf]},
+                                              {facetCentroid(poly, pf), poly.normals[pf]}};
+  for (auto f : g.neighbour_facets) {
+    tries.emplace_back(facetCentroid(poly, f), g.normal);
+    tries.emplace_back(facetCentroid(poly, f), poly.normals[f]);
+  }
+  // Ours, last: leave along the mean direction of the region's white rays, from where that
+  // direction crosses the polyhedron's surface. Those rays ran free, so this works where a
+  // frontier of a few tilted facets (narrow corridors) points at the ceiling.
+  bool has_open = false;
+  if (g.open_direction.squaredNorm() > 0.5) {
+    double nearest = HUGE_VAL;
+    for (const auto& t : poly.facets) {
+      if (auto s = rayTriangle(poly.center, g.open_direction, poly.vertices[t[0]],
+                               poly.vertices[t[1]], poly.vertices[t[2]], poly.outer_radius + 1)) {
+        nearest = std::min(nearest, *s);
+      }
+    }
+    if (std::isfinite(nearest)) {
+      tries.insert(tries.begin(), {poly.center + nearest * g.open_direction, g.open_direction});
+      has_open = true;
+    }
+  }
+  for (std::size_t i = 0; i < tries.size(); ++i) {
+    if (auto candidate = verify(tries[i].first, tries[i].second)) {
+      if (i > (has_open ? 1u : 0u)) ++stats_.frontiers_fallback_used;
+      if (has_open && i == 0) ++stats_.frontiers_open_direction_used;
+      return std::make_pair(Growth{frontier_id, tries[i].first, tries[i].second}, *candidate);
+    }
+  }
+  return std::nullopt;
+}
+
+// The authors never check node-gate segments; we check every one and repair what we can:
+// move the gate along the verification ray, or route through the parent's initial position.
+std::optional<SkeletonBuilder::LinkPlan> SkeletonBuilder::planLink(const NodeRecord& parent,
+                                                                   const Growth& growth,
+                                                                   const Vec3& child) const {
+  const Vec3 moved = growth.gate_origin + 2 * params_.search_margin * growth.direction;
+  const std::pair<Vec3, bool> gates[] = {{growth.gate_origin, false}, {moved, true}};
+  for (const auto& [gate, is_moved] : gates) {
+    if (!field_.bounds().contains(gate) || !pointClear(gate)) continue;
+    if (params_.floor_check && !floorHeightBelow(field_, gate, params_.max_ray_length)) continue;
+    if (!segmentClearOfObstacles(gate, child)) continue;
+    if (segmentClearOfObstacles(parent.position, gate)) return LinkPlan{gate, false, is_moved};
+    if ((parent.position - parent.origin).norm() > 1e-9 &&
+        segmentClearOfObstacles(parent.position, parent.origin) &&
+        segmentClearOfObstacles(parent.origin, gate)) {
+      return LinkPlan{gate, true, is_moved};
+    }
+  }
+  return std::nullopt;
+}
+
+// Node expansion (paper Alg. 1 lines 9-19; ALGORITHM.md "Expanding one node").
+bool SkeletonBuilder::expandNode(const Vec3& origin, const std::optional<Growth>& growth) {
+  const bool root = !growth;
+  const double m = params_.search_margin;
+  NodeRecord parent;
+  std::uint32_t parent_id = 0;
+  if (!root) {
+    parent_id = frontiers_[growth->frontier].owner;
+    parent = nodes_[parent_id];
+  }
+  if (!field_.bounds().contains(origin)) {
+    ++stats_.nodes_rejected_bounds;
+    return false;
+  }
+  double floor_z = std::nan("");
+  if (params_.floor_check) {
+    const double reference = root ? std::nan("") : parent.floor_z;
+    bool ok = floorOk(origin, reference, &floor_z);
+    if (ok && !root) {
+      const Vec3& fc = frontiers_[growth->frontier].geometry.center;
+      ok = floorOk(0.5 * (origin + fc), reference, nullptr) &&
+           floorOk(0.5 * (fc + parent.position), reference, nullptr);
+    }
+    if (!ok) {
+      ++stats_.nodes_rejected_floor;
+      return false;
+    }
+  }
+
+  const NodeRays rays =
+      castNodeRays(field_, polyhedra_, mesh_, origin, params_.max_ray_length,
+                   params_.open_plane_hit_fraction * params_.max_ray_length);
+  if (rays.black_count < 4) {
+    ++stats_.nodes_rejected_few_black;
+    return false;
+  }
+  Vec3 centre = Vec3::Zero();
+  for (const auto& v : rays.vertices)
+    if (v.black) centre += v.position;
+  centre /= double(rays.black_count);
+  double radius = 0;
+  for (const auto& v : rays.vertices) radius += (v.position - centre).norm();
+  radius /= double(rays.vertices.size());
+  const bool has_white = rays.black_count < rays.vertices.size();
+  if (!has_white && radius < params_.min_node_radius) {
+    ++stats_.nodes_rejected_small;
+    return false;
+  }
+  if (!root) {
+    // Absorption: every black vertex hit the same thing (the map, or one polyhedron).
+    auto what = [](const RayVertex& v) {
+      return v.target == HitTarget::Polyhedron ? std::int64_t(v.polyhedron) : -1;
+    };
+    std::optional<std::int64_t> first;
+    bool same = true;
+    for (const auto& v : rays.vertices) {
+      if (!v.black) continue;
+      if (!first) first = what(v);
+      same = same && what(v) == *first;
+    }
+    if (same) {
+      ++stats_.nodes_rejected_absorbed;
+      return false;
+    }
+  }
+
+  // Centre rectification (paper Alg. 1 line 19), unless the mean of the black vertices is
+  // not clear (an L-shaped region can put it next to a wall).
+  Vec3 position = centre;
+  bool kept_at_origin = false;
+  if (!field_.bounds().contains(centre) || !pointClear(centre) || polyhedra_.near(centre, 0.0)) {
+    position = origin;
+    kept_at_origin = true;
+  }
+  std::optional<LinkPlan> plan;
+  if (!root) {
+    plan = planLink(parent, *growth, position);
+    if (!plan && !kept_at_origin) {
+      plan = planLink(parent, *growth, origin);
+      if (plan) {
+        position = origin;
+        kept_at_origin = true;
+      }
+    }
+    if (!plan) {
+      ++stats_.nodes_rejected_unconnectable;
+      return false;
+    }
+  }
+
+  auto shape = buildNodeShape(rays, mesh_, params_, [&](const Vec3& p) {
+    return field_.distance(p) > 2 * m && !polyhedra_.near(p, 2 * m);
+  });
+  if (!shape) {
+    ++stats_.nodes_rejected_hull;
+    return false;
+  }
+
+  // Commit the node, its polyhedron, its gate and connections, its frontiers.
+  if (kept_at_origin) ++stats_.centres_kept_at_origin;
+  const auto node_id = std::uint32_t(nodes_.size());
+  NodeRecord record;
+  record.origin = origin;
+  record.position = position;
+  record.vertex = addVertex(VertexKind::Node, position);
+  record.floor_z = floor_z;
+  record.parent = root ? -1 : int(parent_id);
+  nodes_.push_back(record);
+  polyhedra_.add(std::move(shape->polyhedron));
+
+  if (!root) {
+    const auto gate = addVertex(VertexKind::Gate, plan->gate);
+    frontiers_[growth->frontier].gate = gate;
+    if (plan->gate_moved) ++stats_.gates_moved;
+    if (plan->via_parent_origin) {
+      link(viaVertex(parent_id), gate);
+    } else {
+      link(nodes_[parent_id].vertex, gate);
+    }
+    link(gate, record.vertex);
+    nodes_[node_id].growth_gate = gate;
+    nodes_[node_id].growth_frontier = growth->frontier;
+  }
+  for (auto& fr : shape->frontiers) {
+    const auto fid = std::uint32_t(frontiers_.size());
+    ++stats_.frontiers_created;
+    if (fr.blind) ++stats_.frontiers_blind;
+    frontiers_.push_back(FrontierRecord{node_id, std::move(fr), -1});
+    nodes_[node_id].frontiers.push_back(fid);
+    pending_.push_back(fid);
+  }
+  formCycles(node_id, rays, growth);
+  return true;
+}
+
+bool SkeletonBuilder::onFacets(const Vec3& p, const Polyhedron& poly,
+                               const std::vector<std::uint32_t>& facets) const {
+  const double tolerance = 2 * params_.search_margin;
+  for (auto f : facets) {
+    const auto& t = poly.facets[f];
+    const Vec3& a = poly.vertices[t[0]];
+    if (std::abs((p - a).dot(poly.normals[f])) > tolerance) continue;
+    if (projectsInsideTriangle(p, a, poly.vertices[t[1]], poly.vertices[t[2]])) return true;
+  }
+  return false;
+}
+
+std::optional<std::uint32_t> SkeletonBuilder::frontierAt(std::uint32_t polyhedron,
+                                                         const Vec3& p) const {
+  for (auto fid : nodes_[polyhedron].frontiers) {
+    if (onFacets(p, polyhedra_[polyhedron], frontiers_[fid].geometry.facets)) return fid;
+  }
+  return std::nullopt;
+}
+
+// Cycle formation (paper Sec. IV-E; ALGORITHM.md "Cycle formation").
+void SkeletonBuilder::formCycles(std::uint32_t node_id, const NodeRays& rays,
+                                 const std::optional<Growth>& growth) {
+  struct Tally {
+    std::size_t hits = 0;
+    std::vector<Vec3> points;
+  };
+  std::map<std::uint32_t, Tally> tallies;  // ordered: deterministic
+  const std::int64_t growth_frontier = growth ? std::int64_t(growth->frontier) : -1;
+  for (const auto& v : rays.vertices) {
+    if (!v.black || v.target != HitTarget::Polyhedron) continue;
+    if (growth_frontier >= 0 && v.polyhedron == frontiers_[std::size_t(growth_frontier)].owner &&
+        onFacets(v.position, polyhedra_[v.polyhedron],
+                 frontiers_[std::size_t(growth_frontier)].geometry.facets)) {
+      continue;
+    }
+    const auto fid = frontierAt(v.polyhedron, v.position);
+    if (!fid || std::int64_t(*fid) == growth_frontier) continue;
+    tallies[*fid].hits++;
+    tallies[*fid].points.push_back(v.position);
+  }
+  std::vector<std::pair<std::uint32_t, std::size_t>> candidates;
+  for (const auto& [fid, tally] : tallies) {
+    Vec3 mean = Vec3::Zero();
+    for (const auto& p : tally.points) mean += p;
+    mean /= double(tally.points.size());
+    double spread = 0;
+    for (const auto& p : tally.points) spread = std::max(spread, (p - mean).norm());
+    if (tally.hits >= std::size_t(params_.min_loop_creation_threshold) ||
+        spread > params_.min_flowback_creation_radius_threshold) {
+      candidates.emplace_back(fid, tally.hits);
+    }
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const auto& a, const auto& b) { return a.second > b.second; });
+
+  const NodeRecord& node = nodes_[node_id];
+  for (const auto& [fid, hits] : candidates) {
+    FrontierRecord& fr = frontiers_[fid];
+    const NodeRecord& owner = nodes_[fr.owner];
+    // Already neighbours through some gate (the growth gate or an earlier loop)?
+    bool redundant = false;
+    for (auto g : adjacency_[node.vertex]) redundant = redundant || linked(g, owner.vertex);
+    if (redundant) {
+      ++stats_.loops_refused_redundant;
+      continue;
+    }
+    const Vec3 end = fr.gate >= 0 ? graph_.vertices[std::size_t(fr.gate)].position : fr.geometry.center;
+    bool ok = true;
+    if (fr.gate < 0) {
+      ok = field_.bounds().contains(end) && pointClear(end) &&
+           (!params_.floor_check || floorHeightBelow(field_, end, params_.max_ray_length));
+    }
+    ok = ok && segmentClearOfObstacles(node.position, end) &&
+         segmentClearOfObstacles(owner.position, end);
+    if (!ok) {
+      ++stats_.loops_refused_blocked;
+      continue;
+    }
+    std::uint32_t gate;
+    if (fr.gate >= 0) {
+      gate = std::uint32_t(fr.gate);
+    } else {
+      gate = addVertex(VertexKind::Gate, end);
+      fr.gate = gate;  // the frontier is used up: it will not grow a node any more
+      ++stats_.frontiers_consumed_by_loops;
+    }
+    link(node.vertex, gate);
+    link(owner.vertex, gate);
+    ++stats_.loops_formed;
+  }
+}
+
+void SkeletonBuilder::trace(std::uint32_t fid, const Vec3* candidate, bool expanded,
+                            const std::vector<std::pair<std::string, double>>& before) const {
+  const Frontier& g = frontiers_[fid].geometry;
+  std::ostringstream s;
+  s.precision(3);
+  s << "frontier " << fid << " of node " << frontiers_[fid].owner << ": " << g.facets.size()
+    << " facets" << (g.blind ? " (blind)" : "") << ", centre " << formatPoint(g.center)
+    << ", normal " << formatPoint(g.normal) << " -> ";
+  if (!candidate) {
+    s << "invalid";
+  } else {
+    s << "candidate " << formatPoint(*candidate) << (expanded ? ": node " : ": rejected");
+    if (expanded) s << nodes_.size() - 1;
+    const auto after = stats_.named();
+    for (std::size_t i = 0; i < after.size(); ++i) {
+      if (after[i].second != before[i].second) s << " " << after[i].first;
+    }
+  }
+  options_.on_trace(s.str());
+}
+
+bool SkeletonBuilder::limitReached() const {
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  return nodes_.size() >= std::size_t(params_.max_nodes) ||
+         (params_.time_limit_s > 0 && elapsed > params_.time_limit_s);
+}
+
+bool SkeletonBuilder::grow() {
+  std::size_t processed = 0;
+  while (!pending_.empty()) {
+    if (limitReached()) return false;
+    const auto fid = pending_.front();
+    pending_.pop_front();
+    if (frontiers_[fid].gate >= 0) continue;  // consumed by a loop
+    auto verified = verifyWithFallbacks(fid);
+    const auto before = options_.on_trace ? stats_.named() : decltype(stats_.named()){};
+    bool expanded = false;
+    if (!verified) {
+      ++stats_.frontiers_invalid;
+    } else {
+      expanded = expandNode(verified->second, verified->first);
+    }
+    if (options_.on_trace) trace(fid, verified ? &verified->second : nullptr, expanded, before);
+    if (options_.on_progress && ++processed % 32 == 0) {
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+      options_.on_progress(BuildProgress{nodes_.size(), pending_.size(), elapsed});
+    }
+  }
+  return true;
+}
+
+// Candidates are lattice points with clearance of at least 2 margins (and a floor, for
+// ground robots) that no polyhedron covers, tried in order of decreasing clearance so new
+// roots start in the middle of rooms and corridors.
+bool SkeletonBuilder::reseedUncovered() {
+  const double m = params_.search_margin;
+  const double spacing = params_.reseed_spacing;
+  const Aabb& b = field_.bounds();
+  const Vec3 size = b.extent();
+  const int nx = std::max(1, int(size.x() / spacing));
+  const int ny = std::max(1, int(size.y() / spacing));
+  const int nz = std::max(1, int(size.z() / spacing));
+  std::vector<std::pair<double, Vec3>> candidates;
+  for (int iz = 0; iz < nz; ++iz)
+    for (int iy = 0; iy < ny; ++iy)
+      for (int ix = 0; ix < nx; ++ix) {
+        const Vec3 p = b.min + Vec3((ix + 0.5) * size.x() / nx, (iy + 0.5) * size.y() / ny,
+                                    (iz + 0.5) * size.z() / nz);
+        const double clearance = field_.distance(p);
+        if (clearance >= 2 * m) candidates.emplace_back(clearance, p);
+      }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const auto& x, const auto& y) { return x.first > y.first; });
+  for (const auto& [clearance, p] : candidates) {
+    if (polyhedra_.near(p, 2 * m)) continue;
+    if (params_.floor_check && !floorHeightBelow(field_, p, params_.max_ray_length)) continue;
+    ++stats_.reseeds_tried;
+    if (!expandNode(p, std::nullopt)) continue;
+    ++stats_.reseeds_grown;
+    if (!grow()) return false;
+  }
+  return true;
+}
+
+// Joins components pairwise by the shortest clear segment between their vertices (within
+// max_ray_length + max_expansion_ray_length), until no pair can be joined.
+void SkeletonBuilder::bridgeComponents() {
+  const double reach = params_.max_ray_length + params_.max_expansion_ray_length;
+  for (;;) {
+    std::vector<std::uint32_t> component;
+    if (graph_.connectedComponents(&component) <= 1) return;
+    std::vector<std::tuple<double, std::uint32_t, std::uint32_t>> pairs;
+    for (std::uint32_t a = 0; a < component.size(); ++a) {
+      for (std::uint32_t z = a + 1; z < component.size(); ++z) {
+        if (component[a] == component[z]) continue;
+        const double d = (graph_.vertices[a].position - graph_.vertices[z].position).norm();
+        if (d <= reach) pairs.emplace_back(d, a, z);
+      }
+    }
+    std::sort(pairs.begin(), pairs.end());
+    bool joined = false;
+    for (const auto& [d, a, z] : pairs) {
+      if (segmentClearOfObstacles(graph_.vertices[a].position, graph_.vertices[z].position)) {
+        link(a, z);
+        ++stats_.bridges_added;
+        joined = true;
+        break;
+      }
+    }
+    if (!joined) return;
+  }
+}
+
+void SkeletonBuilder::finish(BuildResult& result) {
+  const double m = params_.search_margin;
+  for (auto& v : graph_.vertices) v.clearance = field_.distance(v.position);
+  // Every connection was checked when it was made; this final pass guarantees it.
+  std::vector<Edge> kept;
+  kept.reserve(graph_.edges.size());
+  for (const Edge& e : graph_.edges) {
+    const Vec3& a = graph_.vertices[e.source].position;
+    const Vec3& b = graph_.vertices[e.target].position;
+    if (graph_.vertices[e.source].clearance < m || graph_.vertices[e.target].clearance < m ||
+        !segmentClear(field_, a, b, m, 0.0)) {
+      ++stats_.edges_removed_final_check;
+      continue;
+    }
+    kept.push_back(e);
+  }
+  graph_.edges = std::move(kept);
+  result.graph = std::move(graph_);
+}
+
+BuildResult SkeletonBuilder::run(const Vec3& start) {
+  started_ = std::chrono::steady_clock::now();
+  const double m = params_.search_margin;
+  if (!field_.bounds().contains(start)) {
+    throw std::invalid_argument("start " + formatPoint(start) + " is outside the bounds");
+  }
+  if (field_.distance(start) < m) {
+    std::ostringstream s;
+    s << "start " << formatPoint(start) << " is inside an obstacle: clearance "
+      << field_.distance(start) << " m is below search_margin " << m << " m";
+    throw std::invalid_argument(s.str());
+  }
+  if (!expandNode(start, std::nullopt)) {
+    std::string why = stats_.nodes_rejected_floor   ? "no floor below it within max_ray_length"
+                      : stats_.nodes_rejected_few_black ? "fewer than 4 rays hit anything"
+                      : stats_.nodes_rejected_small     ? "it is enclosed and smaller than min_node_radius"
+                                                        : "its polyhedron could not be built";
+    throw std::invalid_argument("the start node at " + formatPoint(start) +
+                                " could not be expanded: " + why);
+  }
+  bool complete = grow();
+  if (complete && params_.reseed_spacing > 0) {
+    complete = reseedUncovered();
+    bridgeComponents();
+  }
+  BuildResult result;
+  if (options_.keep_polyhedra) {
+    for (std::uint32_t i = 0; i < nodes_.size(); ++i) {
+      const Polyhedron& p = polyhedra_[i];
+      result.polyhedra.push_back(NodePolyhedron{nodes_[i].vertex, p.center, p.vertices, p.facets});
+    }
+  }
+  finish(result);
+  GraphMeta& meta = result.graph.meta;
+  meta.bounds = field_.bounds();
+  meta.start = start;
+  meta.complete = complete;
+  meta.params = paramValuesJson(params_);
+  meta.stats = stats_.named();
+  meta.timings_s.emplace_back(
+      "expansion", std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count());
+  return result;
+}
+
+}  // namespace skelgraph::detail
+
+namespace skelgraph {
+
+BuildResult buildSkeleton(const DistanceMap& map, const Aabb& bounds, const Vec3& start,
+                          const SkeletonParams& params, const BuildOptions& options) {
+  params.validate();
+  if (!bounds.isValid()) throw std::invalid_argument("bounds are empty or inverted");
+  detail::SkeletonBuilder builder(map, bounds, params, options);
+  return builder.run(start);
+}
+
+}  // namespace skelgraph

@@ -1,0 +1,99 @@
+#pragma once
+// The breadth-first growth loop of paper Alg. 1 and everything around it: frontier
+// verification with its fallbacks, gates, checked connections (with repair), cycle
+// formation, limits and statistics.
+
+#include "skeleton/directions.hpp"
+#include "skeleton/node_rays.hpp"
+#include "skeleton/node_shape.hpp"
+#include "skeleton/obstacle_field.hpp"
+#include "skeleton/polyhedron_store.hpp"
+#include "skeleton/stats.hpp"
+#include "skelgraph/skeleton.hpp"
+
+#include <chrono>
+#include <deque>
+#include <optional>
+#include <set>
+#include <utility>
+#include <vector>
+
+namespace skelgraph::detail {
+
+class SkeletonBuilder {
+ public:
+  SkeletonBuilder(const DistanceMap& map, const Aabb& bounds, const SkeletonParams& params,
+                  const BuildOptions& options);
+
+  BuildResult run(const Vec3& start);
+
+ private:
+  struct NodeRecord {
+    Vec3 origin;    ///< initial position; the polyhedron is star-shaped about it
+    Vec3 position;  ///< graph vertex position (rectified centre when that is clear)
+    std::uint32_t vertex = 0;
+    double floor_z = 0;
+    int parent = -1;
+    std::int64_t growth_gate = -1;
+    std::int64_t growth_frontier = -1;
+    std::int64_t via_vertex = -1;  ///< extra vertex at `origin` used by repaired links
+    std::vector<std::uint32_t> frontiers;
+  };
+  struct FrontierRecord {
+    std::uint32_t owner = 0;
+    Frontier geometry;
+    std::int64_t gate = -1;  ///< vertex id once a gate stands on it
+  };
+  /// The parent side of a growth attempt.
+  struct Growth {
+    std::uint32_t frontier = 0;
+    Vec3 gate_origin;  ///< point on the frontier the verification started from
+    Vec3 direction;    ///< verification direction
+  };
+  /// How a new node links to its parent: parent [-> parent's origin] -> gate -> node.
+  struct LinkPlan {
+    Vec3 gate;
+    bool via_parent_origin = false;
+    bool gate_moved = false;
+  };
+
+  bool expandNode(const Vec3& origin, const std::optional<Growth>& growth);
+  std::optional<Vec3> verify(const Vec3& origin, const Vec3& dir) const;
+  std::optional<std::pair<Growth, Vec3>> verifyWithFallbacks(std::uint32_t frontier_id);
+  bool floorOk(const Vec3& p, double reference_floor, double* floor_out) const;
+  bool pointClear(const Vec3& p) const;
+  bool segmentClearOfObstacles(const Vec3& a, const Vec3& b) const;
+  std::optional<LinkPlan> planLink(const NodeRecord& parent, const Growth& growth,
+                                   const Vec3& child) const;
+  void formCycles(std::uint32_t node_id, const NodeRays& rays, const std::optional<Growth>& growth);
+  std::optional<std::uint32_t> frontierAt(std::uint32_t polyhedron, const Vec3& p) const;
+  bool onFacets(const Vec3& p, const Polyhedron& poly, const std::vector<std::uint32_t>& facets) const;
+  std::uint32_t addVertex(VertexKind kind, const Vec3& p);
+  void link(std::uint32_t a, std::uint32_t b);
+  bool linked(std::uint32_t a, std::uint32_t b) const;
+  std::uint32_t viaVertex(std::uint32_t node_id);
+  void finish(BuildResult& result);
+  /// Runs the breadth-first loop until the queue empties; false if a limit stopped it.
+  bool grow();
+  /// Ours: seeds growth in uncovered free space, then bridges the new pieces.
+  bool reseedUncovered();
+  void bridgeComponents();
+  bool limitReached() const;
+  void trace(std::uint32_t fid, const Vec3* candidate, bool expanded,
+             const std::vector<std::pair<std::string, double>>& before) const;
+
+  SkeletonParams params_;
+  BuildOptions options_;
+  ObstacleField field_;
+  PolyhedronStore polyhedra_;
+  DirectionMesh mesh_;
+  SkeletonGraph graph_;
+  std::vector<std::set<std::uint32_t>> adjacency_;
+  std::vector<NodeRecord> nodes_;  ///< index == polyhedron id
+  std::vector<FrontierRecord> frontiers_;
+  std::deque<std::uint32_t> pending_;
+  BuildStats stats_;
+  std::chrono::steady_clock::time_point started_;
+};
+
+}  // namespace skelgraph::detail

@@ -1,0 +1,17 @@
+#pragma once
+// Floor checks for ground robots (ALGORITHM.md "Expanding one node", step 1): a point is
+// walkable-above when a ray straight down meets an obstacle within max_ray_length. Real
+// scans have holes in the floor, so where the ray under the point finds nothing, four rays
+// half a metre around it are tried before giving up.
+
+#include "skeleton/obstacle_field.hpp"
+
+#include <optional>
+
+namespace skelgraph::detail {
+
+/// Height (m) of the floor surface below p, or nullopt if none within max_length.
+std::optional<double> floorHeightBelow(const ObstacleField& field, const Vec3& p,
+                                       double max_length);
+
+}  // namespace skelgraph::detail

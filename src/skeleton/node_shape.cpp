@@ -1,0 +1,335 @@
+#include "skeleton/node_shape.hpp"
+
+#include "skeleton/geometry.hpp"
+#include "skeleton/sphere_hull.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <stdexcept>
+
+namespace skelgraph::detail {
+
+namespace {
+
+bool onPlane(const RayVertex& v) {
+  return v.target == HitTarget::Floor || v.target == HitTarget::Ceiling;
+}
+
+double angleDeg(const Vec3& a, const Vec3& b) {
+  const double c = std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0);
+  return std::acos(c) * 180.0 / std::numbers::pi;
+}
+
+// Drops the one farthest vertex if it is more than 30% above the group's mean distance, and
+// the one nearest if more than 30% below (ALGORITHM.md "Grouping").
+void dropOutliers(std::vector<std::uint32_t>& group, const NodeRays& rays) {
+  double mean = 0;
+  for (auto i : group) mean += rays.vertices[i].length;
+  mean /= double(group.size());
+  auto by_length = [&](std::uint32_t a, std::uint32_t b) {
+    return rays.vertices[a].length < rays.vertices[b].length;
+  };
+  const auto nearest = *std::min_element(group.begin(), group.end(), by_length);
+  const auto farthest = *std::max_element(group.begin(), group.end(), by_length);
+  std::erase_if(group, [&](std::uint32_t i) {
+    return (i == farthest && rays.vertices[i].length > 1.3 * mean) ||
+           (i == nearest && rays.vertices[i].length < 0.7 * mean);
+  });
+}
+
+// Connected pieces (sharing an edge) of the facets flagged in `selected`, each ascending.
+std::vector<std::vector<std::uint32_t>> connectedPieces(
+    const std::vector<bool>& selected, const std::vector<std::vector<std::uint32_t>>& nbrs) {
+  std::vector<std::vector<std::uint32_t>> pieces;
+  std::vector<bool> seen(selected.size(), false);
+  for (std::uint32_t f = 0; f < selected.size(); ++f) {
+    if (!selected[f] || seen[f]) continue;
+    std::vector<std::uint32_t> piece{f};
+    seen[f] = true;
+    for (std::size_t head = 0; head < piece.size(); ++head) {
+      for (auto g : nbrs[piece[head]]) {
+        if (selected[g] && !seen[g]) {
+          seen[g] = true;
+          piece.push_back(g);
+        }
+      }
+    }
+    std::sort(piece.begin(), piece.end());
+    pieces.push_back(std::move(piece));
+  }
+  return pieces;
+}
+
+}  // namespace
+
+std::vector<std::vector<std::uint32_t>> facetNeighbours(
+    const std::vector<std::array<std::uint32_t, 3>>& facets) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::uint32_t>> by_edge;
+  for (std::uint32_t f = 0; f < facets.size(); ++f) {
+    for (int e = 0; e < 3; ++e) {
+      auto a = facets[f][std::size_t(e)], b = facets[f][std::size_t((e + 1) % 3)];
+      by_edge[{std::min(a, b), std::max(a, b)}].push_back(f);
+    }
+  }
+  std::vector<std::vector<std::uint32_t>> nbrs(facets.size());
+  for (const auto& [edge, fs] : by_edge) {
+    for (auto f : fs)
+      for (auto g : fs)
+        if (f != g) nbrs[f].push_back(g);
+  }
+  for (auto& n : nbrs) std::sort(n.begin(), n.end());
+  return nbrs;
+}
+
+std::vector<BorderGroup> groupBorderVertices(
+    const NodeRays& rays, const DirectionMesh& mesh,
+    const std::function<bool(const Vec3&)>& midpoint_clear) {
+  const std::size_t n = rays.vertices.size();
+  std::vector<int> region(n, -1);
+  std::vector<BorderGroup> groups;
+  int next_region = 0;
+  for (std::uint32_t seed = 0; seed < n; ++seed) {
+    if (rays.vertices[seed].black || region[seed] >= 0) continue;
+    // Flood fill through the direction mesh; neighbours join only through clear space.
+    std::vector<std::uint32_t> whites{seed};
+    region[seed] = next_region;
+    for (std::size_t head = 0; head < whites.size(); ++head) {
+      const auto j = whites[head];
+      for (auto k : mesh.neighbours[j]) {
+        if (rays.vertices[k].black || region[k] >= 0) continue;
+        const Vec3 mid = 0.5 * (rays.vertices[j].probe + rays.vertices[k].probe);
+        if (!midpoint_clear(mid)) continue;
+        region[k] = next_region;
+        whites.push_back(k);
+      }
+    }
+    ++next_region;
+    std::vector<std::uint32_t> border;
+    for (auto w : whites)
+      for (auto k : mesh.neighbours[w])
+        if (rays.vertices[k].black) border.push_back(k);
+    std::sort(border.begin(), border.end());
+    border.erase(std::unique(border.begin(), border.end()), border.end());
+    if (border.size() < 3) continue;
+    dropOutliers(border, rays);
+    Vec3 open = Vec3::Zero();
+    for (auto w : whites) open += mesh.directions[w];
+    groups.push_back({std::move(border), open.norm() > 1e-9 ? Vec3(open.normalized()) : open});
+  }
+  return groups;
+}
+
+std::vector<std::vector<std::uint32_t>> splitFrontierPiece(
+    const std::vector<std::uint32_t>& piece, const std::vector<Vec3>& normals,
+    const std::vector<std::vector<std::uint32_t>>& facet_neighbours,
+    const SkeletonParams& params) {
+  const auto max_facets = std::size_t(params.max_facets_grouped);
+  std::vector<std::vector<std::uint32_t>> out;
+  std::map<std::uint32_t, bool> in_piece;  // facet -> still unassigned
+  for (auto f : piece) in_piece[f] = true;
+  auto neighbours_in_piece = [&](std::uint32_t f) {
+    std::size_t count = 0;
+    for (auto g : facet_neighbours[f]) count += in_piece.count(g);
+    return count;
+  };
+
+  if (piece.size() <= max_facets) {
+    // A small piece is one frontier, except poorly attached facets facing elsewhere.
+    Vec3 mean = Vec3::Zero();
+    for (auto f : piece) mean += normals[f];
+    std::vector<std::uint32_t> main;
+    for (auto f : piece) {
+      if (neighbours_in_piece(f) < 2 && angleDeg(normals[f], mean) > 72.0) {
+        out.push_back({f});
+      } else {
+        main.push_back(f);
+      }
+    }
+    if (!main.empty()) out.insert(out.begin(), std::move(main));
+    return out;
+  }
+
+  // A large piece: region growing on the running mean normal, at most max_facets each.
+  const double max_angle = 180.0 / params.frontier_split_threshold;
+  for (auto seed : piece) {
+    if (!in_piece[seed]) continue;
+    std::vector<std::uint32_t> frontier{seed};
+    in_piece[seed] = false;
+    Vec3 sum = normals[seed];
+    for (std::size_t head = 0; head < frontier.size() && frontier.size() < max_facets; ++head) {
+      for (auto g : facet_neighbours[frontier[head]]) {
+        auto it = in_piece.find(g);
+        if (it == in_piece.end() || !it->second) continue;
+        if (angleDeg(normals[g], sum) > max_angle) continue;
+        it->second = false;
+        frontier.push_back(g);
+        sum += normals[g];
+        if (frontier.size() >= max_facets) break;
+      }
+    }
+    std::sort(frontier.begin(), frontier.end());
+    out.push_back(std::move(frontier));
+  }
+  return out;
+}
+
+void placeFrontier(Frontier& frontier, const Polyhedron& poly,
+                   const std::vector<std::vector<std::uint32_t>>& facet_neighbours) {
+  auto centroid = [&](std::uint32_t f) {
+    const auto& t = poly.facets[f];
+    return Vec3((poly.vertices[t[0]] + poly.vertices[t[1]] + poly.vertices[t[2]]) / 3.0);
+  };
+  Vec3 normal = Vec3::Zero(), mean = Vec3::Zero();
+  for (auto f : frontier.facets) {
+    normal += poly.normals[f];
+    mean += centroid(f);
+  }
+  mean /= double(frontier.facets.size());
+  frontier.normal =
+      normal.norm() > 1e-9 ? Vec3(normal.normalized()) : poly.normals[frontier.facets.front()];
+
+  // Centre: where the line through the mean of the facet centres, along the normal, crosses
+  // one of the facets (the crossing nearest the mean).
+  double best_t = HUGE_VAL;
+  bool found = false;
+  for (auto f : frontier.facets) {
+    const auto& t = poly.facets[f];
+    const Vec3& a = poly.vertices[t[0]];
+    const double denom = frontier.normal.dot(poly.normals[f]);
+    if (std::abs(denom) < 1e-9) continue;
+    const double s = (a - mean).dot(poly.normals[f]) / denom;
+    const Vec3 q = mean + s * frontier.normal;
+    if (std::abs(s) < std::abs(best_t) &&
+        projectsInsideTriangle(q, a, poly.vertices[t[1]], poly.vertices[t[2]])) {
+      best_t = s;
+      frontier.center = q;
+      frontier.projection_facet = f;
+      found = true;
+    }
+  }
+  if (!found) {  // fall back to the facet whose normal is closest to the frontier's
+    double best_dot = -2;
+    for (auto f : frontier.facets) {
+      const double d = poly.normals[f].dot(frontier.normal);
+      if (d > best_dot) {
+        best_dot = d;
+        frontier.projection_facet = f;
+      }
+    }
+    frontier.center = centroid(frontier.projection_facet);
+  }
+  frontier.neighbour_facets.clear();
+  for (auto g : facet_neighbours[frontier.projection_facet]) {
+    if (std::binary_search(frontier.facets.begin(), frontier.facets.end(), g)) {
+      frontier.neighbour_facets.push_back(g);
+    }
+  }
+}
+
+std::optional<NodeShape> buildNodeShape(const NodeRays& rays, const DirectionMesh& mesh,
+                                        const SkeletonParams& params,
+                                        const std::function<bool(const Vec3&)>& midpoint_clear) {
+  const std::size_t n = rays.vertices.size();
+  const auto groups = groupBorderVertices(rays, mesh, midpoint_clear);
+
+  std::vector<bool> grouped(n, false), borders_white(n, false);
+  for (const auto& g : groups)
+    for (auto i : g.vertices) grouped[i] = true;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (rays.vertices[i].black) continue;
+    for (auto k : mesh.neighbours[i]) borders_white[k] = true;
+  }
+
+  // Polyhedron vertices: the black vertices, except those on the floor/ceiling planes that
+  // neither border a white region nor neighbour a grouped vertex.
+  std::vector<std::uint32_t> kept;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const RayVertex& v = rays.vertices[i];
+    if (!v.black) continue;
+    bool keep = !onPlane(v) || borders_white[i];
+    for (auto k : mesh.neighbours[i]) keep = keep || grouped[k];
+    if (keep) kept.push_back(i);
+  }
+  if (kept.size() < 4) return std::nullopt;
+
+  std::vector<Vec3> unit;
+  unit.reserve(kept.size());
+  for (auto i : kept) unit.push_back(mesh.directions[i]);  // projection on the unit sphere
+  NodeShape shape;
+  Polyhedron& poly = shape.polyhedron;
+  try {
+    poly.facets = sphereHull(unit);
+  } catch (const std::runtime_error&) {
+    return std::nullopt;
+  }
+  poly.center = rays.origin;
+  for (auto i : kept) poly.vertices.push_back(rays.vertices[i].position);
+  poly.finalize();
+
+  const auto nbrs = facetNeighbours(poly.facets);
+  const std::size_t facet_count = poly.facets.size();
+  auto ray_of = [&](std::uint32_t facet, int corner) {
+    return kept[poly.facets[facet][std::size_t(corner)]];
+  };
+  std::vector<bool> all_on_plane(facet_count), assigned(facet_count, false);
+  for (std::uint32_t f = 0; f < facet_count; ++f) {
+    all_on_plane[f] = onPlane(rays.vertices[ray_of(f, 0)]) &&
+                      onPlane(rays.vertices[ray_of(f, 1)]) && onPlane(rays.vertices[ray_of(f, 2)]);
+  }
+
+  auto add_frontiers = [&](const std::vector<bool>& selected, bool blind, bool split,
+                           const Vec3& open_direction) {
+    for (const auto& piece : connectedPieces(selected, nbrs)) {
+      auto parts = split ? splitFrontierPiece(piece, poly.normals, nbrs, params)
+                         : std::vector<std::vector<std::uint32_t>>{piece};
+      for (auto& part : parts) {
+        for (auto f : part) assigned[f] = true;
+        Frontier fr;
+        fr.facets = std::move(part);
+        fr.blind = blind;
+        fr.open_direction = open_direction;
+        shape.frontiers.push_back(std::move(fr));
+      }
+    }
+  };
+
+  // Frontier facets of each group: all three vertices in the group.
+  for (const auto& g : groups) {
+    std::vector<bool> member(n, false);
+    for (auto i : g.vertices) member[i] = true;
+    std::vector<bool> selected(facet_count, false);
+    for (std::uint32_t f = 0; f < facet_count; ++f) {
+      selected[f] = !assigned[f] && !all_on_plane[f] && member[ray_of(f, 0)] &&
+                    member[ray_of(f, 1)] && member[ray_of(f, 2)];
+    }
+    add_frontiers(selected, false, true, g.open_direction);
+  }
+
+  // Blind frontiers: facets with a large jump of vertex distance on two of their edges.
+  std::vector<bool> jump(facet_count, false);
+  for (std::uint32_t f = 0; f < facet_count; ++f) {
+    if (assigned[f] || all_on_plane[f]) continue;
+    int jumps = 0;
+    for (int e = 0; e < 3; ++e) {
+      const double la = rays.vertices[ray_of(f, e)].length;
+      const double lb = rays.vertices[ray_of(f, (e + 1) % 3)].length;
+      if (std::max(la, lb) > params.frontier_jump_threshold * std::min(la, lb)) ++jumps;
+    }
+    jump[f] = jumps >= 2;
+  }
+  add_frontiers(jump, true, false, Vec3::Zero());
+
+  for (auto& fr : shape.frontiers) {
+    placeFrontier(fr, poly, nbrs);
+    if (fr.blind) fr.open_direction = fr.normal;
+  }
+  std::stable_sort(shape.frontiers.begin(), shape.frontiers.end(),
+                   [](const Frontier& a, const Frontier& b) {
+                     return a.facets.size() > b.facets.size();
+                   });
+  return shape;
+}
+
+}  // namespace skelgraph::detail

@@ -1,0 +1,48 @@
+#pragma once
+// The obstacles the algorithm sees: the map, plus the bounds turned into a ceiling plane at
+// z_max and (for maps without a scanned floor) a floor plane at z_min (ALGORITHM.md "Inputs
+// and set-up"). The planes are exact half-spaces rather than sampled points: cheaper, and a
+// ray knows exactly that it hit the artificial floor or ceiling.
+
+#include "skelgraph/distance_map.hpp"
+#include "skelgraph/params.hpp"
+
+#include <cstdint>
+
+namespace skelgraph::detail {
+
+/// What a ray stopped at.
+enum class HitTarget : std::uint8_t { None, Map, Floor, Ceiling, Polyhedron };
+
+struct ObstacleHit {
+  HitTarget target = HitTarget::None;
+  double length = 0;  ///< distance travelled along the ray (m)
+};
+
+class ObstacleField final : public DistanceMap {
+ public:
+  ObstacleField(const DistanceMap& map, const Aabb& bounds, const SkeletonParams& params);
+
+  NearestObstacle nearest(const Vec3& p) const override;
+  double distance(const Vec3& p) const override;
+
+  /// Sphere-traces from `origin` along unit `dir` until closer than search_margin to an
+  /// obstacle (a hit) or `max_length` travelled (no hit). A hit on the artificial planes, or
+  /// (with detect_scanned_floor) on a horizontal scanned surface, reports Floor/Ceiling.
+  ObstacleHit castRay(const Vec3& origin, const Vec3& dir, double max_length) const;
+
+  double margin() const { return margin_; }
+  const Aabb& bounds() const { return bounds_; }
+
+ private:
+  HitTarget classify(const Vec3& p) const;
+
+  const DistanceMap& map_;
+  Aabb bounds_;
+  double margin_;
+  double tolerance_;  ///< a ray stops once its slack over the margin is below this
+  bool floor_plane_;
+  bool detect_surfaces_;
+};
+
+}  // namespace skelgraph::detail

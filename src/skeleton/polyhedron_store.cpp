@@ -1,0 +1,162 @@
+#include "skeleton/polyhedron_store.hpp"
+
+#include "skeleton/geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace skelgraph::detail {
+
+void Polyhedron::finalize() {
+  normals.clear();
+  normals.reserve(facets.size());
+  inner_radius = std::numeric_limits<double>::infinity();
+  outer_radius = 0;
+  for (const Vec3& v : vertices) outer_radius = std::max(outer_radius, (v - center).norm());
+  for (const auto& f : facets) {
+    const Vec3& a = vertices[f[0]];
+    Vec3 n = (vertices[f[1]] - a).cross(vertices[f[2]] - a);
+    const double len = n.norm();
+    n = len > 0 ? Vec3(n / len) : Vec3((a - center).normalized());
+    // Inside test: the centre must be behind every facet.
+    if (n.dot(a - center) < 0) n = -n;
+    normals.push_back(n);
+    inner_radius = std::min(inner_radius, n.dot(a - center));
+  }
+  inner_radius = std::max(0.0, inner_radius);
+}
+
+bool Polyhedron::contains(const Vec3& p) const {
+  const Vec3 u = p - center;
+  const double dist = u.norm();
+  if (dist < inner_radius) return true;
+  if (dist > outer_radius) return false;
+  const Vec3 dir = u / dist;
+  for (const auto& f : facets) {
+    if (auto t = rayTriangle(center, dir, vertices[f[0]], vertices[f[1]], vertices[f[2]],
+                             outer_radius + 1.0)) {
+      return dist < *t;
+    }
+  }
+  return false;  // direction slipped between facets (numerically): treat as outside
+}
+
+PolyhedronStore::PolyhedronStore(double cell_size) : cell_size_(cell_size) {}
+
+PolyhedronStore::CellKey PolyhedronStore::key(int x, int y, int z) const {
+  // 21 bits per axis: +-1M cells, i.e. +-1000 km at 1 m cells.
+  constexpr std::int64_t mask = (1 << 21) - 1;
+  return ((std::int64_t(x) & mask) << 42) | ((std::int64_t(y) & mask) << 21) |
+         (std::int64_t(z) & mask);
+}
+
+std::array<int, 3> PolyhedronStore::cellOf(const Vec3& p) const {
+  return {int(std::floor(p.x() / cell_size_)), int(std::floor(p.y() / cell_size_)),
+          int(std::floor(p.z() / cell_size_))};
+}
+
+std::uint32_t PolyhedronStore::add(Polyhedron polyhedron) {
+  const auto id = std::uint32_t(polyhedra_.size());
+  Vec3 lo = polyhedron.vertices.front(), hi = lo;
+  for (const auto& f : polyhedron.facets) {
+    const Vec3& a = polyhedron.vertices[f[0]];
+    const Vec3& b = polyhedron.vertices[f[1]];
+    const Vec3& c = polyhedron.vertices[f[2]];
+    const Vec3 tlo = a.cwiseMin(b).cwiseMin(c), thi = a.cwiseMax(b).cwiseMax(c);
+    lo = lo.cwiseMin(tlo);
+    hi = hi.cwiseMax(thi);
+    const auto tri = std::uint32_t(triangles_.size());
+    triangles_.push_back({a, b, c, id});
+    const auto c0 = cellOf(tlo), c1 = cellOf(thi);
+    for (int x = c0[0]; x <= c1[0]; ++x)
+      for (int y = c0[1]; y <= c1[1]; ++y)
+        for (int z = c0[2]; z <= c1[2]; ++z) triangle_cells_[key(x, y, z)].push_back(tri);
+  }
+  const auto c0 = cellOf(lo), c1 = cellOf(hi);
+  for (int x = c0[0]; x <= c1[0]; ++x)
+    for (int y = c0[1]; y <= c1[1]; ++y)
+      for (int z = c0[2]; z <= c1[2]; ++z) polyhedron_cells_[key(x, y, z)].push_back(id);
+  visit_stamp_.resize(triangles_.size(), 0);
+  polyhedra_.push_back(std::move(polyhedron));
+  return id;
+}
+
+std::optional<PolyhedronRayHit> PolyhedronStore::castRay(const Vec3& origin, const Vec3& dir,
+                                                         double max_length) const {
+  if (triangles_.empty()) return std::nullopt;
+  ++stamp_;
+  std::optional<PolyhedronRayHit> best;
+  double best_t = max_length;
+  // 3D DDA (Amanatides & Woo) over the cells the ray passes.
+  std::array<int, 3> cell = cellOf(origin);
+  std::array<int, 3> step{};
+  Vec3 t_max, t_delta;
+  for (int k = 0; k < 3; ++k) {
+    if (dir[k] > 0) {
+      step[size_t(k)] = 1;
+      t_max[k] = ((cell[size_t(k)] + 1) * cell_size_ - origin[k]) / dir[k];
+      t_delta[k] = cell_size_ / dir[k];
+    } else if (dir[k] < 0) {
+      step[size_t(k)] = -1;
+      t_max[k] = (cell[size_t(k)] * cell_size_ - origin[k]) / dir[k];
+      t_delta[k] = -cell_size_ / dir[k];
+    } else {
+      step[size_t(k)] = 0;
+      t_max[k] = t_delta[k] = std::numeric_limits<double>::infinity();
+    }
+  }
+  double t_enter = 0;
+  while (t_enter <= best_t) {
+    auto it = triangle_cells_.find(key(cell[0], cell[1], cell[2]));
+    if (it != triangle_cells_.end()) {
+      for (std::uint32_t tri : it->second) {
+        if (visit_stamp_[tri] == stamp_) continue;
+        visit_stamp_[tri] = stamp_;
+        const Triangle& t = triangles_[tri];
+        if (auto hit = rayTriangle(origin, dir, t.a, t.b, t.c, best_t)) {
+          // Ties go to the older polyhedron, so results never depend on cell order.
+          if (!best || *hit < best_t || (*hit == best_t && t.polyhedron < best->polyhedron)) {
+            best_t = *hit;
+            best = PolyhedronRayHit{*hit, t.polyhedron};
+          }
+        }
+      }
+    }
+    int axis = 0;
+    if (t_max[1] < t_max[axis]) axis = 1;
+    if (t_max[2] < t_max[axis]) axis = 2;
+    t_enter = t_max[axis];
+    if (t_enter > max_length) break;
+    cell[size_t(axis)] += step[size_t(axis)];
+    t_max[axis] += t_delta[axis];
+  }
+  return best;
+}
+
+bool PolyhedronStore::near(const Vec3& p, double margin) const {
+  const auto home = cellOf(p);
+  if (auto it = polyhedron_cells_.find(key(home[0], home[1], home[2]));
+      it != polyhedron_cells_.end()) {
+    for (std::uint32_t id : it->second) {
+      if (polyhedra_[id].contains(p)) return true;
+    }
+  }
+  const auto c0 = cellOf(p - Vec3::Constant(margin)), c1 = cellOf(p + Vec3::Constant(margin));
+  const double margin_sq = margin * margin;
+  for (int x = c0[0]; x <= c1[0]; ++x)
+    for (int y = c0[1]; y <= c1[1]; ++y)
+      for (int z = c0[2]; z <= c1[2]; ++z) {
+        auto it = triangle_cells_.find(key(x, y, z));
+        if (it == triangle_cells_.end()) continue;
+        for (std::uint32_t tri : it->second) {
+          const Triangle& t = triangles_[tri];
+          if ((closestPointOnTriangle(p, t.a, t.b, t.c) - p).squaredNorm() < margin_sq) {
+            return true;
+          }
+        }
+      }
+  return false;
+}
+
+}  // namespace skelgraph::detail

@@ -1,0 +1,73 @@
+#pragma once
+// Every polyhedron built so far, as obstacles for later rays (paper Alg. 1 line 17, "B.push").
+// The authors sample points on each polyhedron and loop over per-polyhedron k-d trees at
+// every ray step; we answer the same questions exactly instead: ray-triangle intersection
+// and an inside test for star-shaped polyhedra, through one uniform hash grid over all
+// triangles, so a query costs the same however many polyhedra exist.
+
+#include "skelgraph/types.hpp"
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <unordered_map>
+#include <vector>
+
+namespace skelgraph::detail {
+
+/// A star-shaped polyhedron: every facet is seen from `center` without occlusion.
+struct Polyhedron {
+  Vec3 center = Vec3::Zero();
+  std::vector<Vec3> vertices;
+  std::vector<std::array<std::uint32_t, 3>> facets;
+  std::vector<Vec3> normals;  ///< outward unit normal per facet
+  double inner_radius = 0;    ///< ball about center that is surely inside
+  double outer_radius = 0;    ///< ball about center that surely contains it
+
+  /// Fills normals (oriented away from center) and the two radii.
+  void finalize();
+  /// Exact inside test through the facet that the direction center -> p passes.
+  bool contains(const Vec3& p) const;
+};
+
+struct PolyhedronRayHit {
+  double length = 0;
+  std::uint32_t polyhedron = 0;
+};
+
+class PolyhedronStore {
+ public:
+  explicit PolyhedronStore(double cell_size);
+
+  /// Adds a polyhedron; its id is the number of polyhedra added before it.
+  std::uint32_t add(Polyhedron polyhedron);
+  const Polyhedron& operator[](std::uint32_t id) const { return polyhedra_[id]; }
+  std::size_t size() const { return polyhedra_.size(); }
+
+  /// First crossing of any polyhedron surface by the ray, within max_length.
+  std::optional<PolyhedronRayHit> castRay(const Vec3& origin, const Vec3& dir,
+                                          double max_length) const;
+
+  /// True if p is inside some polyhedron or closer than `margin` to a polyhedron surface.
+  bool near(const Vec3& p, double margin) const;
+
+ private:
+  using CellKey = std::int64_t;
+  CellKey key(int x, int y, int z) const;
+  std::array<int, 3> cellOf(const Vec3& p) const;
+
+  struct Triangle {
+    Vec3 a, b, c;
+    std::uint32_t polyhedron;
+  };
+
+  double cell_size_;
+  std::vector<Polyhedron> polyhedra_;
+  std::vector<Triangle> triangles_;
+  std::unordered_map<CellKey, std::vector<std::uint32_t>> triangle_cells_;
+  std::unordered_map<CellKey, std::vector<std::uint32_t>> polyhedron_cells_;
+  mutable std::vector<std::uint32_t> visit_stamp_;  ///< per triangle, avoids re-tests in a query
+  mutable std::uint32_t stamp_ = 0;
+};
+
+}  // namespace skelgraph::detail

@@ -1,0 +1,276 @@
+// Unit tests of the skeleton's geometric pieces against brute-force references.
+
+#include "skeleton/directions.hpp"
+#include "skeleton/geometry.hpp"
+#include "skeleton/node_shape.hpp"
+#include "skeleton/polyhedron_store.hpp"
+#include "skeleton/sphere_hull.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace skelgraph::detail {
+namespace {
+
+double uniform(std::mt19937_64& rng, double lo, double hi) {
+  return lo + (hi - lo) * double(rng() >> 11) * 0x1.0p-53;
+}
+
+TEST(Directions, FibonacciLatticeIsUnitAndEvenlySpread) {
+  for (int n : {20, 50, 100, 400}) {
+    const auto dirs = fibonacciDirections(n);
+    ASSERT_EQ(dirs.size(), std::size_t(n));
+    double mean_z = 0, min_gap = 10, max_gap = 0;
+    for (const auto& d : dirs) {
+      EXPECT_NEAR(d.norm(), 1.0, 1e-12);
+      mean_z += d.z();
+    }
+    EXPECT_NEAR(mean_z / n, 0.0, 1e-9);
+    // Nearest-neighbour angles: an even lattice has no clumps and no holes.
+    for (std::size_t i = 0; i < dirs.size(); ++i) {
+      double best = 10;
+      for (std::size_t j = 0; j < dirs.size(); ++j) {
+        if (i != j) best = std::min(best, std::acos(std::clamp(dirs[i].dot(dirs[j]), -1.0, 1.0)));
+      }
+      min_gap = std::min(min_gap, best);
+      max_gap = std::max(max_gap, best);
+    }
+    EXPECT_GT(min_gap, 0.5 * max_gap) << n;
+  }
+}
+
+TEST(Directions, MeshIsAClosedTriangulation) {
+  const DirectionMesh mesh = makeDirectionMesh(100);
+  // Euler: a triangulated sphere with V vertices has 2V - 4 triangles.
+  EXPECT_EQ(mesh.triangles.size(), 2 * mesh.directions.size() - 4);
+  for (const auto& t : mesh.triangles) {
+    const Vec3 n = (mesh.directions[t[1]] - mesh.directions[t[0]])
+                       .cross(mesh.directions[t[2]] - mesh.directions[t[0]]);
+    EXPECT_GT(n.dot(mesh.directions[t[0]]), 0) << "triangle not outward";
+  }
+  for (const auto& nb : mesh.neighbours) {
+    EXPECT_GE(nb.size(), 3u);
+    EXPECT_LE(nb.size(), 9u);
+  }
+}
+
+TEST(SphereHull, RejectsTooFewPoints) {
+  EXPECT_THROW(sphereHull({Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)}), std::runtime_error);
+}
+
+TEST(Geometry, RayTriangleMatchesBruteForceMarching) {
+  std::mt19937_64 rng(7);
+  int hits = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Vec3 a(uniform(rng, -1, 1), uniform(rng, -1, 1), 2);
+    const Vec3 b(uniform(rng, -1, 1), uniform(rng, -1, 1), 2.5);
+    const Vec3 c(uniform(rng, -1, 1), uniform(rng, -1, 1), 1.5);
+    const Vec3 dir = Vec3(uniform(rng, -0.5, 0.5), uniform(rng, -0.5, 0.5), 1).normalized();
+    const auto t = rayTriangle(Vec3::Zero(), dir, a, b, c, 10);
+    // Reference: the ray crosses the plane at s; inside test by barycentric signs.
+    const Vec3 n = (b - a).cross(c - a);
+    const double s = (a.dot(n)) / dir.dot(n);
+    const bool inside = s >= 0 && projectsInsideTriangle(s * dir, a, b, c);
+    ASSERT_EQ(t.has_value(), inside) << trial;
+    if (t) {
+      EXPECT_NEAR(*t, s, 1e-9);
+      ++hits;
+    }
+  }
+  EXPECT_GT(hits, 10);
+}
+
+TEST(Geometry, ClosestPointOnTriangleMatchesDenseSampling) {
+  std::mt19937_64 rng(3);
+  const Vec3 a(0, 0, 0), b(2, 0, 0), c(0.5, 1.5, 0.3);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Vec3 p(uniform(rng, -2, 3), uniform(rng, -2, 3), uniform(rng, -1, 1));
+    const double exact = (closestPointOnTriangle(p, a, b, c) - p).norm();
+    double brute = 1e9;
+    const int n = 200;
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; i + j <= n; ++j) {
+        const Vec3 q = a + (b - a) * (double(i) / n) + (c - a) * (double(j) / n);
+        brute = std::min(brute, (q - p).norm());
+      }
+    EXPECT_LE(exact, brute + 1e-12);
+    EXPECT_NEAR(exact, brute, 0.02);
+  }
+}
+
+// A star-shaped polyhedron: the direction mesh with a radius that depends on direction.
+Polyhedron starPolyhedron(const DirectionMesh& mesh, const Vec3& centre) {
+  Polyhedron poly;
+  poly.center = centre;
+  for (const auto& d : mesh.directions) {
+    const double r = 1.0 + 0.6 * std::sin(3 * d.x()) * std::cos(2 * d.y()) + 0.3 * d.z();
+    poly.vertices.push_back(centre + r * d);
+  }
+  poly.facets = mesh.triangles;
+  poly.finalize();
+  return poly;
+}
+
+TEST(Polyhedron, InsideTestMatchesRadialReference) {
+  const DirectionMesh mesh = makeDirectionMesh(100);
+  const Vec3 centre(1, 2, 3);
+  const Polyhedron poly = starPolyhedron(mesh, centre);
+  for (std::size_t f = 0; f < poly.facets.size(); ++f) {
+    const Vec3& a = poly.vertices[poly.facets[f][0]];
+    EXPECT_GT(poly.normals[f].dot(a - centre), 0) << "normal not outward";
+  }
+  std::mt19937_64 rng(11);
+  int inside = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const Vec3 p = centre + Vec3(uniform(rng, -2, 2), uniform(rng, -2, 2), uniform(rng, -2, 2));
+    // Reference: count crossings of the segment centre->p with the surface (star-shaped:
+    // at most one crossing).
+    const Vec3 dir = (p - centre).normalized();
+    double surface = 1e9;
+    for (const auto& t : poly.facets) {
+      if (auto s = rayTriangle(centre, dir, poly.vertices[t[0]], poly.vertices[t[1]],
+                               poly.vertices[t[2]], 100)) {
+        surface = std::min(surface, *s);
+      }
+    }
+    const bool expected = (p - centre).norm() < surface;
+    EXPECT_EQ(poly.contains(p), expected) << trial;
+    inside += expected;
+  }
+  EXPECT_GT(inside, 100);
+}
+
+TEST(PolyhedronStore, RayAndNearQueriesMatchBruteForce) {
+  const DirectionMesh mesh = makeDirectionMesh(60);
+  PolyhedronStore store(1.0);
+  std::vector<Polyhedron> polys = {starPolyhedron(mesh, Vec3(0, 0, 0)),
+                                   starPolyhedron(mesh, Vec3(5, 1, 0)),
+                                   starPolyhedron(mesh, Vec3(-3, 4, 1))};
+  for (const auto& p : polys) store.add(p);
+  std::mt19937_64 rng(5);
+  for (int trial = 0; trial < 500; ++trial) {
+    const Vec3 o(uniform(rng, -6, 9), uniform(rng, -4, 8), uniform(rng, -3, 3));
+    const Vec3 d = Vec3(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1)).normalized();
+    double best = 1e9;
+    std::uint32_t best_id = 0;
+    for (std::uint32_t k = 0; k < polys.size(); ++k)
+      for (const auto& t : polys[k].facets)
+        if (auto s = rayTriangle(o, d, polys[k].vertices[t[0]], polys[k].vertices[t[1]],
+                                 polys[k].vertices[t[2]], 6.0)) {
+          if (*s < best) {
+            best = *s;
+            best_id = k;
+          }
+        }
+    const auto hit = store.castRay(o, d, 6.0);
+    ASSERT_EQ(hit.has_value(), best < 1e9) << trial;
+    if (hit) {
+      EXPECT_NEAR(hit->length, best, 1e-9);
+      EXPECT_EQ(hit->polyhedron, best_id);
+    }
+    // near(): inside any, or within 0.3 of any facet.
+    bool expected = false;
+    for (const auto& poly : polys) {
+      expected = expected || poly.contains(o);
+      for (const auto& t : poly.facets) {
+        const Vec3 q = closestPointOnTriangle(o, poly.vertices[t[0]], poly.vertices[t[1]],
+                                              poly.vertices[t[2]]);
+        expected = expected || (q - o).norm() < 0.3;
+      }
+    }
+    EXPECT_EQ(store.near(o, 0.3), expected) << trial;
+  }
+}
+
+TEST(Frontiers, SmallPieceKeepsOneFrontierButSplitsOffAStrayFacet) {
+  // Four facets in a strip facing +x, plus a fifth hanging off one end facing -y.
+  const std::vector<Vec3> normals = {Vec3(1, 0, 0), Vec3(1, 0.1, 0).normalized(),
+                                     Vec3(1, -0.1, 0).normalized(), Vec3(1, 0, 0.1).normalized(),
+                                     Vec3(0, -1, 0)};
+  const std::vector<std::vector<std::uint32_t>> nbrs = {{1}, {0, 2}, {1, 3}, {2, 4}, {3}};
+  SkeletonParams params;
+  const auto parts = splitFrontierPiece({0, 1, 2, 3, 4}, normals, nbrs, params);
+  ASSERT_EQ(parts.size(), 2u);
+  EXPECT_EQ(parts[0], (std::vector<std::uint32_t>{0, 1, 2, 3}));
+  EXPECT_EQ(parts[1], (std::vector<std::uint32_t>{4}));
+}
+
+TEST(Frontiers, LargePieceIsSplitByNormalAngleAndSize) {
+  // A strip of 30 facets: the first 15 face +x, the rest +y. max 10 facets per frontier,
+  // split angle 60 degrees.
+  std::vector<Vec3> normals;
+  std::vector<std::vector<std::uint32_t>> nbrs(30);
+  std::vector<std::uint32_t> piece;
+  for (std::uint32_t i = 0; i < 30; ++i) {
+    normals.push_back(i < 15 ? Vec3(1, 0, 0) : Vec3(0, 1, 0));
+    if (i > 0) nbrs[i].push_back(i - 1);
+    if (i < 29) nbrs[i].push_back(i + 1);
+    piece.push_back(i);
+  }
+  SkeletonParams params;
+  params.max_facets_grouped = 10;
+  params.frontier_split_threshold = 3.0;
+  const auto parts = splitFrontierPiece(piece, normals, nbrs, params);
+  std::size_t total = 0;
+  for (const auto& part : parts) {
+    EXPECT_LE(part.size(), 10u);
+    total += part.size();
+    // No frontier mixes the two directions (90 degrees apart > 60).
+    const bool first_x = part.front() < 15;
+    for (auto f : part) EXPECT_EQ(f < 15, first_x);
+  }
+  EXPECT_EQ(total, 30u);
+  EXPECT_EQ(parts.size(), 4u);  // 10 + 5 facing +x, 10 + 5 facing +y
+}
+
+TEST(Frontiers, GroupingFindsBorderOfEachWhiteRegion) {
+  // Rays: white in two caps (z > 0.8 and z < -0.8), black elsewhere at radius 1.
+  const DirectionMesh mesh = makeDirectionMesh(100);
+  NodeRays rays;
+  for (const auto& d : mesh.directions) {
+    RayVertex v;
+    v.black = std::abs(d.z()) <= 0.8;
+    v.length = v.black ? 1.0 : 4.0;
+    v.position = v.length * d;
+    v.probe = v.position;
+    v.target = v.black ? HitTarget::Map : HitTarget::None;
+    rays.vertices.push_back(v);
+    rays.black_count += v.black;
+  }
+  const auto groups = groupBorderVertices(rays, mesh, [](const Vec3&) { return true; });
+  ASSERT_EQ(groups.size(), 2u);
+  for (const auto& g : groups) {
+    EXPECT_GE(g.vertices.size(), 5u);
+    EXPECT_GT(std::abs(g.open_direction.z()), 0.99);
+    for (auto i : g.vertices) {
+      EXPECT_TRUE(rays.vertices[i].black);
+      bool touches_white = false;
+      for (auto k : mesh.neighbours[i]) touches_white = touches_white || !rays.vertices[k].black;
+      EXPECT_TRUE(touches_white);
+    }
+  }
+  // With a blocked midpoint test every white vertex is its own region.
+  const auto split = groupBorderVertices(rays, mesh, [](const Vec3&) { return false; });
+  EXPECT_GT(split.size(), 2u);
+
+  // Shape: two frontiers, one up and one down, centres on the cap facets.
+  SkeletonParams params;
+  const auto shape = buildNodeShape(rays, mesh, params, [](const Vec3&) { return true; });
+  ASSERT_TRUE(shape.has_value());
+  ASSERT_GE(shape->frontiers.size(), 2u);
+  int up = 0, down = 0;
+  for (const auto& fr : shape->frontiers) {
+    if (fr.blind) continue;
+    up += fr.normal.z() > 0.9;
+    down += fr.normal.z() < -0.9;
+    EXPECT_NEAR(std::abs(fr.center.z()), 0.8, 0.2);
+  }
+  EXPECT_GE(up, 1);
+  EXPECT_GE(down, 1);
+}
+
+}  // namespace
+}  // namespace skelgraph::detail
