@@ -91,8 +91,8 @@ TEST(Evaluate, FindsTheEdgeThatGrazesTheColumn) {
 
 TEST(Evaluate, ListsInvalidVerticesWorstFirst) {
   Corridor c;
-  c.graph.addVertex(VertexKind::Node, Vec3(4, 1.1, 1));    // 0.20 m from the column
-  c.graph.addVertex(VertexKind::Node, Vec3(4, 1.45, 1));   // 0.15 m
+  c.graph.addVertex(VertexKind::Node, Vec3(4, 1.1, 1));   // 0.20 m from the column
+  c.graph.addVertex(VertexKind::Node, Vec3(4, 1.45, 1));  // 0.15 m
   const KdTreeMap map(c.cloud);
   EvalOptions options = smallRun();
   options.queries = 0;
@@ -134,11 +134,14 @@ TEST(Evaluate, ComparesQueriesWithTheGrid) {
   const EvalReport r = evaluate(c.graph, map, smallRun());
   EXPECT_EQ(r.queries, 40u);
   EXPECT_GE(r.success_rate, 0.95);
-  EXPECT_EQ(r.queries_found + [&] {
-    std::size_t failed = 0;
-    for (const auto& f : r.failures) failed += f.second;
-    return failed;
-  }(), r.queries);
+  EXPECT_EQ(
+      r.queries_found +
+          [&] {
+            std::size_t failed = 0;
+            for (const auto& f : r.failures) failed += f.second;
+            return failed;
+          }(),
+      r.queries);
   // Shortcut graph paths are near straight here; 26-connected grid paths are a little longer.
   EXPECT_GT(r.median_length_ratio, 0.8);
   EXPECT_LT(r.median_length_ratio, 1.05);

@@ -29,7 +29,9 @@ namespace {
 using plan_test::addBlock;
 using plan_test::addBoxWalls;
 
-double unit(std::mt19937_64& rng) { return double(rng() >> 11) * 0x1.0p-53; }
+double unit(std::mt19937_64& rng) {
+  return double(rng() >> 11) * 0x1.0p-53;
+}
 
 // ---------------------------------------------------------------------------------------
 // A* against Dijkstra
@@ -38,8 +40,7 @@ SkeletonGraph randomGraph(std::mt19937_64& rng) {
   SkeletonGraph graph;
   const auto n = std::uint32_t(2 + rng() % 50);
   for (std::uint32_t i = 0; i < n; ++i) {
-    graph.addVertex(VertexKind::Node,
-                    Vec3(10 * unit(rng), 10 * unit(rng), 0.05 + 5 * unit(rng)));
+    graph.addVertex(VertexKind::Node, Vec3(10 * unit(rng), 10 * unit(rng), 0.05 + 5 * unit(rng)));
   }
   // Sparse enough that many graphs fall apart into several components.
   const std::uint64_t edges = rng() % (2 * std::uint64_t(n));
@@ -52,8 +53,7 @@ SkeletonGraph randomGraph(std::mt19937_64& rng) {
 }
 
 // The documented cost model, written out independently of the planner.
-std::vector<double> documentedCosts(const SkeletonGraph& graph, const DistanceMap& map,
-                                    double w) {
+std::vector<double> documentedCosts(const SkeletonGraph& graph, const DistanceMap& map, double w) {
   std::vector<double> costs;
   for (const Edge& e : graph.edges) {
     const Vec3& a = graph.vertices[e.source].position;
@@ -140,9 +140,13 @@ void expectMatchesDijkstra(double clearance_weight) {
   EXPECT_GT(unreachable, 100);
 }
 
-TEST(GraphPlanner, AStarMatchesDijkstraOnRandomGraphs) { expectMatchesDijkstra(0.0); }
+TEST(GraphPlanner, AStarMatchesDijkstraOnRandomGraphs) {
+  expectMatchesDijkstra(0.0);
+}
 
-TEST(GraphPlanner, AStarMatchesDijkstraWithClearanceWeight) { expectMatchesDijkstra(0.7); }
+TEST(GraphPlanner, AStarMatchesDijkstraWithClearanceWeight) {
+  expectMatchesDijkstra(0.7);
+}
 
 TEST(GraphPlanner, ShortestPathRejectsBadIds) {
   SkeletonGraph graph;
@@ -471,7 +475,8 @@ TEST(GraphPlanner, QueryTimeOnALatticeOfAFewHundredVertices) {
   GraphPlanner planner(field.graph, map);
   std::mt19937_64 rng(5);
   std::vector<std::pair<Vec3, Vec3>> queries;
-  for (int q = 0; q < 400; ++q) queries.emplace_back(field.randomFree(rng, map), field.randomFree(rng, map));
+  for (int q = 0; q < 400; ++q)
+    queries.emplace_back(field.randomFree(rng, map), field.randomFree(rng, map));
   PlanResult r;
   std::vector<double> times;
   for (const auto& [start, goal] : queries) {
@@ -571,8 +576,7 @@ TEST(GridPlanner, ReportsBlockedEndsAndUnreachableGoals) {
   EXPECT_EQ(grid.plan(Vec3(0.5, 0.5, 0.5), Vec3(6.5, 0.5, 0.5)).reason, PlanStatus::Unreachable);
   EXPECT_EQ(grid.plan(Vec3(3.5, 1.5, 0.5), Vec3(0.5, 0.5, 0.5)).reason,
             PlanStatus::StartInObstacle);
-  EXPECT_EQ(grid.plan(Vec3(0.5, 0.5, 0.5), Vec3(3.6, 2.5, 0.5)).reason,
-            PlanStatus::GoalInObstacle);
+  EXPECT_EQ(grid.plan(Vec3(0.5, 0.5, 0.5), Vec3(3.6, 2.5, 0.5)).reason, PlanStatus::GoalInObstacle);
   EXPECT_EQ(grid.plan(Vec3(0.5, 0.5, 0.5), Vec3(8, 0.5, 0.5)).reason,
             PlanStatus::GoalOutsideBounds);
   const PlanResult same = grid.plan(Vec3(0.5, 0.5, 0.5), Vec3(0.5, 0.5, 0.5));

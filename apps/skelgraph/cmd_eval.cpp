@@ -34,14 +34,18 @@ struct EvalArgs {
 };
 
 // NaN (an undefined fraction or median) becomes null.
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+nlohmann::ordered_json number(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json();
+}
 
-nlohmann::json pointJson(const Vec3& p) { return nlohmann::json::array({p.x(), p.y(), p.z()}); }
+nlohmann::ordered_json pointJson(const Vec3& p) {
+  return nlohmann::ordered_json::array({p.x(), p.y(), p.z()});
+}
 
-nlohmann::json offendersJson(const std::vector<Offender>& list, bool edges) {
-  nlohmann::json out = nlohmann::json::array();
+nlohmann::ordered_json offendersJson(const std::vector<Offender>& list, bool edges) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
   for (const Offender& o : list) {
-    nlohmann::json j;
+    nlohmann::ordered_json j;
     j["id"] = o.id;
     if (edges) {
       j["source"] = o.source;
@@ -54,8 +58,8 @@ nlohmann::json offendersJson(const std::vector<Offender>& list, bool edges) {
   return out;
 }
 
-nlohmann::json reportJson(const EvalReport& r) {
-  nlohmann::json j;
+nlohmann::ordered_json reportJson(const EvalReport& r) {
+  nlohmann::ordered_json j;
   j["margin_m"] = r.margin;
   j["grid_resolution_m"] = r.grid_resolution;
   j["counts"] = {{"nodes", r.nodes},
@@ -69,7 +73,7 @@ nlohmann::json reportJson(const EvalReport& r) {
                    {"invalid_edges", r.invalid_edges},
                    {"worst_vertices", offendersJson(r.worst_vertices, false)},
                    {"worst_edges", offendersJson(r.worst_edges, true)}};
-  nlohmann::json uncovered = nlohmann::json::array();
+  nlohmann::ordered_json uncovered = nlohmann::ordered_json::array();
   for (const Vec3& p : r.uncovered_examples) uncovered.push_back(pointJson(p));
   j["free_space"] = {{"grid_dims", r.grid_dims},
                      {"free_cells", r.grid_free_cells},
@@ -78,7 +82,7 @@ nlohmann::json reportJson(const EvalReport& r) {
                    {"samples", r.coverage_samples},
                    {"covered", r.covered_samples},
                    {"uncovered_examples", std::move(uncovered)}};
-  nlohmann::json failures = nlohmann::json::object();
+  nlohmann::ordered_json failures = nlohmann::ordered_json::object();
   for (const auto& [reason, count] : r.failures) failures[reason] = count;
   j["queries"] = {{"count", r.queries},
                   {"found", r.queries_found},
@@ -88,7 +92,7 @@ nlohmann::json reportJson(const EvalReport& r) {
                   {"median_time_us", number(r.median_query_time_us)},
                   {"median_grid_time_us", number(r.median_grid_query_time_us)},
                   {"failures", std::move(failures)}};
-  nlohmann::json timings = nlohmann::json::object();
+  nlohmann::ordered_json timings = nlohmann::ordered_json::object();
   for (const auto& [phase, seconds] : r.timings_s) timings[phase] = seconds;
   j["timings_s"] = std::move(timings);
   return j;
@@ -114,13 +118,15 @@ std::string fixed(double v, int digits) {
 
 std::string reportText(const EvalReport& r, double max_segment) {
   std::string s;
-  s += format("graph: %zu vertices (%zu nodes, %zu gates), %zu edges, %zu components "
-              "(largest %zu vertices)\n",
-              r.nodes + r.gates, r.nodes, r.gates, r.edges, r.components, r.largest_component);
-  s += format("margin %.3f m; grid %.3f m, %zu x %zu x %zu cells, %zu free, %zu in the graph's "
-              "free component\n",
-              r.margin, r.grid_resolution, r.grid_dims[0], r.grid_dims[1], r.grid_dims[2],
-              r.grid_free_cells, r.component_cells);
+  s += format(
+      "graph: %zu vertices (%zu nodes, %zu gates), %zu edges, %zu components "
+      "(largest %zu vertices)\n",
+      r.nodes + r.gates, r.nodes, r.gates, r.edges, r.components, r.largest_component);
+  s += format(
+      "margin %.3f m; grid %.3f m, %zu x %zu x %zu cells, %zu free, %zu in the graph's "
+      "free component\n",
+      r.margin, r.grid_resolution, r.grid_dims[0], r.grid_dims[1], r.grid_dims[2],
+      r.grid_free_cells, r.component_cells);
   s += "validity: " + percent(r.valid_vertex_fraction) + " of vertices (" +
        std::to_string(r.invalid_vertices) + " below the margin), " +
        percent(r.valid_edge_fraction) + " of edges (" + std::to_string(r.invalid_edges) +
@@ -146,7 +152,8 @@ std::string reportText(const EvalReport& r, double max_segment) {
     s += "\n";
   }
   s += "timings:";
-  for (const auto& [phase, seconds] : r.timings_s) s += format(" %s %.2f s", phase.c_str(), seconds);
+  for (const auto& [phase, seconds] : r.timings_s)
+    s += format(" %s %.2f s", phase.c_str(), seconds);
   s += "\n";
   return s;
 }

@@ -76,21 +76,22 @@ std::vector<Query> readQueryFile(const std::string& path) {
       throw std::runtime_error("--queries " + path + ":" + std::to_string(number) +
                                ": expected six numbers 'sx sy sz gx gy gz', got '" + line + "'");
     }
-    queries.push_back(
-        Query{{values[0], values[1], values[2]}, {values[3], values[4], values[5]}});
+    queries.push_back(Query{{values[0], values[1], values[2]}, {values[3], values[4], values[5]}});
   }
   return queries;
 }
 
-nlohmann::json pointJson(const Vec3& p) { return nlohmann::json::array({p.x(), p.y(), p.z()}); }
+nlohmann::ordered_json pointJson(const Vec3& p) {
+  return nlohmann::ordered_json::array({p.x(), p.y(), p.z()});
+}
 
-nlohmann::json pathJson(const Query& query, const PlanResult& result) {
-  nlohmann::json path;
+nlohmann::ordered_json pathJson(const Query& query, const PlanResult& result) {
+  nlohmann::ordered_json path;
   path["start"] = pointJson(query.start);
   path["goal"] = pointJson(query.goal);
   path["found"] = result.found;
   if (result.found) {
-    nlohmann::json waypoints = nlohmann::json::array();
+    nlohmann::ordered_json waypoints = nlohmann::ordered_json::array();
     for (const Vec3& w : result.waypoints) waypoints.push_back(pointJson(w));
     path["waypoints"] = std::move(waypoints);
     path["length_m"] = result.length_m;
@@ -111,8 +112,8 @@ std::string summaryLine(std::size_t index, std::size_t count, const PlanResult& 
   } else {
     std::snprintf(buffer, sizeof buffer, "no path (%s)", toString(result.reason));
   }
-  std::string line = "plan " + std::to_string(index + 1) + "/" + std::to_string(count) + ": " +
-                     buffer;
+  std::string line =
+      "plan " + std::to_string(index + 1) + "/" + std::to_string(count) + ": " + buffer;
   if (!result.found) line += ": " + result.message;
   return line;
 }
@@ -141,12 +142,11 @@ void runPlan(const PlanArgs& args) {
   const KdTreeMap map(loadPointCloud(args.map));
   const double margin = args.margin >= 0 ? args.margin : graphSearchMargin(graph);
 
-  nlohmann::json out;
+  nlohmann::ordered_json out;
   std::vector<PlanResult> results;
   results.reserve(queries.size());
   if (args.grid > 0) {
-    const Aabb bounds =
-        graph.meta.bounds.isValid() ? graph.meta.bounds : boundingBox(map.cloud());
+    const Aabb bounds = graph.meta.bounds.isValid() ? graph.meta.bounds : boundingBox(map.cloud());
     GridPlanner planner(map, bounds, args.grid, margin);
     for (const Query& q : queries) results.push_back(planner.plan(q.start, q.goal));
     out["planner"] = "grid";
@@ -162,7 +162,7 @@ void runPlan(const PlanArgs& args) {
   }
   out["margin_m"] = margin;
 
-  nlohmann::json paths = nlohmann::json::array();
+  nlohmann::ordered_json paths = nlohmann::ordered_json::array();
   const bool quiet = args.quiet || verbosity() == Verbosity::Quiet;
   for (std::size_t i = 0; i < queries.size(); ++i) {
     paths.push_back(pathJson(queries[i], results[i]));

@@ -18,16 +18,16 @@ namespace skelgraph {
 struct EvalOptions {
   /// Required clearance (m). Unset: graphSearchMargin(graph).
   std::optional<double> margin;
-  std::size_t queries = 100;             ///< random start/goal pairs planned on both planners
-  std::uint64_t seed = 1;                ///< same seed, same samples
+  std::size_t queries = 100;  ///< random start/goal pairs planned on both planners
+  std::uint64_t seed = 1;     ///< same seed, same samples
   /// Side (m) of the grid cells for the free component and the baseline. 0: the graph's
   /// "resolution" param, else 0.2 m.
   double grid_resolution = 0;
-  std::size_t coverage_samples = 2000;   ///< random free points tested for coverage
-  double max_segment = 6.0;              ///< m, longest segment that counts as "sees a vertex"
-  double edge_sample_step = 0.05;        ///< m, spacing of the clearance samples on edges
-  std::size_t max_offenders = 10;        ///< worst vertices/edges listed
-  double clearance_weight = 0;           ///< passed to the GraphPlanner
+  std::size_t coverage_samples = 2000;  ///< random free points tested for coverage
+  double max_segment = 6.0;             ///< m, longest segment that counts as "sees a vertex"
+  double edge_sample_step = 0.05;       ///< m, spacing of the clearance samples on edges
+  std::size_t max_offenders = 10;       ///< worst vertices/edges listed
+  double clearance_weight = 0;          ///< passed to the GraphPlanner
   std::size_t max_grid_cells = 200'000'000;
 };
 
@@ -55,7 +55,7 @@ struct EvalReport {
   std::size_t invalid_vertices = 0;
   std::size_t invalid_edges = 0;
   double valid_vertex_fraction = 0;
-  double valid_edge_fraction = 0;  ///< 1 when there are no edges
+  double valid_edge_fraction = 0;        ///< 1 when there are no edges
   std::vector<Offender> worst_vertices;  ///< lowest clearance first
   std::vector<Offender> worst_edges;
 
@@ -69,14 +69,14 @@ struct EvalReport {
   // obstacles, the 1 mm being segmentClear's tolerance; queries draw their ends the same way)
   std::size_t coverage_samples = 0;  ///< points drawn (fewer than asked if the space is tiny)
   std::size_t covered_samples = 0;
-  double coverage = 0;               ///< covered / samples; NaN without samples
+  double coverage = 0;                   ///< covered / samples; NaN without samples
   std::vector<Vec3> uncovered_examples;  ///< up to max_offenders points that saw no vertex
 
   // --- queries: random pairs in the free component, graph planner vs grid A* ---
   std::size_t queries = 0;
   std::size_t queries_found = 0;
-  double success_rate = 0;        ///< NaN without queries
-  double median_length_ratio = 0; ///< graph length (shortcut) / grid length; NaN if none found
+  double success_rate = 0;         ///< NaN without queries
+  double median_length_ratio = 0;  ///< graph length (shortcut) / grid length; NaN if none found
   double max_length_ratio = 0;
   double median_query_time_us = 0;       ///< graph planner, attachment included
   double median_grid_query_time_us = 0;  ///< baseline

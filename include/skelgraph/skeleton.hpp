@@ -53,8 +53,10 @@ BuildResult buildSkeleton(const DistanceMap& map, const Aabb& bounds, const Vec3
                           const SkeletonParams& params, const BuildOptions& options = {});
 
 /// Picks a start automatically: the free point of largest clearance on a coarse lattice over
-/// the bounds (spacing max(0.5 m, 2 x resolution)) which, when floor checks are on, has a
-/// floor below it within max_ray_length. Returns nullopt if no lattice point is free.
+/// the bounds (spacing max(0.5 m, 2 x resolution)) that is enclosed by the map (70% of 26
+/// rays hit something within max_ray_length: not outside a scanned cave or building)
+/// and, when floor checks are on, has a floor below it within max_ray_length. Returns
+/// nullopt if no lattice point qualifies.
 std::optional<Vec3> findStart(const DistanceMap& map, const Aabb& bounds,
                               const SkeletonParams& params);
 

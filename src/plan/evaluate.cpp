@@ -58,9 +58,8 @@ EvalReport evaluate(const SkeletonGraph& graph, const DistanceMap& map,
   if (!(context.margin >= 0) || !std::isfinite(context.margin)) {
     throw std::invalid_argument("evaluate: margin must be >= 0");
   }
-  context.resolution = options.grid_resolution > 0
-                           ? options.grid_resolution
-                           : graphParam(graph, "resolution").value_or(0.2);
+  context.resolution = options.grid_resolution > 0 ? options.grid_resolution
+                                                   : graphParam(graph, "resolution").value_or(0.2);
   if (!(context.resolution > 0)) context.resolution = 0.2;
 
   EvalReport report;

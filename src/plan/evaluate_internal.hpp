@@ -39,11 +39,11 @@ struct FreeComponent {
 FreeComponent findFreeComponent(const EvalContext& context);
 
 /// Uniform random points of the bounds that lie in the free component's cells and keep the
-/// margin (plus kSegmentTolerance). Gives up (nullopt) after many misses, which only a sliver of free space causes.
+/// margin (plus kSegmentTolerance). Gives up (nullopt) after many misses, which only a sliver of
+/// free space causes.
 class FreePointSampler {
  public:
-  FreePointSampler(const FreeComponent& free_space, const EvalContext& context,
-                   std::uint64_t seed);
+  FreePointSampler(const FreeComponent& free_space, const EvalContext& context, std::uint64_t seed);
   std::optional<Vec3> next();
 
  private:

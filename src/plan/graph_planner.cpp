@@ -135,13 +135,13 @@ struct GraphPlanner::Impl {
     const auto not_connected = [&](bool is_start) {
       const Vec3& p = is_start ? start : goal;
       std::string message = std::string(is_start ? "start " : "goal ") + plan::formatPoint(p);
-      message += csr.vertexCount() == 0
-                     ? " cannot attach: the graph has no vertices"
-                     : " sees none of its " +
-                           std::to_string(std::min(csr.vertexCount(),
-                                                   plan::Attacher::kMaxCandidates)) +
-                           " nearest vertices (no collision-free segment at margin " +
-                           plan::formatMetres(margin) + ")";
+      message +=
+          csr.vertexCount() == 0
+              ? " cannot attach: the graph has no vertices"
+              : " sees none of its " +
+                    std::to_string(std::min(csr.vertexCount(), plan::Attacher::kMaxCandidates)) +
+                    " nearest vertices (no collision-free segment at margin " +
+                    plan::formatMetres(margin) + ")";
       return fail(result, is_start ? PlanStatus::StartNotConnected : PlanStatus::GoalNotConnected,
                   std::move(message));
     };
@@ -246,7 +246,11 @@ VertexPath GraphPlanner::shortestPath(std::uint32_t from, std::uint32_t to) {
   return path;
 }
 
-double GraphPlanner::margin() const { return impl_->margin; }
-const GraphPlannerOptions& GraphPlanner::options() const { return impl_->options; }
+double GraphPlanner::margin() const {
+  return impl_->margin;
+}
+const GraphPlannerOptions& GraphPlanner::options() const {
+  return impl_->options;
+}
 
 }  // namespace skelgraph

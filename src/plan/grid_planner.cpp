@@ -29,10 +29,9 @@ void turningCentres(const OccupancyGrid& grid, const std::vector<std::size_t>& c
   }
 }
 
-
 // The free cell of one end, or nullopt with the reason in `result`.
-std::optional<std::size_t> endCell(const OccupancyGrid& grid, const DistanceMap& map,
-                                   const Vec3& p, bool is_start, PlanResult& result) {
+std::optional<std::size_t> endCell(const OccupancyGrid& grid, const DistanceMap& map, const Vec3& p,
+                                   bool is_start, PlanResult& result) {
   const std::string name = is_start ? "start " : "goal ";
   const auto cell = grid.cellOf(p);
   if (!grid.bounds().contains(p) || !cell) {
@@ -117,10 +116,20 @@ PlanResult GridPlanner::plan(const Vec3& start, const Vec3& goal) {
   return result;
 }
 
-std::array<std::size_t, 3> GridPlanner::dims() const { return impl_->grid.dims(); }
-std::size_t GridPlanner::cellCount() const { return impl_->grid.cellCount(); }
-std::size_t GridPlanner::freeCellCount() const { return impl_->grid.freeCount(); }
-double GridPlanner::resolution() const { return impl_->grid.resolution(); }
-double GridPlanner::margin() const { return impl_->grid.margin(); }
+std::array<std::size_t, 3> GridPlanner::dims() const {
+  return impl_->grid.dims();
+}
+std::size_t GridPlanner::cellCount() const {
+  return impl_->grid.cellCount();
+}
+std::size_t GridPlanner::freeCellCount() const {
+  return impl_->grid.freeCount();
+}
+double GridPlanner::resolution() const {
+  return impl_->grid.resolution();
+}
+double GridPlanner::margin() const {
+  return impl_->grid.margin();
+}
 
 }  // namespace skelgraph

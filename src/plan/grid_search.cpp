@@ -8,7 +8,8 @@ namespace skelgraph::plan {
 double octileDistance(const std::array<std::size_t, 3>& a, const std::array<std::size_t, 3>& b,
                       double resolution) {
   std::array<double, 3> d{};
-  for (std::size_t i = 0; i < 3; ++i) d[i] = a[i] > b[i] ? double(a[i] - b[i]) : double(b[i] - a[i]);
+  for (std::size_t i = 0; i < 3; ++i)
+    d[i] = a[i] > b[i] ? double(a[i] - b[i]) : double(b[i] - a[i]);
   std::sort(d.begin(), d.end());
   // d[0] steps along all three axes, d[1] - d[0] along two, the rest along one.
   static const double kSqrt2 = std::sqrt(2.0);
@@ -63,10 +64,10 @@ bool GridAStar::run(std::size_t from, std::size_t to, double& length) {
       std::reverse(cells.begin(), cells.end());
       return true;
     }
-    grid_->forEachStep(cell, [&](std::size_t next, double step,
-                                 const std::array<std::size_t, 3>& next_coords) {
-      open(next, next_coords, top.g + step, top.slot);
-    });
+    grid_->forEachStep(
+        cell, [&](std::size_t next, double step, const std::array<std::size_t, 3>& next_coords) {
+          open(next, next_coords, top.g + step, top.slot);
+        });
   }
   return false;
 }

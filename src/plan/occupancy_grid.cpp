@@ -32,8 +32,8 @@ OccupancyGrid::OccupancyGrid(const DistanceMap& map, const Aabb& bounds, double 
   // Ids of visited cells are 32-bit in the search, hence the second bound.
   if (cells > double(max_cells) || cells >= 4294967295.0) {
     throw std::invalid_argument(
-        "occupancy grid of " + std::to_string(dims_[0]) + " x " + std::to_string(dims_[1]) +
-        " x " + std::to_string(dims_[2]) + " cells at resolution " + formatMetres(resolution) +
+        "occupancy grid of " + std::to_string(dims_[0]) + " x " + std::to_string(dims_[1]) + " x " +
+        std::to_string(dims_[2]) + " cells at resolution " + formatMetres(resolution) +
         " exceeds the limit of " + std::to_string(max_cells) + " cells; use a coarser resolution");
   }
   buildMoves();
@@ -63,7 +63,8 @@ void OccupancyGrid::buildMoves() {
           const int sz = (mask & 4) ? dz : 0;
           const bool proper = (sx != dx || sy != dy || sz != dz);
           const bool distinct_nonzero = ((mask & 1) == 0 || dx != 0) &&
-                                        ((mask & 2) == 0 || dy != 0) && ((mask & 4) == 0 || dz != 0);
+                                        ((mask & 2) == 0 || dy != 0) &&
+                                        ((mask & 4) == 0 || dz != 0);
           if (proper && distinct_nonzero) m.sides[m.side_count++] = linear(sx, sy, sz);
         }
       }
@@ -80,17 +81,20 @@ void OccupancyGrid::computeOccupancy(const DistanceMap& map) {
       for (std::size_t x = 0; x < dims_[0];) {
         const double d = map.distance(center(row + x));
         // The distance is 1-Lipschitz: cells within |d - margin| along the row are on the
-        // same side of the margin, so one query settles a run of them.
+        // same side of the margin, so one query settles a run of them. (With a map that only
+        // gives lower bounds the runs err on the safe side: free ones are truly free.)
         const bool is_free = d >= margin_;
         const double slack = is_free ? d - margin_ : margin_ - d;
         std::size_t run = 1;
         if (std::isfinite(slack)) {
-          const double cells = std::floor(slack / resolution_);
-          // Strictly inside for blocked cells: a cell at exactly the margin is free.
-          const double extra = is_free ? cells : std::ceil(slack / resolution_) - 1;
+          // Cell x + k is k * resolution away. Free: d - k res >= margin, so k <= slack / res.
+          // Blocked: d + k res < margin, so k < slack / res. The 1e-9 keeps rounding from
+          // claiming one cell too many.
+          const double ratio = slack / resolution_ - 1e-9;
+          const double extra = is_free ? std::floor(ratio) : std::ceil(ratio) - 1;
           run += std::size_t(std::max(0.0, std::min(extra, double(dims_[0]))));
         } else {
-          run = dims_[0];
+          run = dims_[0];  // an empty map (infinite distance) or a NaN: the whole row alike
         }
         const std::size_t end = std::min(dims_[0], x + run);
         for (; x < end; ++x) {
@@ -120,7 +124,8 @@ std::optional<std::size_t> OccupancyGrid::cellOf(const Vec3& p) const {
 
 Vec3 OccupancyGrid::center(std::size_t cell) const {
   const auto c = coords(cell);
-  return bounds_.min + resolution_ * Vec3(double(c[0]) + 0.5, double(c[1]) + 0.5, double(c[2]) + 0.5);
+  return bounds_.min +
+         resolution_ * Vec3(double(c[0]) + 0.5, double(c[1]) + 0.5, double(c[2]) + 0.5);
 }
 
 }  // namespace skelgraph::plan

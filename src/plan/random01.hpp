@@ -10,7 +10,9 @@
 namespace skelgraph::plan {
 
 /// Uniform in [0, 1): the top 53 bits of one draw.
-inline double uniform01(std::mt19937_64& rng) { return double(rng() >> 11) * 0x1.0p-53; }
+inline double uniform01(std::mt19937_64& rng) {
+  return double(rng() >> 11) * 0x1.0p-53;
+}
 
 /// Uniform in the box [min, min + size).
 inline Vec3 uniformInBox(std::mt19937_64& rng, const Vec3& min, const Vec3& size) {

@@ -41,8 +41,12 @@ VertexIndex::~VertexIndex() = default;
 VertexIndex::VertexIndex(VertexIndex&&) noexcept = default;
 VertexIndex& VertexIndex::operator=(VertexIndex&&) noexcept = default;
 
-std::size_t VertexIndex::size() const { return tree_->positions.size(); }
-const std::vector<Vec3>& VertexIndex::positions() const { return tree_->positions; }
+std::size_t VertexIndex::size() const {
+  return tree_->positions.size();
+}
+const std::vector<Vec3>& VertexIndex::positions() const {
+  return tree_->positions;
+}
 
 void VertexIndex::nearest(const Vec3& p, std::size_t k, std::vector<std::uint32_t>& ids,
                           std::vector<double>& squared_distances) const {

@@ -451,29 +451,68 @@ bool SkeletonBuilder::grow() {
   return true;
 }
 
-// Candidates are lattice points with clearance of at least 2 margins (and a floor, for
-// ground robots) that no polyhedron covers, tried in order of decreasing clearance so new
-// roots start in the middle of rooms and corridors.
+// Candidates are the points of a lattice (spacing reseed_spacing / 3) with clearance of at
+// least 2 margins that free space connects to the graph (a 26-connected flood fill through
+// lattice points with clearance >= margin, from the cells of the nodes): the empty space
+// outside a scanned cave or building is never seeded. Every third point on each axis is a
+// candidate; they are tried in order of decreasing clearance so new roots start in the
+// middle of rooms and corridors.
 bool SkeletonBuilder::reseedUncovered() {
   const double m = params_.search_margin;
-  const double spacing = params_.reseed_spacing;
+  const double cell = params_.reseed_spacing / 3.0;
   const Aabb& b = field_.bounds();
   const Vec3 size = b.extent();
-  const int nx = std::max(1, int(size.x() / spacing));
-  const int ny = std::max(1, int(size.y() / spacing));
-  const int nz = std::max(1, int(size.z() / spacing));
+  const int nx = std::max(1, int(size.x() / cell));
+  const int ny = std::max(1, int(size.y() / cell));
+  const int nz = std::max(1, int(size.z() / cell));
+  const auto index = [&](int x, int y, int z) { return (std::size_t(z) * ny + y) * nx + x; };
+  const auto centre = [&](int x, int y, int z) {
+    return Vec3(b.min + Vec3((x + 0.5) * size.x() / nx, (y + 0.5) * size.y() / ny,
+                             (z + 0.5) * size.z() / nz));
+  };
+  std::vector<float> clearance(std::size_t(nx) * ny * nz);
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x) clearance[index(x, y, z)] = float(field_.distance(centre(x, y, z)));
+
+  std::vector<char> reached(clearance.size(), 0);
+  std::vector<std::array<int, 3>> queue;
+  for (const NodeRecord& n : nodes_) {
+    const Vec3 rel = (n.position - b.min).cwiseQuotient(size);
+    const std::array<int, 3> c = {std::clamp(int(rel.x() * nx), 0, nx - 1),
+                                  std::clamp(int(rel.y() * ny), 0, ny - 1),
+                                  std::clamp(int(rel.z() * nz), 0, nz - 1)};
+    if (!reached[index(c[0], c[1], c[2])]) {
+      reached[index(c[0], c[1], c[2])] = 1;
+      queue.push_back(c);
+    }
+  }
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const auto [x, y, z] = queue[head];
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int X = x + dx, Y = y + dy, Z = z + dz;
+          if (X < 0 || Y < 0 || Z < 0 || X >= nx || Y >= ny || Z >= nz) continue;
+          const auto i = index(X, Y, Z);
+          if (reached[i] || clearance[i] < m) continue;
+          reached[i] = 1;
+          queue.push_back({X, Y, Z});
+        }
+  }
+
   std::vector<std::pair<double, Vec3>> candidates;
-  for (int iz = 0; iz < nz; ++iz)
-    for (int iy = 0; iy < ny; ++iy)
-      for (int ix = 0; ix < nx; ++ix) {
-        const Vec3 p = b.min + Vec3((ix + 0.5) * size.x() / nx, (iy + 0.5) * size.y() / ny,
-                                    (iz + 0.5) * size.z() / nz);
-        const double clearance = field_.distance(p);
-        if (clearance >= 2 * m) candidates.emplace_back(clearance, p);
+  for (int z = 1; z < nz; z += 3)
+    for (int y = 1; y < ny; y += 3)
+      for (int x = 1; x < nx; x += 3) {
+        const auto i = index(x, y, z);
+        if (reached[i] && clearance[i] >= 2 * m && clearance[i] < params_.max_ray_length) {
+          candidates.emplace_back(clearance[i], centre(x, y, z));
+        }
       }
   std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const auto& x, const auto& y) { return x.first > y.first; });
-  for (const auto& [clearance, p] : candidates) {
+                   [](const auto& p, const auto& q) { return p.first > q.first; });
+  for (const auto& [c, p] : candidates) {
     if (polyhedra_.near(p, 2 * m)) continue;
     if (params_.floor_check && !floorHeightBelow(field_, p, params_.max_ray_length)) continue;
     ++stats_.reseeds_tried;

@@ -4,12 +4,43 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace skelgraph {
 
-// Automatic start: the lattice point with the largest clearance, among those with a floor
-// below when floor checks are on. Largest clearance puts the root in the middle of a room or
-// junction, which is where the first polyhedron sees the most.
+namespace {
+
+// The 26 directions of the axes, edge and corner diagonals.
+std::vector<Vec3> compassDirections() {
+  std::vector<Vec3> dirs;
+  for (int x = -1; x <= 1; ++x)
+    for (int y = -1; y <= 1; ++y)
+      for (int z = -1; z <= 1; ++z)
+        if (x != 0 || y != 0 || z != 0) dirs.push_back(Vec3(x, y, z).normalized());
+  return dirs;
+}
+
+}  // namespace
+
+namespace detail {
+
+bool enclosedByMap(const ObstacleField& field, const Vec3& p, double reach) {
+  static const std::vector<Vec3> dirs = compassDirections();
+  const auto allowed_misses = std::size_t(0.3 * double(dirs.size()));
+  std::size_t misses = 0;
+  for (const Vec3& dir : dirs) {
+    if (field.castRay(p, dir, reach).target == HitTarget::None && ++misses > allowed_misses) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace detail
+
+// Automatic start: the lattice point with the largest clearance, among those that are
+// enclosed by the map and (with floor checks on) have a floor below. Largest clearance puts
+// the root in the middle of a room or junction, where the first polyhedron sees the most.
 std::optional<Vec3> findStart(const DistanceMap& map, const Aabb& bounds,
                               const SkeletonParams& params) {
   params.validate();
@@ -28,10 +59,12 @@ std::optional<Vec3> findStart(const DistanceMap& map, const Aabb& bounds,
         const Vec3 p = bounds.min + Vec3((ix + 0.5) * size.x() / nx, (iy + 0.5) * size.y() / ny,
                                          (iz + 0.5) * size.z() / nz);
         const double clearance = field.distance(p);
-        if (!(clearance > best_clearance)) continue;
+        // Farther than a ray from everything, no ray of the root could hit anything.
+        if (!(clearance > best_clearance) || clearance >= params.max_ray_length) continue;
         if (params.floor_check && !detail::floorHeightBelow(field, p, params.max_ray_length)) {
           continue;
         }
+        if (!detail::enclosedByMap(field, p, params.max_ray_length)) continue;
         best = p;
         best_clearance = clearance;
       }

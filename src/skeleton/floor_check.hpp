@@ -10,6 +10,12 @@
 
 namespace skelgraph::detail {
 
+/// A point cloud has no inside or outside: around a scanned cave or building the empty space
+/// outside looks free too, with the largest clearance of all. A point is enclosed when at
+/// least 70% of 26 rays (axes, edge and corner diagonals) hit something within `reach`, as
+/// they do in a corridor, a room or a tunnel. Used to pick starts and re-seeds.
+bool enclosedByMap(const ObstacleField& field, const Vec3& p, double reach);
+
 /// Height (m) of the floor surface below p, or nullopt if none within max_length.
 std::optional<double> floorHeightBelow(const ObstacleField& field, const Vec3& p,
                                        double max_length);
