@@ -67,6 +67,7 @@ TEST(ParamTable, ListsEveryFieldInDeclarationOrder) {
                                              "detect_scanned_floor",
                                              "open_plane_hit_fraction",
                                              "reseed_spacing",
+                                             "loop_stretch",
                                              "max_nodes",
                                              "time_limit_s"};
   const auto& table = paramTable();
@@ -108,7 +109,7 @@ TEST(ParamTable, ParamValuesFollowTheTable) {
   EXPECT_EQ(std::get<double>(values[0].second), 0.2);
   EXPECT_EQ(std::get<int>(values[2].second), 100);
   EXPECT_EQ(std::get<bool>(values[12].second), false);
-  EXPECT_EQ(std::get<int>(values[18].second), 7);
+  EXPECT_EQ(std::get<int>(values[19].second), 7);
 
   const auto texts = paramValuesJson(p);
   ASSERT_EQ(texts.size(), values.size());

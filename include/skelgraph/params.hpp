@@ -50,6 +50,11 @@ struct SkeletonParams {
   /// shortest clear segment. One failed frontier at a chokepoint then no longer loses the
   /// whole region behind it. 0 = off (the paper's single growth).
   double reseed_spacing = 1.5;
+  /// Ours: after growth, two vertices at most max_ray_length + max_expansion_ray_length apart
+  /// whose path in the graph is longer than this many times their distance are joined by a
+  /// straight edge when it is clear: the cycles the breadth-first growth missed (its cycle
+  /// formation only sees polyhedra its rays hit). 0 = off.
+  double loop_stretch = 2.0;
 
   // --- limits ---
   int max_nodes = 100000;   ///< stop (graph marked incomplete) after this many nodes

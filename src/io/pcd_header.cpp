@@ -1,5 +1,7 @@
 #include "io/pcd_header.hpp"
 
+#include "io/text_lines.hpp"
+
 #include <array>
 #include <charconv>
 #include <cstdint>
@@ -96,26 +98,6 @@ std::uint32_t readLe32(const unsigned char* b) {
          std::uint32_t(b[3]) << 24;
 }
 
-std::size_t countDataLines(std::ifstream& in) {
-  std::size_t lines = 0;
-  bool blank = true;
-  std::array<char, 1 << 16> buf{};
-  while (in) {
-    in.read(buf.data(), std::streamsize(buf.size()));
-    const auto got = std::size_t(in.gcount());
-    for (std::size_t i = 0; i < got; ++i) {
-      const char c = buf[i];
-      if (c == '\n') {
-        if (!blank) ++lines;
-        blank = true;
-      } else if (c != ' ' && c != '\t' && c != '\r') {
-        blank = false;
-      }
-    }
-  }
-  return blank ? lines : lines + 1;  // the last line may lack its newline
-}
-
 }  // namespace
 
 std::size_t PcdHeader::pointBytes() const {
@@ -159,6 +141,11 @@ PcdHeader readPcdHeader(const std::string& path) {
     if (f.size == 0) bad("no SIZE for field " + f.name);
   checkFieldTypes(h.fields);
   if (!have_width && !have_points) bad("neither WIDTH nor POINTS given");
+  // PCL counts points in 32 bits; larger values are corrupt and would overflow below.
+  constexpr std::size_t kMaxCount = 0xffffffffu;
+  if (width > kMaxCount || height > kMaxCount || h.points > kMaxCount ||
+      (height != 0 && width > kMaxCount / height))
+    bad("point count beyond 2^32");
   if (!have_points) h.points = width * height;
   if (have_width && width * height != h.points)
     bad("WIDTH x HEIGHT = " + std::to_string(width * height) +
@@ -196,7 +183,7 @@ void checkPcdBody(const PcdHeader& h, const std::string& path) {
                                std::to_string(avail - sizes.size()));
     return;
   }
-  const std::size_t lines = countDataLines(in);
+  const std::size_t lines = countNonBlankLines(in);
   if (lines < h.points)
     throw std::runtime_error(promise + " but the data holds only " + std::to_string(lines) +
                              " lines (truncated file?)");

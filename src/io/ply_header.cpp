@@ -1,7 +1,8 @@
 #include "io/ply_header.hpp"
 
+#include "io/text_lines.hpp"
+
 #include <algorithm>
-#include <array>
 #include <charconv>
 #include <filesystem>
 #include <fstream>
@@ -55,7 +56,9 @@ void applyLine(const std::vector<std::string>& t, PlyHeader& h) {
         h.format != "binary_big_endian")
       bad("unknown format '" + h.format + "'");
   } else if (key == "element" && t.size() == 3) {
-    h.elements.push_back(PlyElement{t[1], toCount(t[2]), {}});
+    const std::size_t count = toCount(t[2]);
+    if (count > 0xffffffffu) bad("element " + t[1] + " count beyond 2^32");
+    h.elements.push_back(PlyElement{t[1], count, {}});
   } else if (key == "property" && !h.elements.empty()) {
     if (t.size() == 3) {
       h.elements.back().properties.push_back({t[2], canonicalType(t[1]), ""});
@@ -67,26 +70,6 @@ void applyLine(const std::vector<std::string>& t, PlyHeader& h) {
   } else {
     bad("unexpected line starting with '" + key.substr(0, 40) + "'");
   }
-}
-
-std::size_t countLines(std::ifstream& in) {
-  std::size_t lines = 0;
-  bool blank = true;
-  std::array<char, 1 << 16> buf{};
-  while (in) {
-    in.read(buf.data(), std::streamsize(buf.size()));
-    const auto got = std::size_t(in.gcount());
-    for (std::size_t i = 0; i < got; ++i) {
-      const char c = buf[i];
-      if (c == '\n') {
-        if (!blank) ++lines;
-        blank = true;
-      } else if (c != ' ' && c != '\t' && c != '\r') {
-        blank = false;
-      }
-    }
-  }
-  return blank ? lines : lines + 1;
 }
 
 }  // namespace
@@ -156,7 +139,7 @@ void checkPlyBody(const PlyHeader& h, const std::string& path) {
     for (const PlyElement& e : h.elements) rows += e.count;
     std::ifstream in(path, std::ios::binary);
     in.seekg(std::streamoff(h.data_offset));
-    const std::size_t lines = countLines(in);
+    const std::size_t lines = countNonBlankLines(in);
     if (lines < rows)
       throw std::runtime_error(promise + " (" + std::to_string(rows) +
                                " rows in all) but the data holds only " + std::to_string(lines) +

@@ -1,7 +1,7 @@
 #pragma once
 // The phases of evaluate(), one file each.
 
-#include "plan/occupancy_grid.hpp"
+#include "map/occupancy_grid.hpp"
 #include "plan/vertex_index.hpp"
 #include "skelgraph/evaluate.hpp"
 

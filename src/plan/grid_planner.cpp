@@ -2,7 +2,7 @@
 
 #include "plan/format.hpp"
 #include "plan/grid_plan.hpp"
-#include "plan/occupancy_grid.hpp"
+#include "map/occupancy_grid.hpp"
 #include "plan/shortcut.hpp"
 #include "skelgraph/planner.hpp"
 

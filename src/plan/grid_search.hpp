@@ -1,7 +1,7 @@
 #pragma once
 // Exact A* over the free cells of an OccupancyGrid.
 
-#include "plan/occupancy_grid.hpp"
+#include "map/occupancy_grid.hpp"
 
 #include <cstdint>
 #include <vector>

@@ -78,6 +78,8 @@ class SkeletonBuilder {
   /// Ours: seeds growth in uncovered free space, then bridges the new pieces.
   bool reseedUncovered();
   void bridgeComponents();
+  void closeMissedCycles();
+  void bridgeAlongGridPaths();
   bool limitReached() const;
   void trace(std::uint32_t fid, const Vec3* candidate, bool expanded,
              const std::vector<std::pair<std::string, double>>& before) const;

@@ -21,9 +21,9 @@ struct Frontier {
   std::vector<std::uint32_t> neighbour_facets;  ///< frontier facets sharing an edge with it
   bool blind = false;
   /// Mean direction (unit, from the node's origin) of the white rays of the region this
-  /// frontier borders; the frontier normal for blind frontiers. Our last verification
-  /// fallback: with few white rays (narrow corridors) the facet normals can be tilted far
-  /// from the way out.
+  /// frontier borders; the frontier normal for blind frontiers. Verification tries it first
+  /// (ours): with few white rays (narrow corridors) the facet normals can be tilted far from
+  /// the way out.
   Vec3 open_direction = Vec3::Zero();
 };
 

@@ -33,6 +33,8 @@ struct BuildStats {
   std::size_t reseeds_tried = 0;     ///< uncovered lattice points expanded as new roots
   std::size_t reseeds_grown = 0;     ///< of which became nodes
   std::size_t bridges_added = 0;     ///< segments joining a re-seeded piece to the graph
+  std::size_t shortcut_edges_added = 0;  ///< clear edges closing missed cycles (loop_stretch)
+  std::size_t isolated_vertices_dropped = 0;  ///< vertices left without any connection
 
   std::vector<std::pair<std::string, double>> named() const {
     return {{"frontiers_created", double(frontiers_created)},
@@ -57,7 +59,9 @@ struct BuildStats {
             {"edges_removed_final_check", double(edges_removed_final_check)},
             {"reseeds_tried", double(reseeds_tried)},
             {"reseeds_grown", double(reseeds_grown)},
-            {"bridges_added", double(bridges_added)}};
+            {"bridges_added", double(bridges_added)},
+            {"shortcut_edges_added", double(shortcut_edges_added)},
+            {"isolated_vertices_dropped", double(isolated_vertices_dropped)}};
   }
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 // A 26-connected occupancy grid over a box: free where the clearance at the cell centre is
-// at least the margin. Shared by the grid planner and the evaluation's flood fill.
+// at least the margin. Shared by the grid planner, the evaluation's flood fill and the
+// skeleton's re-seeding (which free space is connected to the graph).
 
 #include "skelgraph/distance_map.hpp"
 

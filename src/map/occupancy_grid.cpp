@@ -1,4 +1,4 @@
-#include "plan/occupancy_grid.hpp"
+#include "map/occupancy_grid.hpp"
 
 #include "plan/format.hpp"
 
