@@ -2,6 +2,7 @@
 
 #include "skeleton_checks.hpp"
 
+#include "map/occupancy_grid.hpp"
 #include "skelgraph/graph_io.hpp"
 #include "skelgraph/pipeline.hpp"
 #include "skelgraph/scenes.hpp"
@@ -73,6 +74,33 @@ TEST(SkeletonScenes, MultistoreyReachesEveryStorey) {
     }
     EXPECT_GE(on_storey, 5u) << "storey at z=" << floor_z;
   }
+}
+
+TEST(SkeletonScenes, CaveSkeletonStaysInsideTheClosedTunnels) {
+  // The space outside a scanned cave looks free in a point cloud; neither the automatic
+  // start nor re-seeding may put the skeleton there.
+  const Built b = buildScene("cave");
+  expectHealthy(b, 0.9);
+  const double margin = preset("cave").search_margin;
+  const KdTreeMap map(b.scene.cloud);
+  const plan::OccupancyGrid grid(map, b.scene.bounds, margin, margin, std::size_t(1) << 30);
+  std::vector<char> inside(grid.cellCount(), 0);
+  std::vector<std::size_t> queue{*grid.cellOf(b.scene.start)};
+  inside[queue[0]] = 1;
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    grid.forEachStep(queue[head], [&](std::size_t next, double, const auto&) {
+      if (!inside[next]) {
+        inside[next] = 1;
+        queue.push_back(next);
+      }
+    });
+  }
+  std::size_t outside = 0;
+  for (const auto& v : b.result.graph.vertices) {
+    const auto cell = grid.cellOf(v.position);
+    outside += !cell || !inside[*cell];
+  }
+  EXPECT_EQ(outside, 0u) << "of " << b.result.graph.vertices.size() << " vertices";
 }
 
 TEST(SkeletonScenes, SameInputGivesByteIdenticalGraph) {

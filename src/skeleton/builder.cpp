@@ -3,6 +3,7 @@
 #include "skeleton/floor_check.hpp"
 #include "map/occupancy_grid.hpp"
 #include "skeleton/geometry.hpp"
+#include "skeleton/verification.hpp"
 #include "skelgraph/clearance.hpp"
 #include "skelgraph/planner.hpp"
 
@@ -89,28 +90,6 @@ bool SkeletonBuilder::floorOk(const Vec3& p, double reference_floor, double* flo
   return true;
 }
 
-// Frontier verification (paper Sec. IV-B; ALGORITHM.md "Processing a frontier").
-std::optional<Vec3> SkeletonBuilder::verify(const Vec3& origin, const Vec3& dir) const {
-  const double m = params_.search_margin;
-  const Vec3 start = origin + 2 * m * dir;
-  if (field_.distance(start) < m || polyhedra_.near(start, m)) return std::nullopt;
-  const double cutoff = params_.max_expansion_ray_length;
-  const RayVertex ray = castOneRay(field_, polyhedra_, start, dir, cutoff - 2 * m);
-  Vec3 candidate;
-  if (!ray.black) {
-    candidate = origin + dir * (0.5 * cutoff);
-  } else {
-    const double hit_distance = 2 * m + ray.length;
-    if (hit_distance <= params_.frontier_creation_threshold) return std::nullopt;
-    candidate = origin + dir * (0.5 * hit_distance);
-  }
-  if (!field_.bounds().contains(candidate) || !pointClear(candidate) ||
-      polyhedra_.near(candidate, 0.0)) {
-    return std::nullopt;
-  }
-  return candidate;
-}
-
 std::optional<std::pair<SkeletonBuilder::Growth, Vec3>> SkeletonBuilder::verifyWithFallbacks(
     std::uint32_t frontier_id) {
   const FrontierRecord& fr = frontiers_[frontier_id];
@@ -144,7 +123,8 @@ std::optional<std::pair<SkeletonBuilder::Growth, Vec3>> SkeletonBuilder::verifyW
     }
   }
   for (std::size_t i = 0; i < tries.size(); ++i) {
-    if (auto candidate = verify(tries[i].first, tries[i].second)) {
+    if (auto candidate =
+            verifyFrontierDirection(field_, polyhedra_, params_, tries[i].first, tries[i].second)) {
       if (i > (has_open ? 1u : 0u)) ++stats_.frontiers_fallback_used;
       if (has_open && i == 0) ++stats_.frontiers_open_direction_used;
       return std::make_pair(Growth{frontier_id, tries[i].first, tries[i].second}, *candidate);

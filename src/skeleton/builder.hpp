@@ -58,7 +58,6 @@ class SkeletonBuilder {
   };
 
   bool expandNode(const Vec3& origin, const std::optional<Growth>& growth);
-  std::optional<Vec3> verify(const Vec3& origin, const Vec3& dir) const;
   std::optional<std::pair<Growth, Vec3>> verifyWithFallbacks(std::uint32_t frontier_id);
   bool floorOk(const Vec3& p, double reference_floor, double* floor_out) const;
   bool pointClear(const Vec3& p) const;

@@ -46,12 +46,11 @@ std::optional<Vec3> findStart(const DistanceMap& map, const Aabb& bounds,
   params.validate();
   const detail::ObstacleField field(map, bounds, params);
   const double spacing = std::max(0.5, 2 * params.resolution);
-  std::optional<Vec3> best;
-  double best_clearance = params.search_margin + 1e-3;
   const Vec3 size = bounds.extent();
   const int nx = std::max(1, int(size.x() / spacing));
   const int ny = std::max(1, int(size.y() / spacing));
   const int nz = std::max(1, int(size.z() / spacing));
+  std::vector<std::pair<double, Vec3>> candidates;
   for (int iz = 0; iz < nz; ++iz)
     for (int iy = 0; iy < ny; ++iy)
       for (int ix = 0; ix < nx; ++ix) {
@@ -60,15 +59,20 @@ std::optional<Vec3> findStart(const DistanceMap& map, const Aabb& bounds,
                                          (iz + 0.5) * size.z() / nz);
         const double clearance = field.distance(p);
         // Farther than a ray from everything, no ray of the root could hit anything.
-        if (!(clearance > best_clearance) || clearance >= params.max_ray_length) continue;
-        if (params.floor_check && !detail::floorHeightBelow(field, p, params.max_ray_length)) {
-          continue;
+        if (clearance > params.search_margin + 1e-3 && clearance < params.max_ray_length) {
+          candidates.emplace_back(clearance, p);
         }
-        if (!detail::enclosedByMap(field, p, params.max_ray_length)) continue;
-        best = p;
-        best_clearance = clearance;
       }
-  return best;
+  // Best clearance first; the ray tests run only until one candidate passes them.
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (const auto& [clearance, p] : candidates) {
+    if (params.floor_check && !detail::floorHeightBelow(field, p, params.max_ray_length)) {
+      continue;
+    }
+    if (detail::enclosedByMap(field, p, params.max_ray_length)) return p;
+  }
+  return std::nullopt;
 }
 
 }  // namespace skelgraph
