@@ -62,7 +62,9 @@ TEST(SkeletonScenes, MazeWithoutScannedFloorUsesTheArtificialFloor) {
   expectHealthy(b, 1.0);
 }
 
-TEST(SkeletonScenes, OfficeReachesEveryRoom) { expectHealthy(buildScene("office"), 1.0); }
+TEST(SkeletonScenes, OfficeReachesEveryRoom) {
+  expectHealthy(buildScene("office"), 1.0);
+}
 
 TEST(SkeletonScenes, MultistoreyReachesEveryStorey) {
   const Built b = buildScene("multistorey");

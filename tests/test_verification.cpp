@@ -15,7 +15,8 @@ namespace {
 PointCloud wallAt(double wall_x) {
   PointCloud cloud;
   for (double y = -3; y <= 3; y += 0.05)
-    for (double z = -3; z <= 3; z += 0.05) cloud.points.emplace_back(float(wall_x), float(y), float(z));
+    for (double z = -3; z <= 3; z += 0.05)
+      cloud.points.emplace_back(float(wall_x), float(y), float(z));
   return cloud;
 }
 

@@ -44,9 +44,10 @@ void runParams(const ParamsArgs& args) {
 
 void registerParamsCommand(CLI::App& app) {
   auto args = std::make_shared<ParamsArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "params", "List every parameter with its value, allowed range and meaning.\n"
-                "Example: skelgraph params --preset indoor_corridor");
+  CLI::App* cmd =
+      app.add_subcommand("params",
+                         "List every parameter with its value, allowed range and meaning.\n"
+                         "Example: skelgraph params --preset indoor_corridor");
   cmd->add_option("--preset", args->preset, "show this preset's values");
   cmd->add_flag("--markdown", args->markdown, "print the README's Markdown table");
   cmd->callback([args] { runParams(*args); });

@@ -53,7 +53,9 @@ KdTreeMap::~KdTreeMap() = default;
 KdTreeMap::KdTreeMap(KdTreeMap&&) noexcept = default;
 KdTreeMap& KdTreeMap::operator=(KdTreeMap&&) noexcept = default;
 
-const PointCloud& KdTreeMap::cloud() const { return index_->cloud; }
+const PointCloud& KdTreeMap::cloud() const {
+  return index_->cloud;
+}
 
 NearestObstacle KdTreeMap::nearest(const Vec3& p) const {
   NearestObstacle out;

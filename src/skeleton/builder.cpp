@@ -1,14 +1,14 @@
 #include "skeleton/builder.hpp"
 
-#include "skeleton/floor_check.hpp"
 #include "map/occupancy_grid.hpp"
+#include "skeleton/floor_check.hpp"
 #include "skeleton/geometry.hpp"
 #include "skeleton/verification.hpp"
 #include "skelgraph/clearance.hpp"
-#include "skelgraph/planner.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <queue>
 #include <sstream>
@@ -183,9 +183,8 @@ bool SkeletonBuilder::expandNode(const Vec3& origin, const std::optional<Growth>
     }
   }
 
-  const NodeRays rays =
-      castNodeRays(field_, polyhedra_, mesh_, origin, params_.max_ray_length,
-                   params_.open_plane_hit_fraction * params_.max_ray_length);
+  const NodeRays rays = castNodeRays(field_, polyhedra_, mesh_, origin, params_.max_ray_length,
+                                     params_.open_plane_hit_fraction * params_.max_ray_length);
   if (rays.black_count < 4) {
     ++stats_.nodes_rejected_few_black;
     return false;
@@ -356,7 +355,8 @@ void SkeletonBuilder::formCycles(std::uint32_t node_id, const NodeRays& rays,
       ++stats_.loops_refused_redundant;
       continue;
     }
-    const Vec3 end = fr.gate >= 0 ? graph_.vertices[std::size_t(fr.gate)].position : fr.geometry.center;
+    const Vec3 end =
+        fr.gate >= 0 ? graph_.vertices[std::size_t(fr.gate)].position : fr.geometry.center;
     bool ok = true;
     if (fr.gate < 0) {
       ok = field_.bounds().contains(end) && pointClear(end) &&
@@ -444,7 +444,8 @@ bool SkeletonBuilder::grow() {
 // start in the middle of rooms and corridors.
 bool SkeletonBuilder::reseedUncovered() {
   const double m = params_.search_margin;
-  const plan::OccupancyGrid grid(field_, field_.bounds(), m, m, std::size_t(1) << 31);
+  free_grid_.emplace(field_, field_.bounds(), m, m, std::size_t(1) << 31);
+  const plan::OccupancyGrid& grid = *free_grid_;
   std::vector<char> reached(grid.cellCount(), 0);
   std::vector<std::size_t> queue;
   for (const NodeRecord& n : nodes_) {
@@ -473,7 +474,8 @@ bool SkeletonBuilder::reseedUncovered() {
     }
     const Vec3 p = grid.center(cell);
     const double clearance = field_.distance(p);
-    if (clearance >= 2 * m && clearance < params_.max_ray_length) candidates.emplace_back(clearance, p);
+    if (clearance >= 2 * m && clearance < params_.max_ray_length)
+      candidates.emplace_back(clearance, p);
   }
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const auto& a, const auto& b) { return a.first > b.first; });
@@ -518,64 +520,87 @@ void SkeletonBuilder::bridgeComponents() {
   bridgeAlongGridPaths();
 }
 
-// What straight segments cannot join (a pocket behind two corners) is joined along an A*
-// path on an occupancy grid of one-margin cells, string-pulled: each piece is joined from
-// its first vertex to the nearest vertex of the first component, and every edge added is
-// checked like all others.
+// What straight segments cannot join (a pocket behind two corners) is joined along a path
+// through the re-seeding's occupancy grid: a breadth-first search from the cells of the
+// first component's vertices to the nearest cell holding a vertex of another piece, then
+// string-pulled. Every edge added is checked like all others.
 void SkeletonBuilder::bridgeAlongGridPaths() {
-  std::vector<std::uint32_t> component;
-  std::size_t count = graph_.connectedComponents(&component);
-  if (count <= 1) return;
   const double m = params_.search_margin;
-  GridPlanner grid(field_, field_.bounds(), m, m);
-  const std::uint32_t main = component[nodes_[0].vertex];
-  std::vector<bool> tried(count, false);
-  for (std::uint32_t v = 0; v < component.size(); ++v) {
-    const std::uint32_t c = component[v];
-    if (c == main || tried[c]) continue;
-    tried[c] = true;
-    const Vec3 from = graph_.vertices[v].position;
-    std::uint32_t target = 0;
-    double best = HUGE_VAL;
-    for (std::uint32_t z = 0; z < component.size(); ++z) {
-      const double d = (graph_.vertices[z].position - from).norm();
-      if (component[z] == main && d < best) {
-        best = d;
-        target = z;
+  if (!free_grid_) free_grid_.emplace(field_, field_.bounds(), m, m, std::size_t(1) << 31);
+  const plan::OccupancyGrid& grid = *free_grid_;
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  for (;;) {
+    std::vector<std::uint32_t> component;
+    if (graph_.connectedComponents(&component) <= 1) return;
+    const std::uint32_t main = component[nodes_[0].vertex];
+    std::vector<std::size_t> parent(grid.cellCount(), kNone);
+    std::map<std::size_t, std::uint32_t> target_at;  // free cell -> a vertex of another piece
+    std::vector<std::size_t> queue;
+    for (std::uint32_t v = 0; v < component.size(); ++v) {
+      const auto cell = grid.cellOf(graph_.vertices[v].position);
+      if (!cell || !grid.isFree(*cell)) continue;
+      if (component[v] != main) {
+        target_at.emplace(*cell, v);
+      } else if (parent[*cell] == kNone) {
+        parent[*cell] = *cell;
+        queue.push_back(*cell);
       }
     }
-    const PlanResult path = grid.plan(from, graph_.vertices[target].position);
-    if (!path.found || path.waypoints.size() < 2) continue;
-    // Greedy string pulling; give up on this piece if some step is not clear.
-    std::vector<Vec3> route{from};
-    std::size_t i = 0;
-    const auto& w = path.waypoints;
-    bool ok = true;
-    while (ok && i + 1 < w.size()) {
-      std::size_t j = w.size() - 1;
-      while (j > i && !segmentClearOfObstacles(route.back(), w[j])) --j;
-      if (j == i) ok = false;
-      route.push_back(w[j]);
-      i = j;
-    }
-    if (!ok) continue;
-    route.back() = graph_.vertices[target].position;
-    if (!segmentClearOfObstacles(route[route.size() - 2], route.back())) continue;
-    std::uint32_t prev = v;
-    for (std::size_t k = 1; k + 1 < route.size(); ++k) {
-      if (!pointClear(route[k])) {
-        ok = false;
+    std::size_t found = kNone;
+    for (std::size_t head = 0; head < queue.size() && found == kNone; ++head) {
+      const std::size_t cell = queue[head];
+      if (target_at.count(cell)) {
+        found = cell;
         break;
       }
+      grid.forEachStep(cell, [&](std::size_t next, double, const auto&) {
+        if (parent[next] == kNone) {
+          parent[next] = cell;
+          queue.push_back(next);
+        }
+      });
     }
-    if (!ok) continue;
+    if (found == kNone) return;
+    // Cells from the piece's vertex back to a vertex of the first component.
+    const std::uint32_t from = target_at.at(found);
+    std::vector<Vec3> cells{graph_.vertices[from].position};
+    std::size_t cell = found;
+    while (parent[cell] != cell) {
+      cell = parent[cell];
+      cells.push_back(grid.center(cell));
+    }
+    std::uint32_t to = 0;
+    double best = HUGE_VAL;
+    for (std::uint32_t v = 0; v < component.size(); ++v) {
+      const double d = (graph_.vertices[v].position - cells.back()).norm();
+      if (component[v] == main && d < best &&
+          segmentClearOfObstacles(graph_.vertices[v].position, cells.back())) {
+        best = d;
+        to = v;
+      }
+    }
+    if (!std::isfinite(best)) return;
+    cells.push_back(graph_.vertices[to].position);
+    // Greedy string pulling: from each kept point, the farthest point still in clear view.
+    std::vector<Vec3> route{cells.front()};
+    for (std::size_t i = 0; i + 1 < cells.size();) {
+      std::size_t j = cells.size() - 1;
+      while (j > i + 1 && !segmentClearOfObstacles(route.back(), cells[j])) --j;
+      if (!segmentClearOfObstacles(route.back(), cells[j]) ||
+          (j + 1 < cells.size() && !pointClear(cells[j]))) {
+        return;  // cannot be made clear: give up on bridging
+      }
+      route.push_back(cells[j]);
+      i = j;
+    }
+    std::uint32_t prev = from;
     for (std::size_t k = 1; k + 1 < route.size(); ++k) {
       const auto gate = addVertex(VertexKind::Gate, route[k]);
       ++stats_.intermediate_vertices;
       link(prev, gate);
       prev = gate;
     }
-    link(prev, target);
+    link(prev, to);
     ++stats_.bridges_added;
   }
 }
@@ -595,7 +620,8 @@ void SkeletonBuilder::closeMissedCycles() {
     return std::array<int, 3>{int(std::floor(p.x() / reach)), int(std::floor(p.y() / reach)),
                               int(std::floor(p.z() / reach))};
   };
-  for (std::uint32_t v = 0; v < n; ++v) buckets[bucket_of(graph_.vertices[v].position)].push_back(v);
+  for (std::uint32_t v = 0; v < n; ++v)
+    buckets[bucket_of(graph_.vertices[v].position)].push_back(v);
 
   std::vector<double> dist(n, HUGE_VAL);
   std::vector<std::uint32_t> touched;
@@ -708,19 +734,34 @@ BuildResult SkeletonBuilder::run(const Vec3& start) {
     throw std::invalid_argument(s.str());
   }
   if (!expandNode(start, std::nullopt)) {
-    std::string why = stats_.nodes_rejected_floor   ? "no floor below it within max_ray_length"
+    std::string why = stats_.nodes_rejected_floor       ? "no floor below it within max_ray_length"
                       : stats_.nodes_rejected_few_black ? "fewer than 4 rays hit anything"
-                      : stats_.nodes_rejected_small     ? "it is enclosed and smaller than min_node_radius"
-                                                        : "its polyhedron could not be built";
+                      : stats_.nodes_rejected_small
+                          ? "it is enclosed and smaller than min_node_radius"
+                          : "its polyhedron could not be built";
     throw std::invalid_argument("the start node at " + formatPoint(start) +
                                 " could not be expanded: " + why);
   }
+  // Phase timings: where the expansion time goes, for users and benchmarks.
+  std::vector<std::pair<std::string, double>> phases;
+  auto clock = std::chrono::steady_clock::now();
+  auto lap = [&](const char* name) {
+    const auto now = std::chrono::steady_clock::now();
+    phases.emplace_back(name, std::chrono::duration<double>(now - clock).count());
+    clock = now;
+  };
   bool complete = grow();
+  lap("growth");
   if (complete && params_.reseed_spacing > 0) {
     complete = reseedUncovered();
+    lap("reseed");
     bridgeComponents();
+    lap("bridge");
   }
-  if (params_.loop_stretch > 0) closeMissedCycles();
+  if (params_.loop_stretch > 0) {
+    closeMissedCycles();
+    lap("close_cycles");
+  }
   BuildResult result;
   if (options_.keep_polyhedra) {
     for (std::uint32_t i = 0; i < nodes_.size(); ++i) {
@@ -735,8 +776,11 @@ BuildResult SkeletonBuilder::run(const Vec3& start) {
   meta.complete = complete;
   meta.params = paramValuesJson(params_);
   meta.stats = stats_.named();
+  lap("finish");
   meta.timings_s.emplace_back(
-      "expansion", std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count());
+      "expansion",
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count());
+  for (auto& [name, seconds] : phases) meta.timings_s.emplace_back("expansion." + name, seconds);
   return result;
 }
 

@@ -3,6 +3,7 @@
 // verification with its fallbacks, gates, checked connections (with repair), cycle
 // formation, limits and statistics.
 
+#include "map/occupancy_grid.hpp"
 #include "skeleton/directions.hpp"
 #include "skeleton/node_rays.hpp"
 #include "skeleton/node_shape.hpp"
@@ -66,7 +67,8 @@ class SkeletonBuilder {
                                    const Vec3& child) const;
   void formCycles(std::uint32_t node_id, const NodeRays& rays, const std::optional<Growth>& growth);
   std::optional<std::uint32_t> frontierAt(std::uint32_t polyhedron, const Vec3& p) const;
-  bool onFacets(const Vec3& p, const Polyhedron& poly, const std::vector<std::uint32_t>& facets) const;
+  bool onFacets(const Vec3& p, const Polyhedron& poly,
+                const std::vector<std::uint32_t>& facets) const;
   std::uint32_t addVertex(VertexKind kind, const Vec3& p);
   void link(std::uint32_t a, std::uint32_t b);
   bool linked(std::uint32_t a, std::uint32_t b) const;
@@ -95,6 +97,8 @@ class SkeletonBuilder {
   std::deque<std::uint32_t> pending_;
   BuildStats stats_;
   std::chrono::steady_clock::time_point started_;
+  /// Occupancy grid of one-margin cells, built by re-seeding, reused by bridging.
+  std::optional<plan::OccupancyGrid> free_grid_;
 };
 
 }  // namespace skelgraph::detail

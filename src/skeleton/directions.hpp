@@ -15,8 +15,10 @@ std::vector<Vec3> fibonacciDirections(int count);
 
 struct DirectionMesh {
   std::vector<Vec3> directions;
-  std::vector<std::array<std::uint32_t, 3>> triangles;  ///< outward (counter-clockwise seen from outside)
-  std::vector<std::vector<std::uint32_t>> neighbours;   ///< mesh neighbours of each direction, ascending
+  std::vector<std::array<std::uint32_t, 3>>
+      triangles;  ///< outward (counter-clockwise seen from outside)
+  std::vector<std::vector<std::uint32_t>>
+      neighbours;  ///< mesh neighbours of each direction, ascending
 };
 
 /// Directions plus their hull mesh. Throws std::runtime_error if the hull fails.

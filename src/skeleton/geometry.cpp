@@ -4,8 +4,8 @@
 
 namespace skelgraph::detail {
 
-std::optional<double> rayTriangle(const Vec3& origin, const Vec3& dir, const Vec3& a,
-                                  const Vec3& b, const Vec3& c, double max_t) {
+std::optional<double> rayTriangle(const Vec3& origin, const Vec3& dir, const Vec3& a, const Vec3& b,
+                                  const Vec3& c, double max_t) {
   const Vec3 e1 = b - a;
   const Vec3 e2 = c - a;
   const Vec3 pvec = dir.cross(e2);

@@ -9,8 +9,7 @@ RayVertex castOneRay(const ObstacleField& field, const PolyhedronStore& polyhedr
                      const Vec3& origin, const Vec3& dir, double max_length) {
   RayVertex v;
   const auto poly_hit = polyhedra.castRay(origin, dir, max_length);
-  const double limit =
-      poly_hit ? std::max(0.0, poly_hit->length - field.margin()) : max_length;
+  const double limit = poly_hit ? std::max(0.0, poly_hit->length - field.margin()) : max_length;
   const ObstacleHit hit = field.castRay(origin, dir, limit);
   if (hit.target != HitTarget::None) {
     v.black = true;

@@ -123,8 +123,7 @@ std::vector<BorderGroup> groupBorderVertices(
 
 std::vector<std::vector<std::uint32_t>> splitFrontierPiece(
     const std::vector<std::uint32_t>& piece, const std::vector<Vec3>& normals,
-    const std::vector<std::vector<std::uint32_t>>& facet_neighbours,
-    const SkeletonParams& params) {
+    const std::vector<std::vector<std::uint32_t>>& facet_neighbours, const SkeletonParams& params) {
   const auto max_facets = std::size_t(params.max_facets_grouped);
   std::vector<std::vector<std::uint32_t>> out;
   std::map<std::uint32_t, bool> in_piece;  // facet -> still unassigned
@@ -325,10 +324,9 @@ std::optional<NodeShape> buildNodeShape(const NodeRays& rays, const DirectionMes
     placeFrontier(fr, poly, nbrs);
     if (fr.blind) fr.open_direction = fr.normal;
   }
-  std::stable_sort(shape.frontiers.begin(), shape.frontiers.end(),
-                   [](const Frontier& a, const Frontier& b) {
-                     return a.facets.size() > b.facets.size();
-                   });
+  std::stable_sort(
+      shape.frontiers.begin(), shape.frontiers.end(),
+      [](const Frontier& a, const Frontier& b) { return a.facets.size() > b.facets.size(); });
   return shape;
 }
 

@@ -14,10 +14,10 @@
 namespace skelgraph::detail {
 
 struct Frontier {
-  std::vector<std::uint32_t> facets;  ///< facet indices of the owner's polyhedron
-  Vec3 normal = Vec3::Zero();         ///< mean outward normal (unit)
-  Vec3 center = Vec3::Zero();         ///< on one of its facets
-  std::uint32_t projection_facet = 0; ///< the facet the centre lies on
+  std::vector<std::uint32_t> facets;            ///< facet indices of the owner's polyhedron
+  Vec3 normal = Vec3::Zero();                   ///< mean outward normal (unit)
+  Vec3 center = Vec3::Zero();                   ///< on one of its facets
+  std::uint32_t projection_facet = 0;           ///< the facet the centre lies on
   std::vector<std::uint32_t> neighbour_facets;  ///< frontier facets sharing an edge with it
   bool blind = false;
   /// Mean direction (unit, from the node's origin) of the white rays of the region this
