@@ -2,8 +2,8 @@
 
 #include "cli_common.hpp"
 
-#include <nlohmann/json.hpp>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <iomanip>

@@ -37,7 +37,12 @@ std::vector<double> parseNumbers(const std::string& text, std::size_t count,
     } catch (const std::exception&) {
       throw std::invalid_argument(what + ": '" + item + "' is not a number");
     }
-    if (!std::isfinite(values.back())) throw std::invalid_argument(what + ": values must be finite");
+    if (!std::isfinite(values.back()))
+      throw std::invalid_argument(what + ": values must be finite");
+  }
+  // getline drops one trailing empty item: "1,2,3," would pass as three numbers.
+  if (!text.empty() && text.back() == ',') {
+    throw std::invalid_argument(what + ": '' is not a number (trailing comma in '" + text + "')");
   }
   if (values.size() != count) {
     throw std::invalid_argument(what + ": expected " + std::to_string(count) +

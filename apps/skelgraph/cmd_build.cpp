@@ -6,8 +6,11 @@
 #include "skelgraph/io.hpp"
 #include "skelgraph/pipeline.hpp"
 
+#include <cctype>
 #include <chrono>
+#include <filesystem>
 #include <memory>
+#include <stdexcept>
 
 namespace skelgraph::cli {
 
@@ -23,12 +26,45 @@ struct BuildArgs {
   bool no_timings = false;
   int max_nodes = 0;
   double time_limit = 0;
+  // Set when given, so that a given value is always applied and range-checked (0 or -3 used
+  // to be ignored silently).
+  CLI::Option* max_nodes_option = nullptr;
+  CLI::Option* time_limit_option = nullptr;
 };
 
+namespace fs = std::filesystem;
+
+// The same file, also through links or different spellings ("./m.pcd", "dir/../m.pcd").
+bool sameFile(const std::string& a, const std::string& b) {
+  std::error_code ec_a, ec_b;
+  if (fs::equivalent(a, b, ec_a)) return true;
+  const fs::path pa = fs::weakly_canonical(a, ec_a), pb = fs::weakly_canonical(b, ec_b);
+  return !ec_a && !ec_b && pa == pb;
+}
+
+// Refuses outputs that would overwrite the map or each other, before any work is done.
+void checkOutputs(const BuildArgs& args) {
+  std::string ext = fs::path(args.output).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".pcd" || ext == ".ply") {
+    throw std::invalid_argument("-o " + args.output +
+                                ": the graph is written as JSON; give a .json file name");
+  }
+  if (sameFile(args.output, args.map)) {
+    throw std::invalid_argument("-o " + args.output + " is the map file; it would be overwritten");
+  }
+  if (!args.stats_json.empty() &&
+      (sameFile(args.stats_json, args.map) || sameFile(args.stats_json, args.output))) {
+    throw std::invalid_argument("--stats-json " + args.stats_json +
+                                " is the map or the graph file; give another file name");
+  }
+}
+
 void runBuild(const BuildArgs& args) {
+  checkOutputs(args);
   SkeletonParams params = args.params.resolve();
-  if (args.max_nodes > 0) params.max_nodes = args.max_nodes;
-  if (args.time_limit > 0) params.time_limit_s = args.time_limit;
+  if (args.max_nodes_option->count() > 0) params.max_nodes = args.max_nodes;
+  if (args.time_limit_option->count() > 0) params.time_limit_s = args.time_limit;
   params.validate();
 
   PipelineOptions options;
@@ -46,8 +82,18 @@ void runBuild(const BuildArgs& args) {
 
   BuildResult result = buildFromCloud(cloud, params, options);
   addLoadTiming(result.graph.meta, load_s);
-  saveGraph(result.graph, args.output, !args.no_timings);
+  // On an error exit no output file may be left: the stats first, and removed again if the
+  // graph cannot be written (each write is atomic on its own).
   if (!args.stats_json.empty()) writeFileAtomically(args.stats_json, statsJson(result.graph));
+  try {
+    saveGraph(result.graph, args.output, !args.no_timings);
+  } catch (...) {
+    if (!args.stats_json.empty()) {
+      std::error_code ignored;
+      std::filesystem::remove(args.stats_json, ignored);
+    }
+    throw;
+  }
   printSummary(result.graph, args.output);
 }
 
@@ -69,8 +115,10 @@ void registerBuildCommand(CLI::App& app) {
   cmd->add_option("--bounds", args->bounds, "xmin,ymin,zmin,xmax,ymax,zmax in metres");
   cmd->add_option("--start", args->start, "x,y,z of the first node");
   cmd->add_option("--stats-json", args->stats_json, "also write counts and timings to FILE");
-  cmd->add_option("--max-nodes", args->max_nodes, "stop after N nodes (graph marked incomplete)");
-  cmd->add_option("--time-limit", args->time_limit, "stop after S seconds (graph marked incomplete)");
+  args->max_nodes_option = cmd->add_option("--max-nodes", args->max_nodes,
+                                           "stop after N nodes (graph marked incomplete)");
+  args->time_limit_option = cmd->add_option("--time-limit", args->time_limit,
+                                            "stop after S seconds (graph marked incomplete)");
   cmd->add_flag("--no-timings", args->no_timings,
                 "leave timings out of the graph file (byte-identical files for equal inputs)");
   cmd->callback([args] { runBuild(*args); });

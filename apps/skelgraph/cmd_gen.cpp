@@ -22,7 +22,8 @@ struct GenArgs {
 bool endsWith(const std::string& s, const std::string& suffix) {
   if (s.size() < suffix.size()) return false;
   std::string tail = s.substr(s.size() - suffix.size());
-  std::transform(tail.begin(), tail.end(), tail.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  std::transform(tail.begin(), tail.end(), tail.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
   return tail == suffix;
 }
 
@@ -51,9 +52,9 @@ void registerGenCommand(CLI::App& app) {
   auto args = std::make_shared<GenArgs>();
   std::string names;
   for (const auto& n : sceneNames()) names += (names.empty() ? "" : ", ") + n;
-  CLI::App* cmd = app.add_subcommand(
-      "gen", "Generate a procedural test scene as a point cloud.\n"
-             "Example: skelgraph gen maze -o maze.pcd --seed 3 --size 60");
+  CLI::App* cmd = app.add_subcommand("gen",
+                                     "Generate a procedural test scene as a point cloud.\n"
+                                     "Example: skelgraph gen maze -o maze.pcd --seed 3 --size 60");
   cmd->add_option("SCENE", args->scene, "scene: " + names)->required();
   cmd->add_option("-o,--output", args->output, "map file to write (.pcd or .ply)")->required();
   cmd->add_option("--seed", args->seed, "random seed (same seed, same scene)");

@@ -20,7 +20,7 @@ void runParams(const ParamsArgs& args) {
   const auto texts = paramValuesJson(values);
   const auto& table = paramTable();
   if (args.markdown) {
-    // The README's parameter table is this output (tests/test_readme.cpp keeps them in sync).
+    // The README's parameter table is this output (tests/test_cli.cpp keeps them in sync).
     std::cout << "| parameter | type | default | allowed | meaning |\n|---|---|---|---|---|\n";
     for (std::size_t i = 0; i < table.size(); ++i) {
       std::cout << "| `" << table[i].name << "` | " << table[i].type << " | " << texts[i].second

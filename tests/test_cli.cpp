@@ -1,0 +1,488 @@
+// End-to-end tests of the skelgraph command line: each test runs the real binary (SKELGRAPH_CLI)
+// through the shell with stdout and stderr redirected to files, then checks the exit status,
+// the messages and the files it wrote (or, for errors, that it wrote nothing at all).
+
+#include "skelgraph/graph.hpp"
+#include "skelgraph/graph_io.hpp"
+#include "skelgraph/io.hpp"
+#include "skelgraph/params.hpp"
+#include "skelgraph/scenes.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+void writeFile(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+std::string shellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+std::vector<std::string> nonEmptyLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (line.find_first_not_of(" \t\r") != std::string::npos) lines.push_back(line);
+  return lines;
+}
+
+std::vector<std::string> listDir(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir))
+    names.push_back(entry.path().filename().string());
+  return names;
+}
+
+std::string joined(const std::vector<std::string>& items) {
+  std::string s;
+  for (const auto& item : items) s += (s.empty() ? "" : ", ") + item;
+  return s;
+}
+
+struct CliRun {
+  int status = -1;  ///< exit status (WEXITSTATUS), -1 if the process did not exit normally
+  std::string out;
+  std::string err;
+  std::string command;
+};
+
+std::ostream& operator<<(std::ostream& os, const CliRun& r) {
+  return os << "command: " << r.command << "\nexit status: " << r.status << "\nstdout:\n"
+            << r.out << "\nstderr:\n"
+            << r.err;
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  static constexpr double kMazeSize = 12;
+
+  // One temporary root for the whole suite, holding the shared input maze (size 12, seed 2).
+  static void SetUpTestSuite() {
+    std::string pattern = (fs::path(::testing::TempDir()) / "skelgraph_cli_XXXXXX").string();
+    ASSERT_NE(::mkdtemp(pattern.data()), nullptr) << "mkdtemp " << pattern;
+    root_ = pattern;
+    fs::create_directories(root_ / "inputs");
+    fs::create_directories(root_ / "logs");
+    maze_ = root_ / "inputs" / "maze.pcd";
+    const CliRun r = runCli({"gen", "maze", "-o", maze_.string(), "--size", "12", "--seed", "2"});
+    ASSERT_EQ(r.status, 0) << r;
+  }
+
+  static void TearDownTestSuite() {
+    std::error_code ec;
+    fs::remove_all(root_, ec);
+  }
+
+  // A fresh, empty output directory per test.
+  void SetUp() override {
+    ASSERT_FALSE(root_.empty());
+    ASSERT_TRUE(fs::exists(maze_)) << "the shared maze was not generated";
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    out_ = root_ / (std::string("out_") + info->name());
+    fs::remove_all(out_);
+    fs::create_directories(out_);
+  }
+
+  static CliRun runCli(const std::vector<std::string>& args) {
+    static int counter = 0;
+    ++counter;
+    const fs::path out = root_ / "logs" / (std::to_string(counter) + ".out");
+    const fs::path err = root_ / "logs" / (std::to_string(counter) + ".err");
+    CliRun r;
+    r.command = shellQuote(SKELGRAPH_CLI);
+    for (const auto& a : args) r.command += " " + shellQuote(a);
+    const std::string line = r.command + " >" + shellQuote(out.string()) + " 2>" +
+                             shellQuote(err.string()) + " </dev/null";
+    const int raw = std::system(line.c_str());
+    r.status = (raw != -1 && WIFEXITED(raw)) ? WEXITSTATUS(raw) : -1;
+    r.out = readFile(out);
+    r.err = readFile(err);
+    return r;
+  }
+
+  std::string outPath(const std::string& name) const { return (out_ / name).string(); }
+
+  // Runs `build` on the shared maze into out_/G.json with the extra arguments.
+  CliRun build(std::initializer_list<std::string> extra, const std::string& map = "") const {
+    std::vector<std::string> args{"build", map.empty() ? maze_.string() : map, "-o",
+                                  outPath("G.json")};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return runCli(args);
+  }
+
+  // An error: status 2, exactly one line on stderr, "skelgraph: error: ..." containing every
+  // one of `parts`, and nothing at all left in the output directory.
+  void expectError(const CliRun& r, std::initializer_list<std::string> parts) const {
+    EXPECT_EQ(r.status, 2) << r;
+    const auto lines = nonEmptyLines(r.err);
+    ASSERT_EQ(lines.size(), 1u) << "expected one line on stderr\n" << r;
+    EXPECT_EQ(lines[0].rfind("skelgraph: error: ", 0), 0u) << r;
+    for (const auto& part : parts)
+      EXPECT_TRUE(contains(lines[0], part)) << "message lacks '" << part << "'\n" << r;
+    EXPECT_FALSE(fs::exists(out_ / "G.json")) << r;
+    EXPECT_TRUE(fs::is_empty(out_))
+        << "left in the output directory: " << joined(listDir(out_)) << "\n"
+        << r;
+  }
+
+  static inline fs::path root_;
+  static inline fs::path maze_;
+  fs::path out_;
+};
+
+nlohmann::json loadJson(const fs::path& path) {
+  return nlohmann::json::parse(readFile(path));
+}
+
+bool hasTiming(const skelgraph::GraphMeta& meta, const std::string& name) {
+  for (const auto& [key, value] : meta.timings_s)
+    if (key == name) return value >= 0;
+  return false;
+}
+
+// ------------------------------------------------------------------------------------ gen
+
+TEST_F(CliTest, GenWritesLoadablePcdAndPly) {
+  const CliRun pcd = runCli({"gen", "maze", "-o", outPath("X.pcd"), "--size", "12", "--seed", "2"});
+  ASSERT_EQ(pcd.status, 0) << pcd;
+  const CliRun ply = runCli({"gen", "maze", "-o", outPath("X.ply"), "--size", "12", "--seed", "2"});
+  ASSERT_EQ(ply.status, 0) << ply;
+
+  skelgraph::LoadReport pcd_report, ply_report;
+  const skelgraph::PointCloud from_pcd = skelgraph::loadPointCloud(outPath("X.pcd"), &pcd_report);
+  const skelgraph::PointCloud from_ply = skelgraph::loadPointCloud(outPath("X.ply"), &ply_report);
+  EXPECT_GT(from_pcd.size(), 1000u);
+  EXPECT_EQ(from_ply.size(), from_pcd.size()) << "same scene, same seed, two formats";
+  EXPECT_EQ(pcd_report.format, "pcd-binary");
+  EXPECT_EQ(ply_report.format, "ply");
+  // Same seed, same bytes: the suite's input was made with the same arguments.
+  EXPECT_EQ(readFile(outPath("X.pcd")), readFile(maze_));
+  // Nothing but the two maps (no temporary files left).
+  EXPECT_EQ(listDir(out_).size(), 2u) << joined(listDir(out_));
+}
+
+TEST_F(CliTest, GenUnknownSceneListsValidScenes) {
+  const CliRun r = runCli({"gen", "labyrinth", "-o", outPath("X.pcd")});
+  EXPECT_EQ(r.status, 2) << r;
+  EXPECT_TRUE(contains(r.err, "skelgraph: error: ")) << r;
+  EXPECT_TRUE(contains(r.err, "labyrinth")) << r;
+  for (const auto& scene : skelgraph::sceneNames())
+    EXPECT_TRUE(contains(r.err, scene)) << "valid scene '" << scene << "' not named\n" << r;
+  EXPECT_TRUE(fs::is_empty(out_)) << joined(listDir(out_));
+}
+
+TEST_F(CliTest, GenBadExtensionFails) {
+  const CliRun r = runCli({"gen", "maze", "-o", outPath("X.xyz"), "--size", "6"});
+  EXPECT_EQ(r.status, 2) << r;
+  EXPECT_TRUE(contains(r.err, "skelgraph: error: ")) << r;
+  EXPECT_TRUE(contains(r.err, "X.xyz")) << r;
+  EXPECT_TRUE(contains(r.err, ".pcd")) << r;
+  EXPECT_TRUE(fs::is_empty(out_)) << joined(listDir(out_));
+}
+
+// ---------------------------------------------------------------------------------- build
+
+TEST_F(CliTest, BuildWritesGraphAndStats) {
+  const CliRun r = build({"--preset", "maze", "--stats-json", outPath("S.json")});
+  ASSERT_EQ(r.status, 0) << r;
+  EXPECT_TRUE(contains(r.err, "nodes")) << r;
+
+  const skelgraph::SkeletonGraph graph = skelgraph::loadGraph(outPath("G.json"));
+  EXPECT_GT(graph.vertices.size(), 5u);
+  EXPECT_TRUE(graph.meta.complete);
+  EXPECT_EQ(graph.meta.map, maze_.string());
+  for (const char* phase : {"load", "index", "expansion", "total"})
+    EXPECT_TRUE(hasTiming(graph.meta, phase)) << "meta.timings_s lacks " << phase;
+  EXPECT_EQ(graph.connectedComponents(), 1u);
+
+  const nlohmann::json meta = loadJson(outPath("G.json"))["meta"];
+  EXPECT_EQ(meta["complete"], true);
+
+  const nlohmann::json stats = loadJson(outPath("S.json"));
+  const skelgraph::GraphCounts counts = graph.counts();
+  EXPECT_EQ(stats["counts"]["nodes"], counts.nodes);
+  EXPECT_EQ(stats["counts"]["gates"], counts.gates);
+  EXPECT_EQ(stats["counts"]["edges"], counts.edges);
+  EXPECT_EQ(counts.nodes + counts.gates, graph.vertices.size());
+  EXPECT_EQ(counts.edges, graph.edges.size());
+  for (const char* phase : {"load", "index", "expansion", "total"}) {
+    ASSERT_TRUE(stats["timings_s"].contains(phase)) << "S.json timings_s lacks " << phase;
+    EXPECT_TRUE(stats["timings_s"][phase].is_number());
+    EXPECT_GE(stats["timings_s"][phase].get<double>(), 0.0);
+  }
+  // The total covers the load.
+  EXPECT_GE(stats["timings_s"]["total"].get<double>(), stats["timings_s"]["load"].get<double>());
+  // Only the two files, no temporaries.
+  EXPECT_EQ(listDir(out_).size(), 2u) << joined(listDir(out_));
+}
+
+TEST_F(CliTest, BuildWithoutTimingsIsByteIdentical) {
+  const CliRun a = runCli(
+      {"build", maze_.string(), "-o", outPath("A.json"), "--preset", "maze", "--no-timings"});
+  ASSERT_EQ(a.status, 0) << a;
+  const CliRun b = runCli(
+      {"build", maze_.string(), "-o", outPath("B.json"), "--preset", "maze", "--no-timings"});
+  ASSERT_EQ(b.status, 0) << b;
+  const std::string first = readFile(outPath("A.json"));
+  ASSERT_FALSE(first.empty());
+  EXPECT_EQ(first, readFile(outPath("B.json")));
+  EXPECT_FALSE(contains(first, "timings_s"));
+}
+
+TEST_F(CliTest, BuildHonoursBoundsAndStart) {
+  // The cloud's own box reaches down to the floor's underside (z = -0.2); these bounds start
+  // at z = 0 and stop short of the outer walls, so they cannot be the default.
+  const CliRun r = build(
+      {"--preset", "maze", "--bounds", "-5.5,-5.5,0,5.5,5.5,2.5", "--start", "-4.5,-4.5,1.2"});
+  ASSERT_EQ(r.status, 0) << r;
+  const skelgraph::SkeletonGraph graph = skelgraph::loadGraph(outPath("G.json"));
+  EXPECT_DOUBLE_EQ(graph.meta.bounds.min.x(), -5.5);
+  EXPECT_DOUBLE_EQ(graph.meta.bounds.min.y(), -5.5);
+  EXPECT_DOUBLE_EQ(graph.meta.bounds.min.z(), 0.0);
+  EXPECT_DOUBLE_EQ(graph.meta.bounds.max.x(), 5.5);
+  EXPECT_DOUBLE_EQ(graph.meta.bounds.max.y(), 5.5);
+  EXPECT_DOUBLE_EQ(graph.meta.bounds.max.z(), 2.5);
+  EXPECT_DOUBLE_EQ(graph.meta.start.x(), -4.5);
+  EXPECT_DOUBLE_EQ(graph.meta.start.y(), -4.5);
+  EXPECT_DOUBLE_EQ(graph.meta.start.z(), 1.2);
+  EXPECT_GT(graph.vertices.size(), 5u);
+  for (const auto& v : graph.vertices) {
+    EXPECT_TRUE(graph.meta.bounds.contains(v.position))
+        << "vertex at " << v.position.transpose() << " is outside the given bounds";
+  }
+}
+
+TEST_F(CliTest, BuildMaxNodesGivesIncompleteGraph) {
+  const CliRun r = build({"--preset", "maze", "--max-nodes", "3"});
+  ASSERT_EQ(r.status, 0) << r;
+  const skelgraph::SkeletonGraph graph = skelgraph::loadGraph(outPath("G.json"));
+  EXPECT_FALSE(graph.meta.complete);
+  EXPECT_LE(graph.counts().nodes, 3u);
+  EXPECT_EQ(loadJson(outPath("G.json"))["meta"]["complete"], false);
+  EXPECT_TRUE(contains(r.err, "INCOMPLETE")) << r;
+}
+
+// --------------------------------------------------------------------------- build errors
+
+TEST_F(CliTest, BuildMissingMap) {
+  const std::string map = (root_ / "inputs" / "no_such_map.pcd").string();
+  expectError(build({}, map), {map, "not found"});
+}
+
+TEST_F(CliTest, BuildDirectoryAsMap) {
+  const fs::path dir = root_ / "inputs" / "folder.pcd";
+  fs::create_directories(dir);
+  expectError(build({}, dir.string()), {dir.string(), "directory"});
+}
+
+TEST_F(CliTest, BuildEmptyMapFile) {
+  const fs::path empty = root_ / "inputs" / "empty.pcd";
+  writeFile(empty, "");
+  expectError(build({}, empty.string()), {empty.string(), "empty"});
+}
+
+TEST_F(CliTest, BuildTruncatedBinaryPcd) {
+  const fs::path cut = root_ / "inputs" / "truncated.pcd";
+  fs::copy_file(maze_, cut, fs::copy_options::overwrite_existing);
+  ASSERT_NE(readFile(cut).find("DATA binary\n"), std::string::npos)
+      << "gen should write a binary PCD";
+  fs::resize_file(cut, fs::file_size(cut) / 2);
+  expectError(build({}, cut.string()), {cut.string(), "truncated"});
+}
+
+TEST_F(CliTest, BuildUnknownPresetListsPresets) {
+  const CliRun r = build({"--preset", "mazy"});
+  expectError(r, {"mazy"});
+  for (const auto& name : skelgraph::presetNames())
+    EXPECT_TRUE(contains(r.err, name)) << "valid preset '" << name << "' not listed\n" << r;
+}
+
+TEST_F(CliTest, BuildMisspelledParameterSuggestsName) {
+  expectError(build({"--set", "serch_margin=0.3"}), {"serch_margin", "search_margin"});
+}
+
+TEST_F(CliTest, BuildOutOfRangeParameterNamesRange) {
+  std::string range;
+  for (const auto& info : skelgraph::paramTable())
+    if (info.name == "search_margin") range = skelgraph::formatRange(info);
+  ASSERT_FALSE(range.empty());
+  expectError(build({"--set", "search_margin=-1"}), {"search_margin", range});
+}
+
+TEST_F(CliTest, BuildInvertedBounds) {
+  expectError(build({"--bounds", "1,1,1,0,0,0"}), {"--bounds", "1,1,1,0,0,0"});
+}
+
+TEST_F(CliTest, BuildMalformedBounds) {
+  expectError(build({"--bounds", "1,2,3"}), {"--bounds", "6", "1,2,3"});
+}
+
+TEST_F(CliTest, BuildStartOutsideBounds) {
+  expectError(build({"--start", "100,0,1"}), {"start", "outside"});
+}
+
+TEST_F(CliTest, BuildStartInsideWall) {
+  // The outer wall of the 12 m maze occupies x in [-6, -5.9]; y = -4.5 is a cell centre.
+  const double x = -kMazeSize / 2 + 0.05;
+  expectError(build({"--start", std::to_string(x) + ",-4.5,1.2"}), {"start", "obstacle"});
+}
+
+TEST_F(CliTest, BuildMaxNodesOutOfRange) {
+  // A given limit is range-checked, not ignored (0 and negatives used to build everything).
+  expectError(build({"--max-nodes", "0"}), {"max_nodes"});
+  expectError(build({"--max-nodes", "-3"}), {"max_nodes"});
+  expectError(build({"--time-limit", "-1"}), {"time_limit_s"});
+}
+
+TEST_F(CliTest, BuildUnwritableStatsLeavesNoGraph) {
+  const std::string stats = (out_ / "missing_dir" / "S.json").string();
+  expectError(build({"--stats-json", stats}), {stats});
+}
+
+TEST_F(CliTest, BuildTrailingCommaInStart) {
+  expectError(build({"--start", "-4.5,-4.5,1.2,"}), {"--start"});
+}
+
+TEST_F(CliTest, BuildRefusesToOverwriteTheMap) {
+  // -o naming the map itself used to replace the map with the graph's JSON.
+  const fs::path copy = out_ / "copy.pcd";
+  fs::copy_file(maze_, copy);
+  const CliRun same = runCli({"build", copy.string(), "-o", copy.string()});
+  EXPECT_EQ(same.status, 2) << same;
+  EXPECT_EQ(same.err.rfind("skelgraph: error: ", 0), 0u) << same;
+  EXPECT_TRUE(contains(same.err, copy.string())) << same;
+  EXPECT_EQ(readFile(copy), readFile(maze_)) << "the map was modified";
+  EXPECT_EQ(listDir(out_), std::vector<std::string>{"copy.pcd"});
+
+  const CliRun dotted = runCli({"build", copy.string(), "-o", (out_ / "." / "copy.pcd").string(),
+                                "--stats-json", outPath("S.json")});
+  EXPECT_EQ(dotted.status, 2) << dotted;
+  EXPECT_EQ(readFile(copy), readFile(maze_)) << "the map was modified";
+  EXPECT_EQ(listDir(out_), std::vector<std::string>{"copy.pcd"});
+  fs::remove(copy);
+
+  // A map extension for the graph is refused too: it would clobber some other map.
+  expectError(runCli({"build", maze_.string(), "-o", outPath("G.ply")}), {"G.ply", ".json"});
+}
+
+TEST_F(CliTest, BuildConfigWithUnknownKeyYaml) {
+  const fs::path config = root_ / "inputs" / "bad.yaml";
+  writeFile(config, "search_margin: 0.3\nserch_radius: 2\n");
+  expectError(build({"--config", config.string()}), {config.string(), "serch_radius"});
+}
+
+TEST_F(CliTest, BuildConfigWithUnknownKeyJson) {
+  const fs::path config = root_ / "inputs" / "bad.json";
+  writeFile(config, "{\"search_margin\": 0.3, \"serch_margin\": 0.4}\n");
+  expectError(build({"--config", config.string()}),
+              {config.string(), "serch_margin", "search_margin"});
+}
+
+// ----------------------------------------------------------------------- demo, params, help
+
+TEST_F(CliTest, DemoWritesMapAndGraph) {
+  const fs::path dir = out_ / "demo";
+  const CliRun r = runCli({"demo", "--out", dir.string()});
+  ASSERT_EQ(r.status, 0) << r;
+  ASSERT_TRUE(fs::exists(dir / "maze.pcd"));
+  ASSERT_TRUE(fs::exists(dir / "graph.json"));
+  EXPECT_TRUE(contains(r.out + r.err, "nodes")) << r;
+  EXPECT_GT(skelgraph::loadPointCloud((dir / "maze.pcd").string()).size(), 1000u);
+  const skelgraph::SkeletonGraph graph = skelgraph::loadGraph((dir / "graph.json").string());
+  EXPECT_GT(graph.vertices.size(), 5u);
+  EXPECT_TRUE(graph.meta.complete);
+}
+
+// Lines strictly between the marker lines, or an explanation of what is missing.
+std::string readmeBlock(const std::string& readme, bool& found, std::string& problem) {
+  found = false;
+  std::istringstream in(readme);
+  std::string block, line;
+  bool inside = false;
+  while (std::getline(in, line)) {
+    if (!inside && line == "<!-- params:begin -->") {
+      inside = true;
+    } else if (inside && line == "<!-- params:end -->") {
+      found = true;
+      return block;
+    } else if (inside) {
+      block += line + "\n";
+    }
+  }
+  problem = inside ? "has '<!-- params:begin -->' but no '<!-- params:end -->' line"
+                   : "has no '<!-- params:begin -->' line";
+  return "";
+}
+
+// Without the blank lines that separate the table from the markers.
+std::string trimBlankLines(const std::string& text) {
+  const auto lines = nonEmptyLines(text);
+  if (lines.empty()) return "";
+  const std::size_t first = text.find(lines.front());
+  const std::size_t last = text.rfind(lines.back()) + lines.back().size();
+  return text.substr(first, last - first) + "\n";
+}
+
+TEST_F(CliTest, ParamsMarkdownMatchesReadme) {
+  const CliRun r = runCli({"params", "--markdown"});
+  ASSERT_EQ(r.status, 0) << r;
+  EXPECT_TRUE(contains(r.out, "| `search_margin` |")) << r;
+
+  const fs::path readme_path = fs::path(SKELGRAPH_SOURCE_DIR) / "README.md";
+  const std::string regenerate =
+      "regenerate it: put the output of `build/skelgraph params --markdown` between the lines "
+      "<!-- params:begin --> and <!-- params:end --> in " +
+      readme_path.string();
+  ASSERT_TRUE(fs::exists(readme_path)) << readme_path << " does not exist; " << regenerate;
+  bool found = false;
+  std::string problem;
+  const std::string block = readmeBlock(readFile(readme_path), found, problem);
+  ASSERT_TRUE(found) << readme_path << " " << problem << "; " << regenerate;
+  EXPECT_EQ(trimBlankLines(block), trimBlankLines(r.out))
+      << "README.md's parameter table is out of date; " << regenerate;
+}
+
+TEST_F(CliTest, HelpMentionsExamples) {
+  const CliRun top = runCli({"--help"});
+  EXPECT_EQ(top.status, 0) << top;
+  EXPECT_TRUE(contains(top.out, "Example")) << top;
+  for (const char* command : {"build", "gen", "demo", "params"})
+    EXPECT_TRUE(contains(top.out, command)) << "top-level help lacks " << command << "\n" << top;
+
+  const CliRun sub = runCli({"build", "--help"});
+  EXPECT_EQ(sub.status, 0) << sub;
+  EXPECT_TRUE(contains(sub.out, "Example")) << sub;
+  EXPECT_TRUE(contains(sub.out, "--bounds")) << sub;
+  EXPECT_TRUE(contains(sub.out, "--stats-json")) << sub;
+}
+
+}  // namespace
