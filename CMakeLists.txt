@@ -10,6 +10,18 @@ option(SKELGRAPH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SKELGRAPH_BUILD_BENCH "Build benchmarks" OFF)
 option(SKELGRAPH_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 
+# Python bindings (python/): Debian's pybind11 on the system Python. Looking Python up first
+# (quietly) keeps pybind11's own required lookup from failing the configure without it.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter for the bindings")
+endif()
+find_package(Python 3.8 QUIET COMPONENTS Interpreter Development.Module)
+if(Python_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+option(SKELGRAPH_BUILD_PYTHON "Build the Python module (default: on where pybind11 is found)"
+  ${pybind11_FOUND})
+
 include(cmake/CompilerOptions.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -50,11 +62,53 @@ target_compile_definitions(skelgraph_io PRIVATE ${PCL_DEFINITIONS})
 skelgraph_set_warnings(skelgraph_io)
 set_target_properties(skelgraph_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# ---- viewer and renderer (skelgraph view / render) ----
+# `view` inlines three.js into its HTML page: the version pinned in viewer/package-lock.json,
+# installed into viewer/node_modules by `npm ci` (scripts/setup.sh runs it; configuring runs
+# it too when npm is there and the package is missing). `render` writes PNG with libpng.
+find_package(PNG REQUIRED)
+set(SKELGRAPH_VIEWER_DIR ${CMAKE_CURRENT_SOURCE_DIR}/viewer)
+set(SKELGRAPH_THREE_DIR ${SKELGRAPH_VIEWER_DIR}/node_modules/three)
+if(NOT EXISTS ${SKELGRAPH_THREE_DIR}/package.json)
+  find_program(SKELGRAPH_NPM npm)
+  if(SKELGRAPH_NPM)
+    message(STATUS "viewer: three.js missing, running npm ci in ${SKELGRAPH_VIEWER_DIR}")
+    execute_process(COMMAND ${SKELGRAPH_NPM} ci --no-audit --no-fund
+      WORKING_DIRECTORY ${SKELGRAPH_VIEWER_DIR} RESULT_VARIABLE SKELGRAPH_NPM_RESULT)
+  endif()
+  if(NOT EXISTS ${SKELGRAPH_THREE_DIR}/package.json)
+    message(FATAL_ERROR "three.js is missing from ${SKELGRAPH_THREE_DIR}: run "
+      "`npm ci --prefix viewer` (Node.js and npm; scripts/setup.sh installs and runs them)")
+  endif()
+endif()
+file(GLOB SKELGRAPH_THREE_FILES ${SKELGRAPH_THREE_DIR}/build/three.core.min.js
+  ${SKELGRAPH_THREE_DIR}/build/three.module.min.js)
+set(SKELGRAPH_VIEWER_ASSETS ${CMAKE_CURRENT_BINARY_DIR}/generated/skelgraph_viewer_assets.hpp)
+add_custom_command(OUTPUT ${SKELGRAPH_VIEWER_ASSETS}
+  COMMAND ${CMAKE_COMMAND} -DTHREE_DIR=${SKELGRAPH_THREE_DIR} -DVIEWER_DIR=${SKELGRAPH_VIEWER_DIR}
+    -DOUT=${SKELGRAPH_VIEWER_ASSETS} -P ${SKELGRAPH_VIEWER_DIR}/embed_assets.cmake
+  DEPENDS ${SKELGRAPH_VIEWER_DIR}/embed_assets.cmake ${SKELGRAPH_VIEWER_DIR}/view.html
+    ${SKELGRAPH_VIEWER_DIR}/view.css ${SKELGRAPH_VIEWER_DIR}/view.js
+    ${SKELGRAPH_VIEWER_DIR}/package-lock.json ${SKELGRAPH_THREE_DIR}/package.json
+    ${SKELGRAPH_THREE_FILES}
+  COMMENT "Inlining three.js and the viewer page into skelgraph_viewer_assets.hpp"
+  VERBATIM)
+file(GLOB SKELGRAPH_VIEWER_SOURCES CONFIGURE_DEPENDS
+  apps/skelgraph/render_*.cpp apps/skelgraph/view_*.cpp)
+add_library(skelgraph_viewer STATIC ${SKELGRAPH_VIEWER_SOURCES} ${SKELGRAPH_VIEWER_ASSETS})
+target_include_directories(skelgraph_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/apps/skelgraph
+  PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(skelgraph_viewer PUBLIC skelgraph PRIVATE PNG::PNG
+  nlohmann_json::nlohmann_json)
+target_compile_definitions(skelgraph_viewer PRIVATE SKELGRAPH_VERSION="${PROJECT_VERSION}")
+skelgraph_set_warnings(skelgraph_viewer)
+
 # ---- command-line tool ----
 file(GLOB SKELGRAPH_CLI_SOURCES CONFIGURE_DEPENDS apps/skelgraph/*.cpp)
+list(FILTER SKELGRAPH_CLI_SOURCES EXCLUDE REGEX "/(render|view)_[^/]*\\.cpp$")  # skelgraph_viewer
 add_executable(skelgraph_cli ${SKELGRAPH_CLI_SOURCES})
 set_target_properties(skelgraph_cli PROPERTIES OUTPUT_NAME skelgraph)
-target_link_libraries(skelgraph_cli PRIVATE skelgraph skelgraph_io CLI11::CLI11
+target_link_libraries(skelgraph_cli PRIVATE skelgraph skelgraph_io skelgraph_viewer CLI11::CLI11
   nlohmann_json::nlohmann_json)
 target_compile_definitions(skelgraph_cli PRIVATE SKELGRAPH_VERSION="${PROJECT_VERSION}")
 skelgraph_set_warnings(skelgraph_cli)
@@ -67,7 +121,12 @@ install(EXPORT skelgraphTargets NAMESPACE skelgraph:: DESTINATION lib/cmake/skel
 if(SKELGRAPH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  # tests/test_render.cpp and test_viewer.cpp call the renderer and decode PNG.
+  target_link_libraries(skelgraph_tests PRIVATE skelgraph_viewer PNG::PNG)
 endif()
 if(SKELGRAPH_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(SKELGRAPH_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()

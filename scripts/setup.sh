@@ -6,7 +6,12 @@ cd "$(dirname "$0")/.."
 
 PACKAGES=(build-essential cmake ninja-build pkg-config
   libeigen3-dev libnanoflann-dev libqhull-dev libpcl-dev
-  libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libgtest-dev libgmock-dev)
+  libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libgtest-dev libgmock-dev
+  python3-dev python3-pybind11 pybind11-dev python3-numpy python3-pytest python3-networkx
+  python3-matplotlib
+  libpng-dev chromium)
+# Node.js and npm fetch three.js for the viewer (viewer/package-lock.json); any install will do.
+command -v npm >/dev/null 2>&1 || PACKAGES+=(nodejs npm)
 
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -17,6 +22,13 @@ if [ ${#missing[@]} -gt 0 ]; then
   SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+# three.js for `skelgraph view`, at the version pinned in viewer/package-lock.json.
+if [ ! -f viewer/node_modules/.package-lock.json ] ||
+   [ viewer/package-lock.json -nt viewer/node_modules/.package-lock.json ]; then
+  echo "skelgraph setup: npm ci in viewer/ (three.js)" >&2
+  npm ci --prefix viewer --no-audit --no-fund >/dev/null
 fi
 
 BUILD_DIR="${SKELGRAPH_BUILD_DIR:-build}"

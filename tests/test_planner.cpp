@@ -2,6 +2,8 @@
 // brute-force Dijkstra, attachment edge cases, clearance of shortcut paths, the clearance
 // weight, and the grid A* on maps with hand-computed answers.
 
+#include "plan/clearance_field.hpp"
+#include "plan/pair_cache.hpp"
 #include "plan_test_maps.hpp"
 #include "skelgraph/clearance.hpp"
 #include "skelgraph/kdtree_map.hpp"
@@ -86,7 +88,7 @@ std::vector<double> dijkstra(const SkeletonGraph& graph, const std::vector<doubl
   }
 }
 
-void expectMatchesDijkstra(double clearance_weight) {
+void expectMatchesDijkstra(double clearance_weight, std::size_t distance_table_max_vertices) {
   const plan_test::FloorMap map(0.0);
   std::mt19937_64 rng(42);
   int compared = 0;
@@ -103,6 +105,7 @@ void expectMatchesDijkstra(double clearance_weight) {
     }
     GraphPlannerOptions options;
     options.clearance_weight = clearance_weight;
+    options.distance_table_max_vertices = distance_table_max_vertices;
     GraphPlanner planner(graph, map, options);
     const auto n = std::uint32_t(graph.vertices.size());
     for (int q = 0; q < 10; ++q) {
@@ -140,12 +143,16 @@ void expectMatchesDijkstra(double clearance_weight) {
   EXPECT_GT(unreachable, 100);
 }
 
+// The graphs have at most 51 vertices: the default limit gives them all a distance table
+// (the A* heuristic), 0 none (the Euclidean heuristic alone).
 TEST(GraphPlanner, AStarMatchesDijkstraOnRandomGraphs) {
-  expectMatchesDijkstra(0.0);
+  expectMatchesDijkstra(0.0, GraphPlannerOptions{}.distance_table_max_vertices);
+  expectMatchesDijkstra(0.0, 0);
 }
 
 TEST(GraphPlanner, AStarMatchesDijkstraWithClearanceWeight) {
-  expectMatchesDijkstra(0.7);
+  expectMatchesDijkstra(0.7, GraphPlannerOptions{}.distance_table_max_vertices);
+  expectMatchesDijkstra(0.7, 0);
 }
 
 TEST(GraphPlanner, ShortestPathRejectsBadIds) {

@@ -1,6 +1,7 @@
 #include "build_report.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "view_inputs.hpp"
 
 #include "skelgraph/graph_io.hpp"
 #include "skelgraph/io.hpp"
@@ -35,11 +36,32 @@ void runDemo(const DemoArgs& args) {
   pipeline.bounds = scene.bounds;
   pipeline.map_name = map_path;
   pipeline.build.on_progress = progressPrinter();
+  pipeline.build.keep_polyhedra = true;  // for view.html
   BuildResult result = buildFromCloud(scene.cloud, preset(scene.preset), pipeline);
   addLoadTiming(result.graph.meta, gen_s);
   const std::string graph_path = args.out + "/graph.json";
   saveGraph(result.graph, graph_path);
   printSummary(result.graph, graph_path);
+
+  // Pictures: a 3D page (polyhedra off until toggled) and a top-view PNG, with a path
+  // across the maze.
+  const std::vector<Vec3> path = view::demoPath(result.graph, scene.cloud);
+  view::ViewInput page;
+  page.graph = &result.graph;
+  page.cloud = &scene.cloud;
+  page.path = path;
+  page.polyhedra = &result.polyhedra;
+  page.show_polyhedra = false;
+  page.title = "skelgraph demo: 60 m maze";
+  const std::string html_path = args.out + "/view.html";
+  view::writeViewHtml(html_path, page);
+  render::RenderScene picture;
+  picture.graph = &result.graph;
+  picture.cloud = &scene.cloud;
+  picture.path = path;
+  const std::string png_path = args.out + "/view.png";
+  view::writeRenderPng(png_path, picture, render::RenderOptions{});
+  note("wrote " + html_path + " (open it in a browser) and " + png_path);
   note("next: skelgraph plan " + graph_path + " --map " + map_path + " --from x,y,z --to x,y,z");
 }
 
@@ -47,9 +69,10 @@ void runDemo(const DemoArgs& args) {
 
 void registerDemoCommand(CLI::App& app) {
   auto args = std::make_shared<DemoArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "demo", "Generate the built-in 60 m maze, build its skeleton, write the files.\n"
-              "Example: skelgraph demo --out demo_out");
+  CLI::App* cmd =
+      app.add_subcommand("demo",
+                         "Generate the built-in 60 m maze, build its skeleton, write the files.\n"
+                         "Example: skelgraph demo --out demo_out");
   cmd->add_option("--out", args->out, "output directory (created if missing)");
   cmd->add_option("--seed", args->seed, "maze seed");
   cmd->callback([args] { runDemo(*args); });

@@ -11,5 +11,7 @@ void registerDemoCommand(CLI::App& app);
 void registerPlanCommand(CLI::App& app);
 void registerEvalCommand(CLI::App& app);
 void registerParamsCommand(CLI::App& app);
+void registerViewCommand(CLI::App& app);
+void registerRenderCommand(CLI::App& app);
 
 }  // namespace skelgraph::cli

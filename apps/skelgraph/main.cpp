@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
   cli::registerPlanCommand(app);
   cli::registerEvalCommand(app);
   cli::registerParamsCommand(app);
+  cli::registerViewCommand(app);
+  cli::registerRenderCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

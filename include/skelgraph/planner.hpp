@@ -68,6 +68,27 @@ struct GraphPlannerOptions {
   /// walks the segment through the map, which is most of a query's time; on the test scenes
   /// 4 gives lengths within 1-3% of 0 for half to two thirds of the work.
   std::size_t shortcut_window = 4;
+  /// Side (m) of the cells of the planner's clearance field: the map's distance at the nodes
+  /// of a grid over the graph's bounds (meta.bounds), with the obstacle point nearest each
+  /// node. It bounds the clearance of every point from below and proves segments blocked,
+  /// so that most collision checks (ends, attachment, shortcuts) need no map query; the
+  /// checks give exactly the answers of segmentClear() with or without it. 0: automatic
+  /// (twice the graph's "resolution" param, else 0.4 m, coarsened to fit
+  /// clearance_field_max_nodes); negative: no field. A graph without valid bounds gets none.
+  double clearance_field_resolution = 0;
+  /// Most nodes of the field (16 bytes each); the automatic resolution coarsens to fit.
+  std::size_t clearance_field_max_nodes = 1'000'000;
+  /// Fill the field in the constructor, one map query per node (the 60 m maze: 160k nodes,
+  /// about 0.3 s), so that queries never wait for it. false: fill each node when a query
+  /// first needs it, which costs nothing up front but makes the first queries in a region
+  /// slower than without a field (each touches many new nodes).
+  bool precompute_clearance_field = true;
+  /// Graphs of at most this many vertices get a table of the least cost between every pair
+  /// of vertices (n^2 floats, a Dijkstra run per vertex at construction: 1.3 MB and a few
+  /// ms for 600 vertices), which A* uses as its heuristic: it then expands little more than
+  /// the path itself. The paths stay exact least-cost paths. 0: no table (the Euclidean
+  /// heuristic alone).
+  std::size_t distance_table_max_vertices = 2048;
 };
 
 /// A path between two vertices, as vertex ids.
@@ -88,7 +109,8 @@ struct VertexPath {
 class GraphPlanner {
  public:
   /// Throws std::invalid_argument for an edge naming no vertex, a non-finite vertex position,
-  /// a negative margin or clearance weight.
+  /// a negative margin or clearance weight, a non-finite clearance field resolution, or a
+  /// given one whose field would exceed clearance_field_max_nodes.
   GraphPlanner(const SkeletonGraph& graph, const DistanceMap& map,
                const GraphPlannerOptions& options = {});
   ~GraphPlanner();

@@ -1,14 +1,12 @@
 #include "plan/attachment.hpp"
 
-#include "skelgraph/clearance.hpp"
-
 #include <algorithm>
 
 namespace skelgraph::plan {
 
 Attacher::Attacher(const VertexIndex& index, const std::vector<std::uint32_t>& component,
-                   const DistanceMap& map, double margin)
-    : index_(&index), component_(&component), map_(&map), margin_(margin) {}
+                   SegmentChecker& checker, double margin)
+    : index_(&index), component_(&component), checker_(&checker), margin_(margin) {}
 
 void Attacher::reset(const Vec3& point) {
   point_ = point;
@@ -41,7 +39,7 @@ std::optional<std::uint32_t> Attacher::find(std::uint32_t component) {
     const std::uint32_t id = ids_[i];
     if (component != kAnyComponent && (*component_)[id] != component) continue;
     if (seen_[i] == Seen::Unknown) {
-      const bool clear = segmentClear(*map_, point_, index_->positions()[id], margin_);
+      const bool clear = checker_->segmentClear(point_, index_->positions()[id], margin_);
       seen_[i] = clear ? Seen::Visible : Seen::Blocked;
     }
     if (seen_[i] == Seen::Visible) return id;

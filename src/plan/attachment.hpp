@@ -1,6 +1,7 @@
 #pragma once
 // Joining a free point to the graph: the nearest vertex a collision-free segment reaches.
 
+#include "plan/clearance_field.hpp"
 #include "plan/vertex_index.hpp"
 #include "skelgraph/distance_map.hpp"
 
@@ -22,7 +23,7 @@ class Attacher {
 
   /// `component` maps vertex id -> component id. All references must outlive the Attacher.
   Attacher(const VertexIndex& index, const std::vector<std::uint32_t>& component,
-           const DistanceMap& map, double margin);
+           SegmentChecker& checker, double margin);
 
   /// Starts over for a new point.
   void reset(const Vec3& point);
@@ -37,7 +38,7 @@ class Attacher {
 
   const VertexIndex* index_;
   const std::vector<std::uint32_t>* component_;
-  const DistanceMap* map_;
+  SegmentChecker* checker_;
   double margin_;
   Vec3 point_ = Vec3::Zero();
   bool widened_ = false;

@@ -1,20 +1,26 @@
 // GraphPlanner: attach start and goal, A* on the skeleton graph, then string pulling.
 
 #include "plan/attachment.hpp"
+#include "plan/clearance_field.hpp"
 #include "plan/format.hpp"
 #include "plan/graph_search.hpp"
+#include "plan/pair_cache.hpp"
 #include "plan/shortcut.hpp"
 #include "plan/vertex_index.hpp"
+#include "skelgraph/kdtree_map.hpp"
 #include "skelgraph/planner.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
 namespace skelgraph {
 namespace {
+
+constexpr std::uint32_t kNoVertex = std::numeric_limits<std::uint32_t>::max();
 
 // Keeps the clearance term finite for a vertex that touches an obstacle.
 constexpr double kMinEdgeClearance = 1e-3;
@@ -73,7 +79,41 @@ double validatedMargin(const SkeletonGraph& graph, const GraphPlannerOptions& op
   if (!(options.clearance_weight >= 0) || !std::isfinite(options.clearance_weight)) {
     throw std::invalid_argument("GraphPlanner: clearance weight must be a finite value >= 0");
   }
+  if (!std::isfinite(options.clearance_field_resolution)) {
+    throw std::invalid_argument("GraphPlanner: clearance field resolution must be finite");
+  }
   return margin;
+}
+
+// The clearance field over the graph's bounds, or null (none asked for, no usable bounds).
+std::unique_ptr<plan::ClearanceField> makeClearanceField(const SkeletonGraph& graph,
+                                                         const DistanceMap& map,
+                                                         const GraphPlannerOptions& options) {
+  const Aabb& bounds = graph.meta.bounds;
+  if (options.clearance_field_resolution < 0 || !bounds.min.allFinite() ||
+      !bounds.max.allFinite() || !bounds.isValid()) {
+    return nullptr;
+  }
+  // The distance of a k-d tree map is the exact distance to its points, for which the
+  // tighter (concave) bound holds; other maps may be lower bounds, so only Lipschitz.
+  const bool concave = dynamic_cast<const KdTreeMap*>(&map) != nullptr;
+  const std::size_t max_nodes = options.clearance_field_max_nodes;
+  if (options.clearance_field_resolution > 0) {
+    return std::make_unique<plan::ClearanceField>(map, bounds, options.clearance_field_resolution,
+                                                  concave, max_nodes);
+  }
+  // The bound is off by about resolution^2 / (2 clearance): at twice the skeleton's own
+  // resolution that is a few centimetres at the margins the presets use.
+  double resolution = 2 * graphParam(graph, "resolution").value_or(0.2);
+  if (!(resolution > 0) || !std::isfinite(resolution)) resolution = 0.4;
+  const auto nodes = [&](double h) {
+    double n = 1;
+    for (int a = 0; a < 3; ++a) n *= std::max(1.0, std::ceil(bounds.extent()[a] / h - 1e-9)) + 1;
+    return n;
+  };
+  while (nodes(resolution) > double(max_nodes) && resolution < 1e6) resolution *= 1.25;
+  if (nodes(resolution) > double(max_nodes)) return nullptr;
+  return std::make_unique<plan::ClearanceField>(map, bounds, resolution, concave, max_nodes);
 }
 
 }  // namespace
@@ -86,12 +126,19 @@ struct GraphPlanner::Impl {
   plan::CsrGraph csr;
   std::vector<std::uint32_t> component;
   plan::VertexIndex index;
+  std::unique_ptr<plan::ClearanceField> field;
+  plan::SegmentChecker checker;
+  plan::DistanceTable table;
   plan::AStar search;
   plan::Attacher start_attacher;
   plan::Attacher goal_attacher;
+  // Whether the segment between two vertices (in that order) passes the checker, for the
+  // shortcut: queries keep asking about the same pairs along popular paths.
+  plan::PairCache visible_pairs;
   // Per-query buffers, kept so that queries do not allocate once warmed up.
   std::vector<std::uint32_t> vertex_path;
   std::vector<Vec3> raw;
+  std::vector<std::uint32_t> raw_ids;  // vertex id of each raw waypoint, or kNoVertex
 
   Impl(const SkeletonGraph& graph, const DistanceMap& m, const GraphPlannerOptions& o)
       : map(&m),
@@ -100,9 +147,15 @@ struct GraphPlanner::Impl {
         bounds(graph.meta.bounds),
         csr(plan::toCsr(graph, edgeCosts(graph, m, o.clearance_weight))),
         index(csr.positions),
-        start_attacher(index, component, m, margin),
-        goal_attacher(index, component, m, margin) {
+        field(makeClearanceField(graph, m, o)),
+        checker(m, field.get()),
+        start_attacher(index, component, checker, margin),
+        goal_attacher(index, component, checker, margin) {
     graph.connectedComponents(&component);
+    if (field && o.precompute_clearance_field) field->fillAll();
+    if (csr.vertexCount() > 0 && csr.vertexCount() <= o.distance_table_max_vertices) {
+      table = plan::DistanceTable(csr);
+    }
   }
 
   bool fail(PlanResult& result, PlanStatus status, std::string message) const {
@@ -113,21 +166,19 @@ struct GraphPlanner::Impl {
   }
 
   // Bounds and clearance of one end; false (and result filled in) if it cannot be used.
-  bool checkEnd(const Vec3& p, bool is_start, PlanResult& result) const {
+  bool checkEnd(const Vec3& p, bool is_start, PlanResult& result) {
     const char* name = is_start ? "start" : "goal";
     if (bounds.isValid() && !bounds.contains(p)) {
       return fail(result, is_start ? PlanStatus::StartOutsideBounds : PlanStatus::GoalOutsideBounds,
                   std::string(name) + " " + plan::formatPoint(p) + " is outside the bounds " +
                       plan::formatPoint(bounds.min) + " - " + plan::formatPoint(bounds.max));
     }
-    const double clearance = map->distance(p);
-    if (!(clearance >= margin)) {
-      return fail(result, is_start ? PlanStatus::StartInObstacle : PlanStatus::GoalInObstacle,
-                  std::string(name) + " " + plan::formatPoint(p) + " is " +
-                      plan::formatMetres(clearance) + " from an obstacle, closer than the margin " +
-                      plan::formatMetres(margin));
-    }
-    return true;
+    if (checker.pointClear(p, margin)) return true;
+    const double clearance = map->distance(p);  // only for the message
+    return fail(result, is_start ? PlanStatus::StartInObstacle : PlanStatus::GoalInObstacle,
+                std::string(name) + " " + plan::formatPoint(p) + " is " +
+                    plan::formatMetres(clearance) + " from an obstacle, closer than the margin " +
+                    plan::formatMetres(margin));
   }
 
   bool attach(const Vec3& start, const Vec3& goal, std::uint32_t& s, std::uint32_t& t,
@@ -191,17 +242,35 @@ struct GraphPlanner::Impl {
     std::uint32_t t = 0;
     if (!attach(start, goal, s, t, result)) return;
     double cost = 0;
-    search.run(csr, s, t, vertex_path, cost);  // same component, so it succeeds
+    search.run(csr, s, t, vertex_path, cost, &table);  // same component, so it succeeds
 
     raw.clear();
-    raw.push_back(start);
-    for (const std::uint32_t v : vertex_path) raw.push_back(csr.positions[v]);
-    raw.push_back(goal);
-    // A start or goal exactly on its vertex would repeat a point.
-    raw.erase(std::unique(raw.begin(), raw.end()), raw.end());
+    raw_ids.clear();
+    const auto add = [&](const Vec3& p, std::uint32_t id) {
+      // A start or goal exactly on its vertex would repeat a point: keep one (with the id,
+      // since checks only depend on the position).
+      if (!raw.empty() && raw.back() == p) {
+        if (raw_ids.back() == kNoVertex) raw_ids.back() = id;
+        return;
+      }
+      raw.push_back(p);
+      raw_ids.push_back(id);
+    };
+    add(start, kNoVertex);
+    for (const std::uint32_t v : vertex_path) add(csr.positions[v], v);
+    add(goal, kNoVertex);
     result.raw_length_m = plan::polylineLength(raw);
     if (options.shortcut) {
-      plan::shortcutPath(*map, margin, options.shortcut_window, raw, result.waypoints);
+      const auto visible = [&](std::size_t i, std::size_t j) {
+        const std::uint32_t a = raw_ids[i];
+        const std::uint32_t b = raw_ids[j];
+        if (a == kNoVertex || b == kNoVertex) return checker.segmentClear(raw[i], raw[j], margin);
+        if (const auto known = visible_pairs.find(a, b)) return *known;
+        const bool clear = checker.segmentClear(raw[i], raw[j], margin);
+        visible_pairs.insert(a, b, clear);
+        return clear;
+      };
+      plan::shortcutPath(options.shortcut_window, raw, visible, result.waypoints);
     } else {
       result.waypoints = raw;
     }
@@ -237,7 +306,7 @@ VertexPath GraphPlanner::shortestPath(std::uint32_t from, std::uint32_t to) {
                             " vertices");
   }
   VertexPath path;
-  path.found = impl_->search.run(impl_->csr, from, to, path.vertices, path.cost);
+  path.found = impl_->search.run(impl_->csr, from, to, path.vertices, path.cost, &impl_->table);
   for (std::size_t i = 1; i < path.vertices.size(); ++i) {
     path.length_m +=
         (impl_->csr.positions[path.vertices[i]] - impl_->csr.positions[path.vertices[i - 1]])

@@ -19,6 +19,41 @@ double octileDistance(const std::array<std::size_t, 3>& a, const std::array<std:
 
 GridAStar::GridAStar(const OccupancyGrid& grid) : grid_(&grid) {}
 
+void GridAStar::push(const Entry& e) {
+  std::size_t i = heap_.size();
+  heap_.push_back(e);
+  while (i > 0) {
+    const std::size_t parent = (i - 1) / 4;
+    if (!before(e, heap_[parent])) break;
+    heap_[i] = heap_[parent];
+    i = parent;
+  }
+  heap_[i] = e;
+}
+
+GridAStar::Entry GridAStar::pop() {
+  const Entry top = heap_.front();
+  const Entry last = heap_.back();
+  heap_.pop_back();
+  const std::size_t n = heap_.size();
+  if (n == 0) return top;
+  std::size_t i = 0;
+  for (;;) {
+    const std::size_t first = 4 * i + 1;
+    if (first >= n) break;
+    std::size_t best = first;
+    const std::size_t end = std::min(first + 4, n);
+    for (std::size_t c = first + 1; c < end; ++c) {
+      if (before(heap_[c], heap_[best])) best = c;
+    }
+    if (!before(heap_[best], last)) break;
+    heap_[i] = heap_[best];
+    i = best;
+  }
+  heap_[i] = last;
+  return top;
+}
+
 bool GridAStar::run(std::size_t from, std::size_t to, double& length) {
   std::vector<std::size_t>& cells = path_;
   cells.clear();
@@ -28,36 +63,32 @@ bool GridAStar::run(std::size_t from, std::size_t to, double& length) {
   heap_.clear();
   const auto goal = grid_->coords(to);
   const double resolution = grid_->resolution();
-  const auto later = [](const Entry& a, const Entry& b) {
-    // Min-heap on f; among equal f the deeper entry first, which settles ties far sooner.
-    return a.f > b.f || (a.f == b.f && a.g < b.g);
-  };
   const auto open = [&](std::size_t cell, const std::array<std::size_t, 3>& c, double g,
                         std::uint32_t parent) {
     std::uint32_t s = slotOf(cell);
     if (s == kNone) {
       s = std::uint32_t(nodes_.size());
       slot_[cell] = s;
-      nodes_.push_back(Node{cell, g, parent});
+      nodes_.push_back(Node{std::uint32_t(cell), parent, g, octileDistance(c, goal, resolution)});
     } else if (g < nodes_[s].g) {
       nodes_[s].g = g;
       nodes_[s].parent = parent;
     } else {
       return;
     }
-    heap_.push_back(Entry{g + octileDistance(c, goal, resolution), g, s});
-    std::push_heap(heap_.begin(), heap_.end(), later);
+    push(Entry{g + nodes_[s].h, float(g), s});
   };
 
   open(from, grid_->coords(from), 0, kNone);
   while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), later);
-    const Entry top = heap_.back();
-    heap_.pop_back();
-    if (top.g > nodes_[top.slot].g) continue;  // superseded by a cheaper entry
-    const std::size_t cell = nodes_[top.slot].cell;
+    const Entry top = pop();
+    const Node& node = nodes_[top.slot];
+    // Superseded by a cheaper entry: the node's g only decreases, its h stays.
+    if (top.f > node.g + node.h) continue;
+    const std::size_t cell = node.cell;
+    const double g = node.g;
     if (cell == to) {
-      length = top.g;
+      length = g;
       for (std::uint32_t s = top.slot; s != kNone; s = nodes_[s].parent) {
         cells.push_back(nodes_[s].cell);
       }
@@ -66,7 +97,7 @@ bool GridAStar::run(std::size_t from, std::size_t to, double& length) {
     }
     grid_->forEachStep(
         cell, [&](std::size_t next, double step, const std::array<std::size_t, 3>& next_coords) {
-          open(next, next_coords, top.g + step, top.slot);
+          open(next, next_coords, g + step, top.slot);
         });
   }
   return false;

@@ -30,15 +30,24 @@ class GridAStar {
 
  private:
   struct Node {
-    std::size_t cell;
-    double g;
+    std::uint32_t cell;    // the grid has fewer than 2^32 cells
     std::uint32_t parent;  // slot
+    double g;
+    double h;  // heuristic: an entry of the node is current when its f is g + h
   };
+  // Open-list entry: f, then g as a float for the tie-break only (deeper first), so that an
+  // entry takes 16 bytes. The heap is 4-ary: half the depth of a binary one, and the four
+  // children of a node share a cache line.
   struct Entry {
     double f;
-    double g;
+    float g;
     std::uint32_t slot;
   };
+  static bool before(const Entry& a, const Entry& b) {
+    return a.f < b.f || (a.f == b.f && a.g > b.g);
+  }
+  void push(const Entry& e);
+  Entry pop();
   std::uint32_t slotOf(std::size_t cell) const {
     const std::uint32_t s = slot_[cell];
     return s < nodes_.size() && nodes_[s].cell == cell ? s : kNone;
