@@ -95,6 +95,8 @@ void runBuild(const BuildArgs& args) {
     throw;
   }
   printSummary(result.graph, args.output);
+  note("next: skelgraph view " + args.output + " --map " + args.map +
+       " -o view.html, or skelgraph eval " + args.output + " --map " + args.map);
 }
 
 }  // namespace
