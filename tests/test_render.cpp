@@ -10,6 +10,8 @@
 #include "skelgraph/graph_io.hpp"
 #include "skelgraph/io.hpp"
 
+#include "png_decode.hpp"
+
 #include <gtest/gtest.h>
 #include <png.h>
 #include <sys/wait.h>
@@ -31,34 +33,10 @@ namespace palette = skelgraph::render::palette;
 
 namespace {
 
-struct DecodedPng {
-  int width = 0;
-  int height = 0;
-  std::vector<std::uint8_t> rgb;
-  Rgb at(int x, int y) const {
-    const std::size_t i = (std::size_t(y) * width + x) * 3;
-    return {rgb[i], rgb[i + 1], rgb[i + 2]};
-  }
-};
+using DecodedPng = skelgraph::testing::DecodedPng<Rgb>;
 
 DecodedPng decodePng(const std::string& bytes) {
-  png_image image{};
-  image.version = PNG_IMAGE_VERSION;
-  DecodedPng out;
-  if (!png_image_begin_read_from_memory(&image, bytes.data(), bytes.size())) {
-    ADD_FAILURE() << "not a PNG: " << image.message;
-    return out;
-  }
-  image.format = PNG_FORMAT_RGB;
-  out.rgb.resize(PNG_IMAGE_SIZE(image));
-  if (!png_image_finish_read(&image, nullptr, out.rgb.data(), 0, nullptr)) {
-    ADD_FAILURE() << "PNG decoding failed: " << image.message;
-    out.rgb.clear();
-    return out;
-  }
-  out.width = int(image.width);
-  out.height = int(image.height);
-  return out;
+  return skelgraph::testing::decodePng<Rgb>(bytes);
 }
 
 std::string readBytes(const fs::path& path) {
@@ -73,8 +51,8 @@ std::string quoted(const std::string& s) {
 }
 
 int runCli(const std::string& args, const fs::path& log) {
-  const std::string line = quoted(SKELGRAPH_CLI) + " " + args + " >" + quoted(log.string()) +
-                           " 2>&1 </dev/null";
+  const std::string line =
+      quoted(SKELGRAPH_CLI) + " " + args + " >" + quoted(log.string()) + " 2>&1 </dev/null";
   const int raw = std::system(line.c_str());
   return (raw != -1 && WIFEXITED(raw)) ? WEXITSTATUS(raw) : -1;
 }
@@ -192,8 +170,8 @@ TEST_F(RenderTest, SideViewLooksAlongY) {
   const auto g = proj.toImage({5, 1, 1});
   EXPECT_TRUE(colourNear(png, g[0], g[1], palette::gate));
   // The path runs at z = 1 from x = 1 to x = 4, in front of the edge at z = 1 (drawn last).
-  EXPECT_TRUE(colourNear(png, proj.toImage({2.5, 0, 1})[0], proj.toImage({2.5, 0, 1})[1],
-                         palette::path));
+  EXPECT_TRUE(
+      colourNear(png, proj.toImage({2.5, 0, 1})[0], proj.toImage({2.5, 0, 1})[1], palette::path));
 }
 
 TEST_F(RenderTest, SameInputsSameBytesAndTheCliAgrees) {
@@ -206,8 +184,8 @@ TEST_F(RenderTest, SameInputsSameBytesAndTheCliAgrees) {
     std::ofstream out(path);
     out << R"({"paths": [{"found": true, "waypoints": [[1, 2.5, 1], [4, 2.5, 1], [4, 3.5, 1]]}]})";
   }
-  const std::string args = quoted(graph.string()) + " --map " + quoted(map.string()) +
-                           " --path " + quoted(path.string()) + " --width 640";
+  const std::string args = quoted(graph.string()) + " --map " + quoted(map.string()) + " --path " +
+                           quoted(path.string()) + " --width 640";
   ASSERT_EQ(runCli("render " + args + " -o " + quoted((dir_ / "a.png").string()), dir_ / "a.log"),
             0)
       << readBytes(dir_ / "a.log");

@@ -8,6 +8,8 @@
 #include "skelgraph/graph.hpp"
 #include "skelgraph/graph_io.hpp"
 
+#include "png_decode.hpp"
+
 #include <gtest/gtest.h>
 #include <png.h>
 #include <sys/wait.h>
@@ -55,27 +57,10 @@ int runShell(const std::string& command, const fs::path& log) {
   return (raw != -1 && WIFEXITED(raw)) ? WEXITSTATUS(raw) : -1;
 }
 
-struct Screenshot {
-  int width = 0;
-  int height = 0;
-  std::vector<std::uint8_t> rgb;
-  Colour at(int x, int y) const {
-    const std::size_t i = (std::size_t(y) * width + x) * 3;
-    return {rgb[i], rgb[i + 1], rgb[i + 2]};
-  }
-};
+using Screenshot = skelgraph::testing::DecodedPng<Colour>;
 
 Screenshot decodePng(const std::string& bytes) {
-  png_image image{};
-  image.version = PNG_IMAGE_VERSION;
-  Screenshot out;
-  if (!png_image_begin_read_from_memory(&image, bytes.data(), bytes.size())) return out;
-  image.format = PNG_FORMAT_RGB;
-  out.rgb.resize(PNG_IMAGE_SIZE(image));
-  if (!png_image_finish_read(&image, nullptr, out.rgb.data(), 0, nullptr)) return {};
-  out.width = int(image.width);
-  out.height = int(image.height);
-  return out;
+  return skelgraph::testing::decodePng<Colour>(bytes);
 }
 
 bool close(Colour a, Colour b, int tolerance) {
@@ -114,10 +99,10 @@ TEST_F(ViewerTest, MazePageRendersInHeadlessChromiumWithoutErrors) {
   }
   ASSERT_EQ(cli("gen maze --size 12 --seed 3 -o " + quoted(file("maze.pcd")), "gen.log"), 0)
       << log("gen.log");
-  ASSERT_EQ(cli("build " + quoted(file("maze.pcd")) + " --preset maze -o " +
-                    quoted(file("graph.json")),
-                "build.log"),
-            0)
+  ASSERT_EQ(
+      cli("build " + quoted(file("maze.pcd")) + " --preset maze -o " + quoted(file("graph.json")),
+          "build.log"),
+      0)
       << log("build.log");
 
   // A query between the two vertices of the largest component farthest apart.
@@ -149,19 +134,19 @@ TEST_F(ViewerTest, MazePageRendersInHeadlessChromiumWithoutErrors) {
     s << p.x() << "," << p.y() << "," << p.z();
     return s.str();
   };
-  ASSERT_EQ(cli("plan " + quoted(file("graph.json")) + " --map " + quoted(file("maze.pcd")) +
-                    " --from " + xyz(from) + " --to " + xyz(to) + " -o " +
-                    quoted(file("path.json")),
-                "plan.log"),
-            0)
+  ASSERT_EQ(
+      cli("plan " + quoted(file("graph.json")) + " --map " + quoted(file("maze.pcd")) + " --from " +
+              xyz(from) + " --to " + xyz(to) + " -o " + quoted(file("path.json")),
+          "plan.log"),
+      0)
       << log("plan.log");
   ASSERT_NE(log("path.json").find("\"found\": true"), std::string::npos) << log("path.json");
 
-  ASSERT_EQ(cli("view " + quoted(file("graph.json")) + " --map " + quoted(file("maze.pcd")) +
-                    " --path " + quoted(file("path.json")) + " --polyhedra -o " +
-                    quoted(file("view.html")),
-                "view.log"),
-            0)
+  ASSERT_EQ(
+      cli("view " + quoted(file("graph.json")) + " --map " + quoted(file("maze.pcd")) + " --path " +
+              quoted(file("path.json")) + " --polyhedra -o " + quoted(file("view.html")),
+          "view.log"),
+      0)
       << log("view.log");
   const std::string html = log("view.html");
   ASSERT_GT(html.size(), 100000u);
@@ -178,7 +163,8 @@ TEST_F(ViewerTest, MazePageRendersInHeadlessChromiumWithoutErrors) {
       std::string("timeout 120 ") + kChromium +
       " --headless --no-sandbox --disable-gpu --enable-unsafe-swiftshader --disable-quic"
       " --no-first-run --disable-background-networking --disable-component-update"
-      " --disable-sync --user-data-dir=" + quoted(profile.string()) +
+      " --disable-sync --user-data-dir=" +
+      quoted(profile.string()) +
       " --enable-logging=stderr --v=0 --screenshot=" + quoted(shot.string()) +
       " --window-size=1000,800 --virtual-time-budget=5000 " +
       quoted("file://" + fs::absolute(dir_ / "view.html").string());
@@ -257,9 +243,11 @@ TEST(ViewHtml, PageIsSelfContainedAndScriptSafe) {
   EXPECT_NE(html.find("<title>a &lt;b&gt; &amp; c</title>"), std::string::npos);
   // The map name is data, never markup: one closing tag per script element.
   std::size_t scripts = 0, closes = 0;
-  for (std::size_t p = html.find("<script"); p != std::string::npos; p = html.find("<script", p + 1))
+  for (std::size_t p = html.find("<script"); p != std::string::npos;
+       p = html.find("<script", p + 1))
     ++scripts;
-  for (std::size_t p = html.find("</script"); p != std::string::npos; p = html.find("</script", p + 1))
+  for (std::size_t p = html.find("</script"); p != std::string::npos;
+       p = html.find("</script", p + 1))
     ++closes;
   EXPECT_EQ(scripts, closes);
   EXPECT_EQ(scripts, 5u);
