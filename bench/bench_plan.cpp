@@ -1,22 +1,26 @@
 // Planning queries on the generated 60 m maze (project issue 3): the graph planner with and
-// without shortcutting, and the grid A* baseline on the same map for reference.
+// without shortcutting, the same without its precomputed structures (clearance field and
+// distance table), its set-up, and the grid A* baseline on the same map for reference.
 //
-// Each iteration plans one random start/goal pair (fixed seed, cycling through the pairs);
-// besides Google Benchmark's mean time per iteration, the counters report the median and
-// 90th percentile of the planner's own time_us (attachment and shortcutting included).
+// Each iteration plans one random start/goal pair (fixed seed; free points of the bounds,
+// with segmentClear's 1 mm tolerance over the margin), a new pair each time. Besides Google
+// Benchmark's mean time per iteration, the counters give the median and 90th percentile of
+// the planner's own PlanResult::time_us (attachment and shortcutting included), which is
+// what `skelgraph eval` reports.
 //
+//   cmake -S . -B build-bench -G Ninja -DCMAKE_BUILD_TYPE=Release -DSKELGRAPH_BUILD_BENCH=ON
+//   cmake --build build-bench --target skelgraph_bench_plan
 //   build-bench/bench/skelgraph_bench_plan --benchmark_counters_tabular=true
 
 #include "skelgraph/kdtree_map.hpp"
-#include "skelgraph/pipeline.hpp"
 #include "skelgraph/params.hpp"
+#include "skelgraph/pipeline.hpp"
 #include "skelgraph/planner.hpp"
 #include "skelgraph/scenes.hpp"
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <random>
@@ -27,23 +31,8 @@ namespace {
 
 using skelgraph::Vec3;
 
-// Counts the map queries a planner makes (the k-d tree dominates a query's time).
-class CountingMap final : public skelgraph::DistanceMap {
- public:
-  explicit CountingMap(const skelgraph::DistanceMap& map) : map_(&map) {}
-  skelgraph::NearestObstacle nearest(const Vec3& p) const override {
-    ++count;
-    return map_->nearest(p);
-  }
-  double distance(const Vec3& p) const override {
-    ++count;
-    return map_->distance(p);
-  }
-  mutable std::size_t count = 0;
-
- private:
-  const skelgraph::DistanceMap* map_;
-};
+constexpr int kGraphQueries = 2000;
+constexpr int kGridQueries = 60;
 
 struct MazeFixture {
   skelgraph::Scene scene;
@@ -58,17 +47,16 @@ struct MazeFixture {
     options.bounds = scene.bounds;
     graph = skelgraph::buildFromCloud(scene.cloud, skelgraph::preset("maze"), options).graph;
     margin = skelgraph::graphSearchMargin(graph);
-    // Uniform free points of the bounds (with segmentClear's 1 mm tolerance over the margin).
     std::mt19937_64 rng(20240603);
     const auto unit = [&] { return double(rng() >> 11) * 0x1.0p-53; };
     const auto free_point = [&] {
       for (;;) {
-        const Vec3 p = scene.bounds.min + Vec3(unit(), unit(), unit()).cwiseProduct(
-                                              scene.bounds.extent());
+        const Vec3 p =
+            scene.bounds.min + Vec3(unit(), unit(), unit()).cwiseProduct(scene.bounds.extent());
         if (map->distance(p) >= margin + 1e-3) return p;
       }
     };
-    for (int i = 0; i < 200; ++i) pairs.emplace_back(free_point(), free_point());
+    for (int i = 0; i < kGraphQueries; ++i) pairs.emplace_back(free_point(), free_point());
   }
 };
 
@@ -77,22 +65,18 @@ const MazeFixture& maze() {
   return fixture;
 }
 
-void reportTimes(benchmark::State& state, std::vector<double>& times, std::size_t found,
-                 std::size_t planned) {
+void reportTimes(benchmark::State& state, std::vector<double>& times, std::size_t found) {
   if (times.empty()) return;
+  const double planned = double(times.size());
   std::sort(times.begin(), times.end());
   state.counters["median_us"] = times[times.size() / 2];
   state.counters["p90_us"] = times[times.size() * 9 / 10];
-  state.counters["found"] = double(found) / double(std::max<std::size_t>(1, planned));
+  state.counters["found"] = double(found) / planned;
 }
 
-void graphQueries(benchmark::State& state, bool shortcut) {
+void graphQueries(benchmark::State& state, const skelgraph::GraphPlannerOptions& options) {
   const MazeFixture& f = maze();
-  skelgraph::GraphPlannerOptions options;
-  options.shortcut = shortcut;
-  CountingMap counting(*f.map);
-  skelgraph::GraphPlanner planner(f.graph, counting, options);
-  counting.count = 0;
+  skelgraph::GraphPlanner planner(f.graph, *f.map, options);
   skelgraph::PlanResult result;
   std::vector<double> times;
   std::size_t found = 0;
@@ -104,20 +88,39 @@ void graphQueries(benchmark::State& state, bool shortcut) {
     times.push_back(result.time_us);
     found += result.found ? 1 : 0;
   }
-  state.counters["map_queries"] = double(counting.count) / double(std::max<std::size_t>(1, i));
   state.counters["vertices"] = double(f.graph.vertices.size());
   state.counters["edges"] = double(f.graph.edges.size());
-  reportTimes(state, times, found, i);
+  reportTimes(state, times, found);
 }
 
+// The planner's defaults: clearance field (filled at construction), distance table.
 void BM_MazeGraphQuery(benchmark::State& state) {
-  graphQueries(state, true);
-}
-void BM_MazeGraphQueryNoShortcut(benchmark::State& state) {
-  graphQueries(state, false);
+  graphQueries(state, {});
 }
 
-// Set-up cost of the planner (whatever it precomputes from the map).
+void BM_MazeGraphQueryNoShortcut(benchmark::State& state) {
+  skelgraph::GraphPlannerOptions options;
+  options.shortcut = false;
+  graphQueries(state, options);
+}
+
+// Without the precomputed structures: every collision check walks the k-d tree and A* has
+// only the Euclidean heuristic, as before they existed (the vertex-pair memo remains).
+void BM_MazeGraphQueryNoFieldNoTable(benchmark::State& state) {
+  skelgraph::GraphPlannerOptions options;
+  options.clearance_field_resolution = -1;
+  options.distance_table_max_vertices = 0;
+  graphQueries(state, options);
+}
+
+// The field filled as queries reach it: nothing up front, the first queries pay.
+void BM_MazeGraphQueryLazyField(benchmark::State& state) {
+  skelgraph::GraphPlannerOptions options;
+  options.precompute_clearance_field = false;
+  graphQueries(state, options);
+}
+
+// Set-up of the planner with the defaults (field fill, distance table, indices).
 void BM_MazeGraphPlannerSetup(benchmark::State& state) {
   const MazeFixture& f = maze();
   for (auto _ : state) {
@@ -128,8 +131,7 @@ void BM_MazeGraphPlannerSetup(benchmark::State& state) {
 
 void BM_MazeGridQuery(benchmark::State& state) {
   const MazeFixture& f = maze();
-  static const skelgraph::GridPlanner grid(*f.map, f.scene.bounds, 0.2, f.margin);
-  auto& planner = const_cast<skelgraph::GridPlanner&>(grid);
+  skelgraph::GridPlanner planner(*f.map, f.scene.bounds, 0.2, f.margin);
   std::vector<double> times;
   std::size_t found = 0;
   std::size_t i = 0;
@@ -140,14 +142,18 @@ void BM_MazeGridQuery(benchmark::State& state) {
     times.push_back(result.time_us);
     found += result.found ? 1 : 0;
   }
-  reportTimes(state, times, found, i);
+  reportTimes(state, times, found);
 }
 
 }  // namespace
 
-BENCHMARK(BM_MazeGraphQuery)->Unit(benchmark::kMicrosecond)->Iterations(2000);
-BENCHMARK(BM_MazeGraphQueryNoShortcut)->Unit(benchmark::kMicrosecond)->Iterations(2000);
+BENCHMARK(BM_MazeGraphQuery)->Unit(benchmark::kMicrosecond)->Iterations(kGraphQueries);
+BENCHMARK(BM_MazeGraphQueryNoShortcut)->Unit(benchmark::kMicrosecond)->Iterations(kGraphQueries);
+BENCHMARK(BM_MazeGraphQueryNoFieldNoTable)
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(kGraphQueries);
+BENCHMARK(BM_MazeGraphQueryLazyField)->Unit(benchmark::kMicrosecond)->Iterations(kGraphQueries);
 BENCHMARK(BM_MazeGraphPlannerSetup)->Unit(benchmark::kMillisecond)->Iterations(5);
-BENCHMARK(BM_MazeGridQuery)->Unit(benchmark::kMillisecond)->Iterations(60);
+BENCHMARK(BM_MazeGridQuery)->Unit(benchmark::kMillisecond)->Iterations(kGridQueries);
 
 BENCHMARK_MAIN();

@@ -2,7 +2,9 @@
 // brute-force Dijkstra, attachment edge cases, clearance of shortcut paths, the clearance
 // weight, and the grid A* on maps with hand-computed answers.
 
+#include "map/occupancy_grid.hpp"
 #include "plan/clearance_field.hpp"
+#include "plan/grid_search.hpp"
 #include "plan/pair_cache.hpp"
 #include "plan_test_maps.hpp"
 #include "skelgraph/clearance.hpp"
@@ -541,6 +543,298 @@ TEST(GraphPlanner, ClearanceWeightPrefersTheWidePassage) {
 }
 
 // ---------------------------------------------------------------------------------------
+// The planner's clearance field and the segment checks built on it: bounds that never
+// exceed the map's distance, and answers identical to segmentClear's.
+
+// Counts the queries made through it (and hides the k-d tree's type: a plain DistanceMap).
+class CountingMap final : public DistanceMap {
+ public:
+  explicit CountingMap(const DistanceMap& map) : map_(&map) {}
+  NearestObstacle nearest(const Vec3& p) const override {
+    ++queries;
+    return map_->nearest(p);
+  }
+  mutable std::size_t queries = 0;
+
+ private:
+  const DistanceMap* map_;
+};
+
+Vec3 uniformIn(std::mt19937_64& rng, const Aabb& box) {
+  return box.min + Vec3(unit(rng), unit(rng), unit(rng)).cwiseProduct(box.extent());
+}
+
+// A point whose clearance lies in [lo, hi], found by bisecting between a free point and its
+// nearest obstacle point.
+Vec3 pointWithClearance(std::mt19937_64& rng, const DistanceMap& map, const Aabb& box, double lo,
+                        double hi) {
+  for (;;) {
+    const Vec3 free = uniformIn(rng, box);
+    const NearestObstacle o = map.nearest(free);
+    if (!(o.distance > hi)) continue;
+    double near = 0;  // fractions of the way from the obstacle point to `free`
+    double far = 1;
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (near + far);
+      const Vec3 p = o.point + mid * (free - o.point);
+      const double d = map.distance(p);
+      if (d >= lo && d <= hi) return p;
+      (d < lo ? near : far) = mid;
+    }
+  }
+}
+
+TEST(ClearanceField, LowerBoundsNeverExceedTheMap) {
+  PillarField field;
+  const KdTreeMap map(field.cloud);
+  const plan_test::FloorMap floor(0.0);
+  const Aabb& box = field.graph.meta.bounds;
+  std::mt19937_64 rng(21);
+  struct Case {
+    const DistanceMap* map;
+    double resolution;
+    bool concave;
+  };
+  for (const Case& c : {Case{&map, 0.3, true}, Case{&map, 0.7, true}, Case{&map, 0.3, false},
+                        Case{&floor, 0.45, false}}) {
+    plan::ClearanceField grid(*c.map, box, c.resolution, c.concave, 10'000'000);
+    EXPECT_EQ(grid.filledCount(), 0u);  // lazy until asked
+    double gap_sum = 0;
+    int samples = 0;
+    for (int i = 0; i < 20000; ++i) {
+      Vec3 p = uniformIn(rng, box);
+      if (i % 4 == 0) {
+        // On nodes, edges and faces of cells too, where rounding picks the cell.
+        for (int a = 0; a < 3; ++a) {
+          if (rng() % 2 == 0)
+            p[a] = box.min[a] + c.resolution * std::round((p[a] - box.min[a]) / c.resolution);
+        }
+        p = p.cwiseMin(box.max);
+      }
+      const double exact = c.map->distance(p);
+      const double bound = grid.lowerBound(p);
+      ASSERT_LE(bound, exact) << "at " << p.transpose() << ", resolution " << c.resolution
+                              << (c.concave ? " (concave)" : " (Lipschitz)");
+      if (exact >= field.margin) {
+        gap_sum += exact - bound;
+        ++samples;
+      }
+      // Every witness is an obstacle point: no nearer to p than p's clearance.
+      plan::ClearanceField::Witnesses w;
+      grid.witnesses(grid.cellIndex(p), w);
+      EXPECT_GT(w.count, 0u);
+      for (std::size_t k = 0; k < w.count; ++k) EXPECT_GE((w.points[k] - p).norm(), exact - 1e-4);
+    }
+    // And tight enough to be worth it in free space: the concave bound at 0.3 m is off by
+    // centimetres.
+    if (c.concave && c.resolution < 0.5) EXPECT_LT(gap_sum / samples, 0.05);
+    EXPECT_LT(gap_sum / samples, 0.25);
+    EXPECT_FALSE(grid.contains(box.max + Vec3(0, 0, grid.resolution() + 1e-9)));
+    EXPECT_EQ(grid.lowerBound(box.min - Vec3(1, 1, 1)), -std::numeric_limits<double>::infinity());
+  }
+  // No obstacles at all: every bound is infinite.
+  const plan_test::EmptyMap empty;
+  plan::ClearanceField open(empty, box, 1.0, true, 2000);
+  EXPECT_EQ(open.lowerBound(Vec3(3.3, 4.4, 1.1)), std::numeric_limits<double>::infinity());
+  EXPECT_THROW(plan::ClearanceField(empty, box, 0.01, true, 1000), std::invalid_argument);
+  EXPECT_THROW(plan::ClearanceField(empty, Aabb{}, 1.0, true, 1000), std::invalid_argument);
+  EXPECT_THROW(plan::ClearanceField(empty, box, 0.0, true, 1000), std::invalid_argument);
+}
+
+TEST(ClearanceField, FillAllComputesEveryNodeOnce) {
+  PillarField field;
+  const KdTreeMap kd(field.cloud);
+  const CountingMap map(kd);
+  plan::ClearanceField grid(map, field.graph.meta.bounds, 0.5, true, 100000);
+  EXPECT_EQ(grid.dims(), (std::array<std::size_t, 3>{41, 41, 5}));
+  grid.lowerBound(Vec3(1, 1, 1));
+  EXPECT_EQ(map.queries, 8u);
+  grid.fillAll();
+  EXPECT_EQ(map.queries, grid.nodeCount());
+  EXPECT_EQ(grid.filledCount(), grid.nodeCount());
+  grid.lowerBound(Vec3(7, 3, 0.5));
+  EXPECT_EQ(map.queries, grid.nodeCount());
+}
+
+TEST(SegmentChecker, AgreesWithSegmentClear) {
+  PillarField field;
+  const KdTreeMap kd(field.cloud);
+  const CountingMap map(kd);
+  const Aabb& box = field.graph.meta.bounds;
+  const double margin = field.margin;
+  std::mt19937_64 rng(8);
+  // Ends near margin + tolerance (1 mm), where segmentClear's samples decide.
+  const auto near_margin = [&] {
+    return pointWithClearance(rng, kd, box, margin + 0.5e-3, margin + 3e-3);
+  };
+  // Segments with random ends, ends near the margin, and segments grazing an obstacle:
+  // through a point at about the margin, across the direction to its nearest obstacle.
+  std::vector<std::pair<Vec3, Vec3>> segments;
+  for (int i = 0; i < 3000; ++i) {
+    const int kind = i % 4;
+    if (kind == 0) {
+      segments.emplace_back(uniformIn(rng, box), uniformIn(rng, box));
+    } else if (kind == 1) {
+      const Vec3 a = near_margin();
+      segments.emplace_back(a, a + 3 * (uniformIn(rng, box) - a).normalized());
+    } else {
+      const Vec3 p = pointWithClearance(rng, kd, box, margin - 2e-3, margin + 4e-3);
+      const Vec3 normal = (p - kd.nearest(p).point).normalized();
+      Vec3 along = normal.cross(Vec3(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5));
+      along = along.normalized() * (0.2 + 4 * unit(rng));
+      segments.emplace_back(p - along, p + along);
+    }
+    // Keep the ends in the box (the checker only helps inside the field).
+    segments.back().first = segments.back().first.cwiseMax(box.min).cwiseMin(box.max);
+    segments.back().second = segments.back().second.cwiseMax(box.min).cwiseMin(box.max);
+  }
+  map.queries = 0;
+  std::vector<bool> expected;
+  for (const auto& [a, b] : segments) expected.push_back(segmentClear(map, a, b, margin));
+  const std::size_t plain_queries = map.queries;
+  const auto accepted = std::count(expected.begin(), expected.end(), true);
+  EXPECT_GT(accepted, 300);
+  EXPECT_LT(accepted, 2700);
+
+  struct Case {
+    double resolution;
+    bool concave;
+    bool eager;
+  };
+  for (const Case& c : {Case{0.3, true, true}, Case{0.3, true, false}, Case{0.6, true, true},
+                        Case{0.3, false, true}}) {
+    plan::ClearanceField grid(map, box, c.resolution, c.concave, 10'000'000);
+    if (c.eager) grid.fillAll();
+    plan::SegmentChecker checker(map, &grid);
+    map.queries = 0;
+    for (std::size_t i = 0; i < segments.size(); ++i) {
+      const auto& [a, b] = segments[i];
+      ASSERT_EQ(checker.segmentClear(a, b, margin), expected[i])
+          << "segment " << i << " " << a.transpose() << " -> " << b.transpose() << ", resolution "
+          << c.resolution;
+    }
+    // The checker's own queries and those of its fallbacks, not the field's fills.
+    const std::size_t checker_queries = map.queries - (c.eager ? 0 : grid.filledCount());
+    EXPECT_GE(checker_queries, checker.stats().map_queries);
+    // Much cheaper than the plain checks, fallbacks included, on these mostly hard cases.
+    EXPECT_LT(double(checker_queries), (c.resolution < 0.5 ? 0.5 : 0.6) * double(plain_queries))
+        << "resolution " << c.resolution;
+    EXPECT_LT(checker.stats().fallbacks, segments.size() / 10);
+    // Without a field it is segmentClear.
+    plan::SegmentChecker plain(map, nullptr);
+    for (std::size_t i = 0; i < 200; ++i) {
+      EXPECT_EQ(plain.segmentClear(segments[i].first, segments[i].second, margin), expected[i]);
+    }
+    // Points: the same verdict as map.distance(p) >= margin, near the margin too.
+    for (int i = 0; i < 2000; ++i) {
+      const Vec3 p = i % 2 == 0 ? uniformIn(rng, box)
+                                : pointWithClearance(rng, kd, box, margin - 1e-4, margin + 1e-4);
+      ASSERT_EQ(checker.pointClear(p, margin), kd.distance(p) >= margin) << p.transpose();
+    }
+  }
+}
+
+TEST(SegmentChecker, AgreesWithSegmentClearOnALipschitzMap) {
+  // A map that is no k-d tree (the distance to a plane): the Lipschitz bound only.
+  const plan_test::FloorMap map(0.0);
+  const Aabb box{Vec3(0, 0, 0), Vec3(8, 8, 3)};
+  plan::ClearanceField grid(map, box, 0.4, false, 100000);
+  plan::SegmentChecker checker(map, &grid);
+  std::mt19937_64 rng(4);
+  for (int i = 0; i < 3000; ++i) {
+    Vec3 a = uniformIn(rng, box);
+    Vec3 b = uniformIn(rng, box);
+    if (i % 3 == 0) a.z() = b.z() = 0.25 + 1e-3 + 1e-3 * unit(rng);  // along the margin
+    if (i % 3 == 1) a.z() = 0.2505 + 1e-3 * unit(rng);               // starting at it
+    ASSERT_EQ(checker.segmentClear(a, b, 0.25), segmentClear(map, a, b, 0.25))
+        << a.transpose() << " -> " << b.transpose();
+  }
+}
+
+TEST(GraphPlanner, ClearanceFieldKeepsTheAnswers) {
+  // The same waypoints, reasons and lengths with no field, the default one (filled at
+  // construction), a lazily filled one and a coarse one; ends are drawn anywhere, some in
+  // obstacles or outside the bounds.
+  PillarField field;
+  const KdTreeMap map(field.cloud);
+  field.buildLattice(map);
+  GraphPlannerOptions none;
+  none.clearance_field_resolution = -1;
+  GraphPlannerOptions lazy;
+  lazy.clearance_field_resolution = 0.3;
+  lazy.precompute_clearance_field = false;
+  GraphPlannerOptions coarse;
+  coarse.clearance_field_resolution = 0.9;
+  coarse.shortcut_window = 0;
+  GraphPlannerOptions none_window0 = none;
+  none_window0.shortcut_window = 0;
+  GraphPlanner reference(field.graph, map, none);
+  GraphPlanner reference0(field.graph, map, none_window0);
+  GraphPlanner automatic(field.graph, map);
+  GraphPlanner lazily(field.graph, map, lazy);
+  GraphPlanner coarsely(field.graph, map, coarse);
+  std::mt19937_64 rng(17);
+  const Aabb wide{Vec3(-0.5, -0.5, -0.2), Vec3(20.5, 20.5, 2.2)};
+  int found = 0;
+  for (int q = 0; q < 300; ++q) {
+    const bool anywhere = q % 5 == 0;
+    const Vec3 start = anywhere ? uniformIn(rng, wide) : field.randomFree(rng, map);
+    const Vec3 goal = q % 7 == 0
+                          ? pointWithClearance(rng, map, field.graph.meta.bounds, 0.2505, 0.2525)
+                          : field.randomFree(rng, map);
+    const PlanResult expected = reference.plan(start, goal);
+    found += expected.found ? 1 : 0;
+    for (GraphPlanner* planner : {&automatic, &lazily}) {
+      const PlanResult r = planner->plan(start, goal);
+      ASSERT_EQ(r.reason, expected.reason) << "query " << q << ": " << r.message;
+      EXPECT_EQ(r.message, expected.message);
+      EXPECT_EQ(r.waypoints, expected.waypoints) << "query " << q;
+      EXPECT_EQ(r.length_m, expected.length_m);
+      EXPECT_EQ(r.raw_length_m, expected.raw_length_m);
+    }
+    const PlanResult expected0 = reference0.plan(start, goal);
+    const PlanResult r0 = coarsely.plan(start, goal);
+    ASSERT_EQ(r0.reason, expected0.reason) << "query " << q;
+    EXPECT_EQ(r0.waypoints, expected0.waypoints) << "query " << q;
+  }
+  EXPECT_GT(found, 200);
+}
+
+TEST(GraphPlanner, RejectsUnusableClearanceFieldOptions) {
+  TwoRooms scene;
+  const KdTreeMap map(scene.cloud);
+  GraphPlannerOptions options;
+  options.clearance_field_resolution = std::nan("");
+  EXPECT_THROW(GraphPlanner(scene.graph, map, options), std::invalid_argument);
+  options.clearance_field_resolution = 0.001;  // 3e10 nodes
+  EXPECT_THROW(GraphPlanner(scene.graph, map, options), std::invalid_argument);
+  // The automatic resolution coarsens instead, and a tiny limit leaves no field at all.
+  options.clearance_field_resolution = 0;
+  options.clearance_field_max_nodes = 10;
+  GraphPlanner planner(scene.graph, map, options);
+  expectPathShape(planner.plan(Vec3(2, 1, 1.5), Vec3(2, 9, 1.5)), Vec3(2, 1, 1.5), Vec3(2, 9, 1.5));
+}
+
+TEST(PairCache, RemembersPairsInOrderAndStaysBounded) {
+  plan::PairCache cache(5000);
+  EXPECT_FALSE(cache.find(1, 2).has_value());
+  for (std::uint32_t i = 0; i < 3000; ++i) cache.insert(i, 2 * i + 1, i % 3 == 0);
+  EXPECT_EQ(cache.size(), 3000u);
+  for (std::uint32_t i = 0; i < 3000; ++i) {
+    ASSERT_TRUE(cache.find(i, 2 * i + 1).has_value()) << i;
+    EXPECT_EQ(*cache.find(i, 2 * i + 1), i % 3 == 0);
+    if (2 * i + 1 != i) EXPECT_FALSE(cache.find(2 * i + 1, i).has_value());  // ordered pairs
+  }
+  cache.insert(7, 15, true);  // overwrite
+  EXPECT_TRUE(*cache.find(7, 15));
+  EXPECT_EQ(cache.size(), 3000u);
+  // Past its limit it starts over rather than growing.
+  for (std::uint32_t i = 0; i < 20000; ++i) cache.insert(100000 + i, i, true);
+  EXPECT_LE(cache.size(), 5000u);
+  EXPECT_TRUE(*cache.find(100000 + 19999, 19999));
+}
+
+// ---------------------------------------------------------------------------------------
 // Grid baseline.
 
 TEST(GridPlanner, OctileLengthInEmptySpace) {
@@ -628,6 +922,88 @@ TEST(GridPlanner, GraphPathIsNoLongerThanTheGridPathAmongPillars) {
     EXPECT_LT(g.length_m / d.length_m, 1.3) << "query " << q;
   }
   EXPECT_GT(compared, 10);
+}
+
+TEST(GridAStar, LandmarksKeepTheShortestPathsAndVisitLess) {
+  // Two rooms split by a wall (two free components), the left one with a closed cage; the
+  // landmarks are placed in the left room only.
+  TwoRooms scene;
+  const KdTreeMap map(scene.cloud);
+  const plan::OccupancyGrid grid(map, scene.graph.meta.bounds, 0.2, 0.25, 10'000'000);
+  plan::GridAStar plain(grid);
+  plan::GridAStar alt(grid);
+  const auto left = grid.cellOf(Vec3(3, 3, 1.5));
+  ASSERT_TRUE(left && grid.isFree(*left));
+  alt.addLandmarks(*left, 4);
+  EXPECT_EQ(alt.landmarkCount(), 4u);
+  std::mt19937_64 rng(12);
+  std::vector<std::size_t> free;
+  for (std::size_t c = 0; c < grid.cellCount(); ++c) {
+    if (grid.isFree(c)) free.push_back(c);
+  }
+  std::size_t plain_visits = 0;
+  std::size_t alt_visits = 0;
+  int found = 0;
+  int unreachable = 0;
+  for (int q = 0; q < 150; ++q) {
+    const std::size_t from = free[rng() % free.size()];
+    const std::size_t to = free[rng() % free.size()];
+    double a = 0;
+    double b = 0;
+    const bool pa = plain.run(from, to, a);
+    const bool pb = alt.run(from, to, b);
+    ASSERT_EQ(pa, pb) << "query " << q;
+    if (!pa) {
+      ++unreachable;
+      continue;
+    }
+    ++found;
+    EXPECT_NEAR(a, b, 1e-9 * (1 + a)) << "query " << q;
+    ASSERT_FALSE(alt.path().empty());
+    EXPECT_EQ(alt.path().front(), from);
+    EXPECT_EQ(alt.path().back(), to);
+    double along = 0;  // the path's own steps add up to its length
+    for (std::size_t i = 1; i < alt.path().size(); ++i) {
+      along += (grid.center(alt.path()[i]) - grid.center(alt.path()[i - 1])).norm();
+    }
+    EXPECT_NEAR(along, b, 1e-9 * (1 + b));
+    plain_visits += plain.visitedCount();
+    alt_visits += alt.visitedCount();
+  }
+  EXPECT_GT(found, 50);
+  EXPECT_GT(unreachable, 25);
+  EXPECT_LE(alt_visits, plain_visits);  // in open rooms the octile distance is about right
+  alt.addLandmarks(*left, 0);
+  EXPECT_EQ(alt.landmarkCount(), 0u);
+}
+
+TEST(GridAStar, LandmarksVisitLessInASerpentine) {
+  // Walls across a 12 x 10 m hall every 2 m, open at alternate ends: the octile distance
+  // says little about the way round.
+  PointCloud cloud;
+  addBoxWalls(cloud, Vec3(0, 0, 0), Vec3(12, 10, 1), 0.1);
+  for (int i = 1; i < 6; ++i) {
+    const double x = 2.0 * i;
+    const bool low_gap = i % 2 == 0;
+    addBlock(cloud, Vec3(x, low_gap ? 1.5 : 0.0, 0), Vec3(x, low_gap ? 10.0 : 8.5, 1), 0.1);
+  }
+  const KdTreeMap map(cloud);
+  const plan::OccupancyGrid grid(map, Aabb{Vec3(0, 0, 0), Vec3(12, 10, 1)}, 0.2, 0.3, 1'000'000);
+  plan::GridAStar plain(grid);
+  plan::GridAStar alt(grid);
+  const auto from = grid.cellOf(Vec3(1, 5, 0.5));
+  const auto to = grid.cellOf(Vec3(11, 5, 0.5));
+  ASSERT_TRUE(from && to && grid.isFree(*from) && grid.isFree(*to));
+  alt.addLandmarks(*from, 4);
+  double a = 0;
+  double b = 0;
+  ASSERT_TRUE(plain.run(*from, *to, a));
+  ASSERT_TRUE(alt.run(*from, *to, b));
+  EXPECT_NEAR(a, b, 1e-9 * a);
+  EXPECT_GT(a, 40);  // the serpentine, not the 10 m straight line
+  // Plain A* visits about every free cell; with landmarks little beyond the equally short
+  // paths, which fill much of each 2 m corridor.
+  EXPECT_LT(double(alt.visitedCount()), 0.8 * double(plain.visitedCount()));
 }
 
 TEST(PlanStatus, HasStableNames) {

@@ -78,8 +78,10 @@ struct EvalReport {
   double success_rate = 0;         ///< NaN without queries
   double median_length_ratio = 0;  ///< graph length (shortcut) / grid length; NaN if none found
   double max_length_ratio = 0;
-  double median_query_time_us = 0;       ///< graph planner, attachment included
-  double median_grid_query_time_us = 0;  ///< baseline
+  double median_query_time_us = 0;  ///< graph planner, attachment included
+  /// Baseline: exact grid A* (octile and landmark heuristics; the landmarks' one-off
+  /// Dijkstra runs are not in it).
+  double median_grid_query_time_us = 0;
   /// How the failed graph queries failed: toString(PlanStatus) -> count.
   std::vector<std::pair<std::string, std::size_t>> failures;
 

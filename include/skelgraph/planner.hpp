@@ -65,8 +65,9 @@ struct GraphPlannerOptions {
   /// Waypoints ahead that the shortcut from each waypoint considers: it jumps to the
   /// farthest visible one among the goal and the next `shortcut_window` waypoints. 0: all of
   /// them (exact greedy farthest-visible, quadratic in the path length at worst). Each check
-  /// walks the segment through the map, which is most of a query's time; on the test scenes
-  /// 4 gives lengths within 1-3% of 0 for half to two thirds of the work.
+  /// is a segmentClear() (answered mostly from the clearance field, and remembered per pair
+  /// of vertices); on the test scenes 4 gives lengths within 1-3% of 0 for half to two
+  /// thirds of the checks.
   std::size_t shortcut_window = 4;
   /// Side (m) of the cells of the planner's clearance field: the map's distance at the nodes
   /// of a grid over the graph's bounds (meta.bounds), with the obstacle point nearest each
@@ -104,8 +105,15 @@ struct VertexPath {
 /// different component from the other end, a visible vertex in the other end's component is
 /// tried), then exact A* runs on the graph and the path is shortcut.
 ///
+/// Every collision check (the ends' clearance, attachment and shortcut segments) has exactly
+/// the answer of segmentClear() / map.distance() against the map; the clearance field, the
+/// distance table and a memo of vertex-pair checks only make them cheaper (see the options),
+/// so results do not depend on them. The map's distance must be 1-Lipschitz (as
+/// segmentClear assumes) and nearest() must return obstacle points.
+///
 /// Keeps a reference to `map`, which must outlive the planner. Queries reuse internal
-/// buffers, so one planner must not be used from two threads at once.
+/// buffers (and fill the lazy field and the memo), so one planner must not be used from two
+/// threads at once.
 class GraphPlanner {
  public:
   /// Throws std::invalid_argument for an edge naming no vertex, a non-finite vertex position,

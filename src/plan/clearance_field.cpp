@@ -75,8 +75,8 @@ void ClearanceField::compute(std::size_t index) {
   const Vec3 p = position(index);
   const NearestObstacle o = map_->nearest(p);
   // NaN marks "not computed", so a NaN from the map is stored as "no bound at all".
-  distance_[index] = o.distance == o.distance ? float(o.distance)
-                                              : -std::numeric_limits<float>::infinity();
+  distance_[index] =
+      o.distance == o.distance ? float(o.distance) : -std::numeric_limits<float>::infinity();
   // A witness is only trusted where it is as far as the distance says: an obstacle point,
   // which bounds the distance from above everywhere.
   if (std::isfinite(o.distance) && o.point.allFinite() &&
@@ -117,24 +117,26 @@ double ClearanceField::lowerBound(const Vec3& p) {
     d[c] = double(distance(base + corner_[c]));
     finite = finite && std::isfinite(d[c]);
   }
-  if (concave_ && finite) {
-    const double u0 = 1 - u;
-    const double v0 = 1 - v;
-    const double w0 = 1 - w;
-    const double interpolated =
-        w0 * (v0 * (u0 * d[0] * d[0] + u * d[1] * d[1]) + v * (u0 * d[2] * d[2] + u * d[3] * d[3])) +
-        w * (v0 * (u0 * d[4] * d[4] + u * d[5] * d[5]) + v * (u0 * d[6] * d[6] + u * d[7] * d[7]));
-    const double spread = h_ * h_ * (u * u0 + v * v0 + w * w0);
-    const double squared = interpolated - spread;
-    return (squared > 0 ? std::sqrt(squared) : 0.0) - eps_;
-  }
   // 1-Lipschitz: d(p) >= d_i - |p - c_i| for each node; a -infinity (unknown) node adds
-  // nothing, an infinite one means an empty map.
+  // nothing, an infinite one means an empty map. The best near a node, and near obstacles,
+  // where some nodes lie on them.
   double best = -kInf;
   for (std::size_t c = 0; c < 8; ++c) {
     const Vec3 offset(u - double(c & 1), v - double((c >> 1) & 1), w - double((c >> 2) & 1));
     const double bound = d[c] - h_ * offset.norm();
     if (bound > best) best = bound;
+  }
+  if (concave_ && finite) {
+    // The best elsewhere, by far where all the nodes keep their distance.
+    const double u0 = 1 - u;
+    const double v0 = 1 - v;
+    const double w0 = 1 - w;
+    const double interpolated =
+        w0 *
+            (v0 * (u0 * d[0] * d[0] + u * d[1] * d[1]) + v * (u0 * d[2] * d[2] + u * d[3] * d[3])) +
+        w * (v0 * (u0 * d[4] * d[4] + u * d[5] * d[5]) + v * (u0 * d[6] * d[6] + u * d[7] * d[7]));
+    const double squared = interpolated - h_ * h_ * (u * u0 + v * v0 + w * w0);
+    if (squared > best * best) best = std::sqrt(squared);
   }
   return best - eps_;
 }
@@ -187,6 +189,8 @@ bool SegmentChecker::segmentClear(const Vec3& a, const Vec3& b, double margin) {
   const Vec3 u = length > 0 ? Vec3(d / length) : Vec3::Zero();
   // Below this slack, one map query gains more than many small steps on the bound.
   const double min_field_step = 0.02 * field_->resolution();
+  // Steps on map queries stop at segmentClear's own smallest one.
+  const double min_map_step = std::max(tolerance_, 1e-6);
   // segmentClear's own parametrisation, so that its samples can be replayed exactly.
   const auto at = [&](double t) { return length > 0 ? Vec3(a + d * (t / length)) : a; };
   const auto blocks = [&](const Vec3& q) {
@@ -256,7 +260,7 @@ bool SegmentChecker::segmentClear(const Vec3& a, const Vec3& b, double margin) {
     if (reject2 > 0 && trusted(o, p) && blocks(o.point)) return false;
     slack = o.distance - certified;
     if (slack >= 0 && t + slack >= length) return finish();
-    if (slack >= tolerance_) {
+    if (slack >= min_map_step) {
       t += slack;
       continue;
     }

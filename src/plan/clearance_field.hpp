@@ -87,7 +87,7 @@ class ClearanceField {
   double h_;
   bool concave_;
   double eps_;
-  std::size_t nx_, ny_, nz_;  // nodes per axis (cells + 1)
+  std::size_t nx_, ny_, nz_;             // nodes per axis (cells + 1)
   std::array<std::size_t, 8> corner_{};  // index offsets of a cell's eight nodes
   // Per node, apart so that the bounds touch only the distances: the map's distance (NaN
   // until computed), and the witness (NaN when the map gave none that can be trusted).
@@ -98,16 +98,20 @@ class ClearanceField {
 
 /// segmentClear() and point clearance checks with the same answers as the plain ones
 /// (skelgraph/clearance.hpp), cheaper when a ClearanceField covers the query:
-/// - a stretch of the segment where the field's lower bound exceeds margin + tolerance (plus
-///   the field's safety term) is clear, and then every sample segmentClear would take there
-///   keeps its tolerance: accepted without a map query;
+/// - a stretch of the segment where the field's lower bound (or a map query) exceeds
+///   margin + tolerance, plus the field's safety term, is clear: every sample segmentClear
+///   would take there keeps its tolerance. No map query where the field vouches for it;
 /// - an obstacle point (a node's witness, or the nearest point of a map query) closer than
-///   the margin to the segment proves it blocked, and then segmentClear rejects it too (it
-///   only accepts segments whose every point keeps the margin);
-/// - elsewhere it queries the map, stepping like segmentClear; only when a query lands within
-///   about 2 mm of margin + tolerance, where the answer depends on segmentClear's exact
-///   sample positions, it runs segmentClear itself.
-/// Without a field (or outside it) it is segmentClear.
+///   the margin to the segment, or a map query below it, proves the segment blocked, and
+///   then segmentClear rejects it too (it only accepts segments that keep the margin
+///   everywhere);
+/// - near obstacles it queries the map, stepping like segmentClear; where the segment's
+///   first point is too close for the field to vouch for it (typically a start or goal near
+///   the margin) it replays segmentClear's own samples until the field takes over;
+/// - a stretch within about 2 mm of margin + tolerance, where segmentClear's verdict hangs
+///   on the exact positions of its samples, is stepped over; unless the segment is proven
+///   blocked further on, segmentClear itself then decides (rare: a grazing segment).
+/// Without a field (or with an end outside it) it is segmentClear.
 class SegmentChecker {
  public:
   /// `field` may be null. References must outlive the checker.

@@ -10,6 +10,13 @@
 #include <limits>
 
 namespace skelgraph::plan {
+namespace {
+
+// Landmarks for the grid baseline: each costs one Dijkstra over the free component and 4
+// bytes per grid cell.
+constexpr std::size_t kGridLandmarks = 4;
+
+}  // namespace
 
 void evaluateQueries(const EvalContext& context, const FreeComponent& free_space,
                      EvalReport& report) {
@@ -23,14 +30,24 @@ void evaluateQueries(const EvalContext& context, const FreeComponent& free_space
   planner_options.clearance_weight = options.clearance_weight;
   GraphPlanner planner(*context.graph, *context.map, planner_options);
   GridAStar grid_search(free_space.grid);
+  // All queries run in the free component: landmarks there make the baseline's A* visit a
+  // fraction of the cells, for the same (exact) shortest paths.
+  if (options.queries > 0 && !free_space.cells.empty()) {
+    grid_search.addLandmarks(free_space.cells.front(), kGridLandmarks);
+  }
   // Its own stream, so that the pairs do not change with the number of coverage samples.
   FreePointSampler sampler(free_space, context, options.seed ^ 0x9e3779b97f4a7c15ull);
 
-  std::vector<double> ratios;
-  std::vector<double> times;
+  // The pairs, and the grid baseline on each; then the graph planner on the pairs the grid
+  // solved, one after the other, so that neither planner's queries run in caches the
+  // other's just filled with its own data.
+  struct Pair {
+    Vec3 start;
+    Vec3 goal;
+    double grid_length;
+  };
+  std::vector<Pair> pairs;
   std::vector<double> grid_times;
-  std::array<std::size_t, 16> failures{};
-  PlanResult graph_result;
   for (std::size_t q = 0; q < options.queries; ++q) {
     const auto start = sampler.next();
     auto goal = sampler.next();
@@ -48,14 +65,21 @@ void evaluateQueries(const EvalContext& context, const FreeComponent& free_space
     const auto t1 = std::chrono::steady_clock::now();
     // Both ends are in one free component, so the grid finds a path; skip the pair if not.
     if (!grid_result.found || !(grid_result.length_m > 0)) continue;
-
-    ++report.queries;
     grid_times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-    planner.plan(*start, *goal, graph_result);
+    pairs.push_back(Pair{*start, *goal, grid_result.length_m});
+  }
+
+  std::vector<double> ratios;
+  std::vector<double> times;
+  std::array<std::size_t, 16> failures{};
+  PlanResult graph_result;
+  for (const Pair& pair : pairs) {
+    ++report.queries;
+    planner.plan(pair.start, pair.goal, graph_result);
     times.push_back(graph_result.time_us);
     if (graph_result.found) {
       ++report.queries_found;
-      ratios.push_back(graph_result.length_m / grid_result.length_m);
+      ratios.push_back(graph_result.length_m / pair.grid_length);
     } else {
       ++failures[std::size_t(graph_result.reason)];
     }

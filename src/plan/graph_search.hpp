@@ -44,9 +44,9 @@ class DistanceTable {
 
 /// A* whose heuristic is the Euclidean distance to the target, so it is exact whenever every
 /// edge costs at least its Euclidean length; with a DistanceTable, the table's cost (less a
-/// relative 1e-12 against rounding), which is exact for any non-negative costs. Stale heap entries are skipped rather than
-/// decreased (lazy deletion); a vertex reached again more cheaply is pushed again, so the
-/// answer stays exact even if rounding makes the heuristic slightly inconsistent.
+/// relative 1e-12 against rounding), which is exact for any non-negative costs. Stale heap entries
+/// are skipped rather than decreased (lazy deletion); a vertex reached again more cheaply is pushed
+/// again, so the answer stays exact even if rounding makes the heuristic slightly inconsistent.
 /// Buffers live between runs; one instance serves one graph at a time.
 class AStar {
  public:

@@ -16,9 +16,20 @@ double octileDistance(const std::array<std::size_t, 3>& a, const std::array<std:
 /// A* with the octile heuristic. Per-cell state lives in a sparse set (a cell -> slot array
 /// that is never cleared, and the slots of the current query), so a query costs memory and
 /// time in the cells it visits, not in the grid's size. Keeps a reference to the grid.
+///
+/// With landmarks (addLandmarks), the heuristic is also at least |d(L, goal) - d(L, cell)|
+/// for each landmark L (the triangle inequality; "ALT"), which in corridors and mazes is far
+/// tighter than the octile distance: queries visit a fraction of the cells, for a one-off
+/// Dijkstra per landmark and 4 bytes per cell and landmark. Paths stay exact shortest paths.
 class GridAStar {
  public:
   explicit GridAStar(const OccupancyGrid& grid);
+
+  /// Picks `count` landmarks among the free cells reachable from `seed` (a free cell), each
+  /// as far as possible from the ones before (the first: from the seed), and stores their
+  /// distances to every cell. Replaces any landmarks set before; count 0 removes them.
+  void addLandmarks(std::size_t seed, std::size_t count);
+  std::size_t landmarkCount() const { return landmarks_; }
 
   /// Shortest path between two free cells; false if there is none. The path (from first)
   /// is then in path(), its length (m) in `length`.
@@ -54,8 +65,15 @@ class GridAStar {
   }
   static constexpr std::uint32_t kNone = 0xffffffffu;
 
+  // Least costs from `source` to every cell (infinity where unreachable).
+  void dijkstra(std::size_t source, std::vector<double>& dist);
+  double landmarkBound(std::size_t cell, std::size_t goal) const;
+
   const OccupancyGrid* grid_;
-  std::vector<std::uint32_t> slot_;  // allocated at the first run
+  std::size_t landmarks_ = 0;
+  std::vector<float> landmark_distance_;  // cell-major: landmarks_ floats per cell
+  double landmark_slack_ = 0;             // covers the floats' rounding
+  std::vector<std::uint32_t> slot_;       // allocated at the first run
   std::vector<Node> nodes_;
   std::vector<Entry> heap_;
   std::vector<std::size_t> path_;

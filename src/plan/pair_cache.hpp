@@ -9,7 +9,7 @@
 namespace skelgraph::plan {
 
 /// Remembers one bool per ordered pair (a, b). Starts over once it holds max_entries, so its
-/// memory stays bounded (16 bytes a slot, at most 4 slots an entry).
+/// memory stays bounded (9 bytes a slot, at most 4 slots an entry).
 class PairCache {
  public:
   explicit PairCache(std::size_t max_entries = std::size_t(1) << 20) : max_entries_(max_entries) {}
@@ -24,6 +24,7 @@ class PairCache {
   }
 
   void insert(std::uint32_t a, std::uint32_t b, bool value) {
+    if (size_ >= max_entries_) clear();
     if (2 * (size_ + 1) > keys_.size()) grow();
     const std::uint64_t key = pack(a, b);
     for (std::size_t i = slot(key);; i = (i + 1) & (keys_.size() - 1)) {
@@ -42,6 +43,12 @@ class PairCache {
 
   std::size_t size() const { return size_; }
 
+  void clear() {
+    keys_.clear();
+    values_.clear();
+    size_ = 0;
+  }
+
  private:
   static constexpr std::uint64_t kEmpty = ~std::uint64_t(0);  // the pair (2^32-1, 2^32-1)
   static std::uint64_t pack(std::uint32_t a, std::uint32_t b) {
@@ -56,16 +63,15 @@ class PairCache {
     std::vector<std::uint8_t> values;
     keys.swap(keys_);
     values.swap(values_);
-    const bool reset = size_ >= max_entries_;
-    const std::size_t capacity = keys.empty() || reset ? 64 : 2 * keys.size();
+    const std::size_t capacity = keys.empty() ? 64 : 2 * keys.size();
     keys_.assign(capacity, kEmpty);
     values_.assign(capacity, 0);
     shift_ = 64;
     for (std::size_t c = capacity; c > 1; c >>= 1) --shift_;
     size_ = 0;
-    if (reset) return;
     for (std::size_t i = 0; i < keys.size(); ++i) {
-      if (keys[i] != kEmpty) insert(std::uint32_t(keys[i] >> 32), std::uint32_t(keys[i]), values[i] != 0);
+      if (keys[i] != kEmpty)
+        insert(std::uint32_t(keys[i] >> 32), std::uint32_t(keys[i]), values[i] != 0);
     }
   }
 
