@@ -8,6 +8,8 @@
 #include "skelgraph/params.hpp"
 #include "skelgraph/scenes.hpp"
 
+#include "shell_test_utils.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -27,20 +29,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string readFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
+using skelgraph::testing::exitStatus;
+using skelgraph::testing::readFile;
+using skelgraph::testing::shellQuote;
 
 void writeFile(const fs::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   out << text;
-}
-
-std::string shellQuote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
 }
 
 bool contains(const std::string& text, const std::string& part) {
@@ -123,7 +118,7 @@ class CliTest : public ::testing::Test {
     const std::string line = r.command + " >" + shellQuote(out.string()) + " 2>" +
                              shellQuote(err.string()) + " </dev/null";
     const int raw = std::system(line.c_str());
-    r.status = (raw != -1 && WIFEXITED(raw)) ? WEXITSTATUS(raw) : -1;
+    r.status = exitStatus(raw);
     r.out = readFile(out);
     r.err = readFile(err);
     return r;

@@ -11,6 +11,7 @@
 #include "skelgraph/io.hpp"
 
 #include "png_decode.hpp"
+#include "shell_test_utils.hpp"
 
 #include <gtest/gtest.h>
 #include <png.h>
@@ -33,28 +34,18 @@ namespace palette = skelgraph::render::palette;
 
 namespace {
 
+using skelgraph::testing::readFile;
+using skelgraph::testing::runShell;
+using skelgraph::testing::shellQuote;
+
 using DecodedPng = skelgraph::testing::DecodedPng<Rgb>;
 
 DecodedPng decodePng(const std::string& bytes) {
   return skelgraph::testing::decodePng<Rgb>(bytes);
 }
 
-std::string readBytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-std::string quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 int runCli(const std::string& args, const fs::path& log) {
-  const std::string line =
-      quoted(SKELGRAPH_CLI) + " " + args + " >" + quoted(log.string()) + " 2>&1 </dev/null";
-  const int raw = std::system(line.c_str());
-  return (raw != -1 && WIFEXITED(raw)) ? WEXITSTATUS(raw) : -1;
+  return runShell(shellQuote(SKELGRAPH_CLI) + " " + args, log);
 }
 
 std::string str(Rgb c) {
@@ -184,16 +175,16 @@ TEST_F(RenderTest, SameInputsSameBytesAndTheCliAgrees) {
     std::ofstream out(path);
     out << R"({"paths": [{"found": true, "waypoints": [[1, 2.5, 1], [4, 2.5, 1], [4, 3.5, 1]]}]})";
   }
-  const std::string args = quoted(graph.string()) + " --map " + quoted(map.string()) + " --path " +
-                           quoted(path.string()) + " --width 640";
-  ASSERT_EQ(runCli("render " + args + " -o " + quoted((dir_ / "a.png").string()), dir_ / "a.log"),
-            0)
-      << readBytes(dir_ / "a.log");
-  ASSERT_EQ(runCli("render " + args + " -o " + quoted((dir_ / "b.png").string()), dir_ / "b.log"),
-            0)
-      << readBytes(dir_ / "b.log");
-  const std::string a = readBytes(dir_ / "a.png");
-  EXPECT_EQ(a, readBytes(dir_ / "b.png"));
+  const std::string args = shellQuote(graph.string()) + " --map " + shellQuote(map.string()) +
+                           " --path " + shellQuote(path.string()) + " --width 640";
+  ASSERT_EQ(
+      runCli("render " + args + " -o " + shellQuote((dir_ / "a.png").string()), dir_ / "a.log"), 0)
+      << readFile(dir_ / "a.log");
+  ASSERT_EQ(
+      runCli("render " + args + " -o " + shellQuote((dir_ / "b.png").string()), dir_ / "b.log"), 0)
+      << readFile(dir_ / "b.log");
+  const std::string a = readFile(dir_ / "a.png");
+  EXPECT_EQ(a, readFile(dir_ / "b.png"));
 
   // The library on the files as the CLI read them gives the same bytes.
   const skelgraph::SkeletonGraph loaded = skelgraph::loadGraph(graph.string());
@@ -215,17 +206,18 @@ TEST_F(RenderTest, BadArgumentsFailWithoutWritingAFile) {
   skelgraph::saveGraph(graph_, graph.string());
   skelgraph::savePly(cloud_, map.string());
   const fs::path png = dir_ / "bad.png";
-  const std::string base = "render " + quoted(graph.string()) + " --map " + quoted(map.string()) +
-                           " -o " + quoted(png.string());
+  const std::string base = "render " + shellQuote(graph.string()) + " --map " +
+                           shellQuote(map.string()) + " -o " + shellQuote(png.string());
   EXPECT_NE(runCli(base + " --view diagonal", dir_ / "1.log"), 0);
   EXPECT_NE(runCli(base + " --width 10", dir_ / "2.log"), 0);
   {
     std::ofstream out(dir_ / "nopath.json");
     out << R"({"paths": [{"found": false, "reason": "unreachable"}]})";
   }
-  EXPECT_EQ(runCli(base + " --path " + quoted((dir_ / "nopath.json").string()), dir_ / "3.log"), 2);
-  EXPECT_NE(readBytes(dir_ / "3.log").find("unreachable"), std::string::npos)
-      << readBytes(dir_ / "3.log");
+  EXPECT_EQ(runCli(base + " --path " + shellQuote((dir_ / "nopath.json").string()), dir_ / "3.log"),
+            2);
+  EXPECT_NE(readFile(dir_ / "3.log").find("unreachable"), std::string::npos)
+      << readFile(dir_ / "3.log");
   EXPECT_FALSE(fs::exists(png));
 }
 

@@ -9,6 +9,7 @@
 #include "skelgraph/graph_io.hpp"
 
 #include "png_decode.hpp"
+#include "shell_test_utils.hpp"
 
 #include <gtest/gtest.h>
 #include <png.h>
@@ -30,6 +31,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using skelgraph::testing::readFile;
+using skelgraph::testing::runShell;
+using skelgraph::testing::shellQuote;
+
 constexpr const char* kChromium = "/usr/bin/chromium";
 
 // The page's colours (viewer/view.js, COLOURS) and background.
@@ -39,23 +44,6 @@ struct Colour {
 constexpr Colour kBackground{0x0f, 0x13, 0x1a};
 constexpr Colour kEdge{0xd9, 0xde, 0xe7};
 constexpr Colour kPath{0xff, 0x3d, 0x8b};
-
-std::string readText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-std::string quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-int runShell(const std::string& command, const fs::path& log) {
-  const std::string line = command + " >" + quoted(log.string()) + " 2>&1 </dev/null";
-  const int raw = std::system(line.c_str());
-  return (raw != -1 && WIFEXITED(raw)) ? WEXITSTATUS(raw) : -1;
-}
 
 using Screenshot = skelgraph::testing::DecodedPng<Colour>;
 
@@ -84,9 +72,9 @@ class ViewerTest : public ::testing::Test {
     fs::remove_all(dir_, ec);
   }
   int cli(const std::string& args, const std::string& log_name) {
-    return runShell(quoted(SKELGRAPH_CLI) + " " + args, dir_ / log_name);
+    return runShell(shellQuote(SKELGRAPH_CLI) + " " + args, dir_ / log_name);
   }
-  std::string log(const std::string& name) const { return readText(dir_ / name); }
+  std::string log(const std::string& name) const { return readFile(dir_ / name); }
   std::string file(const std::string& name) const { return (dir_ / name).string(); }
 
   fs::path dir_;
@@ -97,12 +85,12 @@ TEST_F(ViewerTest, MazePageRendersInHeadlessChromiumWithoutErrors) {
     GTEST_SKIP() << kChromium << " is missing: install Debian's chromium package "
                  << "(scripts/setup.sh does) to run the viewer test";
   }
-  ASSERT_EQ(cli("gen maze --size 12 --seed 3 -o " + quoted(file("maze.pcd")), "gen.log"), 0)
+  ASSERT_EQ(cli("gen maze --size 12 --seed 3 -o " + shellQuote(file("maze.pcd")), "gen.log"), 0)
       << log("gen.log");
-  ASSERT_EQ(
-      cli("build " + quoted(file("maze.pcd")) + " --preset maze -o " + quoted(file("graph.json")),
-          "build.log"),
-      0)
+  ASSERT_EQ(cli("build " + shellQuote(file("maze.pcd")) + " --preset maze -o " +
+                    shellQuote(file("graph.json")),
+                "build.log"),
+            0)
       << log("build.log");
 
   // A query between the two vertices of the largest component farthest apart.
@@ -135,18 +123,18 @@ TEST_F(ViewerTest, MazePageRendersInHeadlessChromiumWithoutErrors) {
     return s.str();
   };
   ASSERT_EQ(
-      cli("plan " + quoted(file("graph.json")) + " --map " + quoted(file("maze.pcd")) + " --from " +
-              xyz(from) + " --to " + xyz(to) + " -o " + quoted(file("path.json")),
+      cli("plan " + shellQuote(file("graph.json")) + " --map " + shellQuote(file("maze.pcd")) +
+              " --from " + xyz(from) + " --to " + xyz(to) + " -o " + shellQuote(file("path.json")),
           "plan.log"),
       0)
       << log("plan.log");
   ASSERT_NE(log("path.json").find("\"found\": true"), std::string::npos) << log("path.json");
 
-  ASSERT_EQ(
-      cli("view " + quoted(file("graph.json")) + " --map " + quoted(file("maze.pcd")) + " --path " +
-              quoted(file("path.json")) + " --polyhedra -o " + quoted(file("view.html")),
-          "view.log"),
-      0)
+  ASSERT_EQ(cli("view " + shellQuote(file("graph.json")) + " --map " +
+                    shellQuote(file("maze.pcd")) + " --path " + shellQuote(file("path.json")) +
+                    " --polyhedra -o " + shellQuote(file("view.html")),
+                "view.log"),
+            0)
       << log("view.log");
   const std::string html = log("view.html");
   ASSERT_GT(html.size(), 100000u);
@@ -164,10 +152,10 @@ TEST_F(ViewerTest, MazePageRendersInHeadlessChromiumWithoutErrors) {
       " --headless --no-sandbox --disable-gpu --enable-unsafe-swiftshader --disable-quic"
       " --no-first-run --disable-background-networking --disable-component-update"
       " --disable-sync --user-data-dir=" +
-      quoted(profile.string()) +
-      " --enable-logging=stderr --v=0 --screenshot=" + quoted(shot.string()) +
+      shellQuote(profile.string()) +
+      " --enable-logging=stderr --v=0 --screenshot=" + shellQuote(shot.string()) +
       " --window-size=1000,800 --virtual-time-budget=5000 " +
-      quoted("file://" + fs::absolute(dir_ / "view.html").string());
+      shellQuote("file://" + fs::absolute(dir_ / "view.html").string());
   const int status = runShell(chromium, dir_ / "chromium.log");
   const std::string chromium_log = log("chromium.log");
   ASSERT_EQ(status, 0) << chromium_log;
@@ -186,7 +174,7 @@ TEST_F(ViewerTest, MazePageRendersInHeadlessChromiumWithoutErrors) {
   EXPECT_TRUE(errors.empty()) << "console errors:\n" << errors;
   EXPECT_TRUE(ready) << "the page never reported ready:\n" << chromium_log;
 
-  const Screenshot png = decodePng(readText(shot));
+  const Screenshot png = decodePng(readFile(shot));
   ASSERT_EQ(png.width, 1000);
   ASSERT_EQ(png.height, 800);
   // The scene, right of the panel (the panel is 264 px wide at 12 px from the left and shows
