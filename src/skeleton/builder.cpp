@@ -73,7 +73,7 @@ std::uint32_t SkeletonBuilder::viaVertex(std::uint32_t node_id) {
 }
 
 bool SkeletonBuilder::pointClear(const Vec3& p) const {
-  return field_.distance(p) - params_.search_margin >= 1e-3;
+  return field_.isClear(p);
 }
 
 bool SkeletonBuilder::segmentClearOfObstacles(const Vec3& a, const Vec3& b) const {

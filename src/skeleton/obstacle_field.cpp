@@ -29,24 +29,36 @@ double ObstacleField::distance(const Vec3& p) const {
 }
 
 NearestObstacle ObstacleField::nearest(const Vec3& p) const {
-  NearestObstacle best = map_.nearest(p);
-  const double to_ceiling = bounds_.max.z() - p.z();
-  if (to_ceiling < best.distance) best = {to_ceiling, Vec3(p.x(), p.y(), bounds_.max.z())};
-  if (floor_plane_) {
-    const double to_floor = p.z() - bounds_.min.z();
-    if (to_floor < best.distance) best = {to_floor, Vec3(p.x(), p.y(), bounds_.min.z())};
+  const Probe q = probe(p);
+  switch (q.target) {
+    case HitTarget::Ceiling:
+      return {q.distance, Vec3(p.x(), p.y(), bounds_.max.z())};
+    case HitTarget::Floor:
+      return {q.distance, Vec3(p.x(), p.y(), bounds_.min.z())};
+    default:
+      return {q.distance, q.map_point};
   }
-  return best;
 }
 
-HitTarget ObstacleField::classify(const Vec3& p) const {
+ObstacleField::Probe ObstacleField::probe(const Vec3& p) const {
+  const NearestObstacle hit = map_.nearest(p);
+  Probe out{hit.distance, HitTarget::Map, hit.point};
   const double to_ceiling = bounds_.max.z() - p.z();
   const double to_floor = floor_plane_ ? p.z() - bounds_.min.z() : HUGE_VAL;
-  const NearestObstacle hit = map_.nearest(p);
-  if (to_ceiling <= hit.distance && to_ceiling <= to_floor) return HitTarget::Ceiling;
-  if (to_floor <= hit.distance) return HitTarget::Floor;
-  if (detect_surfaces_ && hit.distance > 0) {
-    const double up = (p.z() - hit.point.z()) / hit.distance;
+  if (to_ceiling <= out.distance && to_ceiling <= to_floor) {
+    out.distance = to_ceiling;
+    out.target = HitTarget::Ceiling;
+  } else if (to_floor <= out.distance) {
+    out.distance = to_floor;
+    out.target = HitTarget::Floor;
+  }
+  return out;
+}
+
+HitTarget ObstacleField::classify(const Vec3& p, const Probe& nearest) const {
+  if (nearest.target != HitTarget::Map) return nearest.target;
+  if (detect_surfaces_ && nearest.distance > 0) {
+    const double up = (p.z() - nearest.map_point.z()) / nearest.distance;
     if (up > kHorizontalSurfaceCos) return HitTarget::Floor;
     if (up < -kHorizontalSurfaceCos) return HitTarget::Ceiling;
   }
@@ -57,8 +69,11 @@ ObstacleHit ObstacleField::castRay(const Vec3& origin, const Vec3& dir, double m
   double t = 0;
   for (;;) {
     const Vec3 p = origin + t * dir;
-    const double slack = distance(p) - margin_;
-    if (!(slack >= tolerance_)) return {classify(p), t};
+    // One query per step: the nearest obstacle both sets the step and, at a hit, says what
+    // was hit.
+    const Probe nearest = probe(p);
+    const double slack = nearest.distance - margin_;
+    if (!(slack >= tolerance_)) return {classify(p, nearest), t};
     if (t >= max_length) return {HitTarget::None, max_length};
     // Sphere tracing: nothing within `slack` of p can be closer than the margin.
     t = std::min(max_length, t + slack);

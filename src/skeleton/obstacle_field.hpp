@@ -31,11 +31,21 @@ class ObstacleField final : public DistanceMap {
   /// (with detect_scanned_floor) on a horizontal scanned surface, reports Floor/Ceiling.
   ObstacleHit castRay(const Vec3& origin, const Vec3& dir, double max_length) const;
 
+  /// At least search_margin (plus 1 mm, segmentClear's tolerance) from every obstacle.
+  bool isClear(const Vec3& p) const { return distance(p) - margin_ >= 1e-3; }
+
   double margin() const { return margin_; }
   const Aabb& bounds() const { return bounds_; }
 
  private:
-  HitTarget classify(const Vec3& p) const;
+  /// Nearest obstacle with what it is: the map (and its nearest point) or a plane.
+  struct Probe {
+    double distance;
+    HitTarget target;  ///< Map, Floor or Ceiling
+    Vec3 map_point;    ///< nearest map point (when target == Map)
+  };
+  Probe probe(const Vec3& p) const;
+  HitTarget classify(const Vec3& p, const Probe& nearest) const;
 
   const DistanceMap& map_;
   Aabb bounds_;

@@ -21,7 +21,7 @@ std::optional<Vec3> verifyFrontierDirection(const ObstacleField& field,
     if (hit_distance <= params.frontier_creation_threshold) return std::nullopt;
     candidate = origin + dir * (0.5 * hit_distance);
   }
-  if (!field.bounds().contains(candidate) || field.distance(candidate) - m < 1e-3 ||
+  if (!field.bounds().contains(candidate) || !field.isClear(candidate) ||
       polyhedra.near(candidate, 0.0)) {
     return std::nullopt;
   }
