@@ -9,6 +9,7 @@ PACKAGES=(build-essential cmake ninja-build pkg-config
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libgtest-dev libgmock-dev
   python3-dev python3-pybind11 pybind11-dev python3-numpy python3-pytest python3-networkx
   python3-matplotlib
+  liboctomap-dev clang libclang-rt-14-dev
   libpng-dev chromium)
 # Node.js and npm fetch three.js for the viewer (viewer/package-lock.json); any install will do.
 command -v npm >/dev/null 2>&1 || PACKAGES+=(nodejs npm)

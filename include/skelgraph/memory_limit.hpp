@@ -1,0 +1,44 @@
+#pragma once
+// One memory cap for every grid and index the library allocates (voxel distance fields,
+// occupancy grids, planner tables). A map with a huge extent or a tiny resolution must fail
+// with a clear message, not take the machine down.
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+
+namespace skelgraph {
+
+/// Default cap: 4 GiB. The CLI raises or lowers it with --memory-limit MB.
+inline constexpr std::size_t kDefaultMemoryLimitBytes = std::size_t{4} << 30;
+
+/// Thrown when an allocation would exceed the memory limit. The message names what needed
+/// the memory, the needed and the allowed size, and the option that raises the limit.
+class MemoryLimitError : public std::runtime_error {
+ public:
+  MemoryLimitError(const std::string& what, std::size_t needed_bytes, std::size_t allowed_bytes)
+      : std::runtime_error(what + " needs " + megabytes(needed_bytes) +
+                           ", more than the memory limit of " + megabytes(allowed_bytes) +
+                           " (raise it with --memory-limit MB, or coarsen the resolution)"),
+        needed_(needed_bytes),
+        allowed_(allowed_bytes) {}
+
+  std::size_t neededBytes() const { return needed_; }
+  std::size_t allowedBytes() const { return allowed_; }
+
+  static std::string megabytes(std::size_t bytes) {
+    return std::to_string((bytes + (std::size_t{1} << 20) - 1) >> 20) + " MB";
+  }
+
+ private:
+  std::size_t needed_;
+  std::size_t allowed_;
+};
+
+/// Throws MemoryLimitError when needed_bytes > allowed_bytes.
+inline void checkMemoryLimit(const std::string& what, std::size_t needed_bytes,
+                             std::size_t allowed_bytes) {
+  if (needed_bytes > allowed_bytes) throw MemoryLimitError(what, needed_bytes, allowed_bytes);
+}
+
+}  // namespace skelgraph
