@@ -5,10 +5,9 @@
 
 namespace skelgraph {
 
-/// True if every point of segment [a, b] is at least `margin` from every obstacle.
-/// Exact for an exact map: it steps by (distance - margin), which the 1-Lipschitz distance
-/// allows without skipping anything, and reports "blocked" once the slack falls below
-/// `tolerance` (so a segment grazing at exactly the margin counts as blocked).
+/// True if every point of segment [a, b] is at least `margin` from every obstacle, through
+/// DistanceMap::castSphere: exact for an exact map. A segment that comes closer than
+/// margin + tolerance may count as blocked (so one grazing at exactly the margin does).
 bool segmentClear(const DistanceMap& map, const Vec3& a, const Vec3& b, double margin,
                   double tolerance = 1e-3);
 

@@ -1,11 +1,18 @@
 #pragma once
 // The one interface through which the skeleton algorithm sees a map (paper Sec. I: "any map
 // representation, as long as a collision checking interface is available"). Like OMPL's
-// StateValidityChecker it has one required method.
+// StateValidityChecker it has one required method, nearest(); the others have correct
+// default implementations built on it, which a backend may override with something faster
+// (one tree traversal instead of many sphere-tracing steps, say).
 
 #include "skelgraph/types.hpp"
 
+#include <array>
+#include <cstddef>
+#include <cstdint>
 #include <limits>
+#include <optional>
+#include <vector>
 
 namespace skelgraph {
 
@@ -19,6 +26,25 @@ struct NearestObstacle {
   Vec3 point = Vec3::Zero();
 };
 
+/// Where a ray came close to an obstacle (see DistanceMap::castSphere).
+struct RayContact {
+  double t = 0;                  ///< distance travelled along the ray (m)
+  Vec3 obstacle = Vec3::Zero();  ///< the obstacle point it came close to
+};
+
+/// A regular lattice of points: origin + spacing * (i, j, k), i < dims[0], ... Index of
+/// (i, j, k) is i + dims[0] * (j + dims[1] * k).
+struct Lattice {
+  Vec3 origin = Vec3::Zero();
+  double spacing = 1;
+  std::array<std::size_t, 3> dims{};
+
+  std::size_t size() const { return dims[0] * dims[1] * dims[2]; }
+  Vec3 point(std::size_t i, std::size_t j, std::size_t k) const {
+    return origin + spacing * Vec3(double(i), double(j), double(k));
+  }
+};
+
 class DistanceMap {
  public:
   virtual ~DistanceMap() = default;
@@ -28,6 +54,23 @@ class DistanceMap {
 
   /// Distance only; backends may override it with something cheaper.
   virtual double distance(const Vec3& p) const { return nearest(p).distance; }
+
+  /// Casts the ray origin + t * dir (dir of unit length), t in [0, max_t], against the
+  /// obstacles inflated by `radius`. Returns nullopt only if every point of the ray is at
+  /// least `radius` from every obstacle. A contact at t guarantees that every point of the
+  /// ray before t is at least `radius` from every obstacle and that the point at t is within
+  /// radius + tolerance of `obstacle`. The default sphere-traces with nearest() and stops
+  /// where the distance falls below radius + tolerance (tolerance > 0 bounds its number of
+  /// steps); exact backends return the first point at radius + tolerance.
+  virtual std::optional<RayContact> castSphere(const Vec3& origin, const Vec3& dir, double max_t,
+                                               double radius, double tolerance) const;
+
+  /// free[index] = 1 where the lattice point is at least `radius` from every obstacle, else
+  /// 0 (free is resized to lattice.size()). For a map that only gives lower bounds, free
+  /// points are truly free. The default queries distance() once per run of points that the
+  /// 1-Lipschitz distance proves to be alike.
+  virtual void classifyLattice(const Lattice& lattice, double radius,
+                               std::vector<std::uint8_t>& free) const;
 };
 
 }  // namespace skelgraph

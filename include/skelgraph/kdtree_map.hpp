@@ -1,5 +1,7 @@
 #pragma once
-// Exact distance to a point cloud through a k-d tree (nanoflann).
+// Exact distance to a point cloud. The index is our own bounding-volume tree over the
+// points in Morton order (src/map/point_bvh.hpp says why it is not nanoflann's k-d tree);
+// the class keeps its name because it is the point-cloud backend (`--backend kdtree`).
 
 #include "skelgraph/distance_map.hpp"
 
@@ -16,7 +18,16 @@ class KdTreeMap final : public DistanceMap {
   KdTreeMap& operator=(KdTreeMap&&) noexcept;
 
   NearestObstacle nearest(const Vec3& p) const override;
+  /// Exact, in one tree traversal.
+  std::optional<RayContact> castSphere(const Vec3& origin, const Vec3& dir, double max_t,
+                                       double radius, double tolerance) const override;
+  /// Exact, by splatting every point onto the lattice.
+  void classifyLattice(const Lattice& lattice, double radius,
+                       std::vector<std::uint8_t>& free) const override;
+
   const PointCloud& cloud() const;
+  /// Bytes held by the cloud and its index.
+  std::size_t memoryBytes() const;
 
  private:
   struct Index;

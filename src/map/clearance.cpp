@@ -9,16 +9,11 @@ bool segmentClear(const DistanceMap& map, const Vec3& a, const Vec3& b, double m
                   double tolerance) {
   const Vec3 d = b - a;
   const double length = d.norm();
-  if (!std::isfinite(length)) return false;
-  double t = 0;
-  for (;;) {
-    const Vec3 p = length > 0 ? Vec3(a + d * (t / length)) : a;
-    const double slack = map.distance(p) - margin;
-    if (!(slack >= tolerance)) return false;  // also catches NaN
-    if (t >= length) return true;
-    // Every point within `slack` of p is still at least `margin` away (1-Lipschitz).
-    t = std::min(length, t + slack);
-  }
+  if (!std::isfinite(length) || !a.allFinite()) return false;
+  // A contact anywhere on the segment (closer than margin + tolerance) blocks it; the
+  // backend answers in one traversal or by sphere tracing.
+  const Vec3 dir = length > 0 ? Vec3(d / length) : Vec3::UnitX();
+  return !map.castSphere(a, dir, length, margin, tolerance);
 }
 
 double segmentClearance(const DistanceMap& map, const Vec3& a, const Vec3& b, double step) {

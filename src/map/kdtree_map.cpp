@@ -1,7 +1,8 @@
 #include "skelgraph/kdtree_map.hpp"
 
-#include <nanoflann.hpp>
+#include "map/point_bvh.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -18,34 +19,10 @@ Aabb boundingBox(const PointCloud& cloud) {
   return box;
 }
 
-namespace {
-
-// nanoflann's dataset adaptor: three methods over our point vector.
-struct CloudAdaptor {
-  const PointCloud* cloud;
-  std::size_t kdtree_get_point_count() const { return cloud->points.size(); }
-  float kdtree_get_pt(std::size_t i, std::size_t dim) const { return cloud->points[i][int(dim)]; }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const {
-    return false;
-  }
-};
-
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>,
-                                                 CloudAdaptor, 3, std::uint32_t>;
-
-}  // namespace
-
 struct KdTreeMap::Index {
   PointCloud cloud;
-  CloudAdaptor adaptor;
-  Tree tree;
-  explicit Index(PointCloud c)
-      : cloud(std::move(c)),
-        adaptor{&cloud},
-        tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16)) {
-    if (!cloud.empty()) tree.buildIndex();
-  }
+  detail::PointBvh tree;
+  explicit Index(PointCloud c) : cloud(std::move(c)), tree(cloud.points) {}
 };
 
 KdTreeMap::KdTreeMap(PointCloud cloud) : index_(std::make_unique<Index>(std::move(cloud))) {}
@@ -57,19 +34,58 @@ const PointCloud& KdTreeMap::cloud() const {
   return index_->cloud;
 }
 
+std::size_t KdTreeMap::memoryBytes() const {
+  return index_->cloud.points.capacity() * sizeof(Vec3f) + index_->tree.memoryBytes();
+}
+
 NearestObstacle KdTreeMap::nearest(const Vec3& p) const {
   NearestObstacle out;
-  if (index_->cloud.empty()) return out;
-  const float query[3] = {float(p.x()), float(p.y()), float(p.z())};
-  std::uint32_t idx = 0;
-  float dist_sq = 0;
-  nanoflann::KNNResultSet<float, std::uint32_t> result(1);
-  result.init(&idx, &dist_sq);
-  index_->tree.findNeighbors(result, query, nanoflann::SearchParams(0, 0.0f, false));
-  const Vec3 q = index_->cloud.points[idx].cast<double>();
-  out.point = q;
-  out.distance = (p - q).norm();  // recomputed in double: the float sum loses precision
+  if (index_->tree.empty()) return out;
+  const auto n = index_->tree.nearest(p);
+  out.point = index_->cloud.points[n.index].cast<double>();
+  out.distance = n.distance;
   return out;
+}
+
+std::optional<RayContact> KdTreeMap::castSphere(const Vec3& origin, const Vec3& dir, double max_t,
+                                                double radius, double tolerance) const {
+  // Exact: the first contact with the points inflated by radius + tolerance, the same
+  // threshold at which sphere tracing stops, so that backends agree on what is blocked.
+  const auto c = index_->tree.firstContact(origin, dir, max_t, radius + tolerance);
+  if (!c) return std::nullopt;
+  return RayContact{c->t, index_->cloud.points[c->index].cast<double>()};
+}
+
+void KdTreeMap::classifyLattice(const Lattice& lattice, double radius,
+                                std::vector<std::uint8_t>& free) const {
+  // Splatting: each point blocks the lattice points within `radius` of it. Linear in the
+  // number of points times the (2 radius / spacing + 1)^3 lattice points around each, and
+  // exact, where querying every lattice point costs a tree search each.
+  free.assign(lattice.size(), 1);
+  const auto& dims = lattice.dims;
+  const double r2 = radius * radius, s = lattice.spacing;
+  for (const Vec3f& pf : index_->cloud.points) {
+    const Vec3 q = pf.cast<double>();
+    std::array<std::size_t, 3> lo{}, hi{};
+    bool inside = true;
+    for (int a = 0; a < 3 && inside; ++a) {
+      const double l = std::ceil((q[a] - radius - lattice.origin[a]) / s);
+      const double h = std::floor((q[a] + radius - lattice.origin[a]) / s);
+      const double hmax = double(dims[std::size_t(a)]) - 1;
+      if (h < 0 || l > hmax) inside = false;
+      lo[std::size_t(a)] = std::size_t(std::max(0.0, l));
+      hi[std::size_t(a)] = std::size_t(std::min(hmax, h));
+    }
+    if (!inside) continue;
+    for (std::size_t k = lo[2]; k <= hi[2]; ++k) {
+      for (std::size_t j = lo[1]; j <= hi[1]; ++j) {
+        const std::size_t row = dims[0] * (j + dims[1] * k);
+        for (std::size_t i = lo[0]; i <= hi[0]; ++i) {
+          if (free[row + i] && (lattice.point(i, j, k) - q).squaredNorm() < r2) free[row + i] = 0;
+        }
+      }
+    }
+  }
 }
 
 }  // namespace skelgraph

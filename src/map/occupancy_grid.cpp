@@ -2,6 +2,7 @@
 
 #include "plan/format.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -73,37 +74,12 @@ void OccupancyGrid::buildMoves() {
 }
 
 void OccupancyGrid::computeOccupancy(const DistanceMap& map) {
-  free_.assign(dims_[0] * dims_[1] * dims_[2], 0);
-  free_count_ = 0;
-  for (std::size_t z = 0; z < dims_[2]; ++z) {
-    for (std::size_t y = 0; y < dims_[1]; ++y) {
-      const std::size_t row = index(0, y, z);
-      for (std::size_t x = 0; x < dims_[0];) {
-        const double d = map.distance(center(row + x));
-        // The distance is 1-Lipschitz: cells within |d - margin| along the row are on the
-        // same side of the margin, so one query settles a run of them. (With a map that only
-        // gives lower bounds the runs err on the safe side: free ones are truly free.)
-        const bool is_free = d >= margin_;
-        const double slack = is_free ? d - margin_ : margin_ - d;
-        std::size_t run = 1;
-        if (std::isfinite(slack)) {
-          // Cell x + k is k * resolution away. Free: d - k res >= margin, so k <= slack / res.
-          // Blocked: d + k res < margin, so k < slack / res. The 1e-9 keeps rounding from
-          // claiming one cell too many.
-          const double ratio = slack / resolution_ - 1e-9;
-          const double extra = is_free ? std::floor(ratio) : std::ceil(ratio) - 1;
-          run += std::size_t(std::max(0.0, std::min(extra, double(dims_[0]))));
-        } else {
-          run = dims_[0];  // an empty map (infinite distance) or a NaN: the whole row alike
-        }
-        const std::size_t end = std::min(dims_[0], x + run);
-        for (; x < end; ++x) {
-          free_[row + x] = is_free ? 1 : 0;
-          free_count_ += is_free ? 1 : 0;
-        }
-      }
-    }
-  }
+  Lattice lattice;
+  lattice.origin = bounds_.min + Vec3::Constant(0.5 * resolution_);
+  lattice.spacing = resolution_;
+  lattice.dims = dims_;
+  map.classifyLattice(lattice, margin_, free_);
+  free_count_ = std::size_t(std::count(free_.begin(), free_.end(), std::uint8_t{1}));
 }
 
 std::optional<std::size_t> OccupancyGrid::cellOf(const Vec3& p) const {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace skelgraph::detail {
 
@@ -65,19 +66,62 @@ HitTarget ObstacleField::classify(const Vec3& p, const Probe& nearest) const {
   return HitTarget::Map;
 }
 
-ObstacleHit ObstacleField::castRay(const Vec3& origin, const Vec3& dir, double max_length) const {
-  double t = 0;
-  for (;;) {
-    const Vec3 p = origin + t * dir;
-    // One query per step: the nearest obstacle both sets the step and, at a hit, says what
-    // was hit.
-    const Probe nearest = probe(p);
-    const double slack = nearest.distance - margin_;
-    if (!(slack >= tolerance_)) return {classify(p, nearest), t};
-    if (t >= max_length) return {HitTarget::None, max_length};
-    // Sphere tracing: nothing within `slack` of p can be closer than the margin.
-    t = std::min(max_length, t + slack);
+std::pair<double, HitTarget> ObstacleField::planeContact(const Vec3& origin, const Vec3& dir,
+                                                         double max_t, double radius,
+                                                         double tolerance) const {
+  const double reach = radius + tolerance;
+  std::pair<double, HitTarget> best{HUGE_VAL, HitTarget::None};
+  const auto consider = [&](double gap, double closing_speed, HitTarget target) {
+    // gap: the origin's distance to the plane; it shrinks by closing_speed per metre.
+    double t = HUGE_VAL;
+    if (gap <= reach) {
+      t = 0;
+    } else if (closing_speed > 0) {
+      t = (gap - reach) / closing_speed;
+    }
+    if (t <= max_t && t < best.first) best = {t, target};
+  };
+  consider(bounds_.max.z() - origin.z(), dir.z(), HitTarget::Ceiling);
+  if (floor_plane_) consider(origin.z() - bounds_.min.z(), -dir.z(), HitTarget::Floor);
+  return best;
+}
+
+std::optional<RayContact> ObstacleField::castSphere(const Vec3& origin, const Vec3& dir,
+                                                    double max_t, double radius,
+                                                    double tolerance) const {
+  const auto [plane_t, plane] = planeContact(origin, dir, max_t, radius, tolerance);
+  const double map_limit = std::min(max_t, plane_t);
+  auto contact = map_.castSphere(origin, dir, map_limit, radius, tolerance);
+  if (contact && contact->t <= plane_t) return contact;
+  if (plane == HitTarget::None) return std::nullopt;
+  const Vec3 p = origin + plane_t * dir;
+  const double z = plane == HitTarget::Ceiling ? bounds_.max.z() : bounds_.min.z();
+  return RayContact{plane_t, Vec3(p.x(), p.y(), z)};
+}
+
+void ObstacleField::classifyLattice(const Lattice& lattice, double radius,
+                                    std::vector<std::uint8_t>& free) const {
+  map_.classifyLattice(lattice, radius, free);
+  const std::size_t layer = lattice.dims[0] * lattice.dims[1];
+  for (std::size_t k = 0; k < lattice.dims[2]; ++k) {
+    const double z = lattice.origin.z() + lattice.spacing * double(k);
+    const bool blocked =
+        bounds_.max.z() - z < radius || (floor_plane_ && z - bounds_.min.z() < radius);
+    if (blocked) std::fill_n(free.begin() + std::ptrdiff_t(k * layer), layer, std::uint8_t{0});
   }
+}
+
+ObstacleHit ObstacleField::castRay(const Vec3& origin, const Vec3& dir, double max_length) const {
+  const auto [plane_t, plane] = planeContact(origin, dir, max_length, margin_, tolerance_);
+  const auto contact =
+      map_.castSphere(origin, dir, std::min(max_length, plane_t), margin_, tolerance_);
+  if (contact && contact->t <= plane_t) {
+    const Vec3 p = origin + contact->t * dir;
+    const Probe at{(p - contact->obstacle).norm(), HitTarget::Map, contact->obstacle};
+    return {classify(p, at), contact->t};
+  }
+  if (plane != HitTarget::None) return {plane, plane_t};
+  return {HitTarget::None, max_length};
 }
 
 }  // namespace skelgraph::detail

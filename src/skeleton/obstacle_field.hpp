@@ -8,6 +8,7 @@
 #include "skelgraph/params.hpp"
 
 #include <cstdint>
+#include <utility>
 
 namespace skelgraph::detail {
 
@@ -25,8 +26,14 @@ class ObstacleField final : public DistanceMap {
 
   NearestObstacle nearest(const Vec3& p) const override;
   double distance(const Vec3& p) const override;
+  /// The map's cast, and the planes' exactly.
+  std::optional<RayContact> castSphere(const Vec3& origin, const Vec3& dir, double max_t,
+                                       double radius, double tolerance) const override;
+  /// The map's classification, and the planes' exactly.
+  void classifyLattice(const Lattice& lattice, double radius,
+                       std::vector<std::uint8_t>& free) const override;
 
-  /// Sphere-traces from `origin` along unit `dir` until closer than search_margin to an
+  /// Casts from `origin` along unit `dir` until closer than search_margin + tolerance to an
   /// obstacle (a hit) or `max_length` travelled (no hit). A hit on the artificial planes, or
   /// (with detect_scanned_floor) on a horizontal scanned surface, reports Floor/Ceiling.
   ObstacleHit castRay(const Vec3& origin, const Vec3& dir, double max_length) const;
@@ -46,6 +53,10 @@ class ObstacleField final : public DistanceMap {
   };
   Probe probe(const Vec3& p) const;
   HitTarget classify(const Vec3& p, const Probe& nearest) const;
+  /// First t in [0, max_t] at which the ray is within radius + tolerance of a plane
+  /// (+inf if never), and which plane.
+  std::pair<double, HitTarget> planeContact(const Vec3& origin, const Vec3& dir, double max_t,
+                                            double radius, double tolerance) const;
 
   const DistanceMap& map_;
   Aabb bounds_;

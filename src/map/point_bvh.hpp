@@ -1,0 +1,91 @@
+#pragma once
+// Our own spatial index over obstacle points. The distance structure is the product, so we
+// write it rather than use nanoflann's k-d tree, for three reasons measured on the 60 m maze
+// (1.09 M points; see BENCHMARK.md): it builds in a fraction of the time (a radix sort
+// along a Morton curve instead of recursive median splits), its boxes are tight (a k-d
+// tree's cells include the empty space around walls), and one traversal answers the
+// questions the skeleton actually asks: where does a ray first come within r of a point
+// (a sphere cast), and does a segment keep r from every point (a capsule test). Sphere
+// tracing answers those with 5-30 nearest-point queries each.
+//
+// Layout: points sorted by Morton code, stored as float triples; leaves of up to kLeafSize
+// consecutive points; inner nodes split where the Morton codes of their range first differ
+// (a binary radix tree, so every node is a region of an octree-like subdivision).
+
+#include "skelgraph/types.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace skelgraph::detail {
+
+class PointBvh {
+ public:
+  explicit PointBvh(const std::vector<Vec3f>& points);
+
+  bool empty() const { return nodes_.empty(); }
+  std::size_t memoryBytes() const;
+
+  struct Nearest {
+    double distance;
+    std::uint32_t index;  ///< into the points given to the constructor
+  };
+  /// Nearest point to p (ties: the first in Morton order). Precondition: !empty().
+  Nearest nearest(const Vec3& p) const;
+
+  struct Contact {
+    double t;
+    std::uint32_t index;
+  };
+  /// Smallest t in [0, max_t] at which origin + t * dir (dir of unit length) is within
+  /// `radius` of a point, or nullopt. t = 0 when the origin already is.
+  std::optional<Contact> firstContact(const Vec3& origin, const Vec3& dir, double max_t,
+                                      double radius) const;
+
+  /// Calls f(index, point) for every point whose distance to p is below `radius`; stops early
+  /// when f returns false.
+  template <class F>
+  void forEachWithin(const Vec3& p, double radius, F&& f) const;
+
+ private:
+  static constexpr std::uint32_t kLeafSize = 8;
+  struct Node {
+    float lo[3];
+    float hi[3];
+    std::uint32_t begin;  ///< leaf: first point; inner: index of the right child (left: next)
+    std::uint32_t count;  ///< leaf: number of points; inner: 0
+  };
+
+  std::uint32_t buildNode(const std::vector<std::uint64_t>& codes, std::uint32_t lo,
+                          std::uint32_t hi);
+  double boxDistanceSquared(const Node& n, const Vec3& p) const;
+
+  std::vector<Vec3f> points_;          ///< in Morton order
+  std::vector<std::uint32_t> source_;  ///< original index of each stored point
+  std::vector<Node> nodes_;            ///< depth-first; root at 0
+};
+
+template <class F>
+void PointBvh::forEachWithin(const Vec3& p, double radius, F&& f) const {
+  if (nodes_.empty()) return;
+  const double r2 = radius * radius;
+  std::uint32_t stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& n = nodes_[stack[--top]];
+    if (boxDistanceSquared(n, p) >= r2) continue;
+    if (n.count > 0) {
+      for (std::uint32_t i = n.begin; i < n.begin + n.count; ++i) {
+        if ((points_[i].cast<double>() - p).squaredNorm() < r2 && !f(source_[i], points_[i]))
+          return;
+      }
+    } else {
+      stack[top++] = n.begin;
+      stack[top++] = std::uint32_t(&n - nodes_.data()) + 1;
+    }
+  }
+}
+
+}  // namespace skelgraph::detail

@@ -1,0 +1,210 @@
+// The point-cloud backend's own index (src/map/point_bvh) and the DistanceMap queries built
+// on it, against brute force on random clouds.
+
+#include "map/point_bvh.hpp"
+#include "skelgraph/clearance.hpp"
+#include "skelgraph/kdtree_map.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+namespace skelgraph {
+namespace {
+
+// Only nearest(): every other query takes DistanceMap's default implementation.
+class BruteForceMap final : public DistanceMap {
+ public:
+  explicit BruteForceMap(const PointCloud& cloud) : cloud_(cloud) {}
+  NearestObstacle nearest(const Vec3& p) const override {
+    NearestObstacle best;
+    for (const Vec3f& q : cloud_.points) {
+      const double d = (q.cast<double>() - p).norm();
+      if (d < best.distance) best = {d, q.cast<double>()};
+    }
+    return best;
+  }
+
+ private:
+  const PointCloud& cloud_;
+};
+
+// Clustered points (walls of a few boxes) plus uniform noise and exact duplicates: the
+// cases a Morton-ordered tree must get right.
+PointCloud randomCloud(std::mt19937& rng, std::size_t n) {
+  std::uniform_real_distribution<float> u(-5.f, 5.f);
+  PointCloud c;
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3f p(u(rng), u(rng), u(rng));
+    if (i % 3 == 0) p.x() = std::round(p.x());  // planes x = integer
+    c.points.push_back(p);
+    if (i % 17 == 0) c.points.push_back(p);  // duplicate
+  }
+  return c;
+}
+
+Vec3 randomPoint(std::mt19937& rng, double half) {
+  std::uniform_real_distribution<double> u(-half, half);
+  return {u(rng), u(rng), u(rng)};
+}
+
+Vec3 randomDirection(std::mt19937& rng) {
+  std::normal_distribution<double> g;
+  Vec3 d(g(rng), g(rng), g(rng));
+  if (rng() % 5 == 0) d = Vec3::Unit(int(rng() % 3));  // axis-parallel rays too
+  return d.normalized();
+}
+
+TEST(PointIndex, NearestMatchesBruteForce) {
+  std::mt19937 rng(1);
+  for (std::size_t n : {1u, 2u, 9u, 100u, 3000u}) {
+    const PointCloud cloud = randomCloud(rng, n);
+    const detail::PointBvh tree(cloud.points);
+    const BruteForceMap brute(cloud);
+    for (int i = 0; i < 300; ++i) {
+      const Vec3 p = randomPoint(rng, 7);
+      const auto got = tree.nearest(p);
+      const double want = brute.nearest(p).distance;
+      EXPECT_NEAR(got.distance, want, 1e-9) << "n=" << n;
+      EXPECT_NEAR((cloud.points[got.index].cast<double>() - p).norm(), want, 1e-9);
+    }
+  }
+}
+
+// The first t at which the ray comes within r of q, by the closed form per point.
+double bruteFirstContact(const PointCloud& cloud, const Vec3& o, const Vec3& d, double max_t,
+                         double r) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Vec3f& qf : cloud.points) {
+    const Vec3 w = qf.cast<double>() - o;
+    const double c = w.squaredNorm() - r * r;
+    const double b = w.dot(d);
+    double t = std::numeric_limits<double>::infinity();
+    if (c <= 0) {
+      t = 0;
+    } else if (b > 0 && b * b >= c) {
+      t = b - std::sqrt(b * b - c);
+    }
+    if (t <= max_t) best = std::min(best, t);
+  }
+  return best;
+}
+
+TEST(PointIndex, FirstContactMatchesBruteForce) {
+  std::mt19937 rng(2);
+  for (std::size_t n : {1u, 50u, 4000u}) {
+    const PointCloud cloud = randomCloud(rng, n);
+    const detail::PointBvh tree(cloud.points);
+    int hits = 0, misses = 0;
+    for (int i = 0; i < 400; ++i) {
+      const Vec3 o = randomPoint(rng, 6), d = randomDirection(rng);
+      const double max_t = 0.5 + 4.0 * double(rng() % 100) / 100.0, r = 0.05 + 0.3 * (i % 4);
+      const double want = bruteFirstContact(cloud, o, d, max_t, r);
+      const auto got = tree.firstContact(o, d, max_t, r);
+      ASSERT_EQ(got.has_value(), std::isfinite(want)) << "n=" << n << " i=" << i;
+      if (got) {
+        ++hits;
+        EXPECT_NEAR(got->t, want, 1e-9);
+        // The reported point is the one touched: at distance r from the contact position.
+        EXPECT_NEAR((cloud.points[got->index].cast<double>() - (o + got->t * d)).norm(),
+                    got->t > 0 ? r : 0.0, got->t > 0 ? 1e-6 : r);
+      } else {
+        ++misses;
+      }
+    }
+    if (n > 1) {
+      EXPECT_GT(hits, 20);
+      EXPECT_GT(misses, 5);
+    }
+  }
+}
+
+// The DistanceMap contract of castSphere, for the exact backend and for the default
+// sphere tracing: no point before the contact is closer than the radius, the contact is
+// closer than radius + tolerance, and a miss means the whole ray keeps the radius.
+void expectCastSphereContract(const DistanceMap& map, const BruteForceMap& brute,
+                              std::mt19937& rng) {
+  const double tol = 0.01;
+  for (int i = 0; i < 200; ++i) {
+    const Vec3 o = randomPoint(rng, 6), d = randomDirection(rng);
+    const double max_t = 3.0, r = 0.2;
+    const auto c = map.castSphere(o, d, max_t, r, tol);
+    const double end = c ? c->t : max_t;
+    for (int k = 0; k <= 200; ++k) {
+      const double t = end * k / 200.0;
+      if (c && t >= c->t) break;  // only the points before the contact
+      EXPECT_GE(brute.distance(o + t * d), r - 1e-9) << "i=" << i << " t=" << t;
+    }
+    if (c) {
+      EXPECT_LE(brute.distance(o + c->t * d), r + tol + 1e-9);
+      EXPECT_LE((c->obstacle - (o + c->t * d)).norm(), r + tol + 1e-9);
+    }
+  }
+}
+
+TEST(PointIndex, CastSphereKeepsTheContract) {
+  std::mt19937 rng(3);
+  const PointCloud cloud = randomCloud(rng, 500);
+  const BruteForceMap brute(cloud);
+  const KdTreeMap map(cloud);
+  expectCastSphereContract(map, brute, rng);
+  expectCastSphereContract(brute, brute, rng);
+}
+
+TEST(PointIndex, SegmentClearAgreesWithBruteForce) {
+  std::mt19937 rng(4);
+  const PointCloud cloud = randomCloud(rng, 300);
+  const BruteForceMap brute(cloud);
+  const KdTreeMap map(cloud);
+  int clear = 0;
+  for (int i = 0; i < 300; ++i) {
+    const Vec3 a = randomPoint(rng, 6), b = a + randomDirection(rng) * (0.1 + (i % 10) * 0.3);
+    const bool got = segmentClear(map, a, b, 0.2);
+    // Densely sampled ground truth, with a band for the tolerance and the sampling.
+    double worst = HUGE_VAL;
+    for (int k = 0; k <= 2000; ++k)
+      worst = std::min(worst, brute.distance(a + (b - a) * (k / 2000.0)));
+    if (worst > 0.2 + 0.01) EXPECT_TRUE(got) << i;
+    if (worst < 0.2) EXPECT_FALSE(got) << i;
+    clear += got ? 1 : 0;
+  }
+  EXPECT_GT(clear, 10);
+  EXPECT_LT(clear, 290);
+}
+
+TEST(PointIndex, LatticeSplatMatchesDistanceQueries) {
+  std::mt19937 rng(5);
+  const PointCloud cloud = randomCloud(rng, 400);
+  const BruteForceMap brute(cloud);
+  const KdTreeMap map(cloud);
+  Lattice lattice;
+  lattice.origin = Vec3(-6.1, -5.9, -6.05);
+  lattice.spacing = 0.3;
+  lattice.dims = {41, 40, 39};
+  for (double radius : {0.25, 0.6}) {
+    std::vector<std::uint8_t> splat, queried;
+    map.classifyLattice(lattice, radius, splat);
+    brute.classifyLattice(lattice, radius, queried);
+    ASSERT_EQ(splat.size(), lattice.size());
+    EXPECT_EQ(splat, queried) << "radius " << radius;
+    const auto free = std::count(splat.begin(), splat.end(), std::uint8_t{1});
+    EXPECT_GT(free, 1000);
+    EXPECT_LT(std::size_t(free), lattice.size() - 300);  // some blocked too
+  }
+}
+
+TEST(PointIndex, EmptyCloud) {
+  const KdTreeMap map{PointCloud{}};
+  EXPECT_TRUE(std::isinf(map.distance(Vec3::Zero())));
+  EXPECT_FALSE(map.castSphere(Vec3::Zero(), Vec3::UnitX(), 10, 1, 0.01).has_value());
+  std::vector<std::uint8_t> free;
+  Lattice l;
+  l.dims = {2, 2, 2};
+  map.classifyLattice(l, 1, free);
+  EXPECT_EQ(free, std::vector<std::uint8_t>(8, 1));
+}
+
+}  // namespace
+}  // namespace skelgraph
