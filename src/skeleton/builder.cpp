@@ -523,45 +523,48 @@ void SkeletonBuilder::bridgeComponents() {
 // What straight segments cannot join (a pocket behind two corners) is joined along a path
 // through the re-seeding's occupancy grid: a breadth-first search from the cells of the
 // first component's vertices to the nearest cell holding a vertex of another piece, then
-// string-pulled. Every edge added is checked like all others.
+// string-pulled. Every edge added is checked like all others. The search is one for all
+// pieces: once a piece is joined, its vertices' cells become sources and the same search
+// goes on (one pass over the grid, not one per piece).
 void SkeletonBuilder::bridgeAlongGridPaths() {
   const double m = params_.search_margin;
   if (!free_grid_) free_grid_.emplace(field_, field_.bounds(), m, m, std::size_t(1) << 31);
   const plan::OccupancyGrid& grid = *free_grid_;
   constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
-  for (;;) {
-    std::vector<std::uint32_t> component;
-    if (graph_.connectedComponents(&component) <= 1) return;
-    const std::uint32_t main = component[nodes_[0].vertex];
-    std::vector<std::size_t> parent(grid.cellCount(), kNone);
-    std::map<std::size_t, std::uint32_t> target_at;  // free cell -> a vertex of another piece
-    std::vector<std::size_t> queue;
+  std::vector<std::uint32_t> component;
+  if (graph_.connectedComponents(&component) <= 1) return;
+  std::uint32_t main = component[nodes_[0].vertex];
+  std::vector<std::size_t> parent(grid.cellCount(), kNone);
+  std::map<std::size_t, std::uint32_t> target_at;  // free cell -> a vertex of another piece
+  std::vector<std::size_t> queue;
+  const auto add_sources_and_targets = [&] {
+    target_at.clear();
     for (std::uint32_t v = 0; v < component.size(); ++v) {
       const auto cell = grid.cellOf(graph_.vertices[v].position);
       if (!cell || !grid.isFree(*cell)) continue;
       if (component[v] != main) {
-        target_at.emplace(*cell, v);
+        if (parent[*cell] == kNone) target_at.emplace(*cell, v);
       } else if (parent[*cell] == kNone) {
         parent[*cell] = *cell;
         queue.push_back(*cell);
       }
     }
+  };
+  add_sources_and_targets();
+  std::size_t head = 0;
+  for (;;) {
     std::size_t found = kNone;
-    for (std::size_t head = 0; head < queue.size() && found == kNone; ++head) {
+    for (; head < queue.size() && found == kNone; ++head) {
       const std::size_t cell = queue[head];
-      if (target_at.count(cell)) {
-        found = cell;
-        break;
-      }
       grid.forEachStep(cell, [&](std::size_t next, double, const auto&) {
-        if (parent[next] == kNone) {
-          parent[next] = cell;
-          queue.push_back(next);
-        }
+        if (parent[next] != kNone) return;
+        parent[next] = cell;
+        queue.push_back(next);
+        if (found == kNone && target_at.count(next)) found = next;
       });
     }
     if (found == kNone) return;
-    // Cells from the piece's vertex back to a vertex of the first component.
+    // Cells from the piece's vertex back to a source cell (a vertex of the main component).
     const std::uint32_t from = target_at.at(found);
     std::vector<Vec3> cells{graph_.vertices[from].position};
     std::size_t cell = found;
@@ -602,6 +605,9 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
     }
     link(prev, to);
     ++stats_.bridges_added;
+    if (graph_.connectedComponents(&component) <= 1) return;
+    main = component[nodes_[0].vertex];
+    add_sources_and_targets();  // the joined piece's cells search on from here
   }
 }
 
