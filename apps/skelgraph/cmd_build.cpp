@@ -1,14 +1,16 @@
 #include "build_report.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "graph_outputs.hpp"
 
+#include "skelgraph/convex_corridor.hpp"
+#include "skelgraph/graph_formats.hpp"
 #include "skelgraph/graph_io.hpp"
 #include "skelgraph/io.hpp"
 #include "skelgraph/pipeline.hpp"
+#include "skelgraph/polyhedron_mesh.hpp"
 
-#include <cctype>
 #include <chrono>
-#include <filesystem>
 #include <memory>
 #include <stdexcept>
 
@@ -23,6 +25,7 @@ struct BuildArgs {
   std::string bounds;
   std::string start;
   std::string stats_json;
+  GraphOutputOptions outputs;
   bool no_timings = false;
   int max_nodes = 0;
   double time_limit = 0;
@@ -32,32 +35,15 @@ struct BuildArgs {
   CLI::Option* time_limit_option = nullptr;
 };
 
-namespace fs = std::filesystem;
-
-// The same file, also through links or different spellings ("./m.pcd", "dir/../m.pcd").
-bool sameFile(const std::string& a, const std::string& b) {
-  std::error_code ec_a, ec_b;
-  if (fs::equivalent(a, b, ec_a)) return true;
-  const fs::path pa = fs::weakly_canonical(a, ec_a), pb = fs::weakly_canonical(b, ec_b);
-  return !ec_a && !ec_b && pa == pb;
-}
-
-// Refuses outputs that would overwrite the map or each other, before any work is done.
+// Refuses outputs that would overwrite the map or each other, or whose format is unknown,
+// before any work is done.
 void checkOutputs(const BuildArgs& args) {
-  std::string ext = fs::path(args.output).extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".pcd" || ext == ".ply") {
-    throw std::invalid_argument("-o " + args.output +
-                                ": the graph is written as JSON; give a .json file name");
-  }
-  if (sameFile(args.output, args.map)) {
-    throw std::invalid_argument("-o " + args.output + " is the map file; it would be overwritten");
-  }
-  if (!args.stats_json.empty() &&
-      (sameFile(args.stats_json, args.map) || sameFile(args.stats_json, args.output))) {
-    throw std::invalid_argument("--stats-json " + args.stats_json +
-                                " is the map or the graph file; give another file name");
-  }
+  checkDistinctFiles({{"map", args.map}}, {{"-o", args.output},
+                                           {"--stats-json", args.stats_json},
+                                           {"--polyhedra", args.outputs.polyhedra},
+                                           {"--corridors", args.outputs.corridors}});
+  outputGraphFormat(args.output, args.outputs.format);
+  if (!args.outputs.polyhedra.empty()) chooseMeshFormat(args.outputs.polyhedra);
 }
 
 void runBuild(const BuildArgs& args) {
@@ -72,6 +58,7 @@ void runBuild(const BuildArgs& args) {
   if (!args.start.empty()) options.start = parseVec3(args.start, "--start");
   options.map_name = args.map;
   options.build.on_progress = progressPrinter();
+  options.build.keep_polyhedra = !args.outputs.polyhedra.empty();
 
   const auto t0 = std::chrono::steady_clock::now();
   LoadReport load;
@@ -82,19 +69,45 @@ void runBuild(const BuildArgs& args) {
 
   BuildResult result = buildFromCloud(cloud, params, options);
   addLoadTiming(result.graph.meta, load_s);
-  // On an error exit no output file may be left: the stats first, and removed again if the
-  // graph cannot be written (each write is atomic on its own).
-  if (!args.stats_json.empty()) writeFileAtomically(args.stats_json, statsJson(result.graph));
-  try {
-    saveGraph(result.graph, args.output, !args.no_timings);
-  } catch (...) {
-    if (!args.stats_json.empty()) {
-      std::error_code ignored;
-      std::filesystem::remove(args.stats_json, ignored);
-    }
-    throw;
+  std::vector<ConvexCorridor> corridors;
+  if (!args.outputs.corridors.empty()) {
+    CorridorOptions corridor_options;
+    corridor_options.radius_m = args.outputs.corridor_radius;
+    const auto t1 = std::chrono::steady_clock::now();
+    corridors = convexCorridors(cloud, result.graph, corridor_options);
+    detail("corridors: " + std::to_string(corridors.size()) + " in " +
+           std::to_string(secondsSince(t1)) + " s");
   }
+  // On an error exit no output file may be left: each write is atomic, and the files
+  // already written are removed again if a later one fails.
+  const GraphFormat format = outputGraphFormat(args.output, args.outputs.format);
+  std::vector<PendingOutput> outputs;
+  if (!args.stats_json.empty()) {
+    outputs.push_back({args.stats_json, [&](const std::string& path) {
+                         writeFileAtomically(path, statsJson(result.graph));
+                       }});
+  }
+  outputs.push_back({args.output, [&](const std::string& path) {
+                       saveGraphAs(result.graph, path, format, !args.no_timings);
+                     }});
+  if (!args.outputs.polyhedra.empty()) {
+    outputs.push_back({args.outputs.polyhedra,
+                       [&](const std::string& path) { savePolyhedra(result.polyhedra, path); }});
+  }
+  if (!args.outputs.corridors.empty()) {
+    outputs.push_back(
+        {args.outputs.corridors, [&](const std::string& path) { saveCorridors(corridors, path); }});
+  }
+  writeAllOrNone(outputs);
   printSummary(result.graph, args.output);
+  if (!args.outputs.polyhedra.empty()) {
+    note("wrote " + args.outputs.polyhedra + " (" + std::to_string(result.polyhedra.size()) +
+         " polyhedra)");
+  }
+  if (!args.outputs.corridors.empty()) {
+    note("wrote " + args.outputs.corridors + " (" + std::to_string(corridors.size()) +
+         " corridors)");
+  }
   note("next: skelgraph view " + args.output + " --map " + args.map +
        " -o view.html, or skelgraph eval " + args.output + " --map " + args.map);
 }
@@ -112,7 +125,10 @@ void registerBuildCommand(CLI::App& app) {
       "Example: skelgraph build maze.pcd -o graph.json --preset maze");
   cmd->add_option("MAP", args->map, "map file: .pcd (ascii, binary, binary_compressed) or .ply")
       ->required();
-  cmd->add_option("-o,--output", args->output, "graph file to write (.json)")->required();
+  cmd->add_option("-o,--output", args->output,
+                  "graph file to write: .json, .graphml, .ply or .obj (or see --format)")
+      ->required();
+  args->outputs.addTo(*cmd, false);
   args->params.addTo(*cmd);
   cmd->add_option("--bounds", args->bounds, "xmin,ymin,zmin,xmax,ymax,zmax in metres");
   cmd->add_option("--start", args->start, "x,y,z of the first node");

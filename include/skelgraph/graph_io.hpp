@@ -10,6 +10,9 @@ namespace skelgraph {
 /// Serialises to the skelgraph JSON format (see README "Graph file").
 std::string graphToJson(const SkeletonGraph& graph, bool include_timings = true);
 
+/// The file's "meta" object on one line (for formats that carry it as text, e.g. GraphML).
+std::string graphMetaToJson(const SkeletonGraph& graph, bool include_timings = true);
+
 /// Parses the JSON format; throws std::runtime_error saying what is wrong (missing fields,
 /// dangling or duplicate ids, non-finite positions).
 SkeletonGraph graphFromJson(const std::string& text);

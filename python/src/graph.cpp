@@ -3,7 +3,9 @@
 
 #include "common.hpp"
 
+#include "skelgraph/convex_corridor.hpp"
 #include "skelgraph/evaluate.hpp"
+#include "skelgraph/graph_formats.hpp"
 #include "skelgraph/graph_io.hpp"
 #include "skelgraph/kdtree_map.hpp"
 #include "skelgraph/pipeline.hpp"
@@ -464,17 +466,26 @@ planner's message, ValueError for invalid points or options, RuntimeError withou
           "message, waypoints, length_m, raw_length_m, time_us (as `skelgraph plan`).")
       .def(
           "save",
-          [](const PyGraph& g, const py::object& path, bool timings) {
+          [](const PyGraph& g, const py::object& path, bool timings,
+             const std::optional<std::string>& format) {
             std::string file;
             if (!asPath(path, file)) throw py::type_error("path: expected a str or os.PathLike");
+            GraphFormat chosen;
+            try {
+              chosen = chooseGraphFormat(file, format.value_or(""));
+            } catch (const std::invalid_argument& e) {
+              throw py::value_error(e.what());
+            }
             withFileErrors(file, false, [&] {
               py::gil_scoped_release release;
-              saveGraph(g.graph, file, timings);
+              saveGraphAs(g.graph, file, chosen, timings);
             });
           },
-          py::arg("path"), py::arg("timings") = true,
-          "Writes the graph file (JSON, atomically). timings=False leaves the timings out, as "
-          "`skelgraph build --no-timings`, so equal inputs give byte-identical files.")
+          py::arg("path"), py::arg("timings") = true, py::kw_only(), py::arg("format") = py::none(),
+          "Writes the graph file atomically, in the format of format= (\"json\", \"graphml\", "
+          "\"ply\", \"obj\") or else of the path's extension (ValueError when neither tells). "
+          "timings=False leaves the timings out (JSON, GraphML), as `skelgraph build "
+          "--no-timings`, so equal inputs give byte-identical files.")
       .def_static(
           "load",
           [](const py::object& path, const py::object& map) {
@@ -502,6 +513,55 @@ in the graph file) and clearance; each edge has length; graph.graph["meta"] is t
 Needs networkx (ImportError otherwise).
 )doc")
       .def("__repr__", &reprOf);
+
+  m.def(
+      "convex_corridors",
+      [](const py::object& map, PyGraph& g, std::optional<double> radius) {
+        std::shared_ptr<MapData> data;
+        if (map.is_none()) {
+          py::gil_scoped_release release;
+          const std::lock_guard<std::mutex> lock(g.mutex);
+          data = g.map;
+        } else {
+          data = mapFromObject(map);
+        }
+        if (!data) throwNoMap();
+        CorridorOptions options;
+        if (radius) {
+          if (!(*radius > 0)) throw py::value_error("radius: must be positive metres");
+          options.radius_m = *radius;
+        }
+        std::vector<ConvexCorridor> corridors;
+        {
+          py::gil_scoped_release release;
+          corridors = convexCorridors(data->cloud, g.graph, options);
+        }
+        py::list out;
+        for (const ConvexCorridor& c : corridors) {
+          const auto rows = static_cast<py::ssize_t>(c.A.rows());
+          py::array_t<double> a({rows, py::ssize_t{3}});
+          py::array_t<double> b(rows);
+          std::copy(c.A.data(), c.A.data() + c.A.size(), a.mutable_data());
+          std::copy(c.b.data(), c.b.data() + c.b.size(), b.mutable_data());
+          py::dict d;
+          d["id"] = c.vertex_id;
+          d["center"] = vec3Array(c.center);
+          d["A"] = a;
+          d["b"] = b;
+          d["obstacle_planes"] = c.obstacle_planes;
+          out.append(d);
+        }
+        return out;
+      },
+      py::arg("map"), py::arg("graph"), py::kw_only(), py::arg("radius") = py::none(),
+      R"doc(
+Convex corridors around the graph's nodes: a list (one per node, in id order) of dicts with
+id, center (3,), A (m, 3) and b (m,) so that {x : A x <= b} holds the centre and no map point
+(as `skelgraph build --corridors`). Each row of A is a unit normal; the first
+obstacle_planes rows pass through map points, the last 6 are the box (bounds and radius
+cap). map: points or a map file, or None for the graph's map; radius: metres the polytope
+may reach from its centre (default: the graph's max_ray_length).
+)doc");
 
   m.def(
       "build",

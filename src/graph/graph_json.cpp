@@ -385,6 +385,10 @@ std::string graphToJson(const SkeletonGraph& graph, bool include_timings) {
   return out;
 }
 
+std::string graphMetaToJson(const SkeletonGraph& graph, bool include_timings) {
+  return dumpCompact(metaJson(graph, include_timings));
+}
+
 SkeletonGraph graphFromJson(const std::string& text) {
   Json root;
   try {
