@@ -3,6 +3,7 @@
 // the messages and the files it wrote (or, for errors, that it wrote nothing at all).
 
 #include "skelgraph/graph.hpp"
+#include "skelgraph/graph_formats.hpp"
 #include "skelgraph/graph_io.hpp"
 #include "skelgraph/io.hpp"
 #include "skelgraph/params.hpp"
@@ -386,7 +387,79 @@ TEST_F(CliTest, BuildRefusesToOverwriteTheMap) {
   fs::remove(copy);
 
   // A map extension for the graph is refused too: it would clobber some other map.
-  expectError(runCli({"build", maze_.string(), "-o", outPath("G.ply")}), {"G.ply", ".json"});
+  expectError(runCli({"build", maze_.string(), "-o", outPath("G.pcd")}),
+              {"G.pcd", "json, graphml, ply, obj", "--format"});
+}
+
+// ------------------------------------------------------------- graph formats and export
+
+TEST_F(CliTest, BuildWritesEveryFormatPolyhedraAndCorridors) {
+  const CliRun json = build({"--no-timings"});
+  ASSERT_EQ(json.status, 0) << json;
+  const skelgraph::SkeletonGraph graph = skelgraph::loadGraph(outPath("G.json"));
+  for (const std::string format : {"graphml", "ply", "obj"}) {
+    SCOPED_TRACE(format);
+    // By extension, and by --format for a file name that tells nothing.
+    const CliRun by_ext =
+        runCli({"build", maze_.string(), "-o", outPath("B." + format), "--no-timings"});
+    ASSERT_EQ(by_ext.status, 0) << by_ext;
+    const CliRun by_name = runCli(
+        {"build", maze_.string(), "-o", outPath("B.txt"), "--format", format, "--no-timings"});
+    ASSERT_EQ(by_name.status, 0) << by_name;
+    EXPECT_EQ(readFile(outPath("B.txt")), readFile(outPath("B." + format)));
+    // export converts the JSON graph to the same bytes.
+    const CliRun exported =
+        runCli({"export", outPath("G.json"), "-o", outPath("E." + format), "--no-timings"});
+    ASSERT_EQ(exported.status, 0) << exported;
+    EXPECT_EQ(readFile(outPath("E." + format)), readFile(outPath("B." + format)));
+    EXPECT_EQ(readFile(outPath("E." + format)),
+              skelgraph::graphToText(graph, skelgraph::chooseGraphFormat("x." + format), false));
+  }
+
+  const CliRun extras = runCli({"build", maze_.string(), "-o", outPath("P.json"), "--polyhedra",
+                                outPath("P.obj"), "--corridors", outPath("C.json")});
+  ASSERT_EQ(extras.status, 0) << extras;
+  const std::string obj = readFile(outPath("P.obj"));
+  std::size_t groups = 0;
+  for (std::size_t at = obj.find("\ng node_"); at != std::string::npos;
+       at = obj.find("\ng node_", at + 1)) {
+    ++groups;
+  }
+  EXPECT_EQ(groups, graph.counts().nodes);
+  const nlohmann::json corridors = loadJson(outPath("C.json"));
+  EXPECT_EQ(corridors["corridors"].size(), graph.counts().nodes);
+
+  // export rebuilds the same polyhedra and computes the same corridors from the map.
+  const CliRun again = runCli({"export", outPath("P.json"), "--map", maze_.string(), "--polyhedra",
+                               outPath("Q.obj"), "--corridors", outPath("D.json")});
+  ASSERT_EQ(again.status, 0) << again;
+  EXPECT_EQ(readFile(outPath("Q.obj")), obj);
+  EXPECT_EQ(readFile(outPath("D.json")), readFile(outPath("C.json")));
+}
+
+TEST_F(CliTest, ExportErrorsLeaveNoFile) {
+  ASSERT_EQ(build({}).status, 0);
+  const std::string graph = (out_ / "G.json").string();
+  const fs::path graph_copy = root_ / "inputs" / "export_G.json";
+  fs::create_directories(graph_copy.parent_path());
+  fs::copy_file(graph, graph_copy, fs::copy_options::overwrite_existing);
+  fs::remove(graph);
+  const std::string g = graph_copy.string();
+  expectError(runCli({"export", g, "-o", outPath("E.dot")}), {"E.dot", "json, graphml, ply, obj"});
+  expectError(runCli({"export", g, "-o", outPath("E.json"), "--format", "dot"}), {"dot"});
+  expectError(runCli({"export", g, "--corridors", outPath("C.json")}), {"--map"});
+  expectError(runCli({"export", g}), {"-o"});
+  expectError(runCli({"export", g, "-o", g}), {g});
+  expectError(runCli({"export", g, "--map", maze_.string(), "--polyhedra", outPath("P.stl")}),
+              {"P.stl", ".ply or .obj"});
+  // A later output that cannot be written removes the ones already written.
+  expectError(runCli({"export", g, "-o", outPath("E.graphml"), "--map", maze_.string(),
+                      "--corridors", (out_ / "missing" / "C.json").string()}),
+              {"C.json"});
+  expectError(build({"--corridors", (out_ / "missing" / "C.json").string(), "--polyhedra",
+                     outPath("P.ply")}),
+              {"C.json"});
+  expectError(build({"--polyhedra", outPath("G.json")}), {"--polyhedra", "-o"});
 }
 
 TEST_F(CliTest, BuildConfigWithUnknownKeyYaml) {

@@ -4,17 +4,21 @@
 #include "skelgraph/graph.hpp"
 #include "skelgraph/graph_io.hpp"
 #include "skelgraph/params.hpp"
+#include "skelgraph/pipeline.hpp"
+#include "skelgraph/scenes.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -187,6 +191,97 @@ TEST(GraphJson, RoundTripIsLossless) {
   const std::string text = graphToJson(g);
   expectSameGraph(graphFromJson(text), g);
   EXPECT_EQ(graphToJson(graphFromJson(text)), text);
+}
+
+// Bit patterns, not ==: -0.0 == 0.0 would hide a lost sign.
+void expectBitEqual(double a, double b, const std::string& what) {
+  EXPECT_EQ(std::bit_cast<std::uint64_t>(a), std::bit_cast<std::uint64_t>(b))
+      << what << ": " << a << " vs " << b;
+}
+
+void expectBitIdentical(const SkeletonGraph& a, const SkeletonGraph& b) {
+  expectSameGraph(a, b);
+  ASSERT_EQ(a.vertices.size(), b.vertices.size());
+  for (std::size_t i = 0; i < a.vertices.size(); ++i) {
+    for (int axis = 0; axis < 3; ++axis) {
+      expectBitEqual(a.vertices[i].position[axis], b.vertices[i].position[axis], "position");
+    }
+    expectBitEqual(a.vertices[i].clearance, b.vertices[i].clearance, "clearance");
+  }
+  ASSERT_EQ(a.edges.size(), b.edges.size());
+  for (std::size_t i = 0; i < a.edges.size(); ++i) {
+    expectBitEqual(a.edges[i].length, b.edges[i].length, "length");
+  }
+  for (int axis = 0; axis < 3; ++axis) {
+    expectBitEqual(a.meta.bounds.min[axis], b.meta.bounds.min[axis], "bounds.min");
+    expectBitEqual(a.meta.bounds.max[axis], b.meta.bounds.max[axis], "bounds.max");
+    expectBitEqual(a.meta.start[axis], b.meta.start[axis], "start");
+  }
+  ASSERT_EQ(a.meta.timings_s.size(), b.meta.timings_s.size());
+  for (std::size_t i = 0; i < a.meta.timings_s.size(); ++i) {
+    expectBitEqual(a.meta.timings_s[i].second, b.meta.timings_s[i].second, "timing");
+  }
+  ASSERT_EQ(a.meta.stats.size(), b.meta.stats.size());
+  for (std::size_t i = 0; i < a.meta.stats.size(); ++i) {
+    expectBitEqual(a.meta.stats[i].second, b.meta.stats[i].second, "stat");
+  }
+}
+
+TEST(GraphJson, RoundTripKeepsEveryFieldBitExact) {
+  // Awkward doubles everywhere a double is stored, and random finite bit patterns.
+  const double awkward[] = {-0.0,
+                            std::numeric_limits<double>::denorm_min(),
+                            -std::numeric_limits<double>::denorm_min(),
+                            std::numeric_limits<double>::min(),
+                            std::numeric_limits<double>::max(),
+                            -std::numeric_limits<double>::max(),
+                            std::nextafter(1.0, 2.0),
+                            0.1,
+                            1e22,
+                            9007199254740993.0};
+  std::mt19937_64 bits(7);  // the engine's output is fixed by the standard
+  std::vector<double> values(std::begin(awkward), std::end(awkward));
+  while (values.size() < 400) {
+    const double v = std::bit_cast<double>(bits());
+    if (std::isfinite(v)) values.push_back(v);
+  }
+  SkeletonGraph g;
+  for (std::size_t i = 0; i + 3 < values.size(); i += 4) {
+    g.addVertex(i % 8 == 0 ? VertexKind::Node : VertexKind::Gate,
+                Vec3(values[i], values[i + 1], values[i + 2]), std::abs(values[i + 3]));
+  }
+  for (std::uint32_t i = 1; i < g.vertices.size(); ++i) {
+    g.edges.push_back(Edge{i - 1, i, std::abs(values[i])});  // lengths as given, not computed
+  }
+  g.meta = sampleGraph().meta;
+  g.meta.bounds.min = Vec3(-0.0, values[5], -values[6]);
+  g.meta.bounds.max = Vec3(values[4], values[7], values[8]);
+  g.meta.start = Vec3(values[1], -0.0, values[9]);
+  g.meta.params.emplace_back("label", "\"a \\\"quoted\\\" text\"");
+  g.meta.timings_s = {{"load", values[10]}, {"total", -0.0}};
+  g.meta.stats = {{"big", values[4]}, {"tiny", values[1]}, {"neg", values[20]}};
+  g.meta.complete = true;
+  const std::string text = graphToJson(g);
+  const SkeletonGraph back = graphFromJson(text);
+  expectBitIdentical(back, g);
+  EXPECT_EQ(graphToJson(back), text);
+}
+
+TEST(GraphJson, BuiltGraphRoundTripsBitExact) {
+  SceneOptions options;
+  options.size = 12;
+  const Scene scene = generateScene("maze", options);
+  PipelineOptions pipeline;
+  pipeline.bounds = scene.bounds;
+  pipeline.map_name = scene.name;
+  const SkeletonGraph g = buildFromCloud(scene.cloud, preset(scene.preset), pipeline).graph;
+  ASSERT_GT(g.edges.size(), 3u);
+  ASSERT_FALSE(g.meta.timings_s.empty());
+  ASSERT_FALSE(g.meta.params.empty());
+  const std::string text = graphToJson(g);
+  const SkeletonGraph back = graphFromJson(text);
+  expectBitIdentical(back, g);
+  EXPECT_EQ(graphToJson(back), text);
 }
 
 TEST(GraphJson, EmptyGraphRoundTrips) {
