@@ -29,6 +29,7 @@ struct BuildArgs {
   bool no_timings = false;
   int max_nodes = 0;
   double time_limit = 0;
+  int threads = 1;
   // Set when given, so that a given value is always applied and range-checked (0 or -3 used
   // to be ignored silently).
   CLI::Option* max_nodes_option = nullptr;
@@ -58,6 +59,7 @@ void runBuild(const BuildArgs& args) {
   if (!args.start.empty()) options.start = parseVec3(args.start, "--start");
   options.map_name = args.map;
   options.build.on_progress = progressPrinter();
+  options.build.threads = args.threads;
   options.build.keep_polyhedra = !args.outputs.polyhedra.empty();
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -137,6 +139,9 @@ void registerBuildCommand(CLI::App& app) {
                                            "stop after N nodes (graph marked incomplete)");
   args->time_limit_option = cmd->add_option("--time-limit", args->time_limit,
                                             "stop after S seconds (graph marked incomplete)");
+  cmd->add_option("--threads", args->threads,
+                  "threads for casting rays (the graph is the same for every count)")
+      ->check(CLI::Range(1, kMaxBuildThreads));
   cmd->add_flag("--no-timings", args->no_timings,
                 "leave timings out of the graph file (byte-identical files for equal inputs)");
   cmd->callback([args] { runBuild(*args); });

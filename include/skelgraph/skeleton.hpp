@@ -39,7 +39,12 @@ struct BuildOptions {
   /// Receives one line per processed frontier (what was tried, what happened); for
   /// debugging a skeleton. Empty: no trace is formatted at all.
   std::function<void(const std::string&)> on_trace;
+  /// Threads in all (1..kMaxBuildThreads): the rays of each node are cast in parallel. The
+  /// graph is byte-identical for every thread count.
+  int threads = 1;
 };
+
+inline constexpr int kMaxBuildThreads = 256;
 
 struct BuildResult {
   SkeletonGraph graph;  ///< meta holds counts, stats, timings (expansion), params, bounds, start

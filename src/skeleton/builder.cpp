@@ -44,7 +44,9 @@ SkeletonBuilder::SkeletonBuilder(const DistanceMap& map, const Aabb& bounds,
       options_(options),
       field_(map, bounds, params_),
       polyhedra_(polyhedronCellSize(params_)),
-      mesh_(makeDirectionMesh(params_.sampling_density)) {}
+      mesh_(makeDirectionMesh(params_.sampling_density)),
+      pool_(options.threads),
+      ray_scratch_(std::size_t(pool_.size())) {}
 
 std::uint32_t SkeletonBuilder::addVertex(VertexKind kind, const Vec3& p) {
   adjacency_.emplace_back();
@@ -184,7 +186,8 @@ bool SkeletonBuilder::expandNode(const Vec3& origin, const std::optional<Growth>
   }
 
   const NodeRays rays = castNodeRays(field_, polyhedra_, mesh_, origin, params_.max_ray_length,
-                                     params_.open_plane_hit_fraction * params_.max_ray_length);
+                                     params_.open_plane_hit_fraction * params_.max_ray_length,
+                                     RayWorkers{&pool_, &ray_scratch_});
   if (rays.black_count < 4) {
     ++stats_.nodes_rejected_few_black;
     return false;
@@ -798,6 +801,10 @@ BuildResult buildSkeleton(const DistanceMap& map, const Aabb& bounds, const Vec3
                           const SkeletonParams& params, const BuildOptions& options) {
   params.validate();
   if (!bounds.isValid()) throw std::invalid_argument("bounds are empty or inverted");
+  if (options.threads < 1 || options.threads > kMaxBuildThreads) {
+    throw std::invalid_argument("threads must be in [1, " + std::to_string(kMaxBuildThreads) +
+                                "], not " + std::to_string(options.threads));
+  }
   detail::SkeletonBuilder builder(map, bounds, params, options);
   return builder.run(start);
 }

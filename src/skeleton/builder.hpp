@@ -9,6 +9,7 @@
 #include "skeleton/node_shape.hpp"
 #include "skeleton/obstacle_field.hpp"
 #include "skeleton/polyhedron_store.hpp"
+#include "skeleton/worker_pool.hpp"
 #include "skeleton/stats.hpp"
 #include "skelgraph/skeleton.hpp"
 
@@ -99,6 +100,9 @@ class SkeletonBuilder {
   std::chrono::steady_clock::time_point started_;
   /// Occupancy grid of one-margin cells, built by re-seeding, reused by bridging.
   std::optional<plan::OccupancyGrid> free_grid_;
+  /// BuildOptions::threads; casts the rays of a node in parallel.
+  WorkerPool pool_;
+  std::vector<PolyhedronStore::RayScratch> ray_scratch_;
 };
 
 }  // namespace skelgraph::detail

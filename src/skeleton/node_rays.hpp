@@ -6,6 +6,7 @@
 #include "skeleton/directions.hpp"
 #include "skeleton/obstacle_field.hpp"
 #include "skeleton/polyhedron_store.hpp"
+#include "skeleton/worker_pool.hpp"
 
 #include <vector>
 
@@ -31,12 +32,20 @@ struct NodeRays {
 /// One ray: the nearer of the first obstacle hit and the first polyhedron crossing (backed off
 /// by the margin, so new polyhedra never touch old ones).
 RayVertex castOneRay(const ObstacleField& field, const PolyhedronStore& polyhedra,
-                     const Vec3& origin, const Vec3& dir, double max_length);
+                     const Vec3& origin, const Vec3& dir, double max_length,
+                     PolyhedronStore::RayScratch* scratch = nullptr);
+
+/// Threads for casting the rays of a node: a pool and one scratch per pool slot.
+struct RayWorkers {
+  WorkerPool* pool = nullptr;
+  std::vector<PolyhedronStore::RayScratch>* scratch = nullptr;
+};
 
 /// All rays of a node. A floor/ceiling hit after `open_horizontal` metres of horizontal
 /// travel becomes a white vertex (SkeletonParams::open_plane_hit_fraction); 0 disables it.
+/// With workers, the rays are cast in parallel; the result is the same.
 NodeRays castNodeRays(const ObstacleField& field, const PolyhedronStore& polyhedra,
                       const DirectionMesh& mesh, const Vec3& origin, double max_length,
-                      double open_horizontal = 0);
+                      double open_horizontal = 0, const RayWorkers& workers = {});
 
 }  // namespace skelgraph::detail

@@ -77,15 +77,16 @@ std::uint32_t PolyhedronStore::add(Polyhedron polyhedron) {
   for (int x = c0[0]; x <= c1[0]; ++x)
     for (int y = c0[1]; y <= c1[1]; ++y)
       for (int z = c0[2]; z <= c1[2]; ++z) polyhedron_cells_[key(x, y, z)].push_back(id);
-  visit_stamp_.resize(triangles_.size(), 0);
   polyhedra_.push_back(std::move(polyhedron));
   return id;
 }
 
 std::optional<PolyhedronRayHit> PolyhedronStore::castRay(const Vec3& origin, const Vec3& dir,
-                                                         double max_length) const {
+                                                         double max_length,
+                                                         RayScratch& scratch) const {
   if (triangles_.empty()) return std::nullopt;
-  ++stamp_;
+  if (scratch.visit_stamp.size() < triangles_.size()) scratch.visit_stamp.resize(triangles_.size(), 0);
+  const std::uint32_t stamp = ++scratch.stamp;
   std::optional<PolyhedronRayHit> best;
   double best_t = max_length;
   // 3D DDA (Amanatides & Woo) over the cells the ray passes.
@@ -111,8 +112,8 @@ std::optional<PolyhedronRayHit> PolyhedronStore::castRay(const Vec3& origin, con
     auto it = triangle_cells_.find(key(cell[0], cell[1], cell[2]));
     if (it != triangle_cells_.end()) {
       for (std::uint32_t tri : it->second) {
-        if (visit_stamp_[tri] == stamp_) continue;
-        visit_stamp_[tri] = stamp_;
+        if (scratch.visit_stamp[tri] == stamp) continue;
+        scratch.visit_stamp[tri] = stamp;
         const Triangle& t = triangles_[tri];
         if (auto hit = rayTriangle(origin, dir, t.a, t.b, t.c, best_t)) {
           // Ties go to the older polyhedron, so results never depend on cell order.

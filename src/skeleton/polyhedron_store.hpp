@@ -44,9 +44,20 @@ class PolyhedronStore {
   const Polyhedron& operator[](std::uint32_t id) const { return polyhedra_[id]; }
   std::size_t size() const { return polyhedra_.size(); }
 
+  /// Per-thread memory of one ray query: which triangles it has tested already.
+  struct RayScratch {
+    std::vector<std::uint32_t> visit_stamp;
+    std::uint32_t stamp = 0;
+  };
+
   /// First crossing of any polyhedron surface by the ray, within max_length.
   std::optional<PolyhedronRayHit> castRay(const Vec3& origin, const Vec3& dir,
-                                          double max_length) const;
+                                          double max_length) const {
+    return castRay(origin, dir, max_length, scratch_);
+  }
+  /// The same with the caller's scratch, so that threads can cast at once.
+  std::optional<PolyhedronRayHit> castRay(const Vec3& origin, const Vec3& dir,
+                                          double max_length, RayScratch& scratch) const;
 
   /// True if p is inside some polyhedron or closer than `margin` to a polyhedron surface.
   bool near(const Vec3& p, double margin) const;
@@ -66,8 +77,7 @@ class PolyhedronStore {
   std::vector<Triangle> triangles_;
   std::unordered_map<CellKey, std::vector<std::uint32_t>> triangle_cells_;
   std::unordered_map<CellKey, std::vector<std::uint32_t>> polyhedron_cells_;
-  mutable std::vector<std::uint32_t> visit_stamp_;  ///< per triangle, avoids re-tests in a query
-  mutable std::uint32_t stamp_ = 0;
+  mutable RayScratch scratch_;  ///< for single-threaded callers
 };
 
 }  // namespace skelgraph::detail
