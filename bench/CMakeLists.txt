@@ -5,3 +5,8 @@ find_package(benchmark REQUIRED)
 add_executable(skelgraph_bench_plan bench_plan.cpp)
 target_link_libraries(skelgraph_bench_plan PRIVATE skelgraph benchmark::benchmark)
 skelgraph_set_warnings(skelgraph_bench_plan)
+
+add_executable(skelgraph_bench_skeleton bench_skeleton.cpp)
+target_link_libraries(skelgraph_bench_skeleton PRIVATE skelgraph benchmark::benchmark)
+target_include_directories(skelgraph_bench_skeleton PRIVATE ${PROJECT_SOURCE_DIR}/src)
+skelgraph_set_warnings(skelgraph_bench_skeleton)

@@ -92,6 +92,15 @@ nlohmann::ordered_json reportJson(const EvalReport& r) {
                   {"median_time_us", number(r.median_query_time_us)},
                   {"median_grid_time_us", number(r.median_grid_query_time_us)},
                   {"failures", std::move(failures)}};
+  nlohmann::ordered_json worst = nlohmann::ordered_json::array();
+  for (const auto& w : r.worst_queries) {
+    worst.push_back({{"start", {w.start.x(), w.start.y(), w.start.z()}},
+                     {"goal", {w.goal.x(), w.goal.y(), w.goal.z()}},
+                     {"graph_length_m", w.graph_length_m},
+                     {"grid_length_m", w.grid_length_m},
+                     {"ratio", w.ratio}});
+  }
+  j["queries"]["worst"] = std::move(worst);
   nlohmann::ordered_json timings = nlohmann::ordered_json::object();
   for (const auto& [phase, seconds] : r.timings_s) timings[phase] = seconds;
   j["timings_s"] = std::move(timings);
@@ -146,6 +155,12 @@ std::string reportText(const EvalReport& r, double max_segment) {
        fixed(r.median_length_ratio, 3) + ", max " + fixed(r.max_length_ratio, 3) + "\n";
   s += "  median time: graph " + fixed(r.median_query_time_us, 1) + " us, grid " +
        fixed(r.median_grid_query_time_us, 1) + " us\n";
+  for (std::size_t i = 0; i < r.worst_queries.size() && i < 3; ++i) {
+    const auto& w = r.worst_queries[i];
+    s += format("  ratio %.3f: %.2f,%.2f,%.2f -> %.2f,%.2f,%.2f (graph %.1f m, grid %.1f m)\n",
+                w.ratio, w.start.x(), w.start.y(), w.start.z(), w.goal.x(), w.goal.y(), w.goal.z(),
+                w.graph_length_m, w.grid_length_m);
+  }
   if (!r.failures.empty()) {
     s += "  failures:";
     for (const auto& [reason, count] : r.failures) s += " " + reason + " " + std::to_string(count);

@@ -84,6 +84,16 @@ struct EvalReport {
   double median_grid_query_time_us = 0;
   /// How the failed graph queries failed: toString(PlanStatus) -> count.
   std::vector<std::pair<std::string, std::size_t>> failures;
+  /// The found queries with the largest length ratios (up to max_offenders, worst first):
+  /// where the graph lacks a connection.
+  struct QueryRatio {
+    Vec3 start = Vec3::Zero();
+    Vec3 goal = Vec3::Zero();
+    double graph_length_m = 0;
+    double grid_length_m = 0;
+    double ratio = 0;
+  };
+  std::vector<QueryRatio> worst_queries;
 
   /// Phase -> seconds (validity, grid, coverage, queries).
   std::vector<std::pair<std::string, double>> timings_s;

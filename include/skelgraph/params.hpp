@@ -14,12 +14,13 @@ namespace skelgraph {
 
 struct SkeletonParams {
   // --- geometry of the map ---
-  double resolution = 0.2;     ///< m, map resolution: spacing of artificial planes, floor tolerance
-  double search_margin = 0.25; ///< m, required clearance: closer than this to an obstacle = collision
+  double resolution = 0.2;  ///< m, map resolution: spacing of artificial planes, floor tolerance
+  double search_margin =
+      0.25;  ///< m, required clearance: closer than this to an obstacle = collision
 
   // --- ray sampling (paper Sec. IV-C) ---
-  int sampling_density = 100;      ///< number of Fibonacci ray directions per node
-  double max_ray_length = 4.5;     ///< m, cut-off of node rays and of the downward floor ray
+  int sampling_density = 100;             ///< number of Fibonacci ray directions per node
+  double max_ray_length = 4.5;            ///< m, cut-off of node rays and of the downward floor ray
   double max_expansion_ray_length = 5.0;  ///< m, cut-off of the frontier verification ray
 
   // --- node rules ---
@@ -27,18 +28,19 @@ struct SkeletonParams {
 
   // --- frontiers ---
   double frontier_creation_threshold = 1.0;  ///< m, verification hit must be farther than this
-  double frontier_jump_threshold = 3.0;      ///< ratio of vertex distances that marks a blind frontier
-  double frontier_split_threshold = 3.0;     ///< split angle is 180/this degrees
-  int max_facets_grouped = 10;               ///< most facets in one frontier
+  double frontier_jump_threshold = 3.0;   ///< ratio of vertex distances that marks a blind frontier
+  double frontier_split_threshold = 3.0;  ///< split angle is 180/this degrees
+  int max_facets_grouped = 10;            ///< most facets in one frontier
 
   // --- cycle formation ---
   int min_loop_creation_threshold = 1;  ///< hits on a frontier that make it a loop candidate
-  double min_flowback_creation_radius_threshold = 0.3;  ///< m, spread of hits that makes a candidate
+  double min_flowback_creation_radius_threshold =
+      0.3;  ///< m, spread of hits that makes a candidate
 
   // --- floors (ground robots) ---
-  bool floor_check = true;        ///< require a floor under nodes and gates (off: free flight)
-  double max_height_diff = 3.0;   ///< m, largest floor height change between parent and child
-  bool artificial_floor = true;   ///< add a floor plane at the bounds' bottom (maps without floor)
+  bool floor_check = true;       ///< require a floor under nodes and gates (off: free flight)
+  double max_height_diff = 3.0;  ///< m, largest floor height change between parent and child
+  bool artificial_floor = true;  ///< add a floor plane at the bounds' bottom (maps without floor)
   bool detect_scanned_floor = true;  ///< treat hits on scanned floors/ceilings like the planes
   /// Ours, not the paper's: a ray that reaches the floor or ceiling only after this fraction
   /// of max_ray_length of horizontal travel looks down an open passage and counts as white.
@@ -53,8 +55,12 @@ struct SkeletonParams {
   /// Ours: after growth, two vertices at most max_ray_length + max_expansion_ray_length apart
   /// whose path in the graph is longer than this many times their distance are joined by a
   /// straight edge when it is clear: the cycles the breadth-first growth missed (its cycle
-  /// formation only sees polyhedra its rays hit). 0 = off.
-  double loop_stretch = 2.0;
+  /// formation only sees polyhedra its rays hit). Then vertices whose free-space regions
+  /// touch (a Voronoi partition of the occupancy grid) and whose graph path is longer than
+  /// this many times the string-pulled grid path between them are joined along that path
+  /// (a door the skeleton passed by). 1.5 keeps the worst planning detour of the generated
+  /// scenes under 1.5 (2.0 left 1.56 on the maze). 0 = off.
+  double loop_stretch = 1.5;
 
   // --- limits ---
   int max_nodes = 100000;   ///< stop (graph marked incomplete) after this many nodes

@@ -80,6 +80,8 @@ void evaluateQueries(const EvalContext& context, const FreeComponent& free_space
     if (graph_result.found) {
       ++report.queries_found;
       ratios.push_back(graph_result.length_m / pair.grid_length);
+      report.worst_queries.push_back(
+          {pair.start, pair.goal, graph_result.length_m, pair.grid_length, ratios.back()});
     } else {
       ++failures[std::size_t(graph_result.reason)];
     }
@@ -91,6 +93,12 @@ void evaluateQueries(const EvalContext& context, const FreeComponent& free_space
   }
   if (report.queries > 0) {
     report.success_rate = double(report.queries_found) / double(report.queries);
+  }
+  // Worst first; ties keep the query order (stable), so the list is deterministic.
+  std::stable_sort(report.worst_queries.begin(), report.worst_queries.end(),
+                   [](const auto& a, const auto& b) { return a.ratio > b.ratio; });
+  if (report.worst_queries.size() > options.max_offenders) {
+    report.worst_queries.resize(options.max_offenders);
   }
   if (!ratios.empty()) report.max_length_ratio = *std::max_element(ratios.begin(), ratios.end());
   report.median_length_ratio = median(ratios);

@@ -447,8 +447,7 @@ bool SkeletonBuilder::grow() {
 // start in the middle of rooms and corridors.
 bool SkeletonBuilder::reseedUncovered() {
   const double m = params_.search_margin;
-  free_grid_.emplace(field_, field_.bounds(), m, m, std::size_t(1) << 31);
-  const plan::OccupancyGrid& grid = *free_grid_;
+  const plan::OccupancyGrid& grid = freeGrid();
   std::vector<char> reached(grid.cellCount(), 0);
   std::vector<std::size_t> queue;
   for (const NodeRecord& n : nodes_) {
@@ -523,6 +522,151 @@ void SkeletonBuilder::bridgeComponents() {
   bridgeAlongGridPaths();
 }
 
+const plan::OccupancyGrid& SkeletonBuilder::freeGrid() {
+  const double m = params_.search_margin;
+  if (!free_grid_) free_grid_.emplace(field_, field_.bounds(), m, m, std::size_t(1) << 31);
+  return *free_grid_;
+}
+
+void SkeletonBuilder::graphDistancesWithin(std::uint32_t source, double limit,
+                                           std::vector<double>& dist,
+                                           std::vector<std::uint32_t>& touched) const {
+  for (auto t : touched) dist[t] = HUGE_VAL;
+  touched.clear();
+  if (dist.size() < graph_.vertices.size()) dist.resize(graph_.vertices.size(), HUGE_VAL);
+  using Item = std::pair<double, std::uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  dist[source] = 0;
+  touched.push_back(source);
+  open.emplace(0.0, source);
+  while (!open.empty()) {
+    const auto [d, u] = open.top();
+    open.pop();
+    if (d > dist[u] || d > limit) continue;
+    for (auto w : adjacency_[u]) {
+      const double nd = d + (graph_.vertices[u].position - graph_.vertices[w].position).norm();
+      if (nd < dist[w] && nd <= limit) {
+        if (dist[w] == HUGE_VAL) touched.push_back(w);
+        dist[w] = nd;
+        open.emplace(nd, w);
+      }
+    }
+  }
+}
+
+std::optional<std::vector<Vec3>> SkeletonBuilder::pullString(const std::vector<Vec3>& chain) const {
+  std::vector<Vec3> route{chain.front()};
+  for (std::size_t i = 0; i + 1 < chain.size();) {
+    std::size_t j = chain.size() - 1;
+    while (j > i + 1 && !segmentClearOfObstacles(route.back(), chain[j])) --j;
+    if (!segmentClearOfObstacles(route.back(), chain[j]) ||
+        (j + 1 < chain.size() && !pointClear(chain[j]))) {
+      return std::nullopt;
+    }
+    route.push_back(chain[j]);
+    i = j;
+  }
+  return route;
+}
+
+void SkeletonBuilder::addRoute(std::uint32_t from, const std::vector<Vec3>& route,
+                               std::uint32_t to) {
+  std::uint32_t prev = from;
+  for (std::size_t k = 1; k + 1 < route.size(); ++k) {
+    const auto gate = addVertex(VertexKind::Gate, route[k]);
+    ++stats_.intermediate_vertices;
+    link(prev, gate);
+    prev = gate;
+  }
+  link(prev, to);
+}
+
+// Cycles that no straight segment closes (a door beside which the skeleton passed, a
+// corridor around a corner) are found on the occupancy grid: one breadth-first search from
+// every vertex's cell at once labels each free cell with the vertex that reached it first,
+// a discrete Voronoi partition of the free space. Where two regions touch, their vertices
+// are neighbours in free space; when the graph joins them only by a path longer than
+// loop_stretch times the string-pulled grid path between them, that path becomes a chain
+// of edges. Candidates are taken shortest first, and graph distances see the edges added.
+void SkeletonBuilder::closeGridCycles() {
+  const plan::OccupancyGrid& grid = freeGrid();
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  const auto n = std::uint32_t(graph_.vertices.size());
+  std::vector<std::uint32_t> label(grid.cellCount(), kNone), parent(grid.cellCount(), kNone);
+  std::vector<std::uint32_t> depth(grid.cellCount(), 0);
+  std::vector<std::uint32_t> queue;
+  for (std::uint32_t v = 0; v < n; ++v) {
+    const auto cell = grid.cellOf(graph_.vertices[v].position);
+    if (!cell || !grid.isFree(*cell) || label[*cell] != kNone) continue;
+    label[*cell] = v;
+    parent[*cell] = std::uint32_t(*cell);
+    queue.push_back(std::uint32_t(*cell));
+  }
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const std::uint32_t cell = queue[head];
+    grid.forEachStep(cell, [&](std::size_t next, double, const auto&) {
+      if (label[next] != kNone) return;
+      label[next] = label[cell];
+      parent[next] = cell;
+      depth[next] = depth[cell] + 1;
+      queue.push_back(std::uint32_t(next));
+    });
+  }
+  // Touching regions: for each vertex pair, the meeting with the fewest steps.
+  struct Meeting {
+    std::uint32_t steps, cell_a, cell_b;
+  };
+  std::map<std::pair<std::uint32_t, std::uint32_t>, Meeting> meetings;
+  for (const std::uint32_t cell : queue) {
+    grid.forEachStep(cell, [&](std::size_t next, double, const auto&) {
+      const std::uint32_t a = label[cell], b = label[next];
+      if (a >= b) return;  // each pair once, from the side of the smaller label
+      const Meeting m{depth[cell] + depth[next] + 1, cell, std::uint32_t(next)};
+      auto [it, added] = meetings.emplace(std::make_pair(a, b), m);
+      if (!added && m.steps < it->second.steps) it->second = m;
+    });
+  }
+  std::vector<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>> order;
+  for (const auto& [ab, m] : meetings) order.emplace_back(m.steps, ab.first, ab.second);
+  std::sort(order.begin(), order.end());
+
+  const double stretch = params_.loop_stretch;
+  const double longest_step = std::sqrt(3.0) * grid.resolution();
+  std::vector<double> dist;
+  std::vector<std::uint32_t> touched;
+  for (const auto& [steps, a, b] : order) {
+    if (linked(a, b)) continue;
+    const Vec3& pa = graph_.vertices[a].position;
+    const Vec3& pb = graph_.vertices[b].position;
+    // The pulled path is at least |pa - pb| and at most steps * longest_step (plus the
+    // ends), so the graph distance decides most pairs before any path is built.
+    const double upper = (double(steps) + 2) * longest_step;
+    graphDistancesWithin(a, stretch * upper, dist, touched);
+    if (dist[b] <= stretch * (pa - pb).norm()) continue;
+    const Meeting& m = meetings.at({a, b});
+    std::vector<Vec3> chain{pa};
+    std::vector<Vec3> back;
+    for (std::uint32_t c = m.cell_a;; c = parent[c]) {
+      back.push_back(grid.center(c));
+      if (parent[c] == c) break;
+    }
+    chain.insert(chain.end(), back.rbegin(), back.rend());
+    for (std::uint32_t c = m.cell_b;; c = parent[c]) {
+      chain.push_back(grid.center(c));
+      if (parent[c] == c) break;
+    }
+    chain.push_back(pb);
+    const auto route = pullString(chain);
+    if (!route) continue;
+    double length = 0;
+    for (std::size_t k = 1; k < route->size(); ++k)
+      length += ((*route)[k] - (*route)[k - 1]).norm();
+    if (dist[b] <= stretch * length) continue;
+    addRoute(a, *route, b);
+    ++stats_.grid_cycles_added;
+  }
+}
+
 // What straight segments cannot join (a pocket behind two corners) is joined along a path
 // through the re-seeding's occupancy grid: a breadth-first search from the cells of the
 // first component's vertices to the nearest cell holding a vertex of another piece, then
@@ -530,9 +674,7 @@ void SkeletonBuilder::bridgeComponents() {
 // pieces: once a piece is joined, its vertices' cells become sources and the same search
 // goes on (one pass over the grid, not one per piece).
 void SkeletonBuilder::bridgeAlongGridPaths() {
-  const double m = params_.search_margin;
-  if (!free_grid_) free_grid_.emplace(field_, field_.bounds(), m, m, std::size_t(1) << 31);
-  const plan::OccupancyGrid& grid = *free_grid_;
+  const plan::OccupancyGrid& grid = freeGrid();
   constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
   std::vector<std::uint32_t> component;
   if (graph_.connectedComponents(&component) <= 1) return;
@@ -587,26 +729,9 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
     }
     if (!std::isfinite(best)) return;
     cells.push_back(graph_.vertices[to].position);
-    // Greedy string pulling: from each kept point, the farthest point still in clear view.
-    std::vector<Vec3> route{cells.front()};
-    for (std::size_t i = 0; i + 1 < cells.size();) {
-      std::size_t j = cells.size() - 1;
-      while (j > i + 1 && !segmentClearOfObstacles(route.back(), cells[j])) --j;
-      if (!segmentClearOfObstacles(route.back(), cells[j]) ||
-          (j + 1 < cells.size() && !pointClear(cells[j]))) {
-        return;  // cannot be made clear: give up on bridging
-      }
-      route.push_back(cells[j]);
-      i = j;
-    }
-    std::uint32_t prev = from;
-    for (std::size_t k = 1; k + 1 < route.size(); ++k) {
-      const auto gate = addVertex(VertexKind::Gate, route[k]);
-      ++stats_.intermediate_vertices;
-      link(prev, gate);
-      prev = gate;
-    }
-    link(prev, to);
+    const auto route = pullString(cells);
+    if (!route) return;  // cannot be made clear: give up on bridging
+    addRoute(from, *route, to);
     ++stats_.bridges_added;
     if (graph_.connectedComponents(&component) <= 1) return;
     main = component[nodes_[0].vertex];
@@ -635,26 +760,7 @@ void SkeletonBuilder::closeMissedCycles() {
   std::vector<double> dist(n, HUGE_VAL);
   std::vector<std::uint32_t> touched;
   auto bounded_dijkstra = [&](std::uint32_t source, double limit) {
-    for (auto t : touched) dist[t] = HUGE_VAL;
-    touched.clear();
-    using Item = std::pair<double, std::uint32_t>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-    dist[source] = 0;
-    touched.push_back(source);
-    open.emplace(0.0, source);
-    while (!open.empty()) {
-      const auto [d, u] = open.top();
-      open.pop();
-      if (d > dist[u] || d > limit) continue;
-      for (auto w : adjacency_[u]) {
-        const double nd = d + (graph_.vertices[u].position - graph_.vertices[w].position).norm();
-        if (nd < dist[w] && nd <= limit) {
-          if (dist[w] == HUGE_VAL) touched.push_back(w);
-          dist[w] = nd;
-          open.emplace(nd, w);
-        }
-      }
-    }
+    graphDistancesWithin(source, limit, dist, touched);
   };
 
   for (std::uint32_t a = 0; a < n; ++a) {
@@ -769,6 +875,7 @@ BuildResult SkeletonBuilder::run(const Vec3& start) {
   }
   if (params_.loop_stretch > 0) {
     closeMissedCycles();
+    closeGridCycles();
     lap("close_cycles");
   }
   BuildResult result;

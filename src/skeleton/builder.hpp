@@ -9,8 +9,8 @@
 #include "skeleton/node_shape.hpp"
 #include "skeleton/obstacle_field.hpp"
 #include "skeleton/polyhedron_store.hpp"
-#include "skeleton/worker_pool.hpp"
 #include "skeleton/stats.hpp"
+#include "skeleton/worker_pool.hpp"
 #include "skelgraph/skeleton.hpp"
 
 #include <chrono>
@@ -81,7 +81,19 @@ class SkeletonBuilder {
   bool reseedUncovered();
   void bridgeComponents();
   void closeMissedCycles();
+  /// Ours: closes cycles along occupancy-grid paths where no straight segment can.
+  void closeGridCycles();
   void bridgeAlongGridPaths();
+  const plan::OccupancyGrid& freeGrid();
+  /// Graph distances from `source` up to `limit` into dist (touched: entries set).
+  void graphDistancesWithin(std::uint32_t source, double limit, std::vector<double>& dist,
+                            std::vector<std::uint32_t>& touched) const;
+  /// Greedy string pulling of a chain of points (ends: vertices; between: grid cell centres):
+  /// from each kept point, the farthest one still in clear view. nullopt if some piece
+  /// cannot be made clear.
+  std::optional<std::vector<Vec3>> pullString(const std::vector<Vec3>& chain) const;
+  /// Adds the route's inner points as gates and links the chain from `from` to `to`.
+  void addRoute(std::uint32_t from, const std::vector<Vec3>& route, std::uint32_t to);
   bool limitReached() const;
   void trace(std::uint32_t fid, const Vec3* candidate, bool expanded,
              const std::vector<std::pair<std::string, double>>& before) const;

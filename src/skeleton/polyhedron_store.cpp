@@ -85,7 +85,8 @@ std::optional<PolyhedronRayHit> PolyhedronStore::castRay(const Vec3& origin, con
                                                          double max_length,
                                                          RayScratch& scratch) const {
   if (triangles_.empty()) return std::nullopt;
-  if (scratch.visit_stamp.size() < triangles_.size()) scratch.visit_stamp.resize(triangles_.size(), 0);
+  if (scratch.visit_stamp.size() < triangles_.size())
+    scratch.visit_stamp.resize(triangles_.size(), 0);
   const std::uint32_t stamp = ++scratch.stamp;
   std::optional<PolyhedronRayHit> best;
   double best_t = max_length;

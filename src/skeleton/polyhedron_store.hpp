@@ -56,8 +56,8 @@ class PolyhedronStore {
     return castRay(origin, dir, max_length, scratch_);
   }
   /// The same with the caller's scratch, so that threads can cast at once.
-  std::optional<PolyhedronRayHit> castRay(const Vec3& origin, const Vec3& dir,
-                                          double max_length, RayScratch& scratch) const;
+  std::optional<PolyhedronRayHit> castRay(const Vec3& origin, const Vec3& dir, double max_length,
+                                          RayScratch& scratch) const;
 
   /// True if p is inside some polyhedron or closer than `margin` to a polyhedron surface.
   bool near(const Vec3& p, double margin) const;

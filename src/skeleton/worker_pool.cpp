@@ -27,8 +27,8 @@ WorkerPool::~WorkerPool() {
 
 void WorkerPool::run(std::size_t n, const std::function<void(std::size_t, std::size_t, int)>& fn,
                      std::size_t min_chunk) {
-  const auto useful = int(std::min<std::size_t>(std::size_t(size()),
-                                                std::max<std::size_t>(1, n / std::max<std::size_t>(1, min_chunk))));
+  const auto useful = int(std::min<std::size_t>(
+      std::size_t(size()), std::max<std::size_t>(1, n / std::max<std::size_t>(1, min_chunk))));
   if (useful <= 1) {
     fn(0, n, 0);
     return;

@@ -37,8 +37,8 @@ class WorkerPool {
   std::condition_variable wake_, done_;
   const std::function<void(std::size_t, std::size_t, int)>* job_ = nullptr;
   std::size_t n_ = 0;
-  int active_ = 0;       ///< threads taking part in the current job
-  int pending_ = 0;      ///< workers still busy with it
+  int active_ = 0;   ///< threads taking part in the current job
+  int pending_ = 0;  ///< workers still busy with it
   unsigned generation_ = 0;
   bool stop_ = false;
 };

@@ -1,0 +1,191 @@
+// Micro-benchmarks of the skeleton's hot pieces on the generated 60 m maze (project issue 5):
+// building the point index, one distance query, one ray cast (our exact sphere cast against
+// sphere tracing with nearest-point queries on the same index), classifying an occupancy
+// lattice (splatting against per-run queries), the rays of one node, the convex hull on the
+// unit sphere, the polyhedron and frontiers of one node, and the whole expansion.
+//
+//   cmake -S . -B build-bench -G Ninja -DCMAKE_BUILD_TYPE=Release -DSKELGRAPH_BUILD_BENCH=ON
+//   cmake --build build-bench --target skelgraph_bench_skeleton
+//   build-bench/bench/skelgraph_bench_skeleton
+
+#include "skeleton/directions.hpp"
+#include "skeleton/node_rays.hpp"
+#include "skeleton/node_shape.hpp"
+#include "skeleton/obstacle_field.hpp"
+#include "skeleton/polyhedron_store.hpp"
+#include "skeleton/sphere_hull.hpp"
+#include "skelgraph/kdtree_map.hpp"
+#include "skelgraph/params.hpp"
+#include "skelgraph/scenes.hpp"
+#include "skelgraph/skeleton.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <random>
+#include <vector>
+
+namespace {
+
+using skelgraph::Vec3;
+
+struct Maze {
+  skelgraph::Scene scene = skelgraph::generateScene("maze");
+  skelgraph::SkeletonParams params = skelgraph::preset("maze");
+  skelgraph::KdTreeMap map{scene.cloud};
+  std::vector<Vec3> free_points;
+  std::vector<Vec3> directions;
+  Vec3 start = Vec3::Zero();
+
+  Maze() {
+    std::mt19937_64 rng(7);
+    const auto unit = [&] { return double(rng() >> 11) * 0x1.0p-53; };
+    while (free_points.size() < 4096) {
+      const Vec3 p =
+          scene.bounds.min + Vec3(unit(), unit(), unit()).cwiseProduct(scene.bounds.extent());
+      if (map.distance(p) > params.search_margin + 0.01) free_points.push_back(p);
+    }
+    std::normal_distribution<double> g;
+    for (int i = 0; i < 4096; ++i) directions.push_back(Vec3(g(rng), g(rng), g(rng)).normalized());
+    start = *skelgraph::findStart(map, scene.bounds, params);
+  }
+};
+
+const Maze& maze() {
+  static const Maze m;
+  return m;
+}
+
+// Only nearest(): castSphere and classifyLattice take DistanceMap's defaults (sphere
+// tracing, per-run queries) on the same index, for comparison.
+class QueriesOnly final : public skelgraph::DistanceMap {
+ public:
+  explicit QueriesOnly(const skelgraph::DistanceMap& map) : map_(map) {}
+  skelgraph::NearestObstacle nearest(const Vec3& p) const override { return map_.nearest(p); }
+
+ private:
+  const skelgraph::DistanceMap& map_;
+};
+
+void BM_IndexBuild(benchmark::State& state) {
+  const Maze& m = maze();
+  for (auto _ : state) {
+    skelgraph::KdTreeMap map(m.scene.cloud);
+    benchmark::DoNotOptimize(map);
+  }
+  state.counters["points"] = double(m.scene.cloud.size());
+}
+BENCHMARK(BM_IndexBuild)->Unit(benchmark::kMillisecond);
+
+void BM_NearestQuery(benchmark::State& state) {
+  const Maze& m = maze();
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(m.map.nearest(m.free_points[i++ % 4096]));
+}
+BENCHMARK(BM_NearestQuery);
+
+void rayCasts(benchmark::State& state, const skelgraph::DistanceMap& map) {
+  const Maze& m = maze();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(map.castSphere(m.free_points[i % 4096], m.directions[i % 4095],
+                                            m.params.max_ray_length, m.params.search_margin,
+                                            0.05 * m.params.search_margin));
+    ++i;
+  }
+}
+void BM_RayCastExact(benchmark::State& state) {
+  rayCasts(state, maze().map);
+}
+BENCHMARK(BM_RayCastExact);
+void BM_RayCastSphereTracing(benchmark::State& state) {
+  const QueriesOnly slow(maze().map);
+  rayCasts(state, slow);
+}
+BENCHMARK(BM_RayCastSphereTracing);
+
+void lattice(benchmark::State& state, const skelgraph::DistanceMap& map) {
+  const Maze& m = maze();
+  skelgraph::Lattice l;
+  l.spacing = m.params.search_margin;
+  l.origin = m.scene.bounds.min + Vec3::Constant(0.5 * l.spacing);
+  for (int a = 0; a < 3; ++a)
+    l.dims[std::size_t(a)] = std::size_t(m.scene.bounds.extent()[a] / l.spacing);
+  std::vector<std::uint8_t> free;
+  for (auto _ : state) {
+    map.classifyLattice(l, m.params.search_margin, free);
+    benchmark::DoNotOptimize(free.data());
+  }
+  state.counters["cells"] = double(l.size());
+}
+void BM_LatticeSplat(benchmark::State& state) {
+  lattice(state, maze().map);
+}
+BENCHMARK(BM_LatticeSplat)->Unit(benchmark::kMillisecond);
+void BM_LatticeQueries(benchmark::State& state) {
+  const QueriesOnly slow(maze().map);
+  lattice(state, slow);
+}
+BENCHMARK(BM_LatticeQueries)->Unit(benchmark::kMillisecond);
+
+void BM_NodeRays(benchmark::State& state) {
+  const Maze& m = maze();
+  const skelgraph::detail::ObstacleField field(m.map, m.scene.bounds, m.params);
+  const skelgraph::detail::PolyhedronStore none(1.0);
+  const auto mesh = skelgraph::detail::makeDirectionMesh(m.params.sampling_density);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(skelgraph::detail::castNodeRays(
+        field, none, mesh, m.free_points[i++ % 4096], m.params.max_ray_length,
+        m.params.open_plane_hit_fraction * m.params.max_ray_length));
+  }
+}
+BENCHMARK(BM_NodeRays)->Unit(benchmark::kMicrosecond);
+
+void BM_SphereHull(benchmark::State& state) {
+  // A node's hull: the directions of its black rays (here 80 of 100) on the unit sphere.
+  auto dirs = skelgraph::detail::fibonacciDirections(maze().params.sampling_density);
+  std::vector<Vec3> kept;
+  for (std::size_t i = 0; i < dirs.size(); ++i)
+    if (i % 5 != 0) kept.push_back(dirs[i]);
+  for (auto _ : state) benchmark::DoNotOptimize(skelgraph::detail::sphereHull(kept));
+}
+BENCHMARK(BM_SphereHull)->Unit(benchmark::kMicrosecond);
+
+void BM_NodeShapeAndFrontiers(benchmark::State& state) {
+  const Maze& m = maze();
+  const skelgraph::detail::ObstacleField field(m.map, m.scene.bounds, m.params);
+  const skelgraph::detail::PolyhedronStore none(1.0);
+  const auto mesh = skelgraph::detail::makeDirectionMesh(m.params.sampling_density);
+  std::vector<skelgraph::detail::NodeRays> rays;
+  for (int i = 0; i < 64; ++i) {
+    rays.push_back(skelgraph::detail::castNodeRays(
+        field, none, mesh, m.free_points[std::size_t(i)], m.params.max_ray_length,
+        m.params.open_plane_hit_fraction * m.params.max_ray_length));
+  }
+  const double margin = m.params.search_margin;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(skelgraph::detail::buildNodeShape(
+        rays[i++ % rays.size()], mesh, m.params,
+        [&](const Vec3& p) { return field.distance(p) > 2 * margin; }));
+  }
+}
+BENCHMARK(BM_NodeShapeAndFrontiers)->Unit(benchmark::kMicrosecond);
+
+void BM_Expansion(benchmark::State& state) {
+  const Maze& m = maze();
+  skelgraph::BuildOptions options;
+  options.threads = int(state.range(0));
+  std::size_t vertices = 0;
+  for (auto _ : state) {
+    const auto result = skelgraph::buildSkeleton(m.map, m.scene.bounds, m.start, m.params, options);
+    vertices = result.graph.vertices.size();
+  }
+  state.counters["vertices"] = double(vertices);
+}
+BENCHMARK(BM_Expansion)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
