@@ -35,6 +35,8 @@ find_package(CLI11 REQUIRED)
 # language enabled above) satisfies that without linking VTK or MPI into anything.
 find_package(MPI QUIET COMPONENTS C)
 find_package(PCL 1.10 REQUIRED COMPONENTS common io)
+# OctoMap .bt/.ot files, read in skelgraph_io only (Debian: liboctomap-dev).
+find_package(octomap REQUIRED)
 
 # ---- core library: no PCL, no printing ----
 file(GLOB SKELGRAPH_CORE_SOURCES CONFIGURE_DEPENDS
@@ -55,9 +57,10 @@ set_target_properties(skelgraph PROPERTIES POSITION_INDEPENDENT_CODE ON)
 file(GLOB SKELGRAPH_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp)
 add_library(skelgraph_io ${SKELGRAPH_IO_SOURCES})
 add_library(skelgraph::io ALIAS skelgraph_io)
-target_link_libraries(skelgraph_io PUBLIC skelgraph PRIVATE pcl_io pcl_common)
+target_link_libraries(skelgraph_io PUBLIC skelgraph PRIVATE pcl_io pcl_common
+  ${OCTOMAP_LIBRARIES})
 target_include_directories(skelgraph_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_include_directories(skelgraph_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_include_directories(skelgraph_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
 target_compile_definitions(skelgraph_io PRIVATE ${PCL_DEFINITIONS})
 skelgraph_set_warnings(skelgraph_io)
 set_target_properties(skelgraph_io PROPERTIES POSITION_INDEPENDENT_CODE ON)

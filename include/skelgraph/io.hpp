@@ -1,7 +1,8 @@
 #pragma once
-// Map loaders and writers. Point-cloud formats are read with PCL's io module, which stays
-// inside src/io (the core never sees PCL).
+// Map loaders and writers. Point-cloud formats are read with PCL's io module and OctoMap
+// files with liboctomap; both stay inside src/io (the core never sees them).
 
+#include "skelgraph/memory_limit.hpp"
 #include "skelgraph/types.hpp"
 
 #include <cstddef>
@@ -9,12 +10,52 @@
 
 namespace skelgraph {
 
+/// What unknown (never observed) space of an OctoMap counts as.
+enum class UnknownSpace {
+  Occupied,  ///< conservative: a robot may not fly where nobody looked
+  Free,
+};
+
+/// Parses "occupied" or "free"; throws std::invalid_argument otherwise.
+UnknownSpace parseUnknownSpace(const std::string& text);
+
+struct LoadOptions {
+  /// Spacing (m) of the points sampled on mesh surfaces (OBJ, STL, PLY with faces).
+  double resolution = 0.1;
+  UnknownSpace unknown = UnknownSpace::Occupied;
+  /// Cap on the points a mesh or an OctoMap may expand to (12 bytes each).
+  std::size_t memory_limit_bytes = kDefaultMemoryLimitBytes;
+};
+
 /// What a loader found, for `skelgraph info` and the CLI's messages.
 struct LoadReport {
-  std::string format;             ///< "pcd-binary", "pcd-ascii", "pcd-binary_compressed", "ply", ...
-  std::size_t points_read = 0;    ///< points in the file
-  std::size_t points_skipped = 0; ///< NaN/inf points dropped
+  /// "pcd-ascii", "pcd-binary", "pcd-binary_compressed", "ply", "ply-mesh", "obj",
+  /// "stl-ascii", "stl-binary", "xyz", "octomap-bt", "octomap-ot".
+  std::string format;
+  std::size_t points_read = 0;     ///< points (or mesh vertices) in the file
+  std::size_t points_skipped = 0;  ///< NaN/inf points dropped
+  std::size_t triangles = 0;       ///< mesh faces after triangulation (0 for clouds)
+  double surface_area = 0;         ///< total triangle area (m^2), meshes only
+  /// OctoMap only: leaf size (m), occupied leaves, free leaves, and the unknown voxels next
+  /// to free space that became obstacles (UnknownSpace::Occupied).
+  double octree_resolution = 0;
+  std::size_t occupied_leaves = 0;
+  std::size_t free_leaves = 0;
+  std::size_t unknown_border_voxels = 0;
 };
+
+/// Loads any supported map as obstacle points, choosing the reader by extension and checking
+/// that the content matches it:
+/// - .pcd (ascii, binary, binary_compressed; any field layout with x y z);
+/// - .ply: a point cloud, or a triangle mesh (faces present) sampled on its surface;
+/// - .obj, .stl (ascii or binary): triangle meshes sampled on the surface, one point per
+///   options.resolution along each edge direction (deterministic lattice);
+/// - .xyz, .txt: one point per line, "x y z" (more columns ignored; '#' starts a comment);
+/// - .bt, .ot: OctoMap; occupied leaves are obstacles, unknown space per options.unknown.
+/// NaN/inf points are skipped and counted. Throws std::runtime_error "<path>: <problem>", or
+/// MemoryLimitError when a mesh or octree would expand beyond the memory limit.
+PointCloud loadMap(const std::string& path, const LoadOptions& options = {},
+                   LoadReport* report = nullptr);
 
 /// Loads a point cloud from PCD (ascii, binary, binary_compressed) or PLY, by extension.
 /// NaN/inf points are skipped and counted. A PLY mesh gives its vertices (faces are ignored).

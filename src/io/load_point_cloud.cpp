@@ -2,8 +2,10 @@
 // converts the result. Every failure becomes one std::runtime_error "<path>: <problem>".
 
 #include "io/cloud2_to_points.hpp"
+#include "io/map_readers.hpp"
 #include "io/pcd_header.hpp"
 #include "io/ply_header.hpp"
+#include "io/triangle_mesh.hpp"
 #include "skelgraph/io.hpp"
 
 #include <pcl/console/print.h>
@@ -76,7 +78,55 @@ PointCloud loadPly(const std::string& path, LoadReport& report) {
   return cloud2ToPoints(blob, vertex->count, report);
 }
 
+PointCloud loadMeshFile(const std::string& path, const std::string& ext, const LoadOptions& options,
+                        LoadReport& report) {
+  TriangleMesh mesh;
+  if (ext == ".stl") {
+    mesh = readStl(path, report.format);
+  } else if (ext == ".obj") {
+    report.format = "obj";
+    mesh = readObj(path);
+  } else {
+    report.format = "ply-mesh";
+    mesh = readPlyMesh(path);
+  }
+  report.points_read = mesh.vertices.size();
+  return sampleMeshSurface(mesh, options.resolution, options.memory_limit_bytes, report);
+}
+
 }  // namespace
+
+UnknownSpace parseUnknownSpace(const std::string& text) {
+  if (text == "occupied") return UnknownSpace::Occupied;
+  if (text == "free") return UnknownSpace::Free;
+  throw std::invalid_argument("--unknown: expected 'occupied' or 'free', got '" + text + "'");
+}
+
+PointCloud loadMap(const std::string& path, const LoadOptions& options, LoadReport* report) {
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  LoadReport local;
+  LoadReport& r = report ? *report : local;
+  r = LoadReport{};
+  const std::string ext = lowerExtension(path);
+  try {
+    checkFile(path);
+    if (ext == ".pcd") return loadPcd(path, r);
+    if (ext == ".ply") {
+      // A PLY with faces is a mesh: its vertices alone would leave holes between them.
+      if (readPlyHeader(path).faces() > 0) return loadMeshFile(path, ext, options, r);
+      return loadPly(path, r);
+    }
+    if (ext == ".obj" || ext == ".stl") return loadMeshFile(path, ext, options, r);
+    if (ext == ".xyz" || ext == ".txt") return readXyz(path, r);
+    if (ext == ".bt" || ext == ".ot") return readOctomap(path, options, r);
+    throw std::runtime_error("unsupported extension '" + ext +
+                             "' (expected .pcd, .ply, .obj, .stl, .xyz, .txt, .bt or .ot)");
+  } catch (const MemoryLimitError&) {
+    throw;  // already names what needed the memory; the CLI adds nothing
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+}
 
 PointCloud loadPointCloud(const std::string& path, LoadReport* report) {
   // The library never prints; PCL would write its own errors to stderr before we throw ours.

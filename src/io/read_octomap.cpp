@@ -1,0 +1,175 @@
+// OctoMap files through liboctomap. Obstacles are points (the distance backends work on
+// points), chosen so that distances from free space come out right without expanding the
+// whole tree:
+// - an occupied leaf contributes the centres of the finest voxels on its shell: a pruned
+//   leaf of 2^k voxels a side is solid, and from outside it the nearest obstacle voxel is
+//   always on its shell, so the interior would only cost memory;
+// - with unknown space occupied, the unknown voxels that touch known free space (face
+//   neighbours of free leaves that no leaf covers) become obstacles too. Unknown space is
+//   bounded by exactly these voxels as seen from free space, so a distance query in free
+//   space sees the same nearest obstacle as if every unknown voxel were filled, and the
+//   unknown voxels far from free space (behind walls, outside the scanned box; all of them
+//   lie within one voxel of the known box by construction) never have to be stored.
+
+#include "io/map_readers.hpp"
+
+#include <octomap/AbstractOcTree.h>
+#include <octomap/ColorOcTree.h>
+#include <octomap/OcTree.h>
+#include <octomap/OcTreeStamped.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+namespace skelgraph::io_detail {
+
+namespace {
+
+using Key = octomap::OcTreeKey;
+
+std::uint64_t packKey(const Key& k) {
+  return (std::uint64_t(k[0]) << 32) | (std::uint64_t(k[1]) << 16) | std::uint64_t(k[2]);
+}
+Key unpackKey(std::uint64_t v) {
+  return Key(octomap::key_type(v >> 32), octomap::key_type(v >> 16), octomap::key_type(v));
+}
+
+template <class Tree>
+PointCloud octreeObstacles(const Tree& tree, const LoadOptions& options, LoadReport& report) {
+  const unsigned max_depth = tree.getTreeDepth();
+  report.octree_resolution = tree.getResolution();
+  // Pass 1: counts, so that a huge tree fails before the points are allocated. The unknown
+  // border is bounded by the number of probes (one per face voxel of a free leaf).
+  std::size_t shell_voxels = 0, probes = 0;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    const std::size_t k = std::size_t(1) << (max_depth - it.getDepth());
+    if (tree.isNodeOccupied(*it)) {
+      ++report.occupied_leaves;
+      const std::size_t inner = k > 2 ? k - 2 : 0;
+      shell_voxels += k * k * k - inner * inner * inner;
+    } else {
+      ++report.free_leaves;
+      if (options.unknown == UnknownSpace::Occupied) probes += 6 * k * k;
+    }
+  }
+  checkMemoryLimit("expanding the octree's occupied leaves and unknown border",
+                   (shell_voxels + probes) * sizeof(Vec3f) + probes * sizeof(std::uint64_t),
+                   options.memory_limit_bytes);
+  PointCloud cloud;
+  cloud.points.reserve(shell_voxels);
+  std::vector<std::uint64_t> unknown;
+  unknown.reserve(probes);
+  const auto add = [&](const Key& key) {
+    const octomap::point3d c = tree.keyToCoord(key);
+    cloud.points.emplace_back(c.x(), c.y(), c.z());
+  };
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    const unsigned k = 1u << (max_depth - it.getDepth());
+    // The leaf's key is its centre; its voxels are the k^3 keys from the aligned base.
+    Key base = it.getKey();
+    for (int a = 0; a < 3; ++a) base[a] = octomap::key_type(base[a] & ~(k - 1));
+    if (tree.isNodeOccupied(*it)) {
+      for (unsigned i = 0; i < k; ++i)
+        for (unsigned j = 0; j < k; ++j)
+          for (unsigned l = 0; l < k; ++l) {
+            const bool on_shell =
+                i == 0 || j == 0 || l == 0 || i + 1 == k || j + 1 == k || l + 1 == k;
+            if (on_shell)
+              add(Key(octomap::key_type(base[0] + i), octomap::key_type(base[1] + j),
+                      octomap::key_type(base[2] + l)));
+          }
+      continue;
+    }
+    if (options.unknown != UnknownSpace::Occupied) continue;
+    // Face neighbours of a free leaf, just outside it on each of the six sides.
+    for (int axis = 0; axis < 3; ++axis) {
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      for (int side = 0; side < 2; ++side) {
+        const long outside = side == 0 ? long(base[axis]) - 1 : long(base[axis]) + long(k);
+        if (outside < 0 || outside > 0xFFFF) continue;
+        for (unsigned i = 0; i < k; ++i)
+          for (unsigned j = 0; j < k; ++j) {
+            Key n;
+            n[axis] = octomap::key_type(outside);
+            n[u] = octomap::key_type(base[u] + i);
+            n[v] = octomap::key_type(base[v] + j);
+            if (tree.search(n) == nullptr) unknown.push_back(packKey(n));
+          }
+      }
+    }
+  }
+  std::sort(unknown.begin(), unknown.end());
+  unknown.erase(std::unique(unknown.begin(), unknown.end()), unknown.end());
+  report.unknown_border_voxels = unknown.size();
+  for (std::uint64_t packed : unknown) add(unpackKey(packed));
+  report.points_read = report.occupied_leaves + report.free_leaves;
+  if (cloud.empty())
+    throw std::runtime_error("the octree has no occupied voxels" +
+                             std::string(options.unknown == UnknownSpace::Free
+                                             ? ""
+                                             : " and no unknown space next to free space"));
+  return cloud;
+}
+
+void expectFirstLine(std::istream& in, const std::string& expected, const std::string& what) {
+  std::string first;
+  std::getline(in, first);
+  if (!first.empty() && first.back() == '\r') first.pop_back();
+  if (first.rfind(expected, 0) != 0)
+    throw std::runtime_error("not an OctoMap " + what + " file (first line is not '" + expected +
+                             "')");
+  in.seekg(0);
+}
+
+// liboctomap reports progress and errors on std::cerr; the library never prints, so the
+// stream is muted while a tree is read (our own exception says what went wrong).
+class MutedCerr {
+ public:
+  MutedCerr() : saved_(std::cerr.rdbuf(nullptr)) {}
+  ~MutedCerr() { std::cerr.rdbuf(saved_); }
+  MutedCerr(const MutedCerr&) = delete;
+  MutedCerr& operator=(const MutedCerr&) = delete;
+
+ private:
+  std::streambuf* saved_;
+};
+
+}  // namespace
+
+PointCloud readOctomap(const std::string& path, const LoadOptions& options, LoadReport& report) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot open for reading");
+  const bool binary = path.size() >= 3 && (path.substr(path.size() - 3) == ".bt" ||
+                                           path.substr(path.size() - 3) == ".BT");
+  if (binary) {
+    report.format = "octomap-bt";
+    expectFirstLine(in, "# Octomap OcTree binary file", ".bt");
+    octomap::OcTree tree(0.1);  // readBinary takes the resolution from the file
+    const MutedCerr muted;
+    if (!tree.readBinary(in)) throw std::runtime_error("corrupt OctoMap binary data");
+    return octreeObstacles(tree, options, report);
+  }
+  report.format = "octomap-ot";
+  expectFirstLine(in, "# Octomap OcTree file", ".ot");
+  std::unique_ptr<octomap::AbstractOcTree> tree;
+  {
+    const MutedCerr muted;
+    tree.reset(octomap::AbstractOcTree::read(in));
+  }
+  if (!tree) throw std::runtime_error("corrupt OctoMap data (liboctomap could not read the tree)");
+  if (const auto* t = dynamic_cast<const octomap::OcTree*>(tree.get()))
+    return octreeObstacles(*t, options, report);
+  if (const auto* t = dynamic_cast<const octomap::ColorOcTree*>(tree.get()))
+    return octreeObstacles(*t, options, report);
+  if (const auto* t = dynamic_cast<const octomap::OcTreeStamped*>(tree.get()))
+    return octreeObstacles(*t, options, report);
+  throw std::runtime_error("octree type '" + tree->getTreeType() +
+                           "' holds no occupancy (expected OcTree, ColorOcTree or OcTreeStamped)");
+}
+
+}  // namespace skelgraph::io_detail
