@@ -1,5 +1,6 @@
 #include "cli_common.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -82,6 +83,93 @@ void ParamOptions::addTo(CLI::App& cmd) {
   cmd.add_option("--config", config, "YAML or JSON file of parameters (applied after --preset)");
   cmd.add_option("--set", overrides, "override one parameter, key=value (repeatable)")
       ->type_name("KEY=VALUE");
+}
+
+void MapOptions::addTo(CLI::App& cmd, const std::string& default_backend, bool outliers) {
+  if (!default_backend.empty()) {
+    backend = default_backend;
+    cmd.add_option("--backend", backend,
+                   "distance backend: auto (the faster for the map), kdtree or grid (default " +
+                       default_backend + ")")
+        ->check(CLI::IsMember({"auto", "kdtree", "grid"}));
+  }
+  cmd.add_option("--unknown", unknown, "OctoMap unknown space: occupied (default) or free")
+      ->check(CLI::IsMember({"occupied", "free"}));
+  cmd.add_option("--memory-limit", memory_limit_mb,
+                 "cap on the memory of grids and indices in MB (default " +
+                     std::to_string(kDefaultMemoryLimitBytes >> 20) + ")")
+      ->check(CLI::PositiveNumber)
+      ->type_name("MB");
+  if (outliers)
+    cmd.add_flag("--remove-outliers", remove_outliers,
+                 "drop isolated points first (statistical outlier removal, 8 neighbours, 2 sigma)");
+}
+
+std::size_t MapOptions::memoryLimitBytes() const {
+  return std::size_t(memory_limit_mb * double(1 << 20));
+}
+
+LoadedMap loadMapForBuild(const std::string& path, const SkeletonParams& params,
+                          const MapOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  LoadOptions load;
+  // Samples no farther apart than half the margin: a ray cannot slip between them.
+  load.resolution = std::min(params.resolution, 0.5 * params.search_margin);
+  load.unknown = parseUnknownSpace(options.unknown);
+  load.memory_limit_bytes = options.memoryLimitBytes();
+  LoadedMap map;
+  map.cloud = loadMap(path, load, &map.report);
+  if (options.remove_outliers) {
+    const std::size_t before = map.cloud.size();
+    map.cloud = removeOutliers(map.cloud);
+    map.outliers_removed = before - map.cloud.size();
+  }
+  map.layers = detectFloorCeiling(map.cloud);
+  map.suggested_bounds = suggestBounds(map.cloud, map.layers, params.resolution);
+  map.load_s = secondsSince(t0);
+  std::string line = "loaded " + std::to_string(map.cloud.size()) + " points from " + path + " (" +
+                     map.report.format;
+  if (map.report.points_skipped > 0)
+    line += ", " + std::to_string(map.report.points_skipped) + " non-finite skipped";
+  if (map.report.triangles > 0)
+    line += ", " + std::to_string(map.report.triangles) + " triangles sampled";
+  if (map.outliers_removed > 0)
+    line += ", " + std::to_string(map.outliers_removed) + " outliers removed";
+  detail(line + ")");
+  return map;
+}
+
+SkeletonParams graphParams(const SkeletonGraph& graph) {
+  SkeletonParams params;
+  for (const auto& [name, text] : graph.meta.params) {
+    try {
+      applyOverride(params, name + "=" + text);
+    } catch (const std::exception&) {
+      // A graph from another version may carry parameters this one does not know.
+    }
+  }
+  try {
+    params.validate();
+  } catch (const std::exception&) {
+    return SkeletonParams{};
+  }
+  return params;
+}
+
+std::string backendLine(const DistanceBackend& backend) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(2) << "backend: " << backend.name << " (" << backend.reason
+    << "; " << MemoryLimitError::megabytes(backend.memory_bytes) << ", " << backend.index_s
+    << " s)";
+  return s.str();
+}
+
+DistanceBackend makeBackend(const LoadedMap& map, const Aabb& bounds, const SkeletonParams& params,
+                            const MapOptions& options) {
+  DistanceBackend backend = makeDistanceBackend(
+      map.cloud, bounds, params, parseBackend(options.backend), options.memoryLimitBytes());
+  detail(backendLine(backend));
+  return backend;
 }
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {

@@ -2,6 +2,10 @@
 // Pieces shared by the subcommands: parsing of vectors, parameter assembly, map loading,
 // messages. Only the CLI talks to people; the library returns values and throws.
 
+#include "skelgraph/graph.hpp"
+#include "skelgraph/io.hpp"
+#include "skelgraph/map_backend.hpp"
+#include "skelgraph/map_setup.hpp"
 #include "skelgraph/params.hpp"
 #include "skelgraph/types.hpp"
 
@@ -37,6 +41,45 @@ struct ParamOptions {
   SkeletonParams resolve() const;
   void addTo(CLI::App& cmd);
 };
+
+/// The map options of every command that loads a map: how to read it (OctoMap unknown
+/// space, mesh sampling at the params' resolution), what to index it with, the memory cap.
+struct MapOptions {
+  std::string backend = "auto";
+  std::string unknown = "occupied";
+  double memory_limit_mb = double(kDefaultMemoryLimitBytes >> 20);
+  bool remove_outliers = false;
+  /// Adds --backend (with this default; none if empty), --unknown, --memory-limit, and
+  /// --remove-outliers when `outliers` is set.
+  void addTo(CLI::App& cmd, const std::string& default_backend, bool outliers);
+  std::size_t memoryLimitBytes() const;
+};
+
+/// A map loaded and set up for building: its points (outliers removed when asked), what the
+/// loader found, its height layers and suggested bounds.
+struct LoadedMap {
+  PointCloud cloud;
+  LoadReport report;
+  FloorCeiling layers;
+  Aabb suggested_bounds;
+  std::size_t outliers_removed = 0;
+  double load_s = 0;
+};
+
+/// Loads `path` with loadMap (meshes sampled at min(resolution, search_margin / 2)),
+/// removes outliers if asked, detects floor and ceiling and suggests bounds.
+LoadedMap loadMapForBuild(const std::string& path, const SkeletonParams& params,
+                          const MapOptions& options);
+
+/// The parameters a graph was built with (meta.params over the defaults; unknown or
+/// malformed entries are ignored), for loading its map the same way.
+SkeletonParams graphParams(const SkeletonGraph& graph);
+
+/// Builds the distance backend over `bounds` (with --verbose, says which).
+DistanceBackend makeBackend(const LoadedMap& map, const Aabb& bounds, const SkeletonParams& params,
+                            const MapOptions& options);
+/// "backend: grid (why; memory, seconds)", the one line build prints about it.
+std::string backendLine(const DistanceBackend& backend);
 
 /// Seconds since `t0`.
 double secondsSince(std::chrono::steady_clock::time_point t0);

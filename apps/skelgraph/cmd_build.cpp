@@ -20,6 +20,7 @@ struct BuildArgs {
   std::string map;
   std::string output;
   ParamOptions params;
+  MapOptions map_options;
   std::string bounds;
   std::string start;
   std::string stats_json;
@@ -68,19 +69,24 @@ void runBuild(const BuildArgs& args) {
   params.validate();
 
   PipelineOptions options;
-  if (!args.bounds.empty()) options.bounds = parseBounds(args.bounds);
   if (!args.start.empty()) options.start = parseVec3(args.start, "--start");
   options.map_name = args.map;
   options.build.on_progress = progressPrinter();
 
-  const auto t0 = std::chrono::steady_clock::now();
-  LoadReport load;
-  const PointCloud cloud = loadPointCloud(args.map, &load);
-  const double load_s = secondsSince(t0);
-  detail("loaded " + std::to_string(cloud.size()) + " points from " + args.map + " (" +
-         load.format + ", " + std::to_string(load.points_skipped) + " non-finite skipped)");
+  const LoadedMap map = loadMapForBuild(args.map, params, args.map_options);
+  // Without --bounds: the map's box in x/y, floor to ceiling in z (height histogram).
+  options.bounds = args.bounds.empty() ? map.suggested_bounds : parseBounds(args.bounds);
+  detail("bounds " + formatVec3(options.bounds->min) + " .. " + formatVec3(options.bounds->max) +
+         (map.layers.floor ? "" : " (no floor layer found)") +
+         (map.layers.ceiling ? "" : " (no ceiling layer found)"));
+  const DistanceBackend backend = makeBackend(map, *options.bounds, params, args.map_options);
+  options.backend = backend.name;
 
-  BuildResult result = buildFromCloud(cloud, params, options);
+  BuildResult result = buildFromMap(*backend.map, boundingBox(map.cloud), params, options);
+  auto& timings = result.graph.meta.timings_s;
+  timings.insert(timings.begin(), {"index", backend.index_s});
+  timings.back().second += backend.index_s;
+  const double load_s = map.load_s;
   addLoadTiming(result.graph.meta, load_s);
   // On an error exit no output file may be left: the stats first, and removed again if the
   // graph cannot be written (each write is atomic on its own).
@@ -94,6 +100,8 @@ void runBuild(const BuildArgs& args) {
     }
     throw;
   }
+  // After the build: on an error the one stderr line is the error.
+  note(backendLine(backend));
   printSummary(result.graph, args.output);
   note("next: skelgraph view " + args.output + " --map " + args.map +
        " -o view.html, or skelgraph eval " + args.output + " --map " + args.map);
@@ -106,14 +114,16 @@ void registerBuildCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "build",
       "Build the skeleton graph of a map's free space.\n"
-      "Without --bounds the map's bounding box is used; without --start the start is the\n"
-      "point of largest clearance on a 0.5 m lattice over the bounds that has a floor below\n"
-      "it (when floor_check is on).\n"
+      "Without --bounds the map's box is used, in z from the floor to the ceiling found in\n"
+      "its height histogram; without --start the start is the point of largest clearance\n"
+      "on a 0.5 m lattice over the bounds that has a floor below it (when floor_check is on).\n"
       "Example: skelgraph build maze.pcd -o graph.json --preset maze");
-  cmd->add_option("MAP", args->map, "map file: .pcd (ascii, binary, binary_compressed) or .ply")
+  cmd->add_option("MAP", args->map,
+                  "map file: .pcd, .ply, .obj, .stl, .xyz/.txt, .bt/.ot (OctoMap)")
       ->required();
   cmd->add_option("-o,--output", args->output, "graph file to write (.json)")->required();
   args->params.addTo(*cmd);
+  args->map_options.addTo(*cmd, "auto", true);
   cmd->add_option("--bounds", args->bounds, "xmin,ymin,zmin,xmax,ymax,zmax in metres");
   cmd->add_option("--start", args->start, "x,y,z of the first node");
   cmd->add_option("--stats-json", args->stats_json, "also write counts and timings to FILE");

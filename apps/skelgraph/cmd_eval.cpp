@@ -24,6 +24,7 @@ namespace {
 struct EvalArgs {
   std::string graph;
   std::string map;
+  MapOptions map_options;
   double margin = -1;  // negative: the graph's search_margin
   std::size_t queries = 100;
   std::uint64_t seed = 1;
@@ -161,7 +162,11 @@ std::string reportText(const EvalReport& r, double max_segment) {
 void runEval(const EvalArgs& args) {
   // A malformed graph throws here; main reports it and exits with 2.
   const SkeletonGraph graph = loadGraph(args.graph);
-  const KdTreeMap map(loadPointCloud(args.map));
+  const SkeletonParams params = graphParams(graph);
+  const LoadedMap loaded = loadMapForBuild(args.map, params, args.map_options);
+  const Aabb bounds = graph.meta.bounds.isValid() ? graph.meta.bounds : loaded.suggested_bounds;
+  const DistanceBackend backend = makeBackend(loaded, bounds, params, args.map_options);
+  const DistanceMap& map = *backend.map;
   EvalOptions options;
   if (args.margin >= 0) options.margin = args.margin;
   options.queries = args.queries;
@@ -187,7 +192,7 @@ void registerEvalCommand(CLI::App& app) {
       "free space, and random queries planned on the graph and on a 26-connected grid.\n"
       "Example: skelgraph eval graph.json --map maze.pcd --queries 200 --json");
   cmd->add_option("GRAPH", args->graph, "graph file (.json)")->required();
-  cmd->add_option("--map", args->map, "the map the graph was built from (.pcd or .ply)")
+  cmd->add_option("--map", args->map, "the map the graph was built from (any format build reads)")
       ->required();
   cmd->add_option("--margin", args->margin,
                   "required clearance in m (default: the graph's search_margin)")
@@ -203,6 +208,8 @@ void registerEvalCommand(CLI::App& app) {
                   "clearance weight of the graph planner (see plan)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--json", args->json, "print the report as JSON");
+  // kdtree by default: validity is judged on exact distances to the map's points.
+  args->map_options.addTo(*cmd, "kdtree", false);
   cmd->callback([args] { runEval(*args); });
 }
 

@@ -28,6 +28,7 @@ namespace {
 struct PlanArgs {
   std::string graph;
   std::string map;
+  MapOptions map_options;
   std::string from;
   std::string to;
   std::string output;
@@ -139,14 +140,18 @@ std::vector<Query> collectQueries(const PlanArgs& args) {
 void runPlan(const PlanArgs& args) {
   const std::vector<Query> queries = collectQueries(args);
   const SkeletonGraph graph = loadGraph(args.graph);
-  const KdTreeMap map(loadPointCloud(args.map));
+  const SkeletonParams params = graphParams(graph);
+  const LoadedMap loaded = loadMapForBuild(args.map, params, args.map_options);
+  const Aabb map_bounds = graph.meta.bounds.isValid() ? graph.meta.bounds : loaded.suggested_bounds;
+  const DistanceBackend backend = makeBackend(loaded, map_bounds, params, args.map_options);
+  const DistanceMap& map = *backend.map;
   const double margin = args.margin >= 0 ? args.margin : graphSearchMargin(graph);
 
   nlohmann::ordered_json out;
   std::vector<PlanResult> results;
   results.reserve(queries.size());
   if (args.grid > 0) {
-    const Aabb bounds = graph.meta.bounds.isValid() ? graph.meta.bounds : boundingBox(map.cloud());
+    const Aabb bounds = map_bounds;
     GridPlanner planner(map, bounds, args.grid, margin);
     for (const Query& q : queries) results.push_back(planner.plan(q.start, q.goal));
     out["planner"] = "grid";
@@ -207,6 +212,7 @@ void registerPlanCommand(CLI::App& app) {
                   "required clearance in m (default: the graph's search_margin)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet", args->quiet, "no per-query summary on stderr");
+  args->map_options.addTo(*cmd, "kdtree", false);
   cmd->callback([args] { runPlan(*args); });
 }
 

@@ -18,6 +18,7 @@ namespace {
 struct RenderArgs {
   std::string graph;
   std::string map;
+  MapOptions map_options;
   std::string path;
   std::string output = "view.png";
   std::string view = "top";
@@ -29,7 +30,7 @@ void runRender(const RenderArgs& args) {
   options.view = render::parseView(args.view);
   options.width = args.width;
   const SkeletonGraph graph = loadGraph(args.graph);
-  const PointCloud cloud = loadPointCloud(args.map);
+  const PointCloud cloud = loadMapForBuild(args.map, graphParams(graph), args.map_options).cloud;
   render::RenderScene scene;
   scene.graph = &graph;
   scene.cloud = &cloud;
@@ -60,6 +61,7 @@ void registerRenderCommand(CLI::App& app) {
       ->check(CLI::Range(200, 16384))
       ->capture_default_str();
   cmd->add_option("-o,--output", args->output, "PNG file to write")->capture_default_str();
+  args->map_options.addTo(*cmd, "", false);
   cmd->callback([args] { runRender(*args); });
 }
 

@@ -21,6 +21,7 @@ namespace {
 struct ViewArgs {
   std::string graph;
   std::string map;
+  MapOptions map_options;
   std::string path;
   std::string output = "view.html";
   bool polyhedra = false;
@@ -30,7 +31,7 @@ struct ViewArgs {
 
 void runView(const ViewArgs& args) {
   const SkeletonGraph graph = loadGraph(args.graph);
-  const PointCloud cloud = loadPointCloud(args.map);
+  const PointCloud cloud = loadMapForBuild(args.map, graphParams(graph), args.map_options).cloud;
   view::ViewInput input;
   input.graph = &graph;
   input.cloud = &cloud;
@@ -47,8 +48,9 @@ void runView(const ViewArgs& args) {
                   rebuilt.polyhedra.size(), rebuilt.graph_nodes, secondsSince(t0));
     note(buf);
     if (rebuilt.polyhedra.size() < rebuilt.graph_nodes) {
-      note("warning: the rebuild differs from the graph (another map, version or a time "
-           "limit?); only matching nodes get their polyhedron");
+      note(
+          "warning: the rebuild differs from the graph (another map, version or a time "
+          "limit?); only matching nodes get their polyhedron");
     }
     input.polyhedra = &rebuilt.polyhedra;
   }
@@ -84,6 +86,7 @@ void registerViewCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--title", args->title, "page title");
   cmd->add_option("-o,--output", args->output, "HTML file to write")->capture_default_str();
+  args->map_options.addTo(*cmd, "", false);
   cmd->callback([args] { runView(*args); });
 }
 

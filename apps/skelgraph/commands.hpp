@@ -13,5 +13,6 @@ void registerEvalCommand(CLI::App& app);
 void registerParamsCommand(CLI::App& app);
 void registerViewCommand(CLI::App& app);
 void registerRenderCommand(CLI::App& app);
+void registerInfoCommand(CLI::App& app);
 
 }  // namespace skelgraph::cli

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   cli::registerParamsCommand(app);
   cli::registerViewCommand(app);
   cli::registerRenderCommand(app);
+  cli::registerInfoCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

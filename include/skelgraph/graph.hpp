@@ -38,6 +38,8 @@ struct GraphCounts {
 /// Everything about how the graph was made, kept in the file's "meta" object.
 struct GraphMeta {
   std::string map;  ///< where the map came from (file path or scene name)
+  /// Distance backend the graph was built on ("kdtree", "grid"); empty: not recorded.
+  std::string backend;
   Aabb bounds;
   Vec3 start = Vec3::Zero();
   /// Parameter name -> value as JSON text ("0.25", "true"), in table order.

@@ -13,6 +13,7 @@ struct PipelineOptions {
   std::optional<Aabb> bounds;  ///< default: the cloud's bounding box
   std::optional<Vec3> start;   ///< default: findStart()
   std::string map_name;        ///< recorded in the graph's meta.map
+  std::string backend;         ///< recorded in the graph's meta.backend (buildFromCloud: kdtree)
   BuildOptions build;
 };
 
@@ -22,5 +23,11 @@ struct PipelineOptions {
 /// free start point exists.
 BuildResult buildFromCloud(const PointCloud& cloud, const SkeletonParams& params,
                            const PipelineOptions& options = {});
+
+/// The same on any distance backend: `map_extent` is the map's bounding box (the default
+/// bounds). meta.timings_s gets "start_search", "expansion" and "total". Throws
+/// std::invalid_argument for invalid params or bounds, or when no free start point exists.
+BuildResult buildFromMap(const DistanceMap& map, const Aabb& map_extent,
+                         const SkeletonParams& params, const PipelineOptions& options = {});
 
 }  // namespace skelgraph

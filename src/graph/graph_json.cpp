@@ -68,6 +68,7 @@ Json metaJson(const SkeletonGraph& graph, bool include_timings) {
   const GraphMeta& meta = graph.meta;
   Json j = Json::object();
   j["map"] = meta.map;
+  if (!meta.backend.empty()) j["backend"] = meta.backend;
   j["bounds"] = {{"min", vec3Json(meta.bounds.min, "meta.bounds.min")},
                  {"max", vec3Json(meta.bounds.max, "meta.bounds.max")}};
   j["start"] = vec3Json(meta.start, "meta.start");
@@ -299,6 +300,7 @@ GraphMeta readMeta(const Json& root, const SkeletonGraph& graph) {
   if (j == nullptr) return meta;
   if (!j->is_object()) fail("\"meta\" must be an object");
   if (const Json* v = findKey(*j, "map")) meta.map = readMetaString(*v, "meta.map");
+  if (const Json* v = findKey(*j, "backend")) meta.backend = readMetaString(*v, "meta.backend");
   if (const Json* bounds = findKey(*j, "bounds")) {
     if (!bounds->is_object()) fail("meta.bounds must be an object with \"min\" and \"max\"");
     meta.bounds.min = readMetaVec3(requireKey(*bounds, "min", "meta.bounds"), "meta.bounds.min");

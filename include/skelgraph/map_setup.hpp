@@ -1,0 +1,49 @@
+#pragma once
+// Automatic set-up of real scans: floor and ceiling from a height histogram, bounds from
+// the map, downsampling of dense clouds, statistical outlier removal, and the resolution a
+// cloud was sampled at. No hand tuning of bounds and start for the common case.
+
+#include "skelgraph/types.hpp"
+
+#include <cstddef>
+#include <optional>
+
+namespace skelgraph {
+
+/// Horizontal surfaces found in a cloud's height histogram.
+struct FloorCeiling {
+  std::optional<double> floor;    ///< z of the lowest dense layer in the lower half (m)
+  std::optional<double> ceiling;  ///< z of the highest dense layer in the upper half (m)
+  double z_low = 0;               ///< robust lowest z (0.1th percentile): stray points ignored
+  double z_high = 0;              ///< robust highest z (99.9th percentile)
+};
+
+/// Histogram of z in bins of `bin` m between the robust extremes. A bin is a "layer" when it
+/// holds at least 2.5 times the mean bin count and at least 25% of the fullest bin: floors
+/// and ceilings are planes, so their bins stand out; walls spread evenly over all heights.
+/// The floor is the lowest layer in the lower half, kept only if at most 5% of the points lie
+/// below it (the ceiling likewise from the top): a sloping mine's middle layers are neither.
+/// A cave or a scan without a ceiling gives no layer there (nullopt). Precondition: not
+/// empty.
+FloorCeiling detectFloorCeiling(const PointCloud& cloud, double bin = 0.1);
+
+/// Bounds for building: the cloud's x/y box, and z from just below the floor (or the robust
+/// lowest z) to just above the ceiling (or the robust highest z); `margin` (m) on each side.
+/// Points outside (strays under the floor, above the roof) still count as obstacles.
+Aabb suggestBounds(const PointCloud& cloud, const FloorCeiling& layers, double margin);
+
+/// Median distance from a point to its nearest neighbour over a deterministic sample of at
+/// most `samples` points (every k-th): the spacing the map was sampled at. 0 for < 2 points.
+double estimateResolution(const PointCloud& cloud, std::size_t samples = 20000);
+
+/// One point per cubic voxel of side `voxel`: the first point of each voxel in cloud order
+/// (a real measurement, not an average; deterministic). Every dropped point is within
+/// voxel * sqrt(3) of a kept one.
+PointCloud voxelDownsample(const PointCloud& cloud, double voxel);
+
+/// Statistical outlier removal: drops points whose mean distance to their k nearest
+/// neighbours exceeds mean + std_ratio * stddev of that quantity over the cloud (k-d tree
+/// from nanoflann). Isolated points (people walking through a scan, dust) go; surfaces stay.
+PointCloud removeOutliers(const PointCloud& cloud, int k = 8, double std_ratio = 2.0);
+
+}  // namespace skelgraph

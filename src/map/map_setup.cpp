@@ -1,0 +1,158 @@
+#include "skelgraph/map_setup.hpp"
+
+#include <nanoflann.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <stdexcept>
+#include <unordered_set>
+#include <vector>
+
+namespace skelgraph {
+
+namespace {
+
+struct CloudAdaptor {
+  const PointCloud* cloud;
+  std::size_t kdtree_get_point_count() const { return cloud->points.size(); }
+  float kdtree_get_pt(std::size_t i, std::size_t dim) const { return cloud->points[i][int(dim)]; }
+  template <class Box>
+  bool kdtree_get_bbox(Box&) const {
+    return false;
+  }
+};
+using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>,
+                                                 CloudAdaptor, 3, std::uint32_t>;
+
+// The q-quantile of the cloud's z (nth_element on a copy).
+double zQuantile(const PointCloud& cloud, double q) {
+  std::vector<float> z(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) z[i] = cloud.points[i].z();
+  const auto at = std::size_t(q * double(z.size() - 1));
+  std::nth_element(z.begin(), z.begin() + std::ptrdiff_t(at), z.end());
+  return z[at];
+}
+
+}  // namespace
+
+FloorCeiling detectFloorCeiling(const PointCloud& cloud, double bin) {
+  if (cloud.empty()) throw std::invalid_argument("detectFloorCeiling: the cloud is empty");
+  FloorCeiling out;
+  out.z_low = zQuantile(cloud, 0.001);
+  out.z_high = zQuantile(cloud, 0.999);
+  const auto bins = std::size_t(std::floor((out.z_high - out.z_low) / bin)) + 1;
+  if (bins < 4) return out;  // flat: no room for a floor below a ceiling
+  std::vector<std::size_t> count(bins, 0);
+  for (const Vec3f& p : cloud.points) {
+    if (p.z() < out.z_low || p.z() > out.z_high) continue;
+    ++count[std::min(bins - 1, std::size_t((p.z() - out.z_low) / bin))];
+  }
+  const double mean =
+      double(std::accumulate(count.begin(), count.end(), std::size_t{0})) / double(bins);
+  const double fullest = double(*std::max_element(count.begin(), count.end()));
+  const double threshold = std::max(2.5 * mean, 0.25 * fullest);
+  const auto centre = [&](std::size_t b) { return out.z_low + (double(b) + 0.5) * bin; };
+  // A floor has (nearly) nothing below it and a ceiling nothing above: a dense layer in
+  // the middle of a sloping mine or a mezzanine is neither.
+  const double total = double(cloud.size());
+  double below = 0;
+  for (std::size_t b = 0; b < bins / 2; ++b) {
+    if (double(count[b]) >= threshold) {
+      if (below <= 0.05 * total) out.floor = centre(b);
+      break;
+    }
+    below += double(count[b]);
+  }
+  double above = 0;
+  for (std::size_t b = bins; b-- > bins / 2;) {
+    if (double(count[b]) >= threshold) {
+      if (above <= 0.05 * total) out.ceiling = centre(b);
+      break;
+    }
+    above += double(count[b]);
+  }
+  return out;
+}
+
+Aabb suggestBounds(const PointCloud& cloud, const FloorCeiling& layers, double margin) {
+  Aabb box = boundingBox(cloud);
+  box.min.z() = layers.floor.value_or(layers.z_low);
+  box.max.z() = layers.ceiling.value_or(layers.z_high);
+  box.min -= Vec3::Constant(margin);
+  box.max += Vec3::Constant(margin);
+  return box;
+}
+
+double estimateResolution(const PointCloud& cloud, std::size_t samples) {
+  if (cloud.size() < 2) return 0;
+  const CloudAdaptor adaptor{&cloud};
+  Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  tree.buildIndex();
+  const std::size_t step = std::max<std::size_t>(1, cloud.size() / samples);
+  std::vector<float> spacing;
+  for (std::size_t i = 0; i < cloud.size(); i += step) {
+    std::uint32_t index[2];
+    float squared[2];
+    nanoflann::KNNResultSet<float, std::uint32_t> result(2);
+    result.init(index, squared);
+    tree.findNeighbors(result, cloud.points[i].data(), nanoflann::SearchParams());
+    // Duplicates (distance 0) say nothing about the spacing.
+    if (result.size() == 2 && squared[1] > 0) spacing.push_back(std::sqrt(squared[1]));
+  }
+  if (spacing.empty()) return 0;
+  std::nth_element(spacing.begin(), spacing.begin() + std::ptrdiff_t(spacing.size() / 2),
+                   spacing.end());
+  return spacing[spacing.size() / 2];
+}
+
+PointCloud voxelDownsample(const PointCloud& cloud, double voxel) {
+  if (!(voxel > 0)) throw std::invalid_argument("voxelDownsample: voxel size must be positive");
+  // Voxel keys of 21 bits per axis around the box minimum (2 million voxels a side).
+  const Aabb box = cloud.empty() ? Aabb{} : boundingBox(cloud);
+  const double cells = (box.extent() / voxel).maxCoeff();
+  if (cells >= double(1 << 21))
+    throw std::invalid_argument("voxelDownsample: the cloud spans more than 2^21 voxels");
+  std::unordered_set<std::uint64_t> seen;
+  seen.reserve(cloud.size());
+  PointCloud out;
+  for (const Vec3f& p : cloud.points) {
+    const Vec3 c = (p.cast<double>() - box.min) / voxel;
+    const std::uint64_t key =
+        (std::uint64_t(c.x()) << 42) | (std::uint64_t(c.y()) << 21) | std::uint64_t(c.z());
+    if (seen.insert(key).second) out.points.push_back(p);
+  }
+  return out;
+}
+
+PointCloud removeOutliers(const PointCloud& cloud, int k, double std_ratio) {
+  if (k < 1) throw std::invalid_argument("removeOutliers: k must be at least 1");
+  const auto n = std::size_t(k) + 1;  // the point itself comes first
+  if (cloud.size() <= n) return cloud;
+  const CloudAdaptor adaptor{&cloud};
+  Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  tree.buildIndex();
+  std::vector<double> mean_distance(cloud.size());
+  std::vector<std::uint32_t> index(n);
+  std::vector<float> squared(n);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    nanoflann::KNNResultSet<float, std::uint32_t> result(n);
+    result.init(index.data(), squared.data());
+    tree.findNeighbors(result, cloud.points[i].data(), nanoflann::SearchParams());
+    double sum = 0;
+    for (std::size_t j = 1; j < result.size(); ++j) sum += std::sqrt(double(squared[j]));
+    mean_distance[i] = sum / double(result.size() - 1);
+  }
+  const double mean =
+      std::accumulate(mean_distance.begin(), mean_distance.end(), 0.0) / double(cloud.size());
+  double variance = 0;
+  for (double d : mean_distance) variance += (d - mean) * (d - mean);
+  const double limit = mean + std_ratio * std::sqrt(variance / double(cloud.size()));
+  PointCloud out;
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (mean_distance[i] <= limit) out.points.push_back(cloud.points[i]);
+  return out;
+}
+
+}  // namespace skelgraph

@@ -1,0 +1,133 @@
+// Automatic set-up against brute force and constructed clouds: floor and ceiling from the
+// height histogram, downsampling, outlier removal, resolution estimate; and `skelgraph info`.
+
+#include "shell_test_utils.hpp"
+#include "skelgraph/io.hpp"
+#include "skelgraph/map_setup.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <unistd.h>
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+using skelgraph::PointCloud;
+using skelgraph::Vec3;
+using skelgraph::Vec3f;
+
+namespace {
+
+// A 10 x 8 m room 3 m high: floor at z = 0, ceiling at 3, walls, sampled every 0.1 m; plus
+// a few stray points far below and above (reflections).
+PointCloud room() {
+  PointCloud c;
+  for (int i = 0; i <= 100; ++i)
+    for (int j = 0; j <= 80; ++j) {
+      c.points.emplace_back(0.1f * i, 0.1f * j, 0.0f);
+      c.points.emplace_back(0.1f * i, 0.1f * j, 3.0f);
+    }
+  for (int i = 0; i <= 100; ++i)
+    for (int k = 1; k < 30; ++k) {
+      c.points.emplace_back(0.1f * i, 0.0f, 0.1f * k);
+      c.points.emplace_back(0.1f * i, 8.0f, 0.1f * k);
+    }
+  for (int s = 0; s < 10; ++s) {
+    c.points.emplace_back(5.0f, 4.0f, -4.0f - s);
+    c.points.emplace_back(5.0f, 4.0f, 9.0f + s);
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST(MapSetup, FloorAndCeilingFromTheHeightHistogram) {
+  const auto layers = skelgraph::detectFloorCeiling(room());
+  ASSERT_TRUE(layers.floor && layers.ceiling);
+  EXPECT_NEAR(*layers.floor, 0.0, 0.1);
+  EXPECT_NEAR(*layers.ceiling, 3.0, 0.1);
+  const auto bounds = skelgraph::suggestBounds(room(), layers, 0.2);
+  EXPECT_NEAR(bounds.min.z(), *layers.floor - 0.2, 1e-9);
+  EXPECT_NEAR(bounds.max.z(), *layers.ceiling + 0.2, 1e-9);
+  EXPECT_NEAR(bounds.min.x(), -0.2, 1e-6);
+  EXPECT_NEAR(bounds.max.y(), 8.2, 1e-6);
+}
+
+TEST(MapSetup, NoLayersInASlopingTunnel) {
+  // A tube rising 5 m over 50 m: no height holds a plane.
+  PointCloud c;
+  for (int i = 0; i < 500; ++i)
+    for (int a = 0; a < 40; ++a) {
+      const double t = 2 * M_PI * a / 40;
+      c.points.emplace_back(0.1f * i, float(std::cos(t)), float(0.01 * i + std::sin(t)));
+    }
+  const auto layers = skelgraph::detectFloorCeiling(c);
+  EXPECT_FALSE(layers.floor);
+  EXPECT_FALSE(layers.ceiling);
+}
+
+TEST(MapSetup, DownsampleKeepsOnePointPerVoxelWithinTheDiagonal) {
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> u(0, 2);
+  PointCloud c;
+  for (int i = 0; i < 3000; ++i) c.points.emplace_back(u(rng), u(rng), u(rng) * 0.2f);
+  const PointCloud d = skelgraph::voxelDownsample(c, 0.25);
+  EXPECT_LT(d.size(), c.size());
+  for (const Vec3f& p : c.points) {
+    double best = 1e9;
+    for (const Vec3f& q : d.points) best = std::min(best, double((p - q).norm()));
+    ASSERT_LE(best, 0.25 * std::sqrt(3.0) + 1e-6);
+  }
+  // Kept points are real points, in cloud order.
+  std::size_t at = 0;
+  for (const Vec3f& q : d.points) {
+    while (at < c.size() && c.points[at] != q) ++at;
+    ASSERT_LT(at, c.size());
+  }
+}
+
+TEST(MapSetup, OutlierRemovalDropsIsolatedPointsOnly) {
+  PointCloud c = room();
+  const std::size_t surface = c.size() - 20;
+  c.points.emplace_back(5.0f, 4.0f, 1.5f);  // a lone point in the middle of the room
+  const PointCloud kept = skelgraph::removeOutliers(c);
+  EXPECT_EQ(std::count(kept.points.begin(), kept.points.end(), Vec3f(5.0f, 4.0f, 1.5f)), 0);
+  EXPECT_GE(kept.size(), surface - surface / 100);  // the surfaces stay
+}
+
+TEST(MapSetup, ResolutionIsTheMedianSpacing) {
+  EXPECT_NEAR(skelgraph::estimateResolution(room()), 0.1, 1e-3);
+}
+
+TEST(InfoCommand, DescribesAMapAsJsonAndText) {
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("skelgraph_test_info_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path map = dir / "room.pcd";
+  skelgraph::savePcd(room(), map.string());
+  const fs::path out = dir / "info.json", log = dir / "log.txt";
+  const std::string cli = skelgraph::testing::shellQuote(SKELGRAPH_CLI);
+  ASSERT_EQ(skelgraph::testing::runShell(
+                "(" + cli + " info " + map.string() + " --json > " + out.string() + ")", log),
+            0)
+      << skelgraph::testing::readFile(log);
+  const auto j = nlohmann::json::parse(skelgraph::testing::readFile(out));
+  EXPECT_EQ(j["format"], "pcd-binary");
+  EXPECT_EQ(j["points"], room().size());
+  EXPECT_EQ(j["points_skipped"], 0);
+  EXPECT_NEAR(j["resolution_m"].get<double>(), 0.1, 1e-3);
+  EXPECT_NEAR(j["floor_z"].get<double>(), 0.0, 0.1);
+  EXPECT_NEAR(j["ceiling_z"].get<double>(), 3.0, 0.1);
+  EXPECT_NEAR(j["extent"]["min"][2].get<double>(), -13.0, 1e-5);  // strays count in the extent
+  EXPECT_LT(j["suggested_bounds"]["min"][2].get<double>(), 0.0);
+  EXPECT_GT(j["suggested_bounds"]["min"][2].get<double>(), -0.5);  // but not in the bounds
+  ASSERT_EQ(skelgraph::testing::runShell(cli + " info " + map.string(), log), 0);
+  const std::string text = skelgraph::testing::readFile(log);
+  EXPECT_NE(text.find("format:     pcd-binary"), std::string::npos) << text;
+  EXPECT_NE(text.find("ceiling:    3."), std::string::npos) << text;
+  EXPECT_NE(skelgraph::testing::runShell(cli + " info " + (dir / "missing.pcd").string(), log), 0);
+  EXPECT_NE(skelgraph::testing::readFile(log).find("skelgraph: error: "), std::string::npos);
+  fs::remove_all(dir);
+}

@@ -1,0 +1,99 @@
+// End to end on the real scans in SKELGRAPH_SHARED_MAPS (never copied into the repository):
+// each one builds with `skelgraph build MAP --preset P` and nothing else, and `skelgraph
+// eval` finds every vertex and edge valid, one component holding the graph, and most free
+// space covered. Skipped where the maps are absent.
+
+#include "shell_test_utils.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <unistd.h>
+#include <cctype>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+namespace fs = std::filesystem;
+using skelgraph::testing::readFile;
+using skelgraph::testing::runShell;
+using skelgraph::testing::shellQuote;
+
+namespace {
+
+struct RealMap {
+  const char* file;
+  const char* preset;
+  double min_coverage;  ///< fraction of sampled free points that see a vertex
+  bool slow;            ///< over 10 s on one core: runs only with SKELGRAPH_SLOW_TESTS=1
+};
+
+class RealMapTest : public ::testing::TestWithParam<RealMap> {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("skelgraph_test_real_" + std::to_string(::getpid()) + "_" + GetParam().preset);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+std::string sharedMaps() {
+  const char* env = std::getenv("SKELGRAPH_SHARED_MAPS");
+  return env ? env : SKELGRAPH_SHARED_MAPS;
+}
+
+}  // namespace
+
+TEST_P(RealMapTest, BuildsAValidConnectedGraphWithThePresetAlone) {
+  const fs::path map = fs::path(sharedMaps()) / GetParam().file;
+  if (!fs::exists(map)) GTEST_SKIP() << map << " is absent";
+  if (GetParam().slow && std::getenv("SKELGRAPH_SLOW_TESTS") == nullptr)
+    GTEST_SKIP() << GetParam().file << " takes over 10 s; set SKELGRAPH_SLOW_TESTS=1";
+  const fs::path graph = dir_ / (std::string(GetParam().file) + ".json");
+  const fs::path log = dir_ / "log.txt";
+  const std::string cli = shellQuote(SKELGRAPH_CLI);
+  ASSERT_EQ(runShell(cli + " build " + shellQuote(map.string()) + " -o " +
+                         shellQuote(graph.string()) + " --preset " + GetParam().preset,
+                     log),
+            0)
+      << readFile(log);
+  const auto built = nlohmann::json::parse(readFile(graph));
+  const std::string backend = built["meta"]["backend"];
+  EXPECT_TRUE(backend == "kdtree" || backend == "grid") << backend;
+  // A coarse eval keeps the test to seconds; validity is checked on every vertex and edge.
+  const fs::path report = dir_ / "eval.json";
+  // In a subshell: runShell sends the subshell's own output to the log.
+  ASSERT_EQ(
+      runShell("(" + cli + " eval " + shellQuote(graph.string()) + " --map " +
+                   shellQuote(map.string()) + " --queries 5 --samples 300 --grid 0.4 --json > " +
+                   shellQuote(report.string()) + ")",
+               log),
+      0)
+      << readFile(log);
+  const auto r = nlohmann::json::parse(readFile(report));
+  EXPECT_EQ(r["validity"]["valid_vertex_fraction"], 1.0);
+  EXPECT_EQ(r["validity"]["valid_edge_fraction"], 1.0);
+  const auto& counts = r["counts"];
+  EXPECT_GE(counts["nodes"].get<int>(), 10);
+  EXPECT_EQ(counts["components"], 1);
+  EXPECT_GE(r["coverage"]["fraction"].get<double>(), GetParam().min_coverage);
+}
+
+// Presets as a user would pick them; coverage floors a little under what was measured.
+INSTANTIATE_TEST_SUITE_P(
+    SharedMaps, RealMapTest,
+    ::testing::Values(RealMap{"geb079.pcd", "indoor_corridor", 0.9, false},
+                      RealMap{"geb079.bt", "indoor_corridor", 0.6, false},
+                      RealMap{"fr_078_tidyup.bt", "indoor_corridor", 0.9, false},
+                      RealMap{"hku_hall.pcd", "multi_floor_hall", 0.75, false},
+                      RealMap{"mine_ramp_crop.pcd", "cave", 0.9, true},
+                      RealMap{"willow_office.stl", "indoor_corridor", 0.6, true},
+                      RealMap{"espeleo_cave.ply", "cave", 0.7, true}),
+    [](const ::testing::TestParamInfo<RealMap>& info) {
+      std::string name = info.param.file;
+      for (char& c : name)
+        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+      return name;
+    });
