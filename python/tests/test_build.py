@@ -66,9 +66,14 @@ def test_arrays_are_read_only(maze_graph):
 
 def test_same_graph_file_as_cli(workdir, maze_pcd, maze_graph_file):
     cli_file = workdir / "cli_graph.json"
-    run_cli("-q", "build", maze_pcd, "-o", cli_file, "--preset", "maze", "--no-timings")
-    cli = skelgraph.Graph.load(cli_file)
     py = skelgraph.Graph.load(maze_graph_file)
+    # The CLI sets bounds from the height histogram and picks its backend; pinned here to
+    # what build() does (the cloud's box, the k-d tree) so that the two must agree exactly.
+    box = py.meta["bounds"]
+    bounds = ",".join(repr(float(v)) for v in list(box["min"]) + list(box["max"]))
+    run_cli("-q", "build", maze_pcd, "-o", cli_file, "--preset", "maze", "--no-timings",
+            "--backend", "kdtree", "--bounds", bounds)
+    cli = skelgraph.Graph.load(cli_file)
     assert np.array_equal(cli.vertices, py.vertices)
     assert np.array_equal(cli.kinds, py.kinds)
     assert np.array_equal(cli.clearance, py.clearance)
