@@ -22,6 +22,7 @@ struct BuildArgs {
   std::string map;
   std::string output;
   ParamOptions params;
+  MapOptions map_options;
   std::string bounds;
   std::string start;
   std::string stats_json;
@@ -55,28 +56,33 @@ void runBuild(const BuildArgs& args) {
   params.validate();
 
   PipelineOptions options;
-  if (!args.bounds.empty()) options.bounds = parseBounds(args.bounds);
   if (!args.start.empty()) options.start = parseVec3(args.start, "--start");
   options.map_name = args.map;
   options.build.on_progress = progressPrinter();
   options.build.threads = args.threads;
   options.build.keep_polyhedra = !args.outputs.polyhedra.empty();
 
-  const auto t0 = std::chrono::steady_clock::now();
-  LoadReport load;
-  const PointCloud cloud = loadPointCloud(args.map, &load);
-  const double load_s = secondsSince(t0);
-  detail("loaded " + std::to_string(cloud.size()) + " points from " + args.map + " (" +
-         load.format + ", " + std::to_string(load.points_skipped) + " non-finite skipped)");
+  const LoadedMap map = loadMapForBuild(args.map, params, args.map_options);
+  // Without --bounds: the map's box in x/y, floor to ceiling in z (height histogram).
+  options.bounds = args.bounds.empty() ? map.suggested_bounds : parseBounds(args.bounds);
+  detail("bounds " + formatVec3(options.bounds->min) + " .. " + formatVec3(options.bounds->max) +
+         (map.layers.floor ? "" : " (no floor layer found)") +
+         (map.layers.ceiling ? "" : " (no ceiling layer found)"));
+  const DistanceBackend backend = makeBackend(map, *options.bounds, params, args.map_options);
+  options.backend = backend.name;
 
-  BuildResult result = buildFromCloud(cloud, params, options);
+  BuildResult result = buildFromMap(*backend.map, boundingBox(map.cloud), params, options);
+  auto& timings = result.graph.meta.timings_s;
+  timings.insert(timings.begin(), {"index", backend.index_s});
+  timings.back().second += backend.index_s;
+  const double load_s = map.load_s;
   addLoadTiming(result.graph.meta, load_s);
   std::vector<ConvexCorridor> corridors;
   if (!args.outputs.corridors.empty()) {
     CorridorOptions corridor_options;
     corridor_options.radius_m = args.outputs.corridor_radius;
     const auto t1 = std::chrono::steady_clock::now();
-    corridors = convexCorridors(cloud, result.graph, corridor_options);
+    corridors = convexCorridors(map.cloud, result.graph, corridor_options);
     detail("corridors: " + std::to_string(corridors.size()) + " in " +
            std::to_string(secondsSince(t1)) + " s");
   }
@@ -101,6 +107,8 @@ void runBuild(const BuildArgs& args) {
         {args.outputs.corridors, [&](const std::string& path) { saveCorridors(corridors, path); }});
   }
   writeAllOrNone(outputs);
+  // After the build: on an error the one stderr line is the error.
+  note(backendLine(backend));
   printSummary(result.graph, args.output);
   if (!args.outputs.polyhedra.empty()) {
     note("wrote " + args.outputs.polyhedra + " (" + std::to_string(result.polyhedra.size()) +
@@ -121,17 +129,19 @@ void registerBuildCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "build",
       "Build the skeleton graph of a map's free space.\n"
-      "Without --bounds the map's bounding box is used; without --start the start is the\n"
-      "point of largest clearance on a 0.5 m lattice over the bounds that has a floor below\n"
-      "it (when floor_check is on).\n"
+      "Without --bounds the map's box is used, in z from the floor to the ceiling found in\n"
+      "its height histogram; without --start the start is the point of largest clearance\n"
+      "on a 0.5 m lattice over the bounds that has a floor below it (when floor_check is on).\n"
       "Example: skelgraph build maze.pcd -o graph.json --preset maze");
-  cmd->add_option("MAP", args->map, "map file: .pcd (ascii, binary, binary_compressed) or .ply")
+  cmd->add_option("MAP", args->map,
+                  "map file: .pcd, .ply, .obj, .stl, .xyz/.txt, .bt/.ot (OctoMap)")
       ->required();
   cmd->add_option("-o,--output", args->output,
                   "graph file to write: .json, .graphml, .ply or .obj (or see --format)")
       ->required();
   args->outputs.addTo(*cmd, false);
   args->params.addTo(*cmd);
+  args->map_options.addTo(*cmd, "auto", true);
   cmd->add_option("--bounds", args->bounds, "xmin,ymin,zmin,xmax,ymax,zmax in metres");
   cmd->add_option("--start", args->start, "x,y,z of the first node");
   cmd->add_option("--stats-json", args->stats_json, "also write counts and timings to FILE");

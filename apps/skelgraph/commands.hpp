@@ -14,5 +14,6 @@ void registerParamsCommand(CLI::App& app);
 void registerViewCommand(CLI::App& app);
 void registerRenderCommand(CLI::App& app);
 void registerExportCommand(CLI::App& app);
+void registerInfoCommand(CLI::App& app);
 
 }  // namespace skelgraph::cli

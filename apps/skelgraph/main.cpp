@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   cli::registerViewCommand(app);
   cli::registerRenderCommand(app);
   cli::registerExportCommand(app);
+  cli::registerInfoCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -3,6 +3,7 @@
 #include "skelgraph/graph_io.hpp"
 #include "skelgraph/kdtree_map.hpp"
 #include "skelgraph/params.hpp"
+#include "skelgraph/map_backend.hpp"
 #include "skelgraph/pipeline.hpp"
 #include "skelgraph/planner.hpp"
 
@@ -94,7 +95,14 @@ RebuiltPolyhedra rebuildPolyhedra(const SkeletonGraph& graph, const PointCloud& 
   options.start = graph.meta.start;
   options.map_name = graph.meta.map;
   options.build.keep_polyhedra = true;
-  BuildResult rebuilt = buildFromCloud(cloud, params, options);
+  // The backend the graph was built with (older graphs: the k-d tree), so that the rebuild
+  // sees the same distances and makes the same graph.
+  const BackendKind kind =
+      graph.meta.backend.empty() ? BackendKind::KdTree : parseBackend(graph.meta.backend);
+  const Aabb extent = boundingBox(cloud);
+  const DistanceBackend backend =
+      makeDistanceBackend(cloud, options.bounds ? *options.bounds : extent, params, kind);
+  BuildResult rebuilt = buildFromMap(*backend.map, extent, params, options);
 
   std::unordered_map<std::array<std::int64_t, 3>, std::uint32_t, KeyHash> nodes;
   RebuiltPolyhedra out;
