@@ -284,6 +284,17 @@ py::dict reportDict(const EvalReport& r) {
   queries["median_time_us"] = r.median_query_time_us;
   queries["median_grid_time_us"] = r.median_grid_query_time_us;
   queries["failures"] = dictOf(r.failures);
+  py::list worst;
+  for (const auto& w : r.worst_queries) {
+    py::dict q;
+    q["start"] = listOf(w.start);
+    q["goal"] = listOf(w.goal);
+    q["graph_length_m"] = w.graph_length_m;
+    q["grid_length_m"] = w.grid_length_m;
+    q["ratio"] = w.ratio;
+    worst.append(std::move(q));
+  }
+  queries["worst"] = std::move(worst);
   out["queries"] = std::move(queries);
   out["timings_s"] = dictOf(r.timings_s);
   return out;
