@@ -2,8 +2,8 @@
 
 #include "skelgraph/graph_io.hpp"
 #include "skelgraph/kdtree_map.hpp"
-#include "skelgraph/params.hpp"
 #include "skelgraph/map_backend.hpp"
+#include "skelgraph/params.hpp"
 #include "skelgraph/pipeline.hpp"
 #include "skelgraph/planner.hpp"
 
@@ -36,8 +36,8 @@ std::vector<Vec3> loadPathWaypoints(const std::string& file, std::size_t index) 
   }
   const auto& paths = j["paths"];
   if (index >= paths.size()) {
-    throw std::runtime_error(where + "has " + std::to_string(paths.size()) +
-                             " paths, no paths[" + std::to_string(index) + "]");
+    throw std::runtime_error(where + "has " + std::to_string(paths.size()) + " paths, no paths[" +
+                             std::to_string(index) + "]");
   }
   const auto& p = paths[index];
   const std::string name = "paths[" + std::to_string(index) + "]";
@@ -66,7 +66,9 @@ std::vector<Vec3> loadPathWaypoints(const std::string& file, std::size_t index) 
 
 namespace {
 
-std::int64_t mmKey(double v) { return std::llround(v * 1000.0); }
+std::int64_t mmKey(double v) {
+  return std::llround(v * 1000.0);
+}
 
 struct KeyHash {
   std::size_t operator()(const std::array<std::int64_t, 3>& k) const {
@@ -76,7 +78,9 @@ struct KeyHash {
   }
 };
 
-std::array<std::int64_t, 3> key(const Vec3& p) { return {mmKey(p.x()), mmKey(p.y()), mmKey(p.z())}; }
+std::array<std::int64_t, 3> key(const Vec3& p) {
+  return {mmKey(p.x()), mmKey(p.y()), mmKey(p.z())};
+}
 
 }  // namespace
 

@@ -52,15 +52,12 @@ struct SkeletonParams {
   /// shortest clear segment. One failed frontier at a chokepoint then no longer loses the
   /// whole region behind it. 0 = off (the paper's single growth).
   double reseed_spacing = 1.5;
-  /// Ours: after growth, two vertices at most max_ray_length + max_expansion_ray_length apart
-  /// whose path in the graph is longer than this many times their distance are joined by a
-  /// straight edge when it is clear: the cycles the breadth-first growth missed (its cycle
-  /// formation only sees polyhedra its rays hit). Then vertices whose free-space regions
-  /// touch (a Voronoi partition of the occupancy grid) and whose graph path is longer than
-  /// this many times the string-pulled grid path between them are joined along that path
-  /// (a door the skeleton passed by). 1.5 keeps the worst planning detour of the generated
-  /// scenes under 1.5 (2.0 left 1.56 on the maze). 0 = off.
-  double loop_stretch = 1.5;
+  /// Ours: after growth, cycles the breadth-first growth missed (its cycle formation only
+  /// sees polyhedra its rays hit; a door the growth passed by) are closed on the occupancy
+  /// grid: vertices whose free-space regions touch (a Voronoi partition of the grid) and
+  /// whose graph path is longer than this many times the string-pulled grid path between
+  /// them, and longer by at least max_ray_length, are joined along that path. 0 = off.
+  double loop_stretch = 1.2;
 
   // --- limits ---
   int max_nodes = 100000;   ///< stop (graph marked incomplete) after this many nodes

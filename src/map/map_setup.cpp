@@ -7,7 +7,6 @@
 #include <cstdint>
 #include <numeric>
 #include <stdexcept>
-#include <unordered_set>
 #include <vector>
 
 namespace skelgraph {
@@ -114,14 +113,24 @@ PointCloud voxelDownsample(const PointCloud& cloud, double voxel) {
   const double cells = (box.extent() / voxel).maxCoeff();
   if (cells >= double(1 << 21))
     throw std::invalid_argument("voxelDownsample: the cloud spans more than 2^21 voxels");
-  std::unordered_set<std::uint64_t> seen;
-  seen.reserve(cloud.size());
+  // An open-addressing set of voxel keys (linear probing, at most half full): several
+  // times faster than std::unordered_set on million-point clouds, where this runs for
+  // every build to see whether thinning pays.
+  std::size_t capacity = 16;
+  while (capacity < 2 * cloud.size()) capacity *= 2;
+  constexpr std::uint64_t kEmpty = ~std::uint64_t{0};  // keys use 63 bits at most
+  std::vector<std::uint64_t> slots(capacity, kEmpty);
   PointCloud out;
   for (const Vec3f& p : cloud.points) {
     const Vec3 c = (p.cast<double>() - box.min) / voxel;
     const std::uint64_t key =
         (std::uint64_t(c.x()) << 42) | (std::uint64_t(c.y()) << 21) | std::uint64_t(c.z());
-    if (seen.insert(key).second) out.points.push_back(p);
+    std::size_t i = std::size_t((key * 0x9e3779b97f4a7c15ULL) >> 20) & (capacity - 1);
+    while (slots[i] != kEmpty && slots[i] != key) i = (i + 1) & (capacity - 1);
+    if (slots[i] == kEmpty) {
+      slots[i] = key;
+      out.points.push_back(p);
+    }
   }
   return out;
 }

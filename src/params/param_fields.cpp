@@ -90,7 +90,7 @@ std::vector<ParamField> buildFields() {
       SKELGRAPH_PARAM(reseed_spacing, "m", closed(0, 100),
                       "Lattice spacing of re-seeding uncovered free space after growth stops (ours; 0 = off)."),
       SKELGRAPH_PARAM(loop_stretch, "", closed(0, 100),
-                      "Join vertices whose graph path is longer than this times their distance, or their grid path around obstacles (ours; 0 = off)."),
+                      "Join neighbouring vertices whose graph path is longer than this times their grid path (ours; 0 = off)."),
       SKELGRAPH_PARAM(max_nodes, "", closed(1, 10'000'000),
                       "Stop after this many nodes (the graph is marked incomplete)."),
       SKELGRAPH_PARAM(time_limit_s, "s", closed(0, 1e6),

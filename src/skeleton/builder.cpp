@@ -14,6 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
+#include <unordered_map>
 
 namespace skelgraph::detail {
 
@@ -522,6 +523,14 @@ void SkeletonBuilder::bridgeComponents() {
   bridgeAlongGridPaths();
 }
 
+// Cycle closing skips detours shorter than one ray length: in cluttered 3D space (caves)
+// nearly every pair of close vertices is joined by a path a little longer than stretch
+// times their distance, and closing all of those makes the graph dense (espeleo_cave: 47k
+// edges for 4.5k vertices) without shortening any long path by much.
+double SkeletonBuilder::minimumDetour() const {
+  return params_.max_ray_length;
+}
+
 const plan::OccupancyGrid& SkeletonBuilder::freeGrid() {
   const double m = params_.search_margin;
   if (!free_grid_) free_grid_.emplace(field_, field_.bounds(), m, m, std::size_t(1) << 31);
@@ -616,21 +625,29 @@ void SkeletonBuilder::closeGridCycles() {
   struct Meeting {
     std::uint32_t steps, cell_a, cell_b;
   };
-  std::map<std::pair<std::uint32_t, std::uint32_t>, Meeting> meetings;
+  const auto pair_key = [](std::uint32_t a, std::uint32_t b) {
+    return std::uint64_t(a) << 32 | std::uint64_t(b);
+  };
+  std::unordered_map<std::uint64_t, Meeting> meetings;
+  meetings.reserve(8 * std::size_t(n));
   for (const std::uint32_t cell : queue) {
+    const std::uint32_t a = label[cell];
     grid.forEachStep(cell, [&](std::size_t next, double, const auto&) {
-      const std::uint32_t a = label[cell], b = label[next];
+      const std::uint32_t b = label[next];
       if (a >= b) return;  // each pair once, from the side of the smaller label
       const Meeting m{depth[cell] + depth[next] + 1, cell, std::uint32_t(next)};
-      auto [it, added] = meetings.emplace(std::make_pair(a, b), m);
+      auto [it, added] = meetings.emplace(pair_key(a, b), m);
+      // The fewest steps; among equals the first in queue order (deterministic).
       if (!added && m.steps < it->second.steps) it->second = m;
     });
   }
   std::vector<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>> order;
-  for (const auto& [ab, m] : meetings) order.emplace_back(m.steps, ab.first, ab.second);
+  for (const auto& [ab, m] : meetings)
+    order.emplace_back(m.steps, std::uint32_t(ab >> 32), std::uint32_t(ab & 0xffffffffu));
   std::sort(order.begin(), order.end());
 
   const double stretch = params_.loop_stretch;
+  const double min_detour = minimumDetour();
   const double longest_step = std::sqrt(3.0) * grid.resolution();
   std::vector<double> dist;
   std::vector<std::uint32_t> touched;
@@ -641,9 +658,10 @@ void SkeletonBuilder::closeGridCycles() {
     // The pulled path is at least |pa - pb| and at most steps * longest_step (plus the
     // ends), so the graph distance decides most pairs before any path is built.
     const double upper = (double(steps) + 2) * longest_step;
-    graphDistancesWithin(a, stretch * upper, dist, touched);
-    if (dist[b] <= stretch * (pa - pb).norm()) continue;
-    const Meeting& m = meetings.at({a, b});
+    graphDistancesWithin(a, std::max(stretch * upper, upper + min_detour), dist, touched);
+    const double direct = (pa - pb).norm();
+    if (dist[b] <= std::max(stretch * direct, direct + min_detour)) continue;
+    const Meeting& m = meetings.at(pair_key(a, b));
     std::vector<Vec3> chain{pa};
     std::vector<Vec3> back;
     for (std::uint32_t c = m.cell_a;; c = parent[c]) {
@@ -661,7 +679,7 @@ void SkeletonBuilder::closeGridCycles() {
     double length = 0;
     for (std::size_t k = 1; k < route->size(); ++k)
       length += ((*route)[k] - (*route)[k - 1]).norm();
-    if (dist[b] <= stretch * length) continue;
+    if (dist[b] <= std::max(stretch * length, length + min_detour)) continue;
     addRoute(a, *route, b);
     ++stats_.grid_cycles_added;
   }
@@ -736,56 +754,6 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
     if (graph_.connectedComponents(&component) <= 1) return;
     main = component[nodes_[0].vertex];
     add_sources_and_targets();  // the joined piece's cells search on from here
-  }
-}
-
-// For each vertex, a Dijkstra bounded at stretch x reach finds graph distances to the
-// vertices within reach; a pair whose graph distance exceeds stretch x their distance (or
-// that is not connected at all) gets a straight edge if it is clear. Pairs are taken
-// shortest first per vertex, and the search is redone after each added edge, so an edge
-// that makes a later one unnecessary prevents it.
-void SkeletonBuilder::closeMissedCycles() {
-  const double reach = params_.max_ray_length + params_.max_expansion_ray_length;
-  const double stretch = params_.loop_stretch;
-  const auto n = std::uint32_t(graph_.vertices.size());
-  // Vertices bucketed on a grid of `reach` cells, for the neighbours within reach.
-  std::map<std::array<int, 3>, std::vector<std::uint32_t>> buckets;
-  auto bucket_of = [&](const Vec3& p) {
-    return std::array<int, 3>{int(std::floor(p.x() / reach)), int(std::floor(p.y() / reach)),
-                              int(std::floor(p.z() / reach))};
-  };
-  for (std::uint32_t v = 0; v < n; ++v)
-    buckets[bucket_of(graph_.vertices[v].position)].push_back(v);
-
-  std::vector<double> dist(n, HUGE_VAL);
-  std::vector<std::uint32_t> touched;
-  auto bounded_dijkstra = [&](std::uint32_t source, double limit) {
-    graphDistancesWithin(source, limit, dist, touched);
-  };
-
-  for (std::uint32_t a = 0; a < n; ++a) {
-    const Vec3& pa = graph_.vertices[a].position;
-    std::vector<std::pair<double, std::uint32_t>> near;
-    const auto c = bucket_of(pa);
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          auto it = buckets.find({c[0] + dx, c[1] + dy, c[2] + dz});
-          if (it == buckets.end()) continue;
-          for (auto b : it->second) {
-            const double d = (graph_.vertices[b].position - pa).norm();
-            if (b > a && d <= reach) near.emplace_back(d, b);
-          }
-        }
-    std::sort(near.begin(), near.end());
-    bounded_dijkstra(a, stretch * reach);
-    for (const auto& [d, b] : near) {
-      if (dist[b] <= stretch * d) continue;
-      if (!segmentClearOfObstacles(pa, graph_.vertices[b].position)) continue;
-      link(a, b);
-      ++stats_.shortcut_edges_added;
-      bounded_dijkstra(a, stretch * reach);
-    }
   }
 }
 
@@ -874,7 +842,6 @@ BuildResult SkeletonBuilder::run(const Vec3& start) {
     lap("bridge");
   }
   if (params_.loop_stretch > 0) {
-    closeMissedCycles();
     closeGridCycles();
     lap("close_cycles");
   }

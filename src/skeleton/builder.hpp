@@ -80,11 +80,11 @@ class SkeletonBuilder {
   /// Ours: seeds growth in uncovered free space, then bridges the new pieces.
   bool reseedUncovered();
   void bridgeComponents();
-  void closeMissedCycles();
   /// Ours: closes cycles along occupancy-grid paths where no straight segment can.
   void closeGridCycles();
   void bridgeAlongGridPaths();
   const plan::OccupancyGrid& freeGrid();
+  double minimumDetour() const;
   /// Graph distances from `source` up to `limit` into dist (touched: entries set).
   void graphDistancesWithin(std::uint32_t source, double limit, std::vector<double>& dist,
                             std::vector<std::uint32_t>& touched) const;
