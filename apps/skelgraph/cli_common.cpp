@@ -1,5 +1,7 @@
 #include "cli_common.hpp"
 
+#include "skelgraph/memory_limit.hpp"
+
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -82,6 +84,72 @@ void ParamOptions::addTo(CLI::App& cmd) {
   cmd.add_option("--config", config, "YAML or JSON file of parameters (applied after --preset)");
   cmd.add_option("--set", overrides, "override one parameter, key=value (repeatable)")
       ->type_name("KEY=VALUE");
+}
+
+namespace {
+CLI::Validator numberCheck(const std::string& name, bool (*ok)(double), const std::string& rule) {
+  return CLI::Validator(
+      [ok, rule](std::string& text) -> std::string {
+        double value = 0;
+        if (!CLI::detail::lexical_cast(text, value)) return "'" + text + "' is not a number";
+        return ok(value) ? std::string() : "must be " + rule + ", got " + text;
+      },
+      name);
+}
+}  // namespace
+
+CLI::Validator positiveNumber() {
+  return numberCheck(
+      "POSITIVE", [](double v) { return v > 0 && std::isfinite(v); }, "> 0");
+}
+
+CLI::Validator nonNegativeNumber() {
+  return numberCheck(
+      "NONNEGATIVE", [](double v) { return v >= 0 && std::isfinite(v); }, ">= 0");
+}
+
+std::string parseErrorMessage(const CLI::App& app, const CLI::ParseError& error) {
+  std::string message = error.what();
+  // The innermost command that was named (its options are the ones meant).
+  const CLI::App* command = &app;
+  for (bool deeper = true; deeper;) {
+    deeper = false;
+    for (const CLI::App* sub : command->get_subcommands()) {
+      command = sub;
+      deeper = true;
+      break;
+    }
+  }
+  if (dynamic_cast<const CLI::ExtrasError*>(&error) != nullptr) {
+    std::vector<std::string> names;
+    for (const CLI::Option* option : command->get_options()) {
+      for (const std::string& name : option->get_lnames()) names.push_back("--" + name);
+    }
+    for (const std::string& extra : command->remaining()) {
+      if (extra.rfind("--", 0) != 0) continue;
+      const std::string word = extra.substr(0, extra.find('='));
+      const std::string nearest = nearestName(word, names);
+      if (!nearest.empty()) {
+        message += " (did you mean " + nearest + "?)";
+        break;
+      }
+    }
+  }
+  const std::string path = command == &app ? "skelgraph" : "skelgraph " + command->get_name();
+  return message + "; see " + path + " --help";
+}
+
+void addMemoryLimitOption(CLI::App& cmd, std::size_t& megabytes) {
+  megabytes = kDefaultMemoryLimitBytes >> 20;
+  cmd.add_option(
+         "--memory-limit", megabytes,
+         "largest grid or index to allocate, in MB (default " + std::to_string(megabytes) + ")")
+      ->type_name("MB")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 30));
+}
+
+std::size_t memoryLimitBytes(std::size_t megabytes) {
+  return megabytes << 20;
 }
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {

@@ -38,6 +38,19 @@ struct ParamOptions {
   void addTo(CLI::App& cmd);
 };
 
+/// CLI11 range checks with short messages ("must be > 0, got -1"; CLI11's own print the
+/// range up to the largest double in full).
+CLI::Validator positiveNumber();
+CLI::Validator nonNegativeNumber();
+
+/// One line for a CLI11 parse error: its message, the nearest valid option for an unknown
+/// one, and where the help is.
+std::string parseErrorMessage(const CLI::App& app, const CLI::ParseError& error);
+
+/// --memory-limit MB on a command; memoryLimitBytes() converts the value to bytes.
+void addMemoryLimitOption(CLI::App& cmd, std::size_t& megabytes);
+std::size_t memoryLimitBytes(std::size_t megabytes);
+
 /// Seconds since `t0`.
 double secondsSince(std::chrono::steady_clock::time_point t0);
 

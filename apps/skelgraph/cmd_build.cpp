@@ -26,6 +26,7 @@ struct BuildArgs {
   bool no_timings = false;
   int max_nodes = 0;
   double time_limit = 0;
+  std::size_t memory_limit_mb = 0;
   // Set when given, so that a given value is always applied and range-checked (0 or -3 used
   // to be ignored silently).
   CLI::Option* max_nodes_option = nullptr;
@@ -72,6 +73,7 @@ void runBuild(const BuildArgs& args) {
   if (!args.start.empty()) options.start = parseVec3(args.start, "--start");
   options.map_name = args.map;
   options.build.on_progress = progressPrinter();
+  options.build.memory_limit_bytes = memoryLimitBytes(args.memory_limit_mb);
 
   const auto t0 = std::chrono::steady_clock::now();
   LoadReport load;
@@ -80,6 +82,13 @@ void runBuild(const BuildArgs& args) {
   detail("loaded " + std::to_string(cloud.size()) + " points from " + args.map + " (" +
          load.format + ", " + std::to_string(load.points_skipped) + " non-finite skipped)");
 
+  // The library would refuse this too, but without naming the file.
+  if (!options.bounds && !boundingBox(cloud).isValid()) {
+    const Aabb box = boundingBox(cloud);
+    throw std::invalid_argument(args.map + ": the points span no volume (bounding box " +
+                                formatVec3(box.min) + " to " + formatVec3(box.max) +
+                                "); give --bounds with some extent on every axis");
+  }
   BuildResult result = buildFromCloud(cloud, params, options);
   addLoadTiming(result.graph.meta, load_s);
   // On an error exit no output file may be left: the stats first, and removed again if the
@@ -121,6 +130,7 @@ void registerBuildCommand(CLI::App& app) {
                                            "stop after N nodes (graph marked incomplete)");
   args->time_limit_option = cmd->add_option("--time-limit", args->time_limit,
                                             "stop after S seconds (graph marked incomplete)");
+  addMemoryLimitOption(*cmd, args->memory_limit_mb);
   cmd->add_flag("--no-timings", args->no_timings,
                 "leave timings out of the graph file (byte-identical files for equal inputs)");
   cmd->callback([args] { runBuild(*args); });

@@ -31,6 +31,7 @@ struct EvalArgs {
   double grid = 0;
   double clearance_weight = 0;
   bool json = false;
+  std::size_t memory_limit_mb = 0;
 };
 
 // NaN (an undefined fraction or median) becomes null.
@@ -169,6 +170,7 @@ void runEval(const EvalArgs& args) {
   options.coverage_samples = args.samples;
   options.grid_resolution = args.grid;
   options.clearance_weight = args.clearance_weight;
+  options.memory_limit_bytes = memoryLimitBytes(args.memory_limit_mb);
   const EvalReport report = evaluate(graph, map, options);
   if (args.json) {
     std::cout << reportJson(report).dump(2) << "\n";
@@ -191,17 +193,18 @@ void registerEvalCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--margin", args->margin,
                   "required clearance in m (default: the graph's search_margin)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(nonNegativeNumber());
   cmd->add_option("--queries", args->queries, "random start/goal pairs (default 100)");
   cmd->add_option("--seed", args->seed, "random seed (same seed, same samples; default 1)");
   cmd->add_option("--samples", args->samples, "free points tested for coverage (default 2000)");
   cmd->add_option("--grid", args->grid,
                   "grid resolution in m (default: the graph's resolution, else 0.2)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(nonNegativeNumber())
       ->type_name("RES");
   cmd->add_option("--clearance-weight", args->clearance_weight,
                   "clearance weight of the graph planner (see plan)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(nonNegativeNumber());
+  addMemoryLimitOption(*cmd, args->memory_limit_mb);
   cmd->add_flag("--json", args->json, "print the report as JSON");
   cmd->callback([args] { runEval(*args); });
 }

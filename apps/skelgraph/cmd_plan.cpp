@@ -37,6 +37,7 @@ struct PlanArgs {
   double grid = 0;
   double margin = -1;  // negative: the graph's search_margin
   bool quiet = false;
+  std::size_t memory_limit_mb = 0;
 };
 
 struct Query {
@@ -147,7 +148,9 @@ void runPlan(const PlanArgs& args) {
   results.reserve(queries.size());
   if (args.grid > 0) {
     const Aabb bounds = graph.meta.bounds.isValid() ? graph.meta.bounds : boundingBox(map.cloud());
-    GridPlanner planner(map, bounds, args.grid, margin);
+    GridPlannerOptions grid_options;
+    grid_options.memory_limit_bytes = memoryLimitBytes(args.memory_limit_mb);
+    GridPlanner planner(map, bounds, args.grid, margin, grid_options);
     for (const Query& q : queries) results.push_back(planner.plan(q.start, q.goal));
     out["planner"] = "grid";
     out["resolution_m"] = args.grid;
@@ -156,6 +159,7 @@ void runPlan(const PlanArgs& args) {
     options.margin = margin;
     options.clearance_weight = args.clearance_weight;
     options.shortcut = !args.no_shortcut;
+    options.memory_limit_bytes = memoryLimitBytes(args.memory_limit_mb);
     GraphPlanner planner(graph, map, options);
     for (const Query& q : queries) results.push_back(planner.plan(q.start, q.goal));
     out["planner"] = "graph";
@@ -198,14 +202,15 @@ void registerPlanCommand(CLI::App& app) {
   cmd->add_flag("--no-shortcut", args->no_shortcut, "keep the graph path, no string pulling");
   cmd->add_option("--clearance-weight", args->clearance_weight,
                   "W >= 0: edges cost length * (1 + W / clearance), favouring wide passages")
-      ->check(CLI::NonNegativeNumber);
+      ->check(nonNegativeNumber());
   cmd->add_option("--grid", args->grid,
                   "plan with A* on a 26-connected occupancy grid of this resolution (m) instead")
-      ->check(CLI::PositiveNumber)
+      ->check(positiveNumber())
       ->type_name("RES");
   cmd->add_option("--margin", args->margin,
                   "required clearance in m (default: the graph's search_margin)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(nonNegativeNumber());
+  addMemoryLimitOption(*cmd, args->memory_limit_mb);
   cmd->add_flag("--quiet", args->quiet, "no per-query summary on stderr");
   cmd->callback([args] { runPlan(*args); });
 }

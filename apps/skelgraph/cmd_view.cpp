@@ -47,8 +47,9 @@ void runView(const ViewArgs& args) {
                   rebuilt.polyhedra.size(), rebuilt.graph_nodes, secondsSince(t0));
     note(buf);
     if (rebuilt.polyhedra.size() < rebuilt.graph_nodes) {
-      note("warning: the rebuild differs from the graph (another map, version or a time "
-           "limit?); only matching nodes get their polyhedron");
+      note(
+          "warning: the rebuild differs from the graph (another map, version or a time "
+          "limit?); only matching nodes get their polyhedron");
     }
     input.polyhedra = &rebuilt.polyhedra;
   }
@@ -80,7 +81,7 @@ void registerViewCommand(CLI::App& app) {
                 "skeleton from the map with the graph's recorded parameters)");
   cmd->add_option("--max-points", args->max_points,
                   "map points kept in the page (a fixed random subset)")
-      ->check(CLI::PositiveNumber)
+      ->check(positiveNumber())
       ->capture_default_str();
   cmd->add_option("--title", args->title, "page title");
   cmd->add_option("-o,--output", args->output, "HTML file to write")->capture_default_str();

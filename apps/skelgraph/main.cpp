@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
+    std::cerr << "skelgraph: error: " << cli::parseErrorMessage(app, e) << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "skelgraph: error: " << e.what() << "\n";

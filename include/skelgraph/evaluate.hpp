@@ -4,6 +4,7 @@
 
 #include "skelgraph/distance_map.hpp"
 #include "skelgraph/graph.hpp"
+#include "skelgraph/memory_limit.hpp"
 
 #include <array>
 #include <cstddef>
@@ -29,6 +30,9 @@ struct EvalOptions {
   std::size_t max_offenders = 10;       ///< worst vertices/edges listed
   double clearance_weight = 0;          ///< passed to the GraphPlanner
   std::size_t max_grid_cells = 200'000'000;
+  /// Memory cap (bytes) for the evaluation's grid and its search tables, and for the graph
+  /// planner it runs: a grid beyond it throws MemoryLimitError before anything is allocated.
+  std::size_t memory_limit_bytes = kDefaultMemoryLimitBytes;
 };
 
 /// A vertex or edge closer to an obstacle than the margin.
@@ -92,7 +96,7 @@ struct EvalReport {
 /// Evaluates the graph against the map (which must be the one the graph was built from).
 /// Deterministic for a seed apart from the timings. Throws std::invalid_argument for an
 /// empty graph, a graph without valid meta.bounds, invalid options, or a grid larger than
-/// options.max_grid_cells.
+/// options.max_grid_cells, and MemoryLimitError for one beyond options.memory_limit_bytes.
 EvalReport evaluate(const SkeletonGraph& graph, const DistanceMap& map,
                     const EvalOptions& options = {});
 

@@ -14,12 +14,13 @@ namespace skelgraph {
 
 struct SkeletonParams {
   // --- geometry of the map ---
-  double resolution = 0.2;     ///< m, map resolution: spacing of artificial planes, floor tolerance
-  double search_margin = 0.25; ///< m, required clearance: closer than this to an obstacle = collision
+  double resolution = 0.2;  ///< m, map resolution: spacing of artificial planes, floor tolerance
+  double search_margin =
+      0.25;  ///< m, required clearance: closer than this to an obstacle = collision
 
   // --- ray sampling (paper Sec. IV-C) ---
-  int sampling_density = 100;      ///< number of Fibonacci ray directions per node
-  double max_ray_length = 4.5;     ///< m, cut-off of node rays and of the downward floor ray
+  int sampling_density = 100;             ///< number of Fibonacci ray directions per node
+  double max_ray_length = 4.5;            ///< m, cut-off of node rays and of the downward floor ray
   double max_expansion_ray_length = 5.0;  ///< m, cut-off of the frontier verification ray
 
   // --- node rules ---
@@ -27,18 +28,19 @@ struct SkeletonParams {
 
   // --- frontiers ---
   double frontier_creation_threshold = 1.0;  ///< m, verification hit must be farther than this
-  double frontier_jump_threshold = 3.0;      ///< ratio of vertex distances that marks a blind frontier
-  double frontier_split_threshold = 3.0;     ///< split angle is 180/this degrees
-  int max_facets_grouped = 10;               ///< most facets in one frontier
+  double frontier_jump_threshold = 3.0;   ///< ratio of vertex distances that marks a blind frontier
+  double frontier_split_threshold = 3.0;  ///< split angle is 180/this degrees
+  int max_facets_grouped = 10;            ///< most facets in one frontier
 
   // --- cycle formation ---
   int min_loop_creation_threshold = 1;  ///< hits on a frontier that make it a loop candidate
-  double min_flowback_creation_radius_threshold = 0.3;  ///< m, spread of hits that makes a candidate
+  double min_flowback_creation_radius_threshold =
+      0.3;  ///< m, spread of hits that makes a candidate
 
   // --- floors (ground robots) ---
-  bool floor_check = true;        ///< require a floor under nodes and gates (off: free flight)
-  double max_height_diff = 3.0;   ///< m, largest floor height change between parent and child
-  bool artificial_floor = true;   ///< add a floor plane at the bounds' bottom (maps without floor)
+  bool floor_check = true;       ///< require a floor under nodes and gates (off: free flight)
+  double max_height_diff = 3.0;  ///< m, largest floor height change between parent and child
+  bool artificial_floor = true;  ///< add a floor plane at the bounds' bottom (maps without floor)
   bool detect_scanned_floor = true;  ///< treat hits on scanned floors/ceilings like the planes
   /// Ours, not the paper's: a ray that reaches the floor or ceiling only after this fraction
   /// of max_ray_length of horizontal travel looks down an open passage and counts as white.
@@ -113,5 +115,10 @@ std::vector<std::pair<std::string, std::string>> paramValuesJson(const SkeletonP
 
 /// The valid name nearest to `name` by edit distance ("" if none is close).
 std::string nearestParamName(std::string_view name);
+
+/// The candidate nearest to `name` by edit distance, compared case-insensitively with '-'
+/// and '_' alike; "" if none is within a third of the name's length (at least 2 edits).
+/// Also used by the CLI to suggest option names.
+std::string nearestName(std::string_view name, const std::vector<std::string>& candidates);
 
 }  // namespace skelgraph

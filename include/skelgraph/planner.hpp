@@ -5,6 +5,7 @@
 
 #include "skelgraph/distance_map.hpp"
 #include "skelgraph/graph.hpp"
+#include "skelgraph/memory_limit.hpp"
 
 #include <array>
 #include <cstddef>
@@ -90,6 +91,11 @@ struct GraphPlannerOptions {
   /// the path itself. The paths stay exact least-cost paths. 0: no table (the Euclidean
   /// heuristic alone).
   std::size_t distance_table_max_vertices = 2048;
+  /// Memory cap (bytes) for the planner's tables. The clearance field and the distance
+  /// table only make queries faster, so an automatic field coarsens to fit and a table that
+  /// does not fit is left out; only a field of a given resolution that does not fit throws
+  /// MemoryLimitError.
+  std::size_t memory_limit_bytes = kDefaultMemoryLimitBytes;
 };
 
 /// A path between two vertices, as vertex ids.
@@ -144,6 +150,11 @@ struct GridPlannerOptions {
   /// Refuse grids with more cells than this (memory: about 5 bytes per cell, plus the cells
   /// a query visits).
   std::size_t max_cells = 200'000'000;
+  /// Memory cap (bytes): a grid whose cells need more (kBytesPerCell each) throws
+  /// MemoryLimitError before anything is allocated.
+  std::size_t memory_limit_bytes = kDefaultMemoryLimitBytes;
+  /// The occupancy byte and the search's cell-to-slot entry.
+  static constexpr std::size_t kBytesPerCell = 5;
 };
 
 /// A* on a 26-connected occupancy grid over the bounds: a cell is free when the clearance
@@ -156,7 +167,8 @@ struct GridPlannerOptions {
 class GridPlanner {
  public:
   /// Computes the occupancy of every cell. Throws std::invalid_argument for invalid bounds,
-  /// resolution or margin, or a grid of more than options.max_cells cells.
+  /// resolution or margin, or a grid of more than options.max_cells cells, and
+  /// MemoryLimitError for one beyond options.memory_limit_bytes.
   GridPlanner(const DistanceMap& map, const Aabb& bounds, double resolution, double margin,
               const GridPlannerOptions& options = {});
   ~GridPlanner();

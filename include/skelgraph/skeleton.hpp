@@ -4,6 +4,7 @@
 
 #include "skelgraph/distance_map.hpp"
 #include "skelgraph/graph.hpp"
+#include "skelgraph/memory_limit.hpp"
 #include "skelgraph/params.hpp"
 
 #include <array>
@@ -39,6 +40,12 @@ struct BuildOptions {
   /// Receives one line per processed frontier (what was tried, what happened); for
   /// debugging a skeleton. Empty: no trace is formatted at all.
   std::function<void(const std::string&)> on_trace;
+  /// Memory cap (bytes) for the build's grids: the re-seeding's occupancy grid (cells of one
+  /// search_margin over the bounds, kReseedBytesPerCell each) throws MemoryLimitError
+  /// before it is allocated (buildFromCloud checks it before the build starts).
+  std::size_t memory_limit_bytes = kDefaultMemoryLimitBytes;
+  /// The occupancy byte, the flood fill's reached flag and its 8-byte queue entry.
+  static constexpr std::size_t kReseedBytesPerCell = 10;
 };
 
 struct BuildResult {

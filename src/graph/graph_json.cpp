@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -33,6 +34,10 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 constexpr int kFormatVersion = 1;
+
+// Coordinates beyond this (m) are refused, as the map loaders refuse them: no map the
+// library accepts has them, so they are corruption (and would blow up grids over the graph).
+constexpr double kMaxCoordinate = 1e6;
 
 [[noreturn]] void fail(const std::string& message) {
   throw std::runtime_error(message);
@@ -209,6 +214,9 @@ std::vector<Vertex> readVertices(const Json& root) {
       failAt("vertex", k,
              "\"position\" must be an array of 3 finite numbers, got " + describe(*position));
     }
+    if (v.position.cwiseAbs().maxCoeff() > kMaxCoordinate) {
+      failAt("vertex", k, "\"position\" " + describe(*position) + " lies beyond 1e6 m");
+    }
     const Json* clearance = findKey(j, "clearance");
     if (clearance == nullptr) failAt("vertex", k, "missing \"clearance\"");
     if (!readFinite(*clearance, v.clearance)) {
@@ -303,6 +311,14 @@ GraphMeta readMeta(const Json& root, const SkeletonGraph& graph) {
     if (!bounds->is_object()) fail("meta.bounds must be an object with \"min\" and \"max\"");
     meta.bounds.min = readMetaVec3(requireKey(*bounds, "min", "meta.bounds"), "meta.bounds.min");
     meta.bounds.max = readMetaVec3(requireKey(*bounds, "max", "meta.bounds"), "meta.bounds.max");
+    if ((meta.bounds.min.array() > meta.bounds.max.array()).any()) {
+      fail("meta.bounds are inverted: min " + describe(requireKey(*bounds, "min", "")) +
+           " lies above max " + describe(requireKey(*bounds, "max", "")) + " on some axis");
+    }
+    if (meta.bounds.min.cwiseAbs().maxCoeff() > kMaxCoordinate ||
+        meta.bounds.max.cwiseAbs().maxCoeff() > kMaxCoordinate) {
+      fail("meta.bounds reach beyond 1e6 m");
+    }
   }
   if (const Json* v = findKey(*j, "start")) meta.start = readMetaVec3(*v, "meta.start");
   if (const Json* params = findKey(*j, "params")) {
@@ -439,11 +455,15 @@ void saveGraph(const SkeletonGraph& graph, const std::string& path, bool include
 }
 
 SkeletonGraph loadGraph(const std::string& path) {
+  // A directory opens like a file and reads as empty: say what it is.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) fail(path + ": is a directory, not a graph file");
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path + ": cannot open graph file: " + errnoText());
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) fail(path + ": cannot read graph file: " + errnoText());
+  if (text.tellp() <= 0) fail(path + ": empty file (0 bytes), not a graph");
   try {
     return graphFromJson(text.str());
   } catch (const std::runtime_error& e) {

@@ -123,6 +123,7 @@ PcdHeader readPcdHeader(const std::string& path) {
     const std::size_t end = nl == std::string::npos ? prefix.size() : nl;
     std::string line = prefix.substr(pos, end - pos);
     pos = nl == std::string::npos ? prefix.size() : nl + 1;
+    ++h.header_lines;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     for (const char c : line) {
       const auto u = static_cast<unsigned char>(c);
@@ -183,7 +184,17 @@ void checkPcdBody(const PcdHeader& h, const std::string& path) {
                                std::to_string(avail - sizes.size()));
     return;
   }
-  const std::size_t lines = countNonBlankLines(in);
+  std::size_t values = 0;
+  for (const PcdField& f : h.fields) values += f.count;
+  const std::size_t lines = forEachAsciiRow(
+      in, h.points, h.header_lines + 1,
+      [&](std::size_t line, const std::vector<std::string_view>& tokens) {
+        if (tokens.size() != values)
+          throw std::runtime_error("corrupt data: line " + std::to_string(line) + " has " +
+                                   std::to_string(tokens.size()) + " values, the header's fields " +
+                                   std::to_string(values));
+        requireNumbers(line, tokens);
+      });
   if (lines < h.points)
     throw std::runtime_error(promise + " but the data holds only " + std::to_string(lines) +
                              " lines (truncated file?)");

@@ -19,8 +19,9 @@ struct PcdField {
 struct PcdHeader {
   std::vector<PcdField> fields;
   std::size_t points = 0;
-  std::string encoding;         ///< "ascii", "binary" or "binary_compressed"
-  std::size_t data_offset = 0;  ///< byte offset of the body (just after the DATA line)
+  std::string encoding;          ///< "ascii", "binary" or "binary_compressed"
+  std::size_t data_offset = 0;   ///< byte offset of the body (just after the DATA line)
+  std::size_t header_lines = 0;  ///< lines up to and including the DATA line
 
   std::size_t pointBytes() const;
 };
@@ -30,7 +31,8 @@ struct PcdHeader {
 PcdHeader readPcdHeader(const std::string& path);
 
 /// Checks that the body holds at least `points` points (binary: byte count; compressed: the
-/// block sizes; ascii: the number of data lines). Throws std::runtime_error if not.
+/// block sizes; ascii: `points` rows of exactly one number per field element). Throws
+/// std::runtime_error if not.
 void checkPcdBody(const PcdHeader& header, const std::string& path);
 
 }  // namespace skelgraph::io_detail

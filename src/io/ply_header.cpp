@@ -109,6 +109,7 @@ PlyHeader readPlyHeader(const std::string& path) {
     const std::size_t end = nl == std::string::npos ? prefix.size() : nl;
     std::string line = prefix.substr(pos, end - pos);
     pos = nl == std::string::npos ? prefix.size() : nl + 1;
+    ++h.header_lines;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (first) {
       if (line != "ply") bad("first line is not 'ply'");
@@ -139,7 +140,39 @@ void checkPlyBody(const PlyHeader& h, const std::string& path) {
     for (const PlyElement& e : h.elements) rows += e.count;
     std::ifstream in(path, std::ios::binary);
     in.seekg(std::streamoff(h.data_offset));
-    const std::size_t lines = countNonBlankLines(in);
+    // Rows come element by element, in header order.
+    std::size_t element = 0, row_in_element = 0;
+    const std::size_t lines = forEachAsciiRow(
+        in, rows, h.header_lines + 1,
+        [&](std::size_t line, const std::vector<std::string_view>& tokens) {
+          while (row_in_element == h.elements[element].count) {
+            ++element;
+            row_in_element = 0;
+          }
+          ++row_in_element;
+          requireNumbers(line, tokens);
+          const PlyElement& e = h.elements[element];
+          std::size_t need = 0;
+          for (const PlyProperty& p : e.properties) {
+            if (p.count_type.empty()) {
+              ++need;
+              continue;
+            }
+            std::size_t length = 0;
+            const std::string_view text = need < tokens.size() ? tokens[need] : "";
+            const auto [end, error] =
+                std::from_chars(text.data(), text.data() + text.size(), length);
+            if (error != std::errc() || end != text.data() + text.size())
+              throw std::runtime_error("corrupt data: line " + std::to_string(line) +
+                                       ": list length of " + e.name + "." + p.name +
+                                       " is not a count");
+            need += 1 + std::min(length, tokens.size());
+          }
+          if (tokens.size() != need)
+            throw std::runtime_error("corrupt data: line " + std::to_string(line) + " has " +
+                                     std::to_string(tokens.size()) + " values, a " + e.name +
+                                     " row needs " + std::to_string(need));
+        });
     if (lines < rows)
       throw std::runtime_error(promise + " (" + std::to_string(rows) +
                                " rows in all) but the data holds only " + std::to_string(lines) +

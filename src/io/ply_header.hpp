@@ -25,6 +25,7 @@ struct PlyHeader {
   std::string format;  ///< "ascii", "binary_little_endian" or "binary_big_endian"
   std::vector<PlyElement> elements;
   std::size_t data_offset = 0;
+  std::size_t header_lines = 0;  ///< lines up to and including end_header
 
   /// The "vertex" element, or nullptr.
   const PlyElement* vertex() const;
@@ -36,7 +37,8 @@ struct PlyHeader {
 PlyHeader readPlyHeader(const std::string& path);
 
 /// Checks the body can hold every element the header promises (binary: a lower bound on the
-/// byte count, exact for point clouds; ascii: the number of lines). Throws if not.
+/// byte count, exact for point clouds; ascii: one row per element, each with one number per
+/// scalar property and a length and that many numbers per list). Throws if not.
 void checkPlyBody(const PlyHeader& header, const std::string& path);
 
 /// Byte size of a canonical PLY type name (0 if unknown).

@@ -2,14 +2,43 @@
 
 #include "plan/format.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
 namespace skelgraph::plan {
 
+double OccupancyGrid::cellsFor(const Aabb& bounds, double resolution) {
+  double cells = 1;
+  for (int a = 0; a < 3; ++a)
+    cells *= std::max(1.0, std::ceil(bounds.extent()[a] / resolution - 1e-9));
+  return cells;
+}
+
+void OccupancyGrid::checkMemory(const std::string& what, const Aabb& bounds, double resolution,
+                                std::size_t bytes_per_cell, std::size_t memory_limit_bytes) {
+  const double cells = cellsFor(bounds, resolution);
+  const double bytes = cells * double(bytes_per_cell);
+  // Beyond 2^63 bytes the exact figure does not matter; it must only not wrap around.
+  const std::size_t needed = bytes < 9.2e18 ? std::size_t(bytes) : std::size_t(9.2e18);
+  if (needed <= memory_limit_bytes) return;
+  std::ostringstream dims;
+  dims << std::setprecision(15);
+  for (int a = 0; a < 3; ++a) {
+    dims << (a == 0 ? "" : " x ")
+         << std::max(1.0, std::ceil(bounds.extent()[a] / resolution - 1e-9));
+  }
+  checkMemoryLimit(what + " of " + dims.str() + " cells at " + formatMetres(resolution) + " (" +
+                       std::to_string(bytes_per_cell) + " bytes per cell)",
+                   needed, memory_limit_bytes);
+}
+
 OccupancyGrid::OccupancyGrid(const DistanceMap& map, const Aabb& bounds, double resolution,
-                             double margin, std::size_t max_cells)
+                             double margin, std::size_t max_cells, std::size_t memory_limit_bytes,
+                             std::size_t bytes_per_cell)
     : bounds_(bounds), resolution_(resolution), margin_(margin) {
   if (!bounds.min.allFinite() || !bounds.max.allFinite() || !bounds.isValid()) {
     throw std::invalid_argument("occupancy grid: bounds " + formatPoint(bounds.min) + " - " +
@@ -23,10 +52,9 @@ OccupancyGrid::OccupancyGrid(const DistanceMap& map, const Aabb& bounds, double 
     throw std::invalid_argument("occupancy grid: margin must be >= 0, got " +
                                 std::to_string(margin));
   }
-  double cells = 1;
+  const double cells = cellsFor(bounds, resolution);
   for (int a = 0; a < 3; ++a) {
     const double n = std::max(1.0, std::ceil(bounds.extent()[a] / resolution - 1e-9));
-    cells *= n;
     dims_[std::size_t(a)] = n < 1e12 ? std::size_t(n) : 0;
   }
   // Ids of visited cells are 32-bit in the search, hence the second bound.
@@ -36,6 +64,7 @@ OccupancyGrid::OccupancyGrid(const DistanceMap& map, const Aabb& bounds, double 
         std::to_string(dims_[2]) + " cells at resolution " + formatMetres(resolution) +
         " exceeds the limit of " + std::to_string(max_cells) + " cells; use a coarser resolution");
   }
+  checkMemory("occupancy grid", bounds, resolution, bytes_per_cell, memory_limit_bytes);
   buildMoves();
   computeOccupancy(map);
 }

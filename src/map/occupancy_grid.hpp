@@ -4,11 +4,13 @@
 // skeleton's re-seeding (which free space is connected to the graph).
 
 #include "skelgraph/distance_map.hpp"
+#include "skelgraph/memory_limit.hpp"
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace skelgraph::plan {
@@ -17,9 +19,21 @@ class OccupancyGrid {
  public:
   /// Cells of side `resolution` from bounds.min, enough to cover the bounds. Throws
   /// std::invalid_argument for invalid bounds, resolution or margin, or more than
-  /// `max_cells` cells.
+  /// `max_cells` cells, and MemoryLimitError (before allocating) when the cells times
+  /// `bytes_per_cell` exceed `memory_limit_bytes`. `bytes_per_cell` is the grid's own byte
+  /// plus what its user keeps per cell (search tables, flags), so one check covers both.
   OccupancyGrid(const DistanceMap& map, const Aabb& bounds, double resolution, double margin,
-                std::size_t max_cells);
+                std::size_t max_cells, std::size_t memory_limit_bytes = kDefaultMemoryLimitBytes,
+                std::size_t bytes_per_cell = 1);
+
+  /// The number of cells a grid over `bounds` at `resolution` has (as a double: it may not
+  /// fit an integer), for checking a limit before any grid exists.
+  static double cellsFor(const Aabb& bounds, double resolution);
+
+  /// Throws MemoryLimitError when a grid over `bounds` at `resolution`, with
+  /// `bytes_per_cell`, would exceed `memory_limit_bytes`. `what` names the grid's use.
+  static void checkMemory(const std::string& what, const Aabb& bounds, double resolution,
+                          std::size_t bytes_per_cell, std::size_t memory_limit_bytes);
 
   const std::array<std::size_t, 3>& dims() const { return dims_; }
   std::size_t cellCount() const { return free_.size(); }

@@ -95,21 +95,31 @@ std::size_t editDistance(std::string_view a, std::string_view b) {
 
 }  // namespace
 
-std::string nearestParamName(std::string_view name) {
+std::string nearestName(std::string_view name, const std::vector<std::string>& candidates) {
   // Compare case-insensitively and with '-' as '_': "Max-Nodes" is clearly max_nodes.
-  std::string wanted = lowercase(name);
-  std::replace(wanted.begin(), wanted.end(), '-', '_');
+  const auto normal = [](std::string_view text) {
+    std::string out = lowercase(text);
+    std::replace(out.begin(), out.end(), '-', '_');
+    return out;
+  };
+  const std::string wanted = normal(name);
   const std::size_t limit = std::max<std::size_t>(2, name.size() / 3);
   std::string best;
   std::size_t best_distance = limit + 1;
-  for (const ParamInfo& info : paramTable()) {
-    const std::size_t distance = editDistance(wanted, info.name);
+  for (const std::string& candidate : candidates) {
+    const std::size_t distance = editDistance(wanted, normal(candidate));
     if (distance < best_distance) {
       best_distance = distance;
-      best = info.name;
+      best = candidate;
     }
   }
   return best;
+}
+
+std::string nearestParamName(std::string_view name) {
+  std::vector<std::string> names;
+  for (const ParamInfo& info : paramTable()) names.push_back(info.name);
+  return nearestName(name, names);
 }
 
 void setParam(SkeletonParams& params, std::string_view name, std::string_view value) {

@@ -4,6 +4,8 @@
 
 #include "skelgraph/params.hpp"
 
+#include "params/param_fields.hpp"
+
 #include <yaml-cpp/yaml.h>
 #include <nlohmann/json.hpp>
 
@@ -29,6 +31,9 @@ struct Entry {
 }
 
 std::string readWholeFile(const std::string& path) {
+  // A directory opens like a file and reads as empty, which would set nothing silently.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) fail(path, "is a directory, not a parameter file");
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, std::string("cannot open parameter file: ") + std::strerror(errno));
   std::ostringstream text;
@@ -131,6 +136,15 @@ void loadParamsFile(SkeletonParams& params, const std::string& path) {
       setParam(result, entry.key, entry.value);
     } catch (const std::invalid_argument& e) {
       fail(path, e.what());
+    }
+    // Each key's own range is checked here, so that the message names the file; the checks
+    // between parameters wait for validate(), as a later --set may still change the other.
+    const detail::ParamField* field = detail::findParamField(entry.key);
+    const double value = std::visit(
+        [&](auto pointer) { return static_cast<double>(result.*pointer); }, field->member);
+    if (!detail::inRange(field->info, value)) {
+      fail(path, "parameter '" + entry.key + "' = " + detail::formatNumber(value) +
+                     " is out of range: allowed " + formatRange(field->info));
     }
   }
   params = result;

@@ -29,7 +29,8 @@ double squaredDistanceToSegment(const Vec3& q, const Vec3& a, const Vec3& u, dou
 }  // namespace
 
 ClearanceField::ClearanceField(const DistanceMap& map, const Aabb& box, double resolution,
-                               bool concave_bound, std::size_t max_nodes)
+                               bool concave_bound, std::size_t max_nodes,
+                               std::size_t memory_limit_bytes)
     : map_(&map), min_(box.min), h_(resolution), concave_(concave_bound) {
   if (!box.min.allFinite() || !box.max.allFinite() || !box.isValid()) {
     throw std::invalid_argument("clearance field: bounds " + formatPoint(box.min) + " - " +
@@ -49,6 +50,10 @@ ClearanceField::ClearanceField(const DistanceMap& map, const Aabb& box, double r
     throw std::invalid_argument("clearance field: " + std::to_string(count) +
                                 " nodes exceed the limit of " + std::to_string(max_nodes));
   }
+  const double bytes = count * double(kBytesPerNode);
+  checkMemoryLimit("clearance field of " + std::to_string(std::size_t(std::min(count, 1e18))) +
+                       " nodes at " + formatMetres(resolution),
+                   bytes < 9.2e18 ? std::size_t(bytes) : std::size_t(9.2e18), memory_limit_bytes);
   nx_ = std::size_t(cells[0]) + 1;
   ny_ = std::size_t(cells[1]) + 1;
   nz_ = std::size_t(cells[2]) + 1;

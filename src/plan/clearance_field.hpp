@@ -5,6 +5,7 @@
 // uses it to answer segmentClear() with far fewer map queries and exactly the same answers.
 
 #include "skelgraph/distance_map.hpp"
+#include "skelgraph/memory_limit.hpp"
 
 #include <array>
 #include <cstddef>
@@ -31,9 +32,13 @@ namespace skelgraph::plan {
 class ClearanceField {
  public:
   /// Throws std::invalid_argument for an invalid box or resolution, or more than max_nodes
-  /// nodes.
+  /// nodes, and MemoryLimitError (before allocating) when the nodes' kBytesPerNode exceed
+  /// memory_limit_bytes.
   ClearanceField(const DistanceMap& map, const Aabb& box, double resolution, bool concave_bound,
-                 std::size_t max_nodes);
+                 std::size_t max_nodes, std::size_t memory_limit_bytes = kDefaultMemoryLimitBytes);
+
+  /// A distance and a witness point, in floats.
+  static constexpr std::size_t kBytesPerNode = 16;
 
   /// Inside the grid (the box, rounded up to whole cells).
   bool contains(const Vec3& p) const {

@@ -10,7 +10,8 @@ namespace skelgraph::plan {
 FreeComponent findFreeComponent(const EvalContext& context) {
   const SkeletonGraph& graph = *context.graph;
   FreeComponent out{OccupancyGrid(*context.map, graph.meta.bounds, context.resolution,
-                                  context.margin, context.options->max_grid_cells),
+                                  context.margin, context.options->max_grid_cells,
+                                  context.options->memory_limit_bytes, kEvalBytesPerCell),
                     {},
                     {}};
   out.member.assign(out.grid.cellCount(), 0);

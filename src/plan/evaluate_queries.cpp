@@ -15,6 +15,8 @@ namespace {
 // Landmarks for the grid baseline: each costs one Dijkstra over the free component and 4
 // bytes per grid cell.
 constexpr std::size_t kGridLandmarks = 4;
+static_assert(kEvalBytesPerCell >= 1 + 1 + 4 + 4 * kGridLandmarks + 2 * 8,
+              "the evaluation's memory estimate must cover the landmark table");
 
 }  // namespace
 
@@ -28,6 +30,7 @@ void evaluateQueries(const EvalContext& context, const FreeComponent& free_space
   GraphPlannerOptions planner_options;
   planner_options.margin = context.margin;
   planner_options.clearance_weight = options.clearance_weight;
+  planner_options.memory_limit_bytes = options.memory_limit_bytes;
   GraphPlanner planner(*context.graph, *context.map, planner_options);
   GridAStar grid_search(free_space.grid);
   // All queries run in the free component: landmarks there make the baseline's A* visit a

@@ -97,11 +97,15 @@ std::unique_ptr<plan::ClearanceField> makeClearanceField(const SkeletonGraph& gr
   // The distance of a k-d tree map is the exact distance to its points, for which the
   // tighter (concave) bound holds; other maps may be lower bounds, so only Lipschitz.
   const bool concave = dynamic_cast<const KdTreeMap*>(&map) != nullptr;
-  const std::size_t max_nodes = options.clearance_field_max_nodes;
   if (options.clearance_field_resolution > 0) {
     return std::make_unique<plan::ClearanceField>(map, bounds, options.clearance_field_resolution,
-                                                  concave, max_nodes);
+                                                  concave, options.clearance_field_max_nodes,
+                                                  options.memory_limit_bytes);
   }
+  // The automatic field is an accelerator: it coarsens to fit the memory limit as well.
+  const std::size_t max_nodes =
+      std::min(options.clearance_field_max_nodes,
+               options.memory_limit_bytes / plan::ClearanceField::kBytesPerNode);
   // The bound is off by about resolution^2 / (2 clearance): at twice the skeleton's own
   // resolution that is a few centimetres at the margins the presets use.
   double resolution = 2 * graphParam(graph, "resolution").value_or(0.2);
@@ -113,7 +117,8 @@ std::unique_ptr<plan::ClearanceField> makeClearanceField(const SkeletonGraph& gr
   };
   while (nodes(resolution) > double(max_nodes) && resolution < 1e6) resolution *= 1.25;
   if (nodes(resolution) > double(max_nodes)) return nullptr;
-  return std::make_unique<plan::ClearanceField>(map, bounds, resolution, concave, max_nodes);
+  return std::make_unique<plan::ClearanceField>(map, bounds, resolution, concave, max_nodes,
+                                                options.memory_limit_bytes);
 }
 
 }  // namespace
@@ -153,7 +158,10 @@ struct GraphPlanner::Impl {
         goal_attacher(index, component, checker, margin) {
     graph.connectedComponents(&component);
     if (field && o.precompute_clearance_field) field->fillAll();
-    if (csr.vertexCount() > 0 && csr.vertexCount() <= o.distance_table_max_vertices) {
+    // n^2 floats; left out (queries stay exact, only slower) when they do not fit the limit.
+    const double table_bytes = double(csr.vertexCount()) * double(csr.vertexCount()) * 4;
+    if (csr.vertexCount() > 0 && csr.vertexCount() <= o.distance_table_max_vertices &&
+        table_bytes <= double(o.memory_limit_bytes)) {
       table = plan::DistanceTable(csr);
     }
   }

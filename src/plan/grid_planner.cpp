@@ -1,8 +1,8 @@
 // GridPlanner: the occupancy-grid A* baseline of the paper's Table II.
 
+#include "map/occupancy_grid.hpp"
 #include "plan/format.hpp"
 #include "plan/grid_plan.hpp"
-#include "map/occupancy_grid.hpp"
 #include "plan/shortcut.hpp"
 #include "skelgraph/planner.hpp"
 
@@ -97,7 +97,10 @@ struct GridPlanner::Impl {
 
   Impl(const DistanceMap& m, const Aabb& bounds, double resolution, double margin,
        const GridPlannerOptions& options)
-      : map(&m), grid(m, bounds, resolution, margin, options.max_cells), search(grid) {}
+      : map(&m),
+        grid(m, bounds, resolution, margin, options.max_cells, options.memory_limit_bytes,
+             GridPlannerOptions::kBytesPerCell),
+        search(grid) {}
 };
 
 GridPlanner::GridPlanner(const DistanceMap& map, const Aabb& bounds, double resolution,

@@ -444,7 +444,8 @@ bool SkeletonBuilder::grow() {
 // start in the middle of rooms and corridors.
 bool SkeletonBuilder::reseedUncovered() {
   const double m = params_.search_margin;
-  free_grid_.emplace(field_, field_.bounds(), m, m, std::size_t(1) << 31);
+  free_grid_.emplace(field_, field_.bounds(), m, m, std::size_t(1) << 31,
+                     options_.memory_limit_bytes, BuildOptions::kReseedBytesPerCell);
   const plan::OccupancyGrid& grid = *free_grid_;
   std::vector<char> reached(grid.cellCount(), 0);
   std::vector<std::size_t> queue;
@@ -526,7 +527,9 @@ void SkeletonBuilder::bridgeComponents() {
 // string-pulled. Every edge added is checked like all others.
 void SkeletonBuilder::bridgeAlongGridPaths() {
   const double m = params_.search_margin;
-  if (!free_grid_) free_grid_.emplace(field_, field_.bounds(), m, m, std::size_t(1) << 31);
+  if (!free_grid_)
+    free_grid_.emplace(field_, field_.bounds(), m, m, std::size_t(1) << 31,
+                       options_.memory_limit_bytes, BuildOptions::kReseedBytesPerCell);
   const plan::OccupancyGrid& grid = *free_grid_;
   constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
   for (;;) {

@@ -1,5 +1,6 @@
 #include "skelgraph/pipeline.hpp"
 
+#include "map/occupancy_grid.hpp"
 #include "skelgraph/kdtree_map.hpp"
 
 #include <chrono>
@@ -23,6 +24,13 @@ BuildResult buildFromCloud(const PointCloud& cloud, const SkeletonParams& params
   if (!bounds.isValid()) {
     throw std::invalid_argument(
         "bounds are empty or inverted (a flat map needs explicit bounds with some height)");
+  }
+  // The re-seeding grid is allocated at the end of the build: refuse it now rather than
+  // after the growth has run.
+  if (params.reseed_spacing > 0) {
+    plan::OccupancyGrid::checkMemory("re-seeding grid", bounds, params.search_margin,
+                                     BuildOptions::kReseedBytesPerCell,
+                                     options.build.memory_limit_bytes);
   }
   const KdTreeMap map(cloud);
   const double index_s = since(t0);
