@@ -9,6 +9,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(SKELGRAPH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SKELGRAPH_BUILD_BENCH "Build benchmarks" OFF)
 option(SKELGRAPH_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(SKELGRAPH_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 # Python bindings (python/): Debian's pybind11 on the system Python. Looking Python up first
 # (quietly) keeps pybind11's own required lookup from failing the configure without it.
@@ -129,4 +130,7 @@ if(SKELGRAPH_BUILD_BENCH)
 endif()
 if(SKELGRAPH_BUILD_PYTHON)
   add_subdirectory(python)
+endif()
+if(SKELGRAPH_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

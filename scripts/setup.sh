@@ -10,6 +10,9 @@ PACKAGES=(build-essential cmake ninja-build pkg-config
   python3-dev python3-pybind11 pybind11-dev python3-numpy python3-pytest python3-networkx
   python3-matplotlib
   liboctomap-dev clang libclang-rt-14-dev
+  # the sanitizer stage of test.sh (GCC's ASan/UBSan runtimes) and scripts/fuzz.sh (clang's
+  # libFuzzer runtime above; llvm-symbolizer for readable crash reports)
+  libasan8 libubsan1 llvm-14
   libpng-dev chromium)
 # Node.js and npm fetch three.js for the viewer (viewer/package-lock.json); any install will do.
 command -v npm >/dev/null 2>&1 || PACKAGES+=(nodejs npm)

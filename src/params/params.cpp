@@ -72,9 +72,11 @@ std::vector<std::pair<std::string, std::variant<double, int, bool>>> paramValues
 
 std::vector<std::pair<std::string, std::string>> paramValuesJson(const SkeletonParams& params) {
   std::vector<std::pair<std::string, std::string>> texts;
-  for (const auto& [name, value] : paramValues(params)) {
+  for (const auto& entry : paramValues(params)) {
     // nlohmann's shortest round-trip form, so the graph file reads back to the same text.
-    std::visit([&](auto v) { texts.emplace_back(name, nlohmann::json(v).dump()); }, value);
+    // (`entry`, not a structured binding: clang before 16 cannot capture those.)
+    const std::string& name = entry.first;
+    std::visit([&](auto v) { texts.emplace_back(name, nlohmann::json(v).dump()); }, entry.second);
   }
   return texts;
 }
