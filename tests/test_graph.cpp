@@ -245,18 +245,25 @@ TEST(GraphJson, RoundTripKeepsEveryFieldBitExact) {
     const double v = std::bit_cast<double>(bits());
     if (std::isfinite(v)) values.push_back(v);
   }
+  // Positions and bounds must lie within 1e6 m (the reader refuses more): the same mantissa
+  // bits with the exponent brought into range.
+  const auto tame = [](double v) {
+    return std::abs(v) <= 1e5 ? v : std::scalbn(v, -std::ilogb(v)) * 1024.0;
+  };
   SkeletonGraph g;
   for (std::size_t i = 0; i + 3 < values.size(); i += 4) {
     g.addVertex(i % 8 == 0 ? VertexKind::Node : VertexKind::Gate,
-                Vec3(values[i], values[i + 1], values[i + 2]), std::abs(values[i + 3]));
+                Vec3(tame(values[i]), tame(values[i + 1]), tame(values[i + 2])),
+                std::abs(values[i + 3]));
   }
   for (std::uint32_t i = 1; i < g.vertices.size(); ++i) {
     g.edges.push_back(Edge{i - 1, i, std::abs(values[i])});  // lengths as given, not computed
   }
   g.meta = sampleGraph().meta;
-  g.meta.bounds.min = Vec3(-0.0, values[5], -values[6]);
-  g.meta.bounds.max = Vec3(values[4], values[7], values[8]);
-  g.meta.start = Vec3(values[1], -0.0, values[9]);
+  g.meta.bounds.min = Vec3(-std::abs(tame(values[4])) - 1, -std::abs(tame(values[7])) - 1,
+                           -std::abs(tame(values[8])) - 1);
+  g.meta.bounds.max = Vec3(std::abs(tame(values[5])) + 1, 0.1, std::abs(tame(values[6])) + 1);
+  g.meta.start = Vec3(values[1], -0.0, tame(values[9]));
   g.meta.params.emplace_back("label", "\"a \\\"quoted\\\" text\"");
   g.meta.timings_s = {{"load", values[10]}, {"total", -0.0}};
   g.meta.stats = {{"big", values[4]}, {"tiny", values[1]}, {"neg", values[20]}};

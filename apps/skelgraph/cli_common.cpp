@@ -1,5 +1,7 @@
 #include "cli_common.hpp"
 
+#include "skelgraph/memory_limit.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -98,7 +100,7 @@ void MapOptions::addTo(CLI::App& cmd, const std::string& default_backend, bool o
   cmd.add_option("--memory-limit", memory_limit_mb,
                  "cap on the memory of grids and indices in MB (default " +
                      std::to_string(kDefaultMemoryLimitBytes >> 20) + ")")
-      ->check(CLI::PositiveNumber)
+      ->check(positiveNumber())
       ->type_name("MB");
   if (outliers)
     cmd.add_flag("--remove-outliers", remove_outliers,
@@ -106,7 +108,7 @@ void MapOptions::addTo(CLI::App& cmd, const std::string& default_backend, bool o
 }
 
 std::size_t MapOptions::memoryLimitBytes() const {
-  return std::size_t(memory_limit_mb * double(1 << 20));
+  return std::size_t(std::min(memory_limit_mb, 1e9) * double(1 << 20));  // 1e9 MB: no cap
 }
 
 LoadedMap loadMapForBuild(const std::string& path, const SkeletonParams& params,
@@ -170,6 +172,59 @@ DistanceBackend makeBackend(const LoadedMap& map, const Aabb& bounds, const Skel
       map.cloud, bounds, params, parseBackend(options.backend), options.memoryLimitBytes());
   detail(backendLine(backend));
   return backend;
+}
+
+namespace {
+CLI::Validator numberCheck(const std::string& name, bool (*ok)(double), const std::string& rule) {
+  return CLI::Validator(
+      [ok, rule](std::string& text) -> std::string {
+        double value = 0;
+        if (!CLI::detail::lexical_cast(text, value)) return "'" + text + "' is not a number";
+        return ok(value) ? std::string() : "must be " + rule + ", got " + text;
+      },
+      name);
+}
+}  // namespace
+
+CLI::Validator positiveNumber() {
+  return numberCheck(
+      "POSITIVE", [](double v) { return v > 0 && std::isfinite(v); }, "> 0");
+}
+
+CLI::Validator nonNegativeNumber() {
+  return numberCheck(
+      "NONNEGATIVE", [](double v) { return v >= 0 && std::isfinite(v); }, ">= 0");
+}
+
+std::string parseErrorMessage(const CLI::App& app, const CLI::ParseError& error) {
+  std::string message = error.what();
+  // The innermost command that was named (its options are the ones meant).
+  const CLI::App* command = &app;
+  for (bool deeper = true; deeper;) {
+    deeper = false;
+    for (const CLI::App* sub : command->get_subcommands()) {
+      command = sub;
+      deeper = true;
+      break;
+    }
+  }
+  if (dynamic_cast<const CLI::ExtrasError*>(&error) != nullptr) {
+    std::vector<std::string> names;
+    for (const CLI::Option* option : command->get_options()) {
+      for (const std::string& name : option->get_lnames()) names.push_back("--" + name);
+    }
+    for (const std::string& extra : command->remaining()) {
+      if (extra.rfind("--", 0) != 0) continue;
+      const std::string word = extra.substr(0, extra.find('='));
+      const std::string nearest = nearestName(word, names);
+      if (!nearest.empty()) {
+        message += " (did you mean " + nearest + "?)";
+        break;
+      }
+    }
+  }
+  const std::string path = command == &app ? "skelgraph" : "skelgraph " + command->get_name();
+  return message + "; see " + path + " --help";
 }
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {

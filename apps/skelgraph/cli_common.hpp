@@ -81,6 +81,15 @@ DistanceBackend makeBackend(const LoadedMap& map, const Aabb& bounds, const Skel
 /// "backend: grid (why; memory, seconds)", the one line build prints about it.
 std::string backendLine(const DistanceBackend& backend);
 
+/// CLI11 range checks with short messages ("must be > 0, got -1"; CLI11's own print the
+/// range up to the largest double in full).
+CLI::Validator positiveNumber();
+CLI::Validator nonNegativeNumber();
+
+/// One line for a CLI11 parse error: its message, the nearest valid option for an unknown
+/// one, and where the help is.
+std::string parseErrorMessage(const CLI::App& app, const CLI::ParseError& error);
+
 /// Seconds since `t0`.
 double secondsSince(std::chrono::steady_clock::time_point t0);
 

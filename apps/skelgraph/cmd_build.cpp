@@ -61,6 +61,7 @@ void runBuild(const BuildArgs& args) {
   options.build.on_progress = progressPrinter();
   options.build.threads = args.threads;
   options.build.keep_polyhedra = !args.outputs.polyhedra.empty();
+  options.build.memory_limit_bytes = args.map_options.memoryLimitBytes();
 
   const LoadedMap map = loadMapForBuild(args.map, params, args.map_options);
   // Without --bounds: the map's box in x/y, floor to ceiling in z (height histogram).
@@ -68,10 +69,23 @@ void runBuild(const BuildArgs& args) {
   detail("bounds " + formatVec3(options.bounds->min) + " .. " + formatVec3(options.bounds->max) +
          (map.layers.floor ? "" : " (no floor layer found)") +
          (map.layers.ceiling ? "" : " (no ceiling layer found)"));
+  // The library would refuse this too, but without naming the file.
+  if (args.bounds.empty() && !options.bounds->isValid()) {
+    throw std::invalid_argument(args.map + ": the points span no volume (bounds " +
+                                formatVec3(options.bounds->min) + " to " +
+                                formatVec3(options.bounds->max) +
+                                "); give --bounds with some extent on every axis");
+  }
   const DistanceBackend backend = makeBackend(map, *options.bounds, params, args.map_options);
   options.backend = backend.name;
 
-  BuildResult result = buildFromMap(*backend.map, boundingBox(map.cloud), params, options);
+  BuildResult result = [&] {
+    try {
+      return buildFromMap(*backend.map, boundingBox(map.cloud), params, options);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(args.map + ": " + e.what());  // the library cannot name it
+    }
+  }();
   auto& timings = result.graph.meta.timings_s;
   timings.insert(timings.begin(), {"index", backend.index_s});
   timings.back().second += backend.index_s;

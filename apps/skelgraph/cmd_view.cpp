@@ -82,7 +82,7 @@ void registerViewCommand(CLI::App& app) {
                 "skeleton from the map with the graph's recorded parameters)");
   cmd->add_option("--max-points", args->max_points,
                   "map points kept in the page (a fixed random subset)")
-      ->check(CLI::PositiveNumber)
+      ->check(positiveNumber())
       ->capture_default_str();
   cmd->add_option("--title", args->title, "page title");
   cmd->add_option("-o,--output", args->output, "HTML file to write")->capture_default_str();

@@ -117,4 +117,9 @@ std::vector<std::pair<std::string, std::string>> paramValuesJson(const SkeletonP
 /// The valid name nearest to `name` by edit distance ("" if none is close).
 std::string nearestParamName(std::string_view name);
 
+/// The candidate nearest to `name` by edit distance, compared case-insensitively with '-'
+/// and '_' alike; "" if none is within a third of the name's length (at least 2 edits).
+/// Also used by the CLI to suggest option names.
+std::string nearestName(std::string_view name, const std::vector<std::string>& candidates);
+
 }  // namespace skelgraph

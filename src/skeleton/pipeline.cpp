@@ -1,5 +1,6 @@
 #include "skelgraph/pipeline.hpp"
 
+#include "map/occupancy_grid.hpp"
 #include "skelgraph/kdtree_map.hpp"
 
 #include <chrono>
@@ -22,6 +23,13 @@ BuildResult buildFromMap(const DistanceMap& map, const Aabb& map_extent,
   if (!bounds.isValid()) {
     throw std::invalid_argument(
         "bounds are empty or inverted (a flat map needs explicit bounds with some height)");
+  }
+  // The re-seeding grid is allocated at the end of the build: refuse it now rather than
+  // after the growth has run.
+  if (params.reseed_spacing > 0) {
+    plan::OccupancyGrid::checkMemory("re-seeding grid", bounds, params.search_margin,
+                                     BuildOptions::kReseedBytesPerCell,
+                                     options.build.memory_limit_bytes);
   }
   std::optional<Vec3> start = options.start;
   if (!start) start = findStart(map, bounds, params);
