@@ -175,13 +175,14 @@ def test_bad_bounds_and_start(maze_points, maze_pcd, workdir):
         skelgraph.build(maze_points, start=(1, 2))
     with pytest.raises(ValueError, match="start: values must be finite"):
         skelgraph.build(maze_points, start=(1, np.nan, 2))
-    # inside a wall: the library's message, as the CLI prints it
+    # inside a wall: the library's message, as the CLI prints it after the map's name
     wall = maze_points[len(maze_points) // 2].astype(float)
     with pytest.raises(ValueError) as e:
         skelgraph.build(maze_points, "maze", start=wall)
-    assert str(e.value) == cli_error(
+    assert cli_error(
         "build", maze_pcd, "-o", workdir / "x.json", "--preset", "maze",
-        "--start", ",".join(repr(float(c)) for c in wall))
+        "--start", ",".join(repr(float(c)) for c in wall)) == f"{maze_pcd}: {e.value}"
+    assert "inside an obstacle" in str(e.value)
 
 
 # ------------------------------------------------------------------ the GIL

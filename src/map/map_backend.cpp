@@ -31,36 +31,6 @@ Aabb gridRegion(const Aabb& bounds, const SkeletonParams& params) {
           bounds.max + Vec3::Constant(2 * params.search_margin)};
 }
 
-// A map answered from a downsampled cloud: every dropped point is within `slack` of a kept
-// one, so the kept cloud's distance minus the slack is a lower bound to the full cloud.
-class LoweredDistanceMap final : public DistanceMap {
- public:
-  LoweredDistanceMap(std::unique_ptr<DistanceMap> inner, double slack)
-      : inner_(std::move(inner)), slack_(slack) {}
-  NearestObstacle nearest(const Vec3& p) const override {
-    NearestObstacle n = inner_->nearest(p);
-    n.distance = std::max(0.0, n.distance - slack_);
-    return n;
-  }
-  double distance(const Vec3& p) const override {
-    return std::max(0.0, inner_->distance(p) - slack_);
-  }
-  // Lowered by the slack is the inner map's answer at radius + slack: the inner backend's
-  // exact casts and splatting stay in use.
-  std::optional<RayContact> castSphere(const Vec3& origin, const Vec3& dir, double max_t,
-                                       double radius, double tolerance) const override {
-    return inner_->castSphere(origin, dir, max_t, radius + slack_, tolerance);
-  }
-  void classifyLattice(const Lattice& lattice, double radius,
-                       std::vector<std::uint8_t>& free) const override {
-    inner_->classifyLattice(lattice, radius + slack_, free);
-  }
-
- private:
-  std::unique_ptr<DistanceMap> inner_;
-  double slack_;
-};
-
 }  // namespace
 
 BackendKind parseBackend(const std::string& text) {
@@ -102,26 +72,15 @@ DistanceBackend makeDistanceBackend(const PointCloud& cloud, const Aabb& bounds,
     out.name = "grid";
     out.points_indexed = cloud.size();
   } else {
-    // Very dense clouds (several points per quarter-resolution voxel: meshes sampled
-    // finely, merged scans) cost the tree time and memory for nothing; they are thinned to
-    // one point per such voxel and the distances lowered by the thinning's error bound.
-    const double thin_voxel = 0.5 * gridResolution(params);
-    PointCloud thinned = voxelDownsample(cloud, thin_voxel);
-    const bool thin = 2 * thinned.size() <= cloud.size();
-    if (!thin) thinned = PointCloud{};
-    const PointCloud& indexed = thin ? thinned : cloud;
-    out.points_indexed = indexed.size();
-    // The points (12 bytes), their order (4) and about one 32-byte node per 4 points.
-    out.memory_bytes = indexed.size() * (sizeof(Vec3f) + 4 + 8);
-    checkMemoryLimit("the k-d tree", out.memory_bytes, memory_limit_bytes);
-    auto tree = std::make_unique<KdTreeMap>(indexed);
-    if (thin) {
-      out.map = std::make_unique<LoweredDistanceMap>(std::move(tree), thin_voxel * std::sqrt(3.0));
-      out.reason += "; thinned " + std::to_string(cloud.size()) + " to " +
-                    std::to_string(indexed.size()) + " points";
-    } else {
-      out.map = std::move(tree);
-    }
+    // Every point is indexed, however dense the cloud: the point index builds in linear
+    // time and its queries stay exact (thinning first, as we did with nanoflann's slower
+    // k-d tree, lowered every distance by the thinning error and cost a hash pass).
+    out.points_indexed = cloud.size();
+    out.memory_bytes = cloud.size() * (sizeof(Vec3f) + 4 + 8);
+    checkMemoryLimit("the point index", out.memory_bytes, memory_limit_bytes);
+    auto tree = std::make_unique<KdTreeMap>(cloud);
+    out.memory_bytes = tree->memoryBytes();
+    out.map = std::move(tree);
     out.name = "kdtree";
   }
   out.index_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

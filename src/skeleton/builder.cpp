@@ -497,28 +497,53 @@ bool SkeletonBuilder::reseedUncovered() {
 // max_ray_length + max_expansion_ray_length), until no pair can be joined.
 void SkeletonBuilder::bridgeComponents() {
   const double reach = params_.max_ray_length + params_.max_expansion_ray_length;
-  for (;;) {
-    std::vector<std::uint32_t> component;
-    if (graph_.connectedComponents(&component) <= 1) return;
+  std::vector<std::uint32_t> component;
+  const std::size_t pieces = graph_.connectedComponents(&component);
+  if (pieces > 1) {
+    // Pairs of vertices of different pieces within reach, found through buckets of `reach`
+    // cells (linear in the vertices, where all pairs were quadratic), shortest first. Taking
+    // each clear one that joins two pieces not yet joined (union-find) is the same as joining
+    // the globally shortest clear pair again and again, in one pass.
+    const auto bucket_of = [&](const Vec3& p) {
+      return std::array<std::int64_t, 3>{std::int64_t(std::floor(p.x() / reach)),
+                                         std::int64_t(std::floor(p.y() / reach)),
+                                         std::int64_t(std::floor(p.z() / reach))};
+    };
+    std::map<std::array<std::int64_t, 3>, std::vector<std::uint32_t>> buckets;
+    for (std::uint32_t v = 0; v < component.size(); ++v)
+      buckets[bucket_of(graph_.vertices[v].position)].push_back(v);
     std::vector<std::tuple<double, std::uint32_t, std::uint32_t>> pairs;
     for (std::uint32_t a = 0; a < component.size(); ++a) {
-      for (std::uint32_t z = a + 1; z < component.size(); ++z) {
-        if (component[a] == component[z]) continue;
-        const double d = (graph_.vertices[a].position - graph_.vertices[z].position).norm();
-        if (d <= reach) pairs.emplace_back(d, a, z);
-      }
+      const Vec3& pa = graph_.vertices[a].position;
+      const auto c = bucket_of(pa);
+      for (std::int64_t dx = -1; dx <= 1; ++dx)
+        for (std::int64_t dy = -1; dy <= 1; ++dy)
+          for (std::int64_t dz = -1; dz <= 1; ++dz) {
+            const auto it = buckets.find({c[0] + dx, c[1] + dy, c[2] + dz});
+            if (it == buckets.end()) continue;
+            for (const std::uint32_t z : it->second) {
+              if (z <= a || component[a] == component[z]) continue;
+              const double d = (graph_.vertices[z].position - pa).norm();
+              if (d <= reach) pairs.emplace_back(d, a, z);
+            }
+          }
     }
     std::sort(pairs.begin(), pairs.end());
-    bool joined = false;
+    std::vector<std::uint32_t> root(pieces);
+    for (std::uint32_t k = 0; k < pieces; ++k) root[k] = k;
+    const auto find = [&](std::uint32_t k) {
+      while (root[k] != k) k = root[k] = root[root[k]];
+      return k;
+    };
     for (const auto& [d, a, z] : pairs) {
-      if (segmentClearOfObstacles(graph_.vertices[a].position, graph_.vertices[z].position)) {
-        link(a, z);
-        ++stats_.bridges_added;
-        joined = true;
-        break;
-      }
+      const std::uint32_t ra = find(component[a]), rz = find(component[z]);
+      if (ra == rz) continue;
+      if (!segmentClearOfObstacles(graph_.vertices[a].position, graph_.vertices[z].position))
+        continue;
+      link(a, z);
+      ++stats_.bridges_added;
+      root[std::max(ra, rz)] = std::min(ra, rz);
     }
-    if (!joined) break;
   }
   bridgeAlongGridPaths();
 }
@@ -738,17 +763,19 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
       cell = parent[cell];
       cells.push_back(grid.center(cell));
     }
-    std::uint32_t to = 0;
-    double best = HUGE_VAL;
+    // The nearest main-component vertex in clear view of the source cell (nearest first, so
+    // that usually one segment test decides).
+    std::vector<std::pair<double, std::uint32_t>> candidates;
     for (std::uint32_t v = 0; v < component.size(); ++v) {
-      const double d = (graph_.vertices[v].position - cells.back()).norm();
-      if (component[v] == main && d < best &&
-          segmentClearOfObstacles(graph_.vertices[v].position, cells.back())) {
-        best = d;
-        to = v;
-      }
+      if (component[v] == main)
+        candidates.emplace_back((graph_.vertices[v].position - cells.back()).norm(), v);
     }
-    if (!std::isfinite(best)) return;
+    std::sort(candidates.begin(), candidates.end());
+    const auto seen = std::find_if(candidates.begin(), candidates.end(), [&](const auto& c) {
+      return segmentClearOfObstacles(graph_.vertices[c.second].position, cells.back());
+    });
+    if (seen == candidates.end()) return;
+    const std::uint32_t to = seen->second;
     cells.push_back(graph_.vertices[to].position);
     const auto route = pullString(cells);
     if (!route) return;  // cannot be made clear: give up on bridging
