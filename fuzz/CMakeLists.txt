@@ -19,11 +19,12 @@ file(GLOB SKELGRAPH_FUZZ_LIBRARY_SOURCES CONFIGURE_DEPENDS
 add_library(skelgraph_fuzz_loaders STATIC ${SKELGRAPH_FUZZ_LIBRARY_SOURCES})
 target_include_directories(skelgraph_fuzz_loaders PUBLIC ${PROJECT_SOURCE_DIR}/include
   ${PROJECT_SOURCE_DIR}/src)
-target_include_directories(skelgraph_fuzz_loaders SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_include_directories(skelgraph_fuzz_loaders SYSTEM PRIVATE ${PCL_INCLUDE_DIRS}
+  ${OCTOMAP_INCLUDE_DIRS})
 target_compile_definitions(skelgraph_fuzz_loaders PRIVATE ${PCL_DEFINITIONS}
   SKELGRAPH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(skelgraph_fuzz_loaders PUBLIC Eigen3::Eigen
-  PRIVATE pcl_io pcl_common nlohmann_json::nlohmann_json yaml-cpp)
+  PRIVATE pcl_io pcl_common nlohmann_json::nlohmann_json yaml-cpp ${OCTOMAP_LIBRARIES})
 
 function(skelgraph_add_fuzzer name)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
@@ -37,3 +38,8 @@ skelgraph_add_fuzzer(graph_json)
 skelgraph_add_fuzzer(params_yaml)
 skelgraph_add_fuzzer(params_json)
 skelgraph_add_fuzzer(set_override)
+skelgraph_add_fuzzer(xyz)
+skelgraph_add_fuzzer(obj)
+skelgraph_add_fuzzer(stl)
+skelgraph_add_fuzzer(octomap_bt)
+skelgraph_add_fuzzer(octomap_ot)

@@ -25,4 +25,23 @@ inline void loadPointCloudOnce(InputFile& file, const std::uint8_t* data, std::s
   }
 }
 
+/// One fuzz run of loadMap (meshes, xyz text, OctoMap): load or throw std::runtime_error
+/// (a memory cap is a runtime_error too), and only finite points within 1e6 m. The small
+/// memory cap keeps a file that claims a huge mesh or tree from exhausting the fuzzer.
+inline void loadMapOnce(InputFile& file, const std::uint8_t* data, std::size_t size) {
+  const std::string& path = file.write(data, size);
+  try {
+    LoadOptions options;
+    options.resolution = 0.05;
+    options.memory_limit_bytes = std::size_t{64} << 20;
+    const PointCloud cloud = loadMap(path, options);
+    if (cloud.empty()) std::abort();
+    for (const Vec3f& p : cloud.points) {
+      if (!p.allFinite() || p.cwiseAbs().maxCoeff() > 1e6f) std::abort();
+    }
+  } catch (const std::runtime_error&) {
+    // A refused file: the expected outcome for most inputs.
+  }
+}
+
 }  // namespace skelgraph::fuzz

@@ -44,6 +44,11 @@ const std::map<std::string, std::function<void(const fs::path&)>>& loaders() {
   static const std::map<std::string, std::function<void(const fs::path&)>> table = {
       {"pcd", [](const fs::path& p) { skelgraph::loadPointCloud(copyWithExtension(p, ".pcd")); }},
       {"ply", [](const fs::path& p) { skelgraph::loadPointCloud(copyWithExtension(p, ".ply")); }},
+      {"xyz", [](const fs::path& p) { skelgraph::loadMap(copyWithExtension(p, ".xyz")); }},
+      {"obj", [](const fs::path& p) { skelgraph::loadMap(copyWithExtension(p, ".obj")); }},
+      {"stl", [](const fs::path& p) { skelgraph::loadMap(copyWithExtension(p, ".stl")); }},
+      {"octomap_bt", [](const fs::path& p) { skelgraph::loadMap(copyWithExtension(p, ".bt")); }},
+      {"octomap_ot", [](const fs::path& p) { skelgraph::loadMap(copyWithExtension(p, ".ot")); }},
       {"graph_json",
        [](const fs::path& p) {
          const std::string written = skelgraph::graphToJson(skelgraph::graphFromJson(readFile(p)));

@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -126,6 +127,77 @@ void expectFirstLine(std::istream& in, const std::string& expected, const std::s
   in.seekg(0);
 }
 
+// liboctomap's readers recurse once per inner node and do not stop at the end of the
+// stream: a corrupt or truncated tree recursed until the stack overflowed (found by
+// fuzz/fuzz_octomap_bt). So the tree data is walked here first, without recursion: it must
+// end where the file ends (no node cut short), and no node may lie deeper than an OctoMap's
+// 16 levels. `header` is everything up to and including the "data" line.
+struct TreeHeader {
+  std::string id;
+  std::string size;  ///< "0": an empty tree, no data follows
+  std::size_t data_offset = 0;
+};
+
+TreeHeader readTreeHeader(const std::string& bytes) {
+  TreeHeader h;
+  std::size_t pos = 0;
+  while (pos < bytes.size()) {
+    const std::size_t end = bytes.find('\n', pos);
+    if (end == std::string::npos) break;
+    std::string line = bytes.substr(pos, end - pos);
+    pos = end + 1;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.rfind("id ", 0) == 0) h.id = line.substr(3);
+    if (line.rfind("size ", 0) == 0) h.size = line.substr(5);
+    if (line == "data") {
+      h.data_offset = pos;
+      return h;
+    }
+  }
+  throw std::runtime_error("corrupt OctoMap header (no 'data' line)");
+}
+
+// Walks the tree data from `offset`: each node is `node_bytes` of payload and a child mask
+// (1 byte, .ot) or two bytes of 2-bit child codes (.bt, code 3 = inner child).
+void checkTreeData(const std::string& bytes, std::size_t offset, bool binary,
+                   std::size_t node_bytes) {
+  constexpr int kMaxDepth = 16;
+  std::vector<int> pending{0};  // depths of nodes still to read
+  std::size_t pos = offset;
+  while (!pending.empty()) {
+    const int depth = pending.back();
+    pending.pop_back();
+    const std::size_t need = binary ? 2 : node_bytes + 1;
+    if (pos + need > bytes.size())
+      throw std::runtime_error("corrupt OctoMap data (the tree is cut short)");
+    int children = 0;
+    if (binary) {
+      for (int b = 0; b < 2; ++b) {
+        const auto mask = static_cast<unsigned char>(bytes[pos + std::size_t(b)]);
+        for (int i = 0; i < 4; ++i) children += ((mask >> (2 * i)) & 3u) == 3u ? 1 : 0;
+      }
+    } else {
+      const auto mask = static_cast<unsigned char>(bytes[pos + node_bytes]);
+      for (int i = 0; i < 8; ++i) children += (mask >> i) & 1u;
+    }
+    pos += need;
+    if (children > 0 && depth + 1 > kMaxDepth)
+      throw std::runtime_error("corrupt OctoMap data (nodes deeper than 16 levels)");
+    pending.insert(pending.end(), std::size_t(children), depth + 1);
+  }
+}
+
+void validateTree(std::istream& in, bool binary) {
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.clear();
+  in.seekg(0);
+  const TreeHeader h = readTreeHeader(bytes);
+  std::size_t node_bytes = 4;  // OcTree: a float log-odds value
+  if (h.id == "ColorOcTree") node_bytes = 4 + 3;
+  if (h.id == "OcTreeStamped") node_bytes = 4 + 4;
+  if (h.size != "0") checkTreeData(bytes, h.data_offset, binary, node_bytes);
+}
+
 // liboctomap reports progress and errors on std::cerr; the library never prints, so the
 // stream is muted while a tree is read (our own exception says what went wrong).
 class MutedCerr {
@@ -149,6 +221,7 @@ PointCloud readOctomap(const std::string& path, const LoadOptions& options, Load
   if (binary) {
     report.format = "octomap-bt";
     expectFirstLine(in, "# Octomap OcTree binary file", ".bt");
+    validateTree(in, true);
     octomap::OcTree tree(0.1);  // readBinary takes the resolution from the file
     const MutedCerr muted;
     if (!tree.readBinary(in)) throw std::runtime_error("corrupt OctoMap binary data");
@@ -156,6 +229,7 @@ PointCloud readOctomap(const std::string& path, const LoadOptions& options, Load
   }
   report.format = "octomap-ot";
   expectFirstLine(in, "# Octomap OcTree file", ".ot");
+  validateTree(in, false);
   std::unique_ptr<octomap::AbstractOcTree> tree;
   {
     const MutedCerr muted;
