@@ -8,6 +8,7 @@
 #include "skelgraph/graph_formats.hpp"
 #include "skelgraph/graph_io.hpp"
 #include "skelgraph/kdtree_map.hpp"
+#include "skelgraph/memory_limit.hpp"
 #include "skelgraph/pipeline.hpp"
 #include "skelgraph/planner.hpp"
 
@@ -577,9 +578,15 @@ may reach from its centre (default: the graph's max_ray_length).
   m.def(
       "build",
       [](const py::object& points, const py::object& params, const py::object& bounds,
-         const py::object& start, const std::optional<std::string>& map_name) {
+         const py::object& start, const std::optional<std::string>& map_name, int threads,
+         double memory_limit_mb) {
         const SkeletonParams p = paramsFromObject(params);
         PipelineOptions options;
+        options.build.threads = threads;  // checked by the library
+        if (!(memory_limit_mb > 0) || !std::isfinite(memory_limit_mb))
+          throw std::invalid_argument("memory_limit_mb must be > 0");
+        options.build.memory_limit_bytes =
+            std::size_t(std::min(memory_limit_mb, 1e9) * double(1 << 20));
         if (!bounds.is_none()) options.bounds = boundsFromObject(bounds);
         if (!start.is_none()) options.start = vec3FromObject(start, "start");
         auto map = std::make_shared<MapData>();
@@ -609,6 +616,7 @@ may reach from its centre (default: the graph's max_ray_length).
       },
       py::arg("points"), py::arg("params") = py::none(), py::arg("bounds") = py::none(),
       py::arg("start") = py::none(), py::kw_only(), py::arg("map_name") = py::none(),
+      py::arg("threads") = 1, py::arg("memory_limit_mb") = double(kDefaultMemoryLimitBytes >> 20),
       R"doc(
 Builds the skeleton graph of the free space of a map (skelgraph::buildFromCloud).
 
@@ -616,7 +624,9 @@ points: an (N, 3) array of obstacle points (float32 C-contiguous is read without
 other real dtypes are converted), or a .pcd/.ply file path. params: a Params, a preset name or
 None (defaults). bounds: ((xmin, ymin, zmin), (xmax, ymax, zmax)), default the points'
 bounding box. start: (x, y, z) of the first node, default chosen automatically. map_name:
-recorded in meta.map (default: the file path, or ""). The GIL is released while building; the
+recorded in meta.map (default: the file path, or ""). threads: threads casting rays (the graph
+is the same for every count). memory_limit_mb: cap on the build's grids, as --memory-limit.
+The GIL is released while building; the
 points are kept in the Graph (graph.map) for planning.
 Raises ValueError for invalid points, params, bounds or start (the library's messages).
 )doc");

@@ -218,3 +218,14 @@ def test_build_releases_the_gil():
     inside = [t for t in stamps if t0 + margin < t < t1 - margin]
     assert t1 - t0 > 0.05
     assert len(inside) >= 20, (len(inside), t1 - t0)
+
+
+def test_threads_give_the_same_graph_and_limits_are_checked(maze_points, workdir):
+    for threads in (1, 2):
+        skelgraph.build(maze_points, "maze", threads=threads).save(
+            workdir / f"t{threads}.json", timings=False)
+    assert (workdir / "t1.json").read_bytes() == (workdir / "t2.json").read_bytes()
+    with pytest.raises(ValueError, match="threads"):
+        skelgraph.build(maze_points, "maze", threads=0)
+    with pytest.raises((ValueError, RuntimeError), match="memory limit"):
+        skelgraph.build(maze_points, "maze", memory_limit_mb=0.01)
