@@ -21,7 +21,7 @@ struct DistanceBackend {
   std::string name;                ///< "kdtree" or "grid"
   std::string reason;              ///< why (auto's rule, or "asked for")
   double index_s = 0;              ///< seconds to build it
-  std::size_t points_indexed = 0;  ///< obstacle points behind it (after thinning)
+  std::size_t points_indexed = 0;  ///< obstacle points behind it
   std::size_t memory_bytes = 0;
 };
 
@@ -32,11 +32,8 @@ double gridResolution(const SkeletonParams& params);
 
 /// Builds the backend over `bounds` (the grid covers them padded by 2 x search_margin;
 /// obstacles beyond are projected onto its faces, which keeps distances lower bounds).
-/// Auto takes the grid when it fits in min(memory limit / 2, 512 MB), else the k-d tree
-/// (see map_backend.cpp for the measurements behind the rule).
-/// The k-d tree thins very dense clouds (halving the points or more) to one point per
-/// voxel of gridResolution / 2 and lowers its distances by that voxel's diagonal, so that
-/// they stay lower bounds to the full cloud.
+/// Auto takes the exact point index (every point, no thinning) unless it would exceed the
+/// memory limit, else the grid (see map_backend.cpp for the measurements behind the rule).
 /// Throws MemoryLimitError when the chosen backend does not fit in the memory limit.
 DistanceBackend makeDistanceBackend(const PointCloud& cloud, const Aabb& bounds,
                                     const SkeletonParams& params, BackendKind kind,
