@@ -5,6 +5,7 @@
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -53,6 +54,23 @@ void printSummary(const SkeletonGraph& graph, const std::string& output) {
   for (const auto& [name, value] : graph.meta.stats) {
     detail("  " + name + ": " + std::to_string(static_cast<long long>(value)));
   }
+}
+
+view::RebuiltPolyhedra rebuildPolyhedraReported(const SkeletonGraph& graph,
+                                                const PointCloud& cloud) {
+  note("rebuilding the skeleton for its polyhedra (graph files do not store them)...");
+  const auto t0 = std::chrono::steady_clock::now();
+  view::RebuiltPolyhedra rebuilt = view::rebuildPolyhedra(graph, cloud);
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "polyhedra: %zu of %zu nodes (rebuilt in %.1f s)",
+                rebuilt.polyhedra.size(), rebuilt.graph_nodes, secondsSince(t0));
+  note(buf);
+  if (rebuilt.polyhedra.size() < rebuilt.graph_nodes) {
+    note(
+        "warning: the rebuild differs from the graph (another map, version or a time "
+        "limit?); only matching nodes get their polyhedron");
+  }
+  return rebuilt;
 }
 
 }  // namespace skelgraph::cli

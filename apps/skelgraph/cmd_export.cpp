@@ -1,6 +1,7 @@
 // skelgraph export: converts a graph file to another format, and writes the node polyhedra
 // (rebuilt from the map) and convex corridors (computed from the map) of an existing graph.
 
+#include "build_report.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "graph_outputs.hpp"
@@ -58,18 +59,7 @@ void runExport(const ExportArgs& args) {
 
   view::RebuiltPolyhedra rebuilt;
   if (!args.outputs.polyhedra.empty()) {
-    note("rebuilding the skeleton for its polyhedra (graph files do not store them)...");
-    const auto t0 = std::chrono::steady_clock::now();
-    rebuilt = view::rebuildPolyhedra(graph, cloud);
-    char buf[200];
-    std::snprintf(buf, sizeof buf, "polyhedra: %zu of %zu nodes (rebuilt in %.1f s)",
-                  rebuilt.polyhedra.size(), rebuilt.graph_nodes, secondsSince(t0));
-    note(buf);
-    if (rebuilt.polyhedra.size() < rebuilt.graph_nodes) {
-      note(
-          "warning: the rebuild differs from the graph (another map, version or a time "
-          "limit?); only matching nodes get their polyhedron");
-    }
+    rebuilt = rebuildPolyhedraReported(graph, cloud);
   }
   std::vector<ConvexCorridor> corridors;
   if (!args.outputs.corridors.empty()) {

@@ -1,6 +1,7 @@
 // skelgraph view: one self-contained HTML file (three.js inlined) showing the map, the
 // skeleton graph, a planned path and optionally the node polyhedra, in 3D.
 
+#include "build_report.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "view_inputs.hpp"
@@ -9,8 +10,6 @@
 #include "skelgraph/io.hpp"
 
 #include <algorithm>
-#include <chrono>
-#include <cstdio>
 #include <memory>
 #include <string>
 
@@ -40,18 +39,7 @@ void runView(const ViewArgs& args) {
   if (!args.path.empty()) input.path = view::loadPathWaypoints(args.path);
   view::RebuiltPolyhedra rebuilt;
   if (args.polyhedra) {
-    note("rebuilding the skeleton for its polyhedra (graph files do not store them)...");
-    const auto t0 = std::chrono::steady_clock::now();
-    rebuilt = view::rebuildPolyhedra(graph, cloud);
-    char buf[200];
-    std::snprintf(buf, sizeof buf, "polyhedra: %zu of %zu nodes (rebuilt in %.1f s)",
-                  rebuilt.polyhedra.size(), rebuilt.graph_nodes, secondsSince(t0));
-    note(buf);
-    if (rebuilt.polyhedra.size() < rebuilt.graph_nodes) {
-      note(
-          "warning: the rebuild differs from the graph (another map, version or a time "
-          "limit?); only matching nodes get their polyhedron");
-    }
+    rebuilt = rebuildPolyhedraReported(graph, cloud);
     input.polyhedra = &rebuilt.polyhedra;
   }
   view::writeViewHtml(args.output, input);
