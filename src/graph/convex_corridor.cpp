@@ -9,8 +9,7 @@
 #include "skelgraph/graph_io.hpp"
 
 #include "graph/number_text.hpp"
-
-#include <nanoflann.hpp>
+#include "map/cloud_kdtree.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -20,19 +19,8 @@
 namespace skelgraph {
 namespace {
 
-// nanoflann's dataset adaptor over the cloud's points.
-struct CloudAdaptor {
-  const PointCloud* cloud;
-  std::size_t kdtree_get_point_count() const { return cloud->points.size(); }
-  float kdtree_get_pt(std::size_t i, std::size_t dim) const { return cloud->points[i][int(dim)]; }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const {
-    return false;
-  }
-};
-
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>,
-                                                 CloudAdaptor, 3, std::uint32_t>;
+using detail::CloudAdaptor;
+using Tree = detail::CloudKdTree;
 
 constexpr std::size_t kLeafSize = 16;
 const double kSqrt3 = std::sqrt(3.0);

@@ -1,6 +1,6 @@
 #include "skelgraph/map_setup.hpp"
 
-#include <nanoflann.hpp>
+#include "map/cloud_kdtree.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,17 +13,8 @@ namespace skelgraph {
 
 namespace {
 
-struct CloudAdaptor {
-  const PointCloud* cloud;
-  std::size_t kdtree_get_point_count() const { return cloud->points.size(); }
-  float kdtree_get_pt(std::size_t i, std::size_t dim) const { return cloud->points[i][int(dim)]; }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const {
-    return false;
-  }
-};
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>,
-                                                 CloudAdaptor, 3, std::uint32_t>;
+using detail::CloudAdaptor;
+using Tree = detail::CloudKdTree;
 
 // The q-quantile of the cloud's z (nth_element on a copy).
 double zQuantile(const PointCloud& cloud, double q) {
