@@ -108,7 +108,7 @@ void MapOptions::addTo(CLI::App& cmd, const std::string& default_backend, bool o
 }
 
 std::size_t MapOptions::memoryLimitBytes() const {
-  return std::size_t(std::min(memory_limit_mb, 1e9) * double(1 << 20));  // 1e9 MB: no cap
+  return megabytesToBytes(memory_limit_mb);
 }
 
 LoadedMap loadMapForBuild(const std::string& path, const SkeletonParams& params,

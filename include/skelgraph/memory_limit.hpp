@@ -35,6 +35,12 @@ class MemoryLimitError : public std::runtime_error {
   std::size_t allowed_;
 };
 
+/// Bytes of a limit given in MB (as --memory-limit and Python's memory_limit_mb take it);
+/// above 1e9 MB it stays at 1e9 MB, where the product would overflow. Precondition: mb > 0.
+inline std::size_t megabytesToBytes(double mb) {
+  return std::size_t((mb < 1e9 ? mb : 1e9) * double(std::size_t{1} << 20));
+}
+
 /// Throws MemoryLimitError when needed_bytes > allowed_bytes.
 inline void checkMemoryLimit(const std::string& what, std::size_t needed_bytes,
                              std::size_t allowed_bytes) {

@@ -585,8 +585,7 @@ may reach from its centre (default: the graph's max_ray_length).
         options.build.threads = threads;  // checked by the library
         if (!(memory_limit_mb > 0) || !std::isfinite(memory_limit_mb))
           throw std::invalid_argument("memory_limit_mb must be > 0");
-        options.build.memory_limit_bytes =
-            std::size_t(std::min(memory_limit_mb, 1e9) * double(1 << 20));
+        options.build.memory_limit_bytes = megabytesToBytes(memory_limit_mb);
         if (!bounds.is_none()) options.bounds = boundsFromObject(bounds);
         if (!start.is_none()) options.start = vec3FromObject(start, "start");
         auto map = std::make_shared<MapData>();
