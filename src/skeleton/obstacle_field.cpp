@@ -86,17 +86,23 @@ std::pair<double, HitTarget> ObstacleField::planeContact(const Vec3& origin, con
   return best;
 }
 
-std::optional<RayContact> ObstacleField::castSphere(const Vec3& origin, const Vec3& dir,
-                                                    double max_t, double radius,
-                                                    double tolerance) const {
+std::optional<std::pair<RayContact, HitTarget>> ObstacleField::firstContact(
+    const Vec3& origin, const Vec3& dir, double max_t, double radius, double tolerance) const {
   const auto [plane_t, plane] = planeContact(origin, dir, max_t, radius, tolerance);
-  const double map_limit = std::min(max_t, plane_t);
-  auto contact = map_.castSphere(origin, dir, map_limit, radius, tolerance);
-  if (contact && contact->t <= plane_t) return contact;
+  const auto contact = map_.castSphere(origin, dir, std::min(max_t, plane_t), radius, tolerance);
+  if (contact && contact->t <= plane_t) return std::pair{*contact, HitTarget::Map};
   if (plane == HitTarget::None) return std::nullopt;
   const Vec3 p = origin + plane_t * dir;
   const double z = plane == HitTarget::Ceiling ? bounds_.max.z() : bounds_.min.z();
-  return RayContact{plane_t, Vec3(p.x(), p.y(), z)};
+  return std::pair{RayContact{plane_t, Vec3(p.x(), p.y(), z)}, plane};
+}
+
+std::optional<RayContact> ObstacleField::castSphere(const Vec3& origin, const Vec3& dir,
+                                                    double max_t, double radius,
+                                                    double tolerance) const {
+  const auto contact = firstContact(origin, dir, max_t, radius, tolerance);
+  if (!contact) return std::nullopt;
+  return contact->first;
 }
 
 void ObstacleField::classifyLattice(const Lattice& lattice, double radius,
@@ -112,16 +118,12 @@ void ObstacleField::classifyLattice(const Lattice& lattice, double radius,
 }
 
 ObstacleHit ObstacleField::castRay(const Vec3& origin, const Vec3& dir, double max_length) const {
-  const auto [plane_t, plane] = planeContact(origin, dir, max_length, margin_, tolerance_);
-  const auto contact =
-      map_.castSphere(origin, dir, std::min(max_length, plane_t), margin_, tolerance_);
-  if (contact && contact->t <= plane_t) {
-    const Vec3 p = origin + contact->t * dir;
-    const Probe at{(p - contact->obstacle).norm(), HitTarget::Map, contact->obstacle};
-    return {classify(p, at), contact->t};
-  }
-  if (plane != HitTarget::None) return {plane, plane_t};
-  return {HitTarget::None, max_length};
+  const auto contact = firstContact(origin, dir, max_length, margin_, tolerance_);
+  if (!contact) return {HitTarget::None, max_length};
+  const auto& [at, target] = *contact;
+  if (target != HitTarget::Map) return {target, at.t};
+  const Vec3 p = origin + at.t * dir;
+  return {classify(p, Probe{(p - at.obstacle).norm(), HitTarget::Map, at.obstacle}), at.t};
 }
 
 }  // namespace skelgraph::detail

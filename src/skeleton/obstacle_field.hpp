@@ -57,6 +57,10 @@ class ObstacleField final : public DistanceMap {
   /// (+inf if never), and which plane.
   std::pair<double, HitTarget> planeContact(const Vec3& origin, const Vec3& dir, double max_t,
                                             double radius, double tolerance) const;
+  /// castSphere's contact, with what was hit: the map or a plane (Floor/Ceiling).
+  std::optional<std::pair<RayContact, HitTarget>> firstContact(const Vec3& origin, const Vec3& dir,
+                                                               double max_t, double radius,
+                                                               double tolerance) const;
 
   const DistanceMap& map_;
   Aabb bounds_;
