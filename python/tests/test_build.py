@@ -203,21 +203,28 @@ def test_build_releases_the_gil():
 
     thread = threading.Thread(target=count)
     thread.start()
+    # One build may take only tens of milliseconds on a fast machine, so build repeatedly until
+    # the builds together last long enough for the count to be meaningful.
+    intervals = []
     try:
         time.sleep(0.05)
-        t0 = time.perf_counter()
-        graph = skelgraph.build(points, "maze")
-        t1 = time.perf_counter()
+        while sum(t1 - t0 for t0, t1 in intervals) < 0.5 and len(intervals) < 100:
+            t0 = time.perf_counter()
+            graph = skelgraph.build(points, "maze")
+            intervals.append((t0, time.perf_counter()))
+            assert graph.num_vertices > 20
     finally:
         stop.set()
         thread.join()
-    assert graph.num_vertices > 20
-    # Progress strictly inside the build: with the GIL held the counter could not run at all
-    # between the build's first and last moments.
-    margin = 0.1 * (t1 - t0)
-    inside = [t for t in stamps if t0 + margin < t < t1 - margin]
-    assert t1 - t0 > 0.05
-    assert len(inside) >= 20, (len(inside), t1 - t0)
+    # Progress strictly inside a build: with the GIL held the counter could not run at all
+    # between a build's first and last moments.
+    inside = 0
+    for t0, t1 in intervals:
+        margin = 0.1 * (t1 - t0)
+        inside += sum(1 for t in stamps if t0 + margin < t < t1 - margin)
+    total = sum(t1 - t0 for t0, t1 in intervals)
+    assert total > 0.05
+    assert inside >= 20 * len(intervals), (inside, len(intervals), total)
 
 
 def test_threads_give_the_same_graph_and_limits_are_checked(maze_points, workdir):
