@@ -12,17 +12,17 @@ namespace skelgraph {
 
 struct SceneOptions {
   std::uint64_t seed = 1;
-  double size = 0;          ///< m, horizontal extent; 0 = the scene's default
+  double size = 0;             ///< m, horizontal extent; 0 = the scene's default
   double point_spacing = 0.1;  ///< m, spacing of surface points
-  bool with_floor = true;   ///< sample the ground (and storey floors) as points
+  bool with_floor = true;      ///< sample the ground (and storey floors) as points
 };
 
 struct Scene {
   std::string name;
   PointCloud cloud;
-  Aabb bounds;                  ///< sensible planning bounds
-  std::string preset;           ///< parameter preset that suits it
-  Vec3 start = Vec3::Zero();    ///< a free start point with good clearance
+  Aabb bounds;                ///< sensible planning bounds
+  std::string preset;         ///< parameter preset that suits it
+  Vec3 start = Vec3::Zero();  ///< a free start point with good clearance
   /// Free points that a complete skeleton must reach (maze cell centres, room centres, one
   /// per storey, ...). Tests check that a vertex sees each of them.
   std::vector<Vec3> probes;

@@ -47,8 +47,10 @@ struct BuildOptions {
   /// search_margin over the bounds, kReseedBytesPerCell each) throws MemoryLimitError
   /// before it is allocated (buildFromCloud checks it before the build starts).
   std::size_t memory_limit_bytes = kDefaultMemoryLimitBytes;
-  /// The occupancy byte, the flood fill's reached flag and its 8-byte queue entry.
-  static constexpr std::size_t kReseedBytesPerCell = 10;
+  /// The most the build's grid searches keep per cell at once: the grid's occupancy byte
+  /// and 4-byte open-move mask, and the cycle search's label, parent, depth and queue
+  /// entries (4 bytes each).
+  static constexpr std::size_t kReseedBytesPerCell = 21;
 };
 
 inline constexpr int kMaxBuildThreads = 256;

@@ -60,17 +60,19 @@ void KdTreeMap::classifyLattice(const Lattice& lattice, double radius,
                                 std::vector<std::uint8_t>& free) const {
   // Splatting: each point blocks the lattice points within `radius` of it. Linear in the
   // number of points times the (2 radius / spacing + 1)^3 lattice points around each, and
-  // exact, where querying every lattice point costs a tree search each.
+  // exact, where querying every lattice point costs a tree search each. The points are
+  // taken in Morton order so that consecutive splats touch nearby cells (cache), and a cell
+  // already blocked is not tested again.
   free.assign(lattice.size(), 1);
   const auto& dims = lattice.dims;
-  const double r2 = radius * radius, s = lattice.spacing;
-  for (const Vec3f& pf : index_->cloud.points) {
+  const double r2 = radius * radius, s = lattice.spacing, inv_s = 1.0 / s;
+  for (const Vec3f& pf : index_->tree.mortonOrderedPoints()) {
     const Vec3 q = pf.cast<double>();
     std::array<std::size_t, 3> lo{}, hi{};
     bool inside = true;
     for (int a = 0; a < 3 && inside; ++a) {
-      const double l = std::ceil((q[a] - radius - lattice.origin[a]) / s);
-      const double h = std::floor((q[a] + radius - lattice.origin[a]) / s);
+      const double l = std::ceil((q[a] - radius - lattice.origin[a]) * inv_s);
+      const double h = std::floor((q[a] + radius - lattice.origin[a]) * inv_s);
       const double hmax = double(dims[std::size_t(a)]) - 1;
       if (h < 0 || l > hmax) inside = false;
       lo[std::size_t(a)] = std::size_t(std::max(0.0, l));

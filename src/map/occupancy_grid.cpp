@@ -69,6 +69,14 @@ OccupancyGrid::OccupancyGrid(const DistanceMap& map, const Aabb& bounds, double 
   computeOccupancy(map);
 }
 
+namespace {
+
+constexpr std::uint32_t blockBit(int dx, int dy, int dz) {
+  return std::uint32_t(1) << ((dx + 1) + 3 * (dy + 1) + 9 * (dz + 1));
+}
+
+}  // namespace
+
 void OccupancyGrid::buildMoves() {
   std::size_t i = 0;
   for (int dz = -1; dz <= 1; ++dz) {
@@ -77,24 +85,17 @@ void OccupancyGrid::buildMoves() {
         if (dx == 0 && dy == 0 && dz == 0) continue;
         Move& m = moves_[i++];
         m.delta = {dx, dy, dz};
-        const auto linear = [&](int x, int y, int z) {
-          return std::ptrdiff_t(x) +
-                 std::ptrdiff_t(dims_[0]) * (std::ptrdiff_t(y) + std::ptrdiff_t(dims_[1]) * z);
-        };
-        m.offset = linear(dx, dy, dz);
+        m.offset = std::ptrdiff_t(dx) +
+                   std::ptrdiff_t(dims_[0]) * (std::ptrdiff_t(dy) + std::ptrdiff_t(dims_[1]) * dz);
         m.length = resolution_ * std::sqrt(double(dx * dx + dy * dy + dz * dz));
-        // The cells passed between are the partial moves: every non-empty proper subset of
-        // the move's non-zero components.
-        m.side_count = 0;
-        for (int mask = 1; mask < 7; ++mask) {
+        // The target and the cells passed between: every non-empty subset of the move's
+        // non-zero components (the other cells of the 2x2 or 2x2x2 block it crosses).
+        m.required = 0;
+        for (int mask = 1; mask < 8; ++mask) {
           const int sx = (mask & 1) ? dx : 0;
           const int sy = (mask & 2) ? dy : 0;
           const int sz = (mask & 4) ? dz : 0;
-          const bool proper = (sx != dx || sy != dy || sz != dz);
-          const bool distinct_nonzero = ((mask & 1) == 0 || dx != 0) &&
-                                        ((mask & 2) == 0 || dy != 0) &&
-                                        ((mask & 4) == 0 || dz != 0);
-          if (proper && distinct_nonzero) m.sides[m.side_count++] = linear(sx, sy, sz);
+          if (sx != 0 || sy != 0 || sz != 0) m.required |= blockBit(sx, sy, sz);
         }
       }
     }
@@ -108,6 +109,51 @@ void OccupancyGrid::computeOccupancy(const DistanceMap& map) {
   lattice.dims = dims_;
   map.classifyLattice(lattice, margin_, free_);
   free_count_ = std::size_t(std::count(free_.begin(), free_.end(), std::uint8_t{1}));
+  computeOpenMoves();
+}
+
+// Row by row along x, the free flags of the 3x3x3 block around the cell are kept as 27 bits
+// and slid one column per cell (9 new flags per cell, not 27); a move is open when all its
+// required bits are set. Cells outside the grid read as occupied.
+void OccupancyGrid::computeOpenMoves() {
+  open_.assign(free_.size(), 0);
+  constexpr std::uint32_t kColumn = 0b001001001001001001001001001u;  // dx = -1 of each row
+  const std::size_t nx = dims_[0], ny = dims_[1], nz = dims_[2];
+  for (std::size_t z = 0; z < nz; ++z) {
+    for (std::size_t y = 0; y < ny; ++y) {
+      // Rows of the 3x3 neighbourhood in (y, z); null outside the grid.
+      std::array<const std::uint8_t*, 9> rows{};
+      for (int dz = -1; dz <= 1; ++dz) {
+        for (int dy = -1; dy <= 1; ++dy) {
+          const auto yy = std::ptrdiff_t(y) + dy, zz = std::ptrdiff_t(z) + dz;
+          if (yy < 0 || zz < 0 || yy >= std::ptrdiff_t(ny) || zz >= std::ptrdiff_t(nz)) continue;
+          rows[std::size_t((dy + 1) + 3 * (dz + 1))] =
+              free_.data() + index(0, std::size_t(yy), std::size_t(zz));
+        }
+      }
+      const auto column = [&](std::size_t x) {  // flags of column x, at the dx = -1 bits
+        std::uint32_t bits = 0;
+        if (x >= nx) return bits;
+        for (std::size_t j = 0; j < 9; ++j) {
+          if (rows[j] && rows[j][x] != 0) bits |= std::uint32_t(1) << (3 * j);
+        }
+        return bits;
+      };
+      std::uint32_t block = column(0) << 1;  // x = 0: nothing at dx = -1
+      const std::size_t row_start = index(0, y, z);
+      for (std::size_t x = 0; x < nx; ++x) {
+        block |= column(x + 1) << 2;
+        if (free_[row_start + x] != 0) {
+          std::uint32_t open = 0;
+          for (std::size_t k = 0; k < moves_.size(); ++k) {
+            if ((block & moves_[k].required) == moves_[k].required) open |= std::uint32_t(1) << k;
+          }
+          open_[row_start + x] = open;
+        }
+        block = (block >> 1) & ~(kColumn << 2);
+      }
+    }
+  }
 }
 
 std::optional<std::size_t> OccupancyGrid::cellOf(const Vec3& p) const {

@@ -7,6 +7,7 @@
 #include "skelgraph/memory_limit.hpp"
 
 #include <array>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -42,6 +43,10 @@ class OccupancyGrid {
   double margin() const { return margin_; }
   const Aabb& bounds() const { return bounds_; }
 
+  /// Bytes the grid itself keeps per cell: the occupancy byte and the open-move mask.
+  /// Callers' bytes_per_cell include these.
+  static constexpr std::size_t kOwnBytesPerCell = 5;
+
   bool isFree(std::size_t cell) const { return free_[cell] != 0; }
   /// The cell containing p; nullopt outside the grid.
   std::optional<std::size_t> cellOf(const Vec3& p) const;
@@ -59,22 +64,33 @@ class OccupancyGrid {
   template <class Step>
   void forEachStep(std::size_t cell, Step&& step) const;
 
+  /// Calls visit(neighbour) for the same cells as forEachStep, in the same order, without
+  /// the lengths and coordinates (the breadth-first searches need neither).
+  template <class Visit>
+  void forEachNeighbour(std::size_t cell, Visit&& visit) const;
+
  private:
   struct Move {
     std::array<int, 3> delta;
     std::ptrdiff_t offset;  // in linear index
     double length;
-    std::uint8_t side_count;
-    std::array<std::ptrdiff_t, 6> sides;  // offsets of the cells it passes between
+    // The cells that must be free, as bits of the 3x3x3 block around the cell (bit
+    // (dx+1) + 3 (dy+1) + 9 (dz+1)): the target and the cells it passes between.
+    std::uint32_t required;
   };
   void buildMoves();
   void computeOccupancy(const DistanceMap& map);
+  void computeOpenMoves();
 
   Aabb bounds_;
   double resolution_;
   double margin_;
   std::array<std::size_t, 3> dims_{};
   std::vector<std::uint8_t> free_;
+  // Bit k: moves_[k] from this cell is a step (to a free cell, between free cells). Computed
+  // once for all cells, so that each search visits neighbours through a bit scan instead of
+  // bounds and side checks per move: the skeleton runs four searches over the same grid.
+  std::vector<std::uint32_t> open_;
   std::size_t free_count_ = 0;
   std::array<Move, 26> moves_{};
 };
@@ -82,28 +98,19 @@ class OccupancyGrid {
 template <class Step>
 void OccupancyGrid::forEachStep(std::size_t cell, Step&& step) const {
   const auto c = coords(cell);
-  // Which directions leave the grid, per axis: bit 0 for -1, bit 1 for +1.
-  std::array<unsigned, 3> edge{};
-  for (std::size_t a = 0; a < 3; ++a) {
-    edge[a] = (c[a] == 0 ? 1u : 0u) | (c[a] + 1 == dims_[a] ? 2u : 0u);
-  }
-  const auto blocks = [&](int d, std::size_t a) {
-    return d != 0 && (edge[a] & (d < 0 ? 1u : 2u)) != 0;
-  };
-  const auto base = std::ptrdiff_t(cell);
-  for (const Move& m : moves_) {
-    if (blocks(m.delta[0], 0) || blocks(m.delta[1], 1) || blocks(m.delta[2], 2)) continue;
-    const auto next = std::size_t(base + m.offset);
-    if (free_[next] == 0) continue;
-    bool open = true;
-    for (std::uint8_t k = 0; k < m.side_count && open; ++k) {
-      open = free_[std::size_t(base + m.sides[k])] != 0;
-    }
-    if (!open) continue;
-    step(next, m.length,
+  for (std::uint32_t open = open_[cell]; open != 0; open &= open - 1) {
+    const Move& m = moves_[std::size_t(std::countr_zero(open))];
+    step(std::size_t(std::ptrdiff_t(cell) + m.offset), m.length,
          std::array<std::size_t, 3>{std::size_t(std::ptrdiff_t(c[0]) + m.delta[0]),
                                     std::size_t(std::ptrdiff_t(c[1]) + m.delta[1]),
                                     std::size_t(std::ptrdiff_t(c[2]) + m.delta[2])});
+  }
+}
+
+template <class Visit>
+void OccupancyGrid::forEachNeighbour(std::size_t cell, Visit&& visit) const {
+  for (std::uint32_t open = open_[cell]; open != 0; open &= open - 1) {
+    visit(std::size_t(std::ptrdiff_t(cell) + moves_[std::size_t(std::countr_zero(open))].offset));
   }
 }
 

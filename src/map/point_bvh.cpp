@@ -172,24 +172,27 @@ PointBvh::Nearest PointBvh::nearest(const Vec3& p) const {
 
 namespace {
 
+// 1 / d per axis for the slab test; an axis the ray does not move along gets a huge finite
+// factor instead of infinity, so (l - o) * inv is never 0 * inf = NaN: the slab then spans
+// all t when l <= o <= h and none otherwise, as it should.
+Vec3 slabFactors(const Vec3& dir) {
+  Vec3 inv;
+  for (int a = 0; a < 3; ++a) inv[a] = dir[a] == 0 ? 1e300 : 1.0 / dir[a];
+  return inv;
+}
+
 // Entry parameter of the ray into the box [lo - r, hi + r], clipped to [0, max_t]; +inf if
-// it misses. Axis-parallel rays are handled without dividing by zero.
+// it misses. Branch-free per axis (the hottest loop of a ray cast).
 double rayBoxEntry(const float* lo, const float* hi, double r, const Vec3& o, const Vec3& inv,
-                   const Vec3& dir, double max_t) {
+                   double max_t) {
   double t0 = 0, t1 = max_t;
   for (int a = 0; a < 3; ++a) {
-    const double l = double(lo[a]) - r, h = double(hi[a]) + r;
-    if (dir[a] == 0) {
-      if (o[a] < l || o[a] > h) return std::numeric_limits<double>::infinity();
-      continue;
-    }
-    double ta = (l - o[a]) * inv[a], tb = (h - o[a]) * inv[a];
-    if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
-    if (t0 > t1) return std::numeric_limits<double>::infinity();
+    const double ta = (double(lo[a]) - r - o[a]) * inv[a];
+    const double tb = (double(hi[a]) + r - o[a]) * inv[a];
+    t0 = std::max(t0, std::min(ta, tb));
+    t1 = std::min(t1, std::max(ta, tb));
   }
-  return t0;
+  return t0 <= t1 ? t0 : std::numeric_limits<double>::infinity();
 }
 
 }  // namespace
@@ -197,7 +200,7 @@ double rayBoxEntry(const float* lo, const float* hi, double r, const Vec3& o, co
 std::optional<PointBvh::Contact> PointBvh::firstContact(const Vec3& origin, const Vec3& dir,
                                                         double max_t, double radius) const {
   if (nodes_.empty() || !(max_t >= 0)) return std::nullopt;
-  const Vec3 inv(1.0 / dir.x(), 1.0 / dir.y(), 1.0 / dir.z());
+  const Vec3 inv = slabFactors(dir);
   const double r2 = radius * radius;
   double best_t = std::numeric_limits<double>::infinity();
   std::uint32_t best = 0;
@@ -207,7 +210,7 @@ std::optional<PointBvh::Contact> PointBvh::firstContact(const Vec3& origin, cons
   };
   Entry stack[128];
   int top = 0;
-  const double root_t = rayBoxEntry(nodes_[0].lo, nodes_[0].hi, radius, origin, inv, dir, max_t);
+  const double root_t = rayBoxEntry(nodes_[0].lo, nodes_[0].hi, radius, origin, inv, max_t);
   if (root_t <= max_t) stack[top++] = {0, root_t};
   while (top > 0) {
     const Entry e = stack[--top];
@@ -235,8 +238,8 @@ std::optional<PointBvh::Contact> PointBvh::firstContact(const Vec3& origin, cons
       continue;
     }
     const std::uint32_t a = e.node + 1, b = n.begin;
-    const double ta = rayBoxEntry(nodes_[a].lo, nodes_[a].hi, radius, origin, inv, dir, max_t);
-    const double tb = rayBoxEntry(nodes_[b].lo, nodes_[b].hi, radius, origin, inv, dir, max_t);
+    const double ta = rayBoxEntry(nodes_[a].lo, nodes_[a].hi, radius, origin, inv, max_t);
+    const double tb = rayBoxEntry(nodes_[b].lo, nodes_[b].hi, radius, origin, inv, max_t);
     // The child the ray enters first goes on top. A miss is +inf, beyond any limit.
     const double limit = std::min(best_t, max_t);
     if (ta <= tb) {

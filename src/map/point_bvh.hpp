@@ -26,6 +26,9 @@ class PointBvh {
 
   bool empty() const { return nodes_.empty(); }
   std::size_t memoryBytes() const;
+  /// The points in Morton order: neighbours in space are mostly neighbours here, so a pass
+  /// over them touches grids and caches in order.
+  const std::vector<Vec3f>& mortonOrderedPoints() const { return points_; }
 
   struct Nearest {
     double distance;

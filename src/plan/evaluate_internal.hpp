@@ -29,10 +29,10 @@ struct EvalContext {
 /// Vertices and edges whose clearance is below the margin.
 void evaluateValidity(const EvalContext& context, EvalReport& report);
 
-/// Bytes the evaluation keeps per grid cell: the occupancy byte, the free component's
-/// membership byte, the grid search's 4-byte slot, 4 bytes per landmark, and the two
-/// 8-byte distance arrays the landmark selection uses.
-constexpr std::size_t kEvalBytesPerCell = 1 + 1 + 4 + 4 * 4 + 2 * 8;
+/// Bytes the evaluation keeps per grid cell: the grid's own (occupancy byte and open-move
+/// mask), the free component's membership byte, the grid search's 4-byte slot, 4 bytes per
+/// landmark, and the two 8-byte distance arrays the landmark selection uses.
+constexpr std::size_t kEvalBytesPerCell = OccupancyGrid::kOwnBytesPerCell + 1 + 4 + 4 * 4 + 2 * 8;
 
 /// The free grid cells 26-connected (as the grid planner moves) to the cells of the
 /// largest graph component's vertices.

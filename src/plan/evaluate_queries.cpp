@@ -15,7 +15,8 @@ namespace {
 // Landmarks for the grid baseline: each costs one Dijkstra over the free component and 4
 // bytes per grid cell.
 constexpr std::size_t kGridLandmarks = 4;
-static_assert(kEvalBytesPerCell >= 1 + 1 + 4 + 4 * kGridLandmarks + 2 * 8,
+static_assert(kEvalBytesPerCell >=
+                  OccupancyGrid::kOwnBytesPerCell + 1 + 4 + 4 * kGridLandmarks + 2 * 8,
               "the evaluation's memory estimate must cover the landmark table");
 
 }  // namespace

@@ -13,6 +13,9 @@ namespace skelgraph {
 namespace plan {
 namespace {
 
+// The search keeps a 4-byte slot per cell beside the grid's own bytes.
+static_assert(GridPlannerOptions::kBytesPerCell >= OccupancyGrid::kOwnBytesPerCell + 4);
+
 // Cell centres where the path changes direction (plus its ends), in path order.
 void turningCentres(const OccupancyGrid& grid, const std::vector<std::size_t>& cells,
                     std::vector<Vec3>& out) {

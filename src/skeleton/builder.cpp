@@ -33,6 +33,9 @@ Vec3 facetCentroid(const Polyhedron& poly, std::uint32_t f) {
 
 // Cell size of the polyhedron grid: a quarter of a ray keeps both the cells a ray crosses and
 // the triangles per cell few.
+// The grid searches below keep a label, parent, depth and queue entry per cell at most.
+static_assert(BuildOptions::kReseedBytesPerCell >= plan::OccupancyGrid::kOwnBytesPerCell + 4 * 4);
+
 double polyhedronCellSize(const SkeletonParams& params) {
   return std::max(0.5, params.max_ray_length / 4.0);
 }
@@ -459,7 +462,7 @@ bool SkeletonBuilder::reseedUncovered() {
     }
   }
   for (std::size_t head = 0; head < queue.size(); ++head) {
-    grid.forEachStep(queue[head], [&](std::size_t next, double, const auto&) {
+    grid.forEachNeighbour(queue[head], [&](std::size_t next) {
       if (!reached[next]) {
         reached[next] = 1;
         queue.push_back(next);
@@ -468,17 +471,18 @@ bool SkeletonBuilder::reseedUncovered() {
   }
   const auto stride = std::size_t(std::max(1.0, std::round(params_.reseed_spacing / m)));
   std::vector<std::pair<double, Vec3>> candidates;
-  for (std::size_t cell = 0; cell < grid.cellCount(); ++cell) {
-    if (!reached[cell]) continue;
-    const auto xyz = grid.coords(cell);
-    if (xyz[0] % stride != stride / 2 || xyz[1] % stride != stride / 2 ||
-        xyz[2] % stride != stride / 2) {
-      continue;
+  const auto& dims = grid.dims();
+  for (std::size_t z = stride / 2; z < dims[2]; z += stride) {
+    for (std::size_t y = stride / 2; y < dims[1]; y += stride) {
+      for (std::size_t x = stride / 2; x < dims[0]; x += stride) {
+        const std::size_t cell = grid.index(x, y, z);
+        if (!reached[cell]) continue;
+        const Vec3 p = grid.center(cell);
+        const double clearance = field_.distance(p);
+        if (clearance >= 2 * m && clearance < params_.max_ray_length)
+          candidates.emplace_back(clearance, p);
+      }
     }
-    const Vec3 p = grid.center(cell);
-    const double clearance = field_.distance(p);
-    if (clearance >= 2 * m && clearance < params_.max_ray_length)
-      candidates.emplace_back(clearance, p);
   }
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const auto& a, const auto& b) { return a.first > b.first; });
@@ -639,17 +643,11 @@ void SkeletonBuilder::closeGridCycles() {
     parent[*cell] = std::uint32_t(*cell);
     queue.push_back(std::uint32_t(*cell));
   }
-  for (std::size_t head = 0; head < queue.size(); ++head) {
-    const std::uint32_t cell = queue[head];
-    grid.forEachStep(cell, [&](std::size_t next, double, const auto&) {
-      if (label[next] != kNone) return;
-      label[next] = label[cell];
-      parent[next] = cell;
-      depth[next] = depth[cell] + 1;
-      queue.push_back(std::uint32_t(next));
-    });
-  }
-  // Touching regions: for each vertex pair, the meeting with the fewest steps.
+  // Touching regions: for each vertex pair, the meeting with the fewest steps. They are
+  // found during the search itself: when a cell is taken from the queue, each neighbour
+  // already labelled by another region is a meeting whose depths are final (breadth-first),
+  // and of two neighbouring cells of different regions the later one taken sees the other
+  // labelled, so every meeting is seen.
   struct Meeting {
     std::uint32_t steps, cell_a, cell_b;
   };
@@ -658,14 +656,24 @@ void SkeletonBuilder::closeGridCycles() {
   };
   std::unordered_map<std::uint64_t, Meeting> meetings;
   meetings.reserve(8 * std::size_t(n));
-  for (const std::uint32_t cell : queue) {
-    const std::uint32_t a = label[cell];
-    grid.forEachStep(cell, [&](std::size_t next, double, const auto&) {
-      const std::uint32_t b = label[next];
-      if (a >= b) return;  // each pair once, from the side of the smaller label
-      const Meeting m{depth[cell] + depth[next] + 1, cell, std::uint32_t(next)};
-      auto [it, added] = meetings.emplace(pair_key(a, b), m);
-      // The fewest steps; among equals the first in queue order (deterministic).
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const std::uint32_t cell = queue[head];
+    const std::uint32_t own = label[cell];
+    grid.forEachNeighbour(cell, [&](std::size_t next) {
+      const std::uint32_t other = label[next];
+      if (other == kNone) {
+        label[next] = own;
+        parent[next] = cell;
+        depth[next] = depth[cell] + 1;
+        queue.push_back(std::uint32_t(next));
+        return;
+      }
+      if (other == own) return;
+      const std::uint32_t steps = depth[cell] + depth[next] + 1;
+      const Meeting m = own < other ? Meeting{steps, cell, std::uint32_t(next)}
+                                    : Meeting{steps, std::uint32_t(next), cell};
+      auto [it, added] = meetings.emplace(pair_key(std::min(own, other), std::max(own, other)), m);
+      // The fewest steps; among equals the first seen (deterministic: the queue's order).
       if (!added && m.steps < it->second.steps) it->second = m;
     });
   }
@@ -721,44 +729,49 @@ void SkeletonBuilder::closeGridCycles() {
 // goes on (one pass over the grid, not one per piece).
 void SkeletonBuilder::bridgeAlongGridPaths() {
   const plan::OccupancyGrid& grid = freeGrid();
-  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   std::vector<std::uint32_t> component;
   if (graph_.connectedComponents(&component) <= 1) return;
   std::uint32_t main = component[nodes_[0].vertex];
-  std::vector<std::size_t> parent(grid.cellCount(), kNone);
-  std::map<std::size_t, std::uint32_t> target_at;  // free cell -> a vertex of another piece
-  std::vector<std::size_t> queue;
+  std::vector<std::uint32_t> parent(grid.cellCount(), kNone);
+  // Free cell -> a vertex of another piece (the first one, as the map's emplace kept), and
+  // the cells that have one: the flag is what the search reads for every cell it visits.
+  std::map<std::uint32_t, std::uint32_t> target_at;
+  std::vector<std::uint8_t> is_target(grid.cellCount(), 0);
+  std::vector<std::uint32_t> queue;
   const auto add_sources_and_targets = [&] {
+    for (const auto& [cell, v] : target_at) is_target[cell] = 0;
     target_at.clear();
     for (std::uint32_t v = 0; v < component.size(); ++v) {
       const auto cell = grid.cellOf(graph_.vertices[v].position);
       if (!cell || !grid.isFree(*cell)) continue;
+      const auto c = std::uint32_t(*cell);
       if (component[v] != main) {
-        if (parent[*cell] == kNone) target_at.emplace(*cell, v);
-      } else if (parent[*cell] == kNone) {
-        parent[*cell] = *cell;
-        queue.push_back(*cell);
+        if (parent[c] == kNone && target_at.emplace(c, v).second) is_target[c] = 1;
+      } else if (parent[c] == kNone) {
+        parent[c] = c;
+        queue.push_back(c);
       }
     }
   };
   add_sources_and_targets();
   std::size_t head = 0;
   for (;;) {
-    std::size_t found = kNone;
+    std::uint32_t found = kNone;
     for (; head < queue.size() && found == kNone; ++head) {
-      const std::size_t cell = queue[head];
-      grid.forEachStep(cell, [&](std::size_t next, double, const auto&) {
+      const std::uint32_t cell = queue[head];
+      grid.forEachNeighbour(cell, [&](std::size_t next) {
         if (parent[next] != kNone) return;
         parent[next] = cell;
-        queue.push_back(next);
-        if (found == kNone && target_at.count(next)) found = next;
+        queue.push_back(std::uint32_t(next));
+        if (found == kNone && is_target[next]) found = std::uint32_t(next);
       });
     }
     if (found == kNone) return;
     // Cells from the piece's vertex back to a source cell (a vertex of the main component).
     const std::uint32_t from = target_at.at(found);
     std::vector<Vec3> cells{graph_.vertices[from].position};
-    std::size_t cell = found;
+    std::uint32_t cell = found;
     while (parent[cell] != cell) {
       cell = parent[cell];
       cells.push_back(grid.center(cell));

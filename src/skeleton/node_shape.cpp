@@ -66,18 +66,25 @@ std::vector<std::vector<std::uint32_t>> connectedPieces(
 
 std::vector<std::vector<std::uint32_t>> facetNeighbours(
     const std::vector<std::array<std::uint32_t, 3>>& facets) {
-  std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::uint32_t>> by_edge;
+  // Every edge as (low vertex, high vertex, facet), sorted: the facets of one edge are then
+  // adjacent (a flat sort; a map of edges cost a fifth of the node shape's time).
+  std::vector<std::array<std::uint32_t, 3>> edges;
+  edges.reserve(3 * facets.size());
   for (std::uint32_t f = 0; f < facets.size(); ++f) {
-    for (int e = 0; e < 3; ++e) {
-      auto a = facets[f][std::size_t(e)], b = facets[f][std::size_t((e + 1) % 3)];
-      by_edge[{std::min(a, b), std::max(a, b)}].push_back(f);
+    for (std::size_t e = 0; e < 3; ++e) {
+      const auto a = facets[f][e], b = facets[f][(e + 1) % 3];
+      edges.push_back({std::min(a, b), std::max(a, b), f});
     }
   }
+  std::sort(edges.begin(), edges.end());
   std::vector<std::vector<std::uint32_t>> nbrs(facets.size());
-  for (const auto& [edge, fs] : by_edge) {
-    for (auto f : fs)
-      for (auto g : fs)
-        if (f != g) nbrs[f].push_back(g);
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i + 1;
+    while (j < edges.size() && edges[j][0] == edges[i][0] && edges[j][1] == edges[i][1]) ++j;
+    for (std::size_t x = i; x < j; ++x)
+      for (std::size_t y = i; y < j; ++y)
+        if (x != y) nbrs[edges[x][2]].push_back(edges[y][2]);
+    i = j;
   }
   for (auto& n : nbrs) std::sort(n.begin(), n.end());
   return nbrs;
