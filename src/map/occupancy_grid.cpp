@@ -88,6 +88,7 @@ void OccupancyGrid::buildMoves() {
         m.offset = std::ptrdiff_t(dx) +
                    std::ptrdiff_t(dims_[0]) * (std::ptrdiff_t(dy) + std::ptrdiff_t(dims_[1]) * dz);
         m.length = resolution_ * std::sqrt(double(dx * dx + dy * dy + dz * dz));
+        if (dx * dx + dy * dy + dz * dz == 1) face_moves_ |= std::uint32_t(1) << (i - 1);
         // The target and the cells passed between: every non-empty subset of the move's
         // non-zero components (the other cells of the 2x2 or 2x2x2 block it crosses).
         m.required = 0;

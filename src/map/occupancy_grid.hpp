@@ -69,6 +69,13 @@ class OccupancyGrid {
   template <class Visit>
   void forEachNeighbour(std::size_t cell, Visit&& visit) const;
 
+  /// Calls visit(neighbour) for the free face neighbours of `cell` (6-connected). Every
+  /// 26-connected step also needs the cells it passes between free, so it can be made of
+  /// face steps through free cells: the cells 6-connected and 26-connected to a cell are the
+  /// same, and a flood fill for reachability needs only these (a third of the work).
+  template <class Visit>
+  void forEachFaceNeighbour(std::size_t cell, Visit&& visit) const;
+
  private:
   struct Move {
     std::array<int, 3> delta;
@@ -93,6 +100,7 @@ class OccupancyGrid {
   std::vector<std::uint32_t> open_;
   std::size_t free_count_ = 0;
   std::array<Move, 26> moves_{};
+  std::uint32_t face_moves_ = 0;  ///< the bits of the 6 face moves
 };
 
 template <class Step>
@@ -104,6 +112,13 @@ void OccupancyGrid::forEachStep(std::size_t cell, Step&& step) const {
          std::array<std::size_t, 3>{std::size_t(std::ptrdiff_t(c[0]) + m.delta[0]),
                                     std::size_t(std::ptrdiff_t(c[1]) + m.delta[1]),
                                     std::size_t(std::ptrdiff_t(c[2]) + m.delta[2])});
+  }
+}
+
+template <class Visit>
+void OccupancyGrid::forEachFaceNeighbour(std::size_t cell, Visit&& visit) const {
+  for (std::uint32_t open = open_[cell] & face_moves_; open != 0; open &= open - 1) {
+    visit(std::size_t(std::ptrdiff_t(cell) + moves_[std::size_t(std::countr_zero(open))].offset));
   }
 }
 

@@ -462,7 +462,7 @@ bool SkeletonBuilder::reseedUncovered() {
     }
   }
   for (std::size_t head = 0; head < queue.size(); ++head) {
-    grid.forEachNeighbour(queue[head], [&](std::size_t next) {
+    grid.forEachFaceNeighbour(queue[head], [&](std::size_t next) {
       if (!reached[next]) {
         reached[next] = 1;
         queue.push_back(next);
@@ -659,6 +659,9 @@ void SkeletonBuilder::closeGridCycles() {
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const std::uint32_t cell = queue[head];
     const std::uint32_t own = label[cell];
+    // Most cross neighbours of a cell are of one region: look the pair up once per run.
+    std::uint32_t last_other = kNone;
+    Meeting* last = nullptr;
     grid.forEachNeighbour(cell, [&](std::size_t next) {
       const std::uint32_t other = label[next];
       if (other == kNone) {
@@ -672,9 +675,15 @@ void SkeletonBuilder::closeGridCycles() {
       const std::uint32_t steps = depth[cell] + depth[next] + 1;
       const Meeting m = own < other ? Meeting{steps, cell, std::uint32_t(next)}
                                     : Meeting{steps, std::uint32_t(next), cell};
-      auto [it, added] = meetings.emplace(pair_key(std::min(own, other), std::max(own, other)), m);
       // The fewest steps; among equals the first seen (deterministic: the queue's order).
+      if (other == last_other) {
+        if (m.steps < last->steps) *last = m;
+        return;
+      }
+      auto [it, added] = meetings.emplace(pair_key(std::min(own, other), std::max(own, other)), m);
       if (!added && m.steps < it->second.steps) it->second = m;
+      last_other = other;
+      last = &it->second;  // elements of an unordered_map stay put when it grows
     });
   }
   std::vector<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>> order;
