@@ -15,6 +15,8 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace skelgraph {
@@ -46,9 +48,34 @@ PointCloud loadPcd(const std::string& path, LoadReport& report) {
   if (header.points == 0) throw std::runtime_error("zero points (header says POINTS 0)");
   checkPcdBody(header, path);
   pcl::PCLPointCloud2 blob;
-  if (pcl::PCDReader().read(path, blob) < 0)
-    throw std::runtime_error("corrupt data (PCL could not decode the " + header.encoding +
-                             " body)");
+  const auto corrupt = [&] {
+    return std::runtime_error("corrupt data (PCL could not decode the " + header.encoding +
+                              " body)");
+  };
+  if (header.encoding == "ascii") {
+    if (pcl::PCDReader().read(path, blob) < 0) throw corrupt();
+    return cloud2ToPoints(blob, header.points, report);
+  }
+  // PCL 1.13's readHeader(file) goes on reading "lines" after the DATA line through the whole
+  // binary body (65 ms of the 90 ms load of a 1.09 M point maze), so PCL parses the header
+  // text alone here and then decodes the body from memory, as its read() would.
+  std::ifstream in(path, std::ios::binary);
+  std::vector<unsigned char> bytes(fs::file_size(path));
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size())))
+    throw std::runtime_error("cannot read the file");
+  std::istringstream head(
+      std::string(bytes.begin(), bytes.begin() + std::ptrdiff_t(header.data_offset)));
+  pcl::PCDReader reader;
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  int version = 0, data_type = 0;
+  unsigned int data_index = 0;
+  if (reader.readHeader(head, blob, origin, orientation, version, data_type, data_index) < 0 ||
+      data_type == 0 ||
+      reader.readBodyBinary(bytes.data(), blob, version, data_type == 2,
+                            unsigned(header.data_offset)) < 0) {
+    throw corrupt();
+  }
   return cloud2ToPoints(blob, header.points, report);
 }
 

@@ -52,7 +52,7 @@ class PointBvh {
   void forEachWithin(const Vec3& p, double radius, F&& f) const;
 
  private:
-  static constexpr std::uint32_t kLeafSize = 8;
+  static constexpr std::uint32_t kLeafSize = 16;
   struct Node {
     float lo[3];
     float hi[3];
