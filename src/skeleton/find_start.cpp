@@ -3,7 +3,9 @@
 #include "skelgraph/skeleton.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <queue>
 #include <vector>
 
 namespace skelgraph {
@@ -41,6 +43,13 @@ bool enclosedByMap(const ObstacleField& field, const Vec3& p, double reach) {
 // Automatic start: the lattice point with the largest clearance, among those that are
 // enclosed by the map and (with floor checks on) have a floor below. Largest clearance puts
 // the root in the middle of a room or junction, where the first polyhedron sees the most.
+//
+// Candidates are taken in order of decreasing clearance (ties: lattice order) until one
+// passes the ray tests, but only the first few are ever needed, so not every clearance is
+// computed: those of every second lattice point in x and y are, and the others get an upper
+// bound from them (clearance is 1-Lipschitz: d(p) <= d(q) + |p - q|) and the bounding
+// planes, and are computed only when their bound could put them ahead of the best known
+// one. The order taken is exactly that of sorting all clearances (about 4x fewer queries).
 std::optional<Vec3> findStart(const DistanceMap& map, const Aabb& bounds,
                               const SkeletonParams& params) {
   params.validate();
@@ -50,29 +59,81 @@ std::optional<Vec3> findStart(const DistanceMap& map, const Aabb& bounds,
   const int nx = std::max(1, int(size.x() / spacing));
   const int ny = std::max(1, int(size.y() / spacing));
   const int nz = std::max(1, int(size.z() / spacing));
-  std::vector<std::pair<double, Vec3>> candidates;
+  const double min_clearance = params.search_margin + 1e-3;
+  const auto index = [&](int ix, int iy, int iz) { return std::size_t(ix + nx * (iy + ny * iz)); };
+  // Cell centres of a lattice spread evenly over the bounds.
+  const auto point = [&](int ix, int iy, int iz) {
+    return Vec3(bounds.min + Vec3((ix + 0.5) * size.x() / nx, (iy + 0.5) * size.y() / ny,
+                                  (iz + 0.5) * size.z() / nz));
+  };
+  // The bounding planes alone bound the clearance from above.
+  const auto plane_bound = [&](const Vec3& p) {
+    return std::min(bounds.max.z() - p.z(),
+                    params.artificial_floor ? p.z() - bounds.min.z() : HUGE_VAL);
+  };
+  const std::size_t count = std::size_t(nx) * std::size_t(ny) * std::size_t(nz);
+  std::vector<double> exact(count, std::nan(""));
+  const auto coarse = [](int i) { return i % 2 == 0; };
+  for (int iz = 0; iz < nz; ++iz)
+    for (int iy = 0; iy < ny; iy += 2)
+      for (int ix = 0; ix < nx; ix += 2) {
+        const Vec3 p = point(ix, iy, iz);
+        if (plane_bound(p) > min_clearance) exact[index(ix, iy, iz)] = field.distance(p);
+      }
+
+  struct Entry {
+    double key;  // exact clearance, or an upper bound of it
+    std::size_t index;
+  };
+  // Largest key first; among equal keys the lower lattice index (the sort's tie order).
+  const auto before = [](const Entry& a, const Entry& b) {
+    return a.key < b.key || (a.key == b.key && a.index > b.index);
+  };
+  std::priority_queue<Entry, std::vector<Entry>, decltype(before)> known(before), bounded(before);
+  const auto admit = [&](std::size_t i, double clearance) {
+    if (clearance > min_clearance && clearance < params.max_ray_length) known.push({clearance, i});
+  };
   for (int iz = 0; iz < nz; ++iz)
     for (int iy = 0; iy < ny; ++iy)
       for (int ix = 0; ix < nx; ++ix) {
-        // Cell centres of a lattice spread evenly over the bounds.
-        const Vec3 p = bounds.min + Vec3((ix + 0.5) * size.x() / nx, (iy + 0.5) * size.y() / ny,
-                                         (iz + 0.5) * size.z() / nz);
-        const double clearance = field.distance(p);
-        // Farther than a ray from everything, no ray of the root could hit anything.
-        if (clearance > params.search_margin + 1e-3 && clearance < params.max_ray_length) {
-          candidates.emplace_back(clearance, p);
+        const std::size_t i = index(ix, iy, iz);
+        const Vec3 p = point(ix, iy, iz);
+        if (coarse(ix) && coarse(iy)) {
+          if (!std::isnan(exact[i])) admit(i, exact[i]);
+          continue;
         }
+        double bound = plane_bound(p);
+        for (int jy = iy - 1; jy <= iy + 1; ++jy)
+          for (int jx = ix - 1; jx <= ix + 1; ++jx) {
+            if (jx < 0 || jy < 0 || jx >= nx || jy >= ny || !coarse(jx) || !coarse(jy)) continue;
+            const double d = exact[index(jx, jy, iz)];
+            if (!std::isnan(d)) bound = std::min(bound, d + (p - point(jx, jy, iz)).norm());
+          }
+        if (bound > min_clearance) bounded.push({bound, i});
       }
-  // Best clearance first; the ray tests run only until one candidate passes them.
-  std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const auto& a, const auto& b) { return a.first > b.first; });
-  for (const auto& [clearance, p] : candidates) {
+
+  const auto coords = [&](std::size_t i) {
+    return std::array<int, 3>{int(i % std::size_t(nx)),
+                              int((i / std::size_t(nx)) % std::size_t(ny)),
+                              int(i / (std::size_t(nx) * std::size_t(ny)))};
+  };
+  for (;;) {
+    // A bounded point whose bound is not below the best known clearance may come first.
+    while (!bounded.empty() && (known.empty() || bounded.top().key >= known.top().key)) {
+      const std::size_t i = bounded.top().index;
+      bounded.pop();
+      const auto c = coords(i);
+      admit(i, field.distance(point(c[0], c[1], c[2])));
+    }
+    if (known.empty()) return std::nullopt;
+    const auto c = coords(known.top().index);
+    known.pop();
+    const Vec3 p = point(c[0], c[1], c[2]);
     if (params.floor_check && !detail::floorHeightBelow(field, p, params.max_ray_length)) {
       continue;
     }
     if (detail::enclosedByMap(field, p, params.max_ray_length)) return p;
   }
-  return std::nullopt;
 }
 
 }  // namespace skelgraph

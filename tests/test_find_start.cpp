@@ -1,0 +1,82 @@
+// The automatic start computes only some clearances; it must choose exactly the point that
+// sorting every lattice point's clearance would.
+
+#include "skeleton/floor_check.hpp"
+#include "skeleton/obstacle_field.hpp"
+#include "skelgraph/kdtree_map.hpp"
+#include "skelgraph/params.hpp"
+#include "skelgraph/scenes.hpp"
+#include "skelgraph/skeleton.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace skelgraph {
+namespace {
+
+// The plain definition: every clearance, sorted (stable: lattice order among equals), the
+// first that passes the floor and enclosure tests.
+std::optional<Vec3> startBySortingEverything(const DistanceMap& map, const Aabb& bounds,
+                                             const SkeletonParams& params) {
+  const detail::ObstacleField field(map, bounds, params);
+  const double spacing = std::max(0.5, 2 * params.resolution);
+  const Vec3 size = bounds.extent();
+  const int nx = std::max(1, int(size.x() / spacing));
+  const int ny = std::max(1, int(size.y() / spacing));
+  const int nz = std::max(1, int(size.z() / spacing));
+  std::vector<std::pair<double, Vec3>> candidates;
+  for (int iz = 0; iz < nz; ++iz)
+    for (int iy = 0; iy < ny; ++iy)
+      for (int ix = 0; ix < nx; ++ix) {
+        const Vec3 p = bounds.min + Vec3((ix + 0.5) * size.x() / nx, (iy + 0.5) * size.y() / ny,
+                                         (iz + 0.5) * size.z() / nz);
+        const double clearance = field.distance(p);
+        if (clearance > params.search_margin + 1e-3 && clearance < params.max_ray_length)
+          candidates.emplace_back(clearance, p);
+      }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (const auto& [clearance, p] : candidates) {
+    if (params.floor_check && !detail::floorHeightBelow(field, p, params.max_ray_length)) continue;
+    if (detail::enclosedByMap(field, p, params.max_ray_length)) return p;
+  }
+  return std::nullopt;
+}
+
+struct Case {
+  std::string scene;
+  double size;
+  bool artificial_floor;
+};
+
+class FindStartTest : public ::testing::TestWithParam<Case> {};
+
+TEST_P(FindStartTest, ChoosesThePointThatSortingAllClearancesChooses) {
+  const Case& c = GetParam();
+  SceneOptions options;
+  options.size = c.size;
+  const Scene scene = generateScene(c.scene, options);
+  const KdTreeMap map(scene.cloud);
+  SkeletonParams params = preset(scene.preset);
+  params.artificial_floor = c.artificial_floor;
+  const auto expected = startBySortingEverything(map, scene.bounds, params);
+  const auto found = findStart(map, scene.bounds, params);
+  ASSERT_EQ(found.has_value(), expected.has_value());
+  if (expected) EXPECT_EQ(*found, *expected) << c.scene;
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, FindStartTest,
+                         ::testing::Values(Case{"maze", 20, true}, Case{"maze", 20, false},
+                                           Case{"office", 0, false}, Case{"cave", 0, false},
+                                           Case{"forest", 0, false}, Case{"multistorey", 0, false}),
+                         [](const auto& info) {
+                           return info.param.scene + (info.param.artificial_floor ? "_floor" : "");
+                         });
+
+}  // namespace
+}  // namespace skelgraph
