@@ -58,36 +58,41 @@ std::optional<RayContact> KdTreeMap::castSphere(const Vec3& origin, const Vec3& 
 
 void KdTreeMap::classifyLattice(const Lattice& lattice, double radius,
                                 std::vector<std::uint8_t>& free) const {
-  // Splatting: each point blocks the lattice points within `radius` of it. Linear in the
-  // number of points times the (2 radius / spacing + 1)^3 lattice points around each, and
-  // exact, where querying every lattice point costs a tree search each. The points are
-  // taken in Morton order so that consecutive splats touch nearby cells (cache), and a cell
-  // already blocked is not tested again.
+  // Splatting, one index leaf at a time: the lattice points within `radius` of the leaf's
+  // box are each tested against the leaf's points (up to 16, nearby) until one is within
+  // `radius`, and a lattice point already blocked is skipped. Exact, linear in the points,
+  // where querying every lattice point costs a tree search each; per leaf, not per point,
+  // because the points of a wall are far denser than the lattice (0.1 m against 0.25 m).
   free.assign(lattice.size(), 1);
   const auto& dims = lattice.dims;
-  const double r2 = radius * radius, s = lattice.spacing, inv_s = 1.0 / s;
-  for (const Vec3f& pf : index_->tree.mortonOrderedPoints()) {
-    const Vec3 q = pf.cast<double>();
-    std::array<std::size_t, 3> lo{}, hi{};
-    bool inside = true;
-    for (int a = 0; a < 3 && inside; ++a) {
-      const double l = std::ceil((q[a] - radius - lattice.origin[a]) * inv_s);
-      const double h = std::floor((q[a] + radius - lattice.origin[a]) * inv_s);
-      const double hmax = double(dims[std::size_t(a)]) - 1;
-      if (h < 0 || l > hmax) inside = false;
-      lo[std::size_t(a)] = std::size_t(std::max(0.0, l));
-      hi[std::size_t(a)] = std::size_t(std::min(hmax, h));
-    }
-    if (!inside) continue;
-    for (std::size_t k = lo[2]; k <= hi[2]; ++k) {
-      for (std::size_t j = lo[1]; j <= hi[1]; ++j) {
-        const std::size_t row = dims[0] * (j + dims[1] * k);
-        for (std::size_t i = lo[0]; i <= hi[0]; ++i) {
-          if (free[row + i] && (lattice.point(i, j, k) - q).squaredNorm() < r2) free[row + i] = 0;
+  const double r2 = radius * radius, inv_s = 1.0 / lattice.spacing;
+  index_->tree.forEachLeaf(
+      [&](const float* box_lo, const float* box_hi, const Vec3f* points, std::uint32_t count) {
+        std::array<std::size_t, 3> lo{}, hi{};
+        for (std::size_t a = 0; a < 3; ++a) {
+          const double l = std::ceil((double(box_lo[a]) - radius - lattice.origin[a]) * inv_s);
+          const double h = std::floor((double(box_hi[a]) + radius - lattice.origin[a]) * inv_s);
+          const double hmax = double(dims[a]) - 1;
+          if (h < 0 || l > hmax) return;
+          lo[a] = std::size_t(std::max(0.0, l));
+          hi[a] = std::size_t(std::min(hmax, h));
         }
-      }
-    }
-  }
+        for (std::size_t k = lo[2]; k <= hi[2]; ++k) {
+          for (std::size_t j = lo[1]; j <= hi[1]; ++j) {
+            const std::size_t row = dims[0] * (j + dims[1] * k);
+            for (std::size_t i = lo[0]; i <= hi[0]; ++i) {
+              if (!free[row + i]) continue;
+              const Vec3 c = lattice.point(i, j, k);
+              for (std::uint32_t n = 0; n < count; ++n) {
+                if ((points[n].cast<double>() - c).squaredNorm() < r2) {
+                  free[row + i] = 0;
+                  break;
+                }
+              }
+            }
+          }
+        }
+      });
 }
 
 }  // namespace skelgraph

@@ -26,9 +26,14 @@ class PointBvh {
 
   bool empty() const { return nodes_.empty(); }
   std::size_t memoryBytes() const;
-  /// The points in Morton order: neighbours in space are mostly neighbours here, so a pass
-  /// over them touches grids and caches in order.
-  const std::vector<Vec3f>& mortonOrderedPoints() const { return points_; }
+  /// Calls f(lo, hi, first, count) for every leaf: its box and its points (in Morton order,
+  /// so leaves come in a space-filling order).
+  template <class F>
+  void forEachLeaf(F&& f) const {
+    for (const Node& n : nodes_) {
+      if (n.count > 0) f(n.lo, n.hi, points_.data() + n.begin, n.count);
+    }
+  }
 
   struct Nearest {
     double distance;
