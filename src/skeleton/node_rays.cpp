@@ -56,7 +56,7 @@ NodeRays castNodeRays(const ObstacleField& field, const PolyhedronStore& polyhed
     }
   };
   if (workers.pool && workers.scratch) {
-    workers.pool->run(rays.vertices.size(), cast, 16);
+    workers.pool->run(rays.vertices.size(), cast, 8);
   } else {
     cast(0, rays.vertices.size(), 0);
   }

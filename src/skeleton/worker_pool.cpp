@@ -1,15 +1,24 @@
 #include "skeleton/worker_pool.hpp"
 
 #include <algorithm>
+#include <chrono>
 
 namespace skelgraph::detail {
 
 namespace {
-std::pair<std::size_t, std::size_t> chunk(std::size_t n, int parts, int index) {
-  const std::size_t begin = n * std::size_t(index) / std::size_t(parts);
-  const std::size_t end = n * std::size_t(index + 1) / std::size_t(parts);
-  return {begin, end};
+
+// How long an idle worker spins before it sleeps: longer than the gap between two nodes'
+// rays (building a node's shape, ~100 us), short enough not to burn a core between builds.
+constexpr auto kSpinTime = std::chrono::microseconds(1000);
+
+void relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#else
+  std::this_thread::yield();
+#endif
 }
+
 }  // namespace
 
 WorkerPool::WorkerPool(int threads) {
@@ -19,50 +28,70 @@ WorkerPool::WorkerPool(int threads) {
 WorkerPool::~WorkerPool() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    stop_ = true;
+    stop_.store(true);
   }
   wake_.notify_all();
   for (auto& w : workers_) w.join();
 }
 
+void WorkerPool::takeChunks(int slot) {
+  for (;;) {
+    const std::size_t begin = next_.fetch_add(grain_, std::memory_order_relaxed);
+    if (begin >= n_) return;
+    (*job_)(begin, std::min(n_, begin + grain_), slot);
+  }
+}
+
 void WorkerPool::run(std::size_t n, const std::function<void(std::size_t, std::size_t, int)>& fn,
-                     std::size_t min_chunk) {
-  const auto useful = int(std::min<std::size_t>(
-      std::size_t(size()), std::max<std::size_t>(1, n / std::max<std::size_t>(1, min_chunk))));
-  if (useful <= 1) {
-    fn(0, n, 0);
+                     std::size_t grain) {
+  grain = std::max<std::size_t>(1, grain);
+  if (workers_.empty() || n < 2 * grain) {
+    if (n > 0) fn(0, n, 0);
     return;
   }
-  {
+  job_ = &fn;
+  n_ = n;
+  grain_ = grain;
+  next_.store(0, std::memory_order_relaxed);
+  // Generation 0 means "no job open", so it is skipped when the counter wraps.
+  unsigned generation = generation_.load() + 1;
+  if (generation == 0) generation = 1;
+  open_.store(generation);
+  generation_.store(generation);  // publishes the job (seq_cst: before the sleeping_ check)
+  if (sleeping_.load() > 0) {
     std::lock_guard<std::mutex> lock(mutex_);
-    job_ = &fn;
-    n_ = n;
-    active_ = useful;
-    pending_ = useful - 1;
-    ++generation_;
+    wake_.notify_all();
   }
-  wake_.notify_all();
-  const auto [begin, end] = chunk(n, useful, 0);
-  fn(begin, end, 0);
-  std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait(lock, [this] { return pending_ == 0; });
+  takeChunks(0);
+  // Every item is handed out: close the job, then wait for the workers inside it to finish
+  // their last chunk. A worker joins by entering and then checking that the job is open;
+  // both sides use sequentially consistent operations, so either it sees the job closed, or
+  // this thread sees it inside.
+  open_.store(0);
+  while (inside_.load() != 0) relax();
   job_ = nullptr;
 }
 
 void WorkerPool::work(int slot) {
   unsigned seen = 0;
   for (;;) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
-    if (stop_) return;
-    seen = generation_;
-    if (slot >= active_) continue;  // this job needs fewer threads
-    const auto* job = job_;
-    const auto [begin, end] = chunk(n_, active_, slot);
-    lock.unlock();
-    (*job)(begin, end, slot);
-    lock.lock();
-    if (--pending_ == 0) done_.notify_one();
+    const auto spin_until = std::chrono::steady_clock::now() + kSpinTime;
+    unsigned now = generation_.load(std::memory_order_acquire);
+    for (int k = 0; now == seen && !stop_.load(std::memory_order_relaxed); ++k) {
+      relax();
+      if (k % 256 == 255 && std::chrono::steady_clock::now() > spin_until) {
+        std::unique_lock<std::mutex> lock(mutex_);
+        sleeping_.fetch_add(1);
+        wake_.wait(lock, [&] { return stop_.load() || generation_.load() != seen; });
+        sleeping_.fetch_sub(1);
+      }
+      now = generation_.load(std::memory_order_acquire);
+    }
+    if (stop_.load()) return;
+    seen = now;
+    inside_.fetch_add(1);
+    if (open_.load() == now) takeChunks(slot);
+    inside_.fetch_sub(1);
   }
 }
 
