@@ -140,14 +140,17 @@ void OccupancyGrid::computeOpenMoves() {
         }
         return bits;
       };
+      // The masks in a plain array, so the test of all 26 below vectorises.
+      std::array<std::uint32_t, 26> required{};
+      for (std::size_t k = 0; k < moves_.size(); ++k) required[k] = moves_[k].required;
       std::uint32_t block = column(0) << 1;  // x = 0: nothing at dx = -1
       const std::size_t row_start = index(0, y, z);
       for (std::size_t x = 0; x < nx; ++x) {
         block |= column(x + 1) << 2;
         if (free_[row_start + x] != 0) {
           std::uint32_t open = 0;
-          for (std::size_t k = 0; k < moves_.size(); ++k) {
-            if ((block & moves_[k].required) == moves_[k].required) open |= std::uint32_t(1) << k;
+          for (std::size_t k = 0; k < required.size(); ++k) {
+            open |= std::uint32_t((block & required[k]) == required[k]) << k;
           }
           open_[row_start + x] = open;
         }

@@ -629,6 +629,9 @@ void SkeletonBuilder::addRoute(std::uint32_t from, const std::vector<Vec3>& rout
 // are neighbours in free space; when the graph joins them only by a path longer than
 // loop_stretch times the string-pulled grid path between them, that path becomes a chain
 // of edges. Candidates are taken shortest first, and graph distances see the edges added.
+// The search steps between face neighbours only (regions of the city-block distance): a
+// quarter of the work of 26-connected steps, and on the five generated scenes the graphs
+// it gives are as good or better (median and worst query ratios; BENCHMARK.md).
 void SkeletonBuilder::closeGridCycles() {
   const plan::OccupancyGrid& grid = freeGrid();
   constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
@@ -662,7 +665,7 @@ void SkeletonBuilder::closeGridCycles() {
     // Most cross neighbours of a cell are of one region: look the pair up once per run.
     std::uint32_t last_other = kNone;
     Meeting* last = nullptr;
-    grid.forEachNeighbour(cell, [&](std::size_t next) {
+    grid.forEachFaceNeighbour(cell, [&](std::size_t next) {
       const std::uint32_t other = label[next];
       if (other == kNone) {
         label[next] = own;
@@ -693,7 +696,7 @@ void SkeletonBuilder::closeGridCycles() {
 
   const double stretch = params_.loop_stretch;
   const double min_detour = minimumDetour();
-  const double longest_step = std::sqrt(3.0) * grid.resolution();
+  const double longest_step = grid.resolution();
   std::vector<double> dist;
   std::vector<std::uint32_t> touched;
   for (const auto& [steps, a, b] : order) {
@@ -701,7 +704,8 @@ void SkeletonBuilder::closeGridCycles() {
     const Vec3& pa = graph_.vertices[a].position;
     const Vec3& pb = graph_.vertices[b].position;
     // The pulled path is at least |pa - pb| and at most steps * longest_step (plus the
-    // ends), so the graph distance decides most pairs before any path is built.
+    // ends; a face step is one cell long), so the graph distance decides most pairs before
+    // any path is built.
     const double upper = (double(steps) + 2) * longest_step;
     graphDistancesWithin(a, std::max(stretch * upper, upper + min_detour), dist, touched);
     const double direct = (pa - pb).norm();
