@@ -773,7 +773,7 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
     std::uint32_t found = kNone;
     for (; head < queue.size() && found == kNone; ++head) {
       const std::uint32_t cell = queue[head];
-      grid.forEachNeighbour(cell, [&](std::size_t next) {
+      grid.forEachFaceNeighbour(cell, [&](std::size_t next) {
         if (parent[next] != kNone) return;
         parent[next] = cell;
         queue.push_back(std::uint32_t(next));
