@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <numeric>
 #include <stdexcept>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 namespace skelgraph {
@@ -16,13 +18,17 @@ namespace {
 using detail::CloudAdaptor;
 using Tree = detail::CloudKdTree;
 
-// The q-quantile of the cloud's z (nth_element on a copy).
-double zQuantile(const PointCloud& cloud, double q) {
+// The low and high quantiles of the cloud's z (nth_element on one copy: the second
+// selection runs only on the part above the first).
+std::pair<double, double> zQuantiles(const PointCloud& cloud, double low, double high) {
   std::vector<float> z(cloud.size());
   for (std::size_t i = 0; i < cloud.size(); ++i) z[i] = cloud.points[i].z();
-  const auto at = std::size_t(q * double(z.size() - 1));
-  std::nth_element(z.begin(), z.begin() + std::ptrdiff_t(at), z.end());
-  return z[at];
+  const auto lo = std::ptrdiff_t(low * double(z.size() - 1));
+  const auto hi = std::ptrdiff_t(high * double(z.size() - 1));
+  std::nth_element(z.begin(), z.begin() + lo, z.end());
+  const double z_low = z[std::size_t(lo)];
+  std::nth_element(z.begin() + lo, z.begin() + hi, z.end());
+  return {z_low, z[std::size_t(hi)]};
 }
 
 }  // namespace
@@ -30,8 +36,7 @@ double zQuantile(const PointCloud& cloud, double q) {
 FloorCeiling detectFloorCeiling(const PointCloud& cloud, double bin) {
   if (cloud.empty()) throw std::invalid_argument("detectFloorCeiling: the cloud is empty");
   FloorCeiling out;
-  out.z_low = zQuantile(cloud, 0.001);
-  out.z_high = zQuantile(cloud, 0.999);
+  std::tie(out.z_low, out.z_high) = zQuantiles(cloud, 0.001, 0.999);
   const auto bins = std::size_t(std::floor((out.z_high - out.z_low) / bin)) + 1;
   if (bins < 4) return out;  // flat: no room for a floor below a ceiling
   std::vector<std::size_t> count(bins, 0);
