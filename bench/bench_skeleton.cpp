@@ -142,15 +142,26 @@ void BM_NodeRays(benchmark::State& state) {
 }
 BENCHMARK(BM_NodeRays)->Unit(benchmark::kMicrosecond);
 
-void BM_SphereHull(benchmark::State& state) {
-  // A node's hull: the directions of its black rays (here 80 of 100) on the unit sphere.
+// A node's hull: the directions of its black rays (here 80 of 100) on the unit sphere.
+std::vector<Vec3> nodeHullDirections() {
   auto dirs = skelgraph::detail::fibonacciDirections(maze().params.sampling_density);
   std::vector<Vec3> kept;
   for (std::size_t i = 0; i < dirs.size(); ++i)
     if (i % 5 != 0) kept.push_back(dirs[i]);
+  return kept;
+}
+
+void BM_SphereHull(benchmark::State& state) {  // the fast path: our incremental hull
+  const auto kept = nodeHullDirections();
   for (auto _ : state) benchmark::DoNotOptimize(skelgraph::detail::sphereHull(kept));
 }
 BENCHMARK(BM_SphereHull)->Unit(benchmark::kMicrosecond);
+
+void BM_SphereHullQhull(benchmark::State& state) {  // the fallback on the same directions
+  const auto kept = nodeHullDirections();
+  for (auto _ : state) benchmark::DoNotOptimize(skelgraph::detail::qhullHull(kept));
+}
+BENCHMARK(BM_SphereHullQhull)->Unit(benchmark::kMicrosecond);
 
 void BM_NodeShapeAndFrontiers(benchmark::State& state) {
   const Maze& m = maze();

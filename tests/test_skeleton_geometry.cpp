@@ -10,7 +10,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
+#include <set>
+#include <string>
 
 namespace skelgraph::detail {
 namespace {
@@ -59,6 +62,211 @@ TEST(Directions, MeshIsAClosedTriangulation) {
 
 TEST(SphereHull, RejectsTooFewPoints) {
   EXPECT_THROW(sphereHull({Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)}), std::runtime_error);
+}
+
+// ---- sphereHull: the incremental fast path against Qhull ----
+
+// Brute-force reference checks, written apart from isClosedConvexHull so a bug there cannot hide.
+// Empty string: `triangles` is a closed, outward, convex hull of `points` (within `tolerance`).
+std::string hullDefect(const std::vector<Vec3>& points, const HullTriangles& triangles,
+                       double tolerance = 1e-9) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
+  std::set<std::uint32_t> used;
+  for (const auto& t : triangles) {
+    for (int i = 0; i < 3; ++i) {
+      if (t[i] >= points.size()) return "index out of range";
+      ++edges[{t[i], t[(i + 1) % 3]}];
+      used.insert(t[i]);
+    }
+  }
+  for (const auto& [edge, count] : edges) {
+    if (count != 1) return "directed edge used twice";
+    if (!edges.count({edge.second, edge.first})) return "edge without its reverse";
+  }
+  if (triangles.size() != 2 * used.size() - 4) return "not a sphere: F != 2V - 4";
+  for (const auto& t : triangles) {
+    const Vec3& a = points[t[0]];
+    const Vec3 n = (points[t[1]] - a).cross(points[t[2]] - a);
+    if (n.norm() < 1e-12) return "degenerate triangle";
+    for (const Vec3& q : points) {
+      if (n.normalized().dot(q - a) > tolerance) return "a point above a face: not convex/outward";
+    }
+  }
+  return "";
+}
+
+double hullVolume(const std::vector<Vec3>& points, const HullTriangles& triangles) {
+  double six_volume = 0;
+  for (const auto& t : triangles) {
+    six_volume += points[t[0]].dot(points[t[1]].cross(points[t[2]]));
+  }
+  return six_volume / 6;
+}
+
+// Triangles as a set, each rotated to start at its smallest index (orientation kept).
+std::set<std::array<std::uint32_t, 3>> triangleSet(HullTriangles triangles) {
+  for (auto& t : triangles) std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+  return {triangles.begin(), triangles.end()};
+}
+
+// Whether the hull's triangulation is ambiguous: two adjacent triangles nearly coplanar (four
+// nearly co-circular points), or points Qhull left off as coplanar.
+bool nearlyCoplanarFaces(const std::vector<Vec3>& points, const HullTriangles& triangles) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> opposite;  // edge -> 3rd vertex
+  std::set<std::uint32_t> used;
+  for (const auto& t : triangles) {
+    for (int i = 0; i < 3; ++i) {
+      opposite[{t[i], t[(i + 1) % 3]}] = t[(i + 2) % 3];
+      used.insert(t[i]);
+    }
+  }
+  if (used.size() != points.size()) return true;
+  for (const auto& t : triangles) {
+    const Vec3& a = points[t[0]];
+    const Vec3 n = (points[t[1]] - a).cross(points[t[2]] - a).normalized();
+    for (int i = 0; i < 3; ++i) {
+      const auto other = opposite.find({t[(i + 1) % 3], t[i]});
+      if (other != opposite.end() && std::abs(n.dot(points[other->second] - a)) < 1e-9) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+// Checks the fast hull of `points` against Qhull's; counts the inputs compared triangle by
+// triangle (no nearly coplanar faces).
+void expectMatchesQhull(const std::vector<Vec3>& points, int& compared, const std::string& what) {
+  SCOPED_TRACE(what + ", " + std::to_string(points.size()) + " points");
+  const auto fast = incrementalSphereHull(points);
+  ASSERT_TRUE(fast.has_value()) << "the fast path gave up on points on the sphere";
+  EXPECT_EQ(hullDefect(points, *fast), "");
+  const HullTriangles qhull = qhullHull(points);
+  ASSERT_EQ(hullDefect(points, qhull), "") << "the reference itself";
+  EXPECT_NEAR(hullVolume(points, *fast), hullVolume(points, qhull), 1e-9);
+  if (!nearlyCoplanarFaces(points, qhull)) {
+    ++compared;
+    const auto fast_set = triangleSet(*fast);
+    EXPECT_EQ(fast_set, triangleSet(qhull));
+    // The public call: the same triangles, in canonical order.
+    EXPECT_EQ(sphereHull(points), HullTriangles(fast_set.begin(), fast_set.end()));
+  }
+}
+
+std::vector<Vec3> randomUnitPoints(std::mt19937_64& rng, std::size_t count) {
+  std::normal_distribution<double> gauss;
+  std::vector<Vec3> points;
+  while (points.size() < count) points.push_back(Vec3(gauss(rng), gauss(rng), gauss(rng)));
+  for (auto& p : points) p.normalize();
+  return points;
+}
+
+TEST(SphereHull, FastHullMatchesQhullOnFibonacciSubsets) {
+  std::mt19937_64 rng(11);
+  int cases = 0, compared = 0;
+  for (int lattice : {50, 100, 200}) {
+    const auto dirs = fibonacciDirections(lattice);
+    for (int trial = 0; trial < 60; ++trial) {
+      // Random subsets, and caps (a node by a wall sees black rays on one side only).
+      const double keep = uniform(rng, 0.2, 1.0);
+      const Vec3 axis = randomUnitPoints(rng, 1)[0];
+      const double cap = uniform(rng, -0.6, 0.4);
+      std::vector<Vec3> subset, in_cap;
+      for (const auto& d : dirs) {
+        if (uniform(rng, 0, 1) < keep) subset.push_back(d);
+        if (d.dot(axis) > cap) in_cap.push_back(d);
+      }
+      for (const auto* points : {&subset, &in_cap}) {
+        if (points->size() < 4) continue;
+        ++cases;
+        expectMatchesQhull(*points, compared, "lattice " + std::to_string(lattice));
+      }
+    }
+  }
+  // The triangle sets were compared on most inputs, not skipped as nearly coplanar.
+  EXPECT_GT(compared, cases * 3 / 4) << compared << " of " << cases;
+}
+
+TEST(SphereHull, FastHullMatchesQhullOnFullLatticesAndRandomPoints) {
+  int cases = 0, compared = 0;
+  for (int lattice : {20, 100, 400, 2000}) {
+    ++cases;
+    expectMatchesQhull(fibonacciDirections(lattice), compared, "full lattice");
+  }
+  std::mt19937_64 rng(5);
+  for (int trial = 0; trial < 100; ++trial) {
+    ++cases;
+    const auto count = std::size_t(4 + rng() % 300);
+    expectMatchesQhull(randomUnitPoints(rng, count), compared, "random points");
+  }
+  EXPECT_GT(compared, cases * 3 / 4) << compared << " of " << cases;
+}
+
+TEST(SphereHull, CoCircularAndDuplicatePointsStillGiveAValidHull) {
+  // A cube's corners on the unit sphere: six faces of four co-circular points each.
+  std::vector<Vec3> cube;
+  for (int i = 0; i < 8; ++i) {
+    cube.push_back(Vec3(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1) / std::sqrt(3.0));
+  }
+  const auto fast = incrementalSphereHull(cube);
+  ASSERT_TRUE(fast.has_value());
+  EXPECT_EQ(hullDefect(cube, *fast), "");
+  EXPECT_EQ(fast->size(), 12u);
+  EXPECT_NEAR(hullVolume(cube, *fast), 8 / std::pow(3.0, 1.5), 1e-12);
+  // Repeated directions: each point once, its copy left inside.
+  auto doubled = fibonacciDirections(60);
+  for (int i = 0; i < 60; i += 3) doubled.push_back(doubled[std::size_t(i)]);
+  const HullTriangles hull = sphereHull(doubled);
+  EXPECT_EQ(hullDefect(doubled, hull), "");
+  EXPECT_EQ(hull.size(), 2 * 60u - 4);
+  EXPECT_NEAR(hullVolume(doubled, hull), hullVolume(doubled, qhullHull(doubled)), 1e-9);
+}
+
+TEST(SphereHull, InputOffTheSphereOrFlatFallsBackToQhull) {
+  // Four coplanar points: no hull, from either code.
+  const std::vector<Vec3> flat{Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(-1, 0, 0), Vec3(0, -1, 0)};
+  EXPECT_FALSE(incrementalSphereHull(flat).has_value());
+  EXPECT_THROW(sphereHull(flat), std::runtime_error);
+  // A cube of side 2 with points inside: not on the unit sphere, so Qhull's hull, still right.
+  std::mt19937_64 rng(3);
+  std::vector<Vec3> box;
+  for (int i = 0; i < 30; ++i) {
+    box.push_back(Vec3(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1)));
+  }
+  for (int i = 0; i < 8; ++i) box.push_back(Vec3(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1));
+  EXPECT_FALSE(incrementalSphereHull(box).has_value());
+  const HullTriangles box_hull = sphereHull(box);
+  EXPECT_EQ(hullDefect(box, box_hull), "");
+  EXPECT_EQ(box_hull.size(), 12u);
+  EXPECT_NEAR(hullVolume(box, box_hull), 8.0, 1e-9);
+  // Directions scaled to radius 2: the same triangles as on the unit sphere.
+  const auto dirs = fibonacciDirections(80);
+  std::vector<Vec3> scaled;
+  for (const auto& d : dirs) scaled.push_back(2 * d);
+  EXPECT_FALSE(incrementalSphereHull(scaled).has_value());
+  EXPECT_EQ(sphereHull(scaled), sphereHull(dirs));
+}
+
+TEST(SphereHull, ValidationRejectsBrokenHulls) {
+  const auto dirs = fibonacciDirections(50);
+  const HullTriangles good = sphereHull(dirs);
+  ASSERT_TRUE(isClosedConvexHull(dirs, good, 1e-9));
+  HullTriangles flipped = good;
+  std::swap(flipped[7][1], flipped[7][2]);
+  EXPECT_FALSE(isClosedConvexHull(dirs, flipped, 1e-9));
+  HullTriangles holed = good;
+  holed.pop_back();
+  EXPECT_FALSE(isClosedConvexHull(dirs, holed, 1e-9));
+  HullTriangles doubled = good;
+  doubled.insert(doubled.end(), good.begin(), good.end());
+  EXPECT_FALSE(isClosedConvexHull(dirs, doubled, 1e-9));
+  auto pushed_out = dirs;
+  pushed_out.push_back(Vec3(0.3, 0.2, 1.1));  // not a vertex, outside the hull
+  EXPECT_FALSE(isClosedConvexHull(pushed_out, good, 1e-9));
+  // An index past the points.
+  HullTriangles out_of_range = good;
+  out_of_range[0][0] = std::uint32_t(dirs.size());
+  EXPECT_FALSE(isClosedConvexHull(dirs, out_of_range, 1e-9));
 }
 
 TEST(Geometry, RayTriangleMatchesBruteForceMarching) {

@@ -4,10 +4,13 @@ extern "C" {
 #include <libqhull_r/qhull_ra.h>
 }
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace skelgraph::detail {
 
@@ -26,9 +29,26 @@ FILE* silentStream() {
   return sink.get();
 }
 
+// Rotates each triangle to start at its smallest index (keeping its orientation) and sorts them,
+// so both hull codes give the same list for the same triangle set.
+void canonicalOrder(HullTriangles& triangles) {
+  for (auto& t : triangles) {
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+  }
+  std::sort(triangles.begin(), triangles.end());
+}
+
 }  // namespace
 
-std::vector<std::array<std::uint32_t, 3>> sphereHull(const std::vector<Vec3>& points) {
+HullTriangles sphereHull(const std::vector<Vec3>& points) {
+  if (points.size() < 4) throw std::runtime_error("convex hull needs at least 4 points");
+  std::optional<HullTriangles> fast = incrementalSphereHull(points);
+  HullTriangles triangles = fast ? std::move(*fast) : qhullHull(points);
+  canonicalOrder(triangles);
+  return triangles;
+}
+
+HullTriangles qhullHull(const std::vector<Vec3>& points) {
   if (points.size() < 4) throw std::runtime_error("convex hull needs at least 4 points");
   std::vector<coordT> coords(points.size() * 3);
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -42,7 +62,7 @@ std::vector<std::array<std::uint32_t, 3>> sphereHull(const std::vector<Vec3>& po
   char options[] = "qhull Qt";
   const int exit_code =
       qh_new_qhull(qh, 3, int(points.size()), coords.data(), False, options, sink, sink);
-  std::vector<std::array<std::uint32_t, 3>> triangles;
+  HullTriangles triangles;
   if (exit_code == 0) {
     facetT* facet;
     FORALLfacets {
