@@ -24,7 +24,7 @@ FreeComponent findFreeComponent(const EvalContext& context) {
     out.cells.push_back(*cell);
   }
   for (std::size_t head = 0; head < out.cells.size(); ++head) {
-    out.grid.forEachNeighbour(out.cells[head], [&](std::size_t next) {
+    out.grid.forEachFaceNeighbour(out.cells[head], [&](std::size_t next) {
       if (out.member[next] != 0) return;
       out.member[next] = 1;
       out.cells.push_back(next);

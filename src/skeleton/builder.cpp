@@ -34,7 +34,8 @@ Vec3 facetCentroid(const Polyhedron& poly, std::uint32_t f) {
 // Cell size of the polyhedron grid: a quarter of a ray keeps both the cells a ray crosses and
 // the triangles per cell few.
 // The grid searches below keep a label, parent, depth and queue entry per cell at most.
-static_assert(BuildOptions::kReseedBytesPerCell >= plan::OccupancyGrid::kOwnBytesPerCell + 4 * 4);
+static_assert(BuildOptions::kReseedBytesPerCell >=
+              plan::OccupancyGrid::kFaceOnlyBytesPerCell + 4 * 4);
 
 double polyhedronCellSize(const SkeletonParams& params) {
   return std::max(0.5, params.max_ray_length / 4.0);
@@ -564,7 +565,8 @@ const plan::OccupancyGrid& SkeletonBuilder::freeGrid() {
   const double m = params_.search_margin;
   if (!free_grid_) {
     free_grid_.emplace(field_, field_.bounds(), m, m, std::size_t(1) << 31,
-                       options_.memory_limit_bytes, BuildOptions::kReseedBytesPerCell);
+                       options_.memory_limit_bytes, BuildOptions::kReseedBytesPerCell,
+                       plan::OccupancyGrid::Steps::FaceOnly);
   }
   return *free_grid_;
 }

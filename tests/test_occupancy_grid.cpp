@@ -1,0 +1,125 @@
+// The grid's precomputed move masks against the definition of a step, and the claim the
+// skeleton's searches rely on: face steps reach the same cells as 26-connected steps.
+
+#include "map/occupancy_grid.hpp"
+#include "skelgraph/kdtree_map.hpp"
+#include "skelgraph/scenes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <vector>
+
+namespace skelgraph {
+namespace {
+
+using plan::OccupancyGrid;
+
+// A step by (dx, dy, dz) from c, by definition: inside the grid, to a free cell, and every
+// cell of the block it crosses (each non-empty subset of its non-zero components) free.
+bool stepAllowed(const OccupancyGrid& grid, std::size_t cell, int dx, int dy, int dz) {
+  const auto c = grid.coords(cell);
+  const int d[3] = {dx, dy, dz};
+  for (int mask = 1; mask < 8; ++mask) {
+    long p[3];
+    bool any = false;
+    for (int a = 0; a < 3; ++a) {
+      const int s = (mask >> a) & 1 ? d[a] : 0;
+      any = any || s != 0;
+      p[a] = long(c[std::size_t(a)]) + s;
+      if (p[a] < 0 || p[a] >= long(grid.dims()[std::size_t(a)])) return false;
+    }
+    if (any && !grid.isFree(grid.index(std::size_t(p[0]), std::size_t(p[1]), std::size_t(p[2]))))
+      return false;
+  }
+  return true;
+}
+
+std::size_t offsetCell(const OccupancyGrid& grid, std::size_t cell, int dx, int dy, int dz) {
+  const auto c = grid.coords(cell);
+  return grid.index(std::size_t(long(c[0]) + dx), std::size_t(long(c[1]) + dy),
+                    std::size_t(long(c[2]) + dz));
+}
+
+struct Grids {
+  KdTreeMap map;
+  OccupancyGrid all, face_only;
+  explicit Grids(const Scene& scene)
+      : map(scene.cloud),
+        all(map, scene.bounds, 0.3, 0.25, 10'000'000),
+        face_only(map, scene.bounds, 0.3, 0.25, 10'000'000, kDefaultMemoryLimitBytes, 1,
+                  OccupancyGrid::Steps::FaceOnly) {}
+};
+
+const Grids& caveGrids() {
+  static const Grids grids(generateScene("cave"));
+  return grids;
+}
+
+TEST(OccupancyGrid, NeighboursAreExactlyTheAllowedStepsInMoveOrder) {
+  const OccupancyGrid& grid = caveGrids().all;
+  std::size_t checked = 0;
+  for (std::size_t cell = 0; cell < grid.cellCount(); ++cell) {
+    if (!grid.isFree(cell)) continue;
+    std::vector<std::size_t> expected, expected_faces;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          if ((dx == 0 && dy == 0 && dz == 0) || !stepAllowed(grid, cell, dx, dy, dz)) continue;
+          expected.push_back(offsetCell(grid, cell, dx, dy, dz));
+          if (std::abs(dx) + std::abs(dy) + std::abs(dz) == 1)
+            expected_faces.push_back(offsetCell(grid, cell, dx, dy, dz));
+        }
+    std::vector<std::size_t> got, got_steps, got_faces, got_faces_only;
+    grid.forEachNeighbour(cell, [&](std::size_t n) { got.push_back(n); });
+    grid.forEachStep(cell, [&](std::size_t n, double length, const std::array<std::size_t, 3>& c) {
+      got_steps.push_back(n);
+      EXPECT_EQ(grid.index(c[0], c[1], c[2]), n);
+      EXPECT_NEAR(length, (grid.center(n) - grid.center(cell)).norm(), 1e-9);
+    });
+    grid.forEachFaceNeighbour(cell, [&](std::size_t n) { got_faces.push_back(n); });
+    caveGrids().face_only.forEachFaceNeighbour(cell,
+                                               [&](std::size_t n) { got_faces_only.push_back(n); });
+    ASSERT_EQ(got, expected) << "cell " << cell;
+    ASSERT_EQ(got_steps, expected);
+    ASSERT_EQ(got_faces, expected_faces);
+    ASSERT_EQ(got_faces_only, expected_faces);
+    ++checked;
+  }
+  EXPECT_GT(checked, 10000u);
+}
+
+TEST(OccupancyGrid, FaceStepsReachTheSameCellsAsAllSteps) {
+  const OccupancyGrid& grid = caveGrids().all;
+  const auto flood = [&](std::size_t seed, bool faces) {
+    std::vector<char> reached(grid.cellCount(), 0);
+    std::vector<std::size_t> queue{seed};
+    reached[seed] = 1;
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const auto visit = [&](std::size_t n) {
+        if (!reached[n]) {
+          reached[n] = 1;
+          queue.push_back(n);
+        }
+      };
+      if (faces) {
+        grid.forEachFaceNeighbour(queue[head], visit);
+      } else {
+        grid.forEachNeighbour(queue[head], visit);
+      }
+    }
+    return reached;
+  };
+  // Seeds spread over the grid: several components of the cave's free space (inside the
+  // tunnels, outside the rock).
+  std::size_t seeds = 0;
+  for (std::size_t cell = 0; cell < grid.cellCount(); cell += grid.cellCount() / 37) {
+    if (!grid.isFree(cell)) continue;
+    EXPECT_EQ(flood(cell, true), flood(cell, false)) << "seed " << cell;
+    ++seeds;
+  }
+  EXPECT_GT(seeds, 5u);
+}
+
+}  // namespace
+}  // namespace skelgraph
