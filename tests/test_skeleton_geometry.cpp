@@ -393,6 +393,33 @@ TEST(PolyhedronStore, RayAndNearQueriesMatchBruteForce) {
   }
 }
 
+// Neighbours by definition: facets sharing two corners (an edge), ascending.
+std::vector<std::vector<std::uint32_t>> neighboursByPairs(
+    const std::vector<std::array<std::uint32_t, 3>>& facets) {
+  std::vector<std::vector<std::uint32_t>> out(facets.size());
+  for (std::uint32_t f = 0; f < facets.size(); ++f)
+    for (std::uint32_t g = 0; g < facets.size(); ++g) {
+      if (f == g) continue;
+      int shared = 0;
+      for (auto a : facets[f])
+        for (auto b : facets[g]) shared += a == b ? 1 : 0;
+      if (shared >= 2) out[f].push_back(g);
+    }
+  return out;
+}
+
+TEST(Frontiers, FacetNeighboursOfClosedAndOpenMeshesMatchTheDefinition) {
+  for (int count : {20, 100, 300}) {
+    auto facets = makeDirectionMesh(count).triangles;  // closed (the table's fast path)
+    EXPECT_EQ(facetNeighbours(facets), neighboursByPairs(facets)) << count;
+    for (const auto& n : facetNeighbours(facets)) EXPECT_EQ(n.size(), 3u);
+    facets.erase(facets.begin() + 3);  // open: the general path
+    EXPECT_EQ(facetNeighbours(facets), neighboursByPairs(facets)) << count;
+    std::swap(facets[0][1], facets[0][2]);  // inconsistently oriented
+    EXPECT_EQ(facetNeighbours(facets), neighboursByPairs(facets)) << count;
+  }
+}
+
 TEST(Frontiers, SmallPieceKeepsOneFrontierButSplitsOffAStrayFacet) {
   // Four facets in a strip facing +x, plus a fifth hanging off one end facing -y.
   const std::vector<Vec3> normals = {Vec3(1, 0, 0), Vec3(1, 0.1, 0).normalized(),

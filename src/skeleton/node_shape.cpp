@@ -64,8 +64,45 @@ std::vector<std::vector<std::uint32_t>> connectedPieces(
 
 }  // namespace
 
+namespace {
+
+// A closed, consistently oriented mesh (what the hull gives): the neighbour across edge
+// a -> b is the facet holding b -> a, looked up in a table of directed edges. Empty when
+// the mesh is not like that (the general code then decides).
+std::vector<std::vector<std::uint32_t>> neighboursOfClosedMesh(
+    const std::vector<std::array<std::uint32_t, 3>>& facets) {
+  constexpr std::uint32_t kNone = 0xffffffffu, kMany = 0xfffffffeu;
+  std::uint32_t n = 0;
+  for (const auto& t : facets) n = std::max({n, t[0] + 1, t[1] + 1, t[2] + 1});
+  if (n > 256) return {};
+  thread_local std::vector<std::uint32_t> owner;
+  owner.assign(std::size_t(n) * n, kNone);
+  for (std::uint32_t f = 0; f < facets.size(); ++f) {
+    for (std::size_t e = 0; e < 3; ++e) {
+      std::uint32_t& o = owner[facets[f][e] * n + facets[f][(e + 1) % 3]];
+      o = o == kNone ? f : kMany;
+    }
+  }
+  std::vector<std::vector<std::uint32_t>> nbrs(facets.size());
+  for (std::uint32_t f = 0; f < facets.size(); ++f) {
+    auto& mine = nbrs[f];
+    mine.reserve(3);
+    for (std::size_t e = 0; e < 3; ++e) {
+      const std::uint32_t g = owner[facets[f][(e + 1) % 3] * n + facets[f][e]];
+      if (g == kNone || g == kMany || g == f) return {};
+      mine.push_back(g);
+    }
+    std::sort(mine.begin(), mine.end());
+    if (mine[0] == mine[1] || mine[1] == mine[2]) return {};  // two shared edges: degenerate
+  }
+  return nbrs;
+}
+
+}  // namespace
+
 std::vector<std::vector<std::uint32_t>> facetNeighbours(
     const std::vector<std::array<std::uint32_t, 3>>& facets) {
+  if (auto nbrs = neighboursOfClosedMesh(facets); !nbrs.empty() || facets.empty()) return nbrs;
   // Every edge as (low vertex, high vertex, facet), sorted: the facets of one edge are then
   // adjacent (a flat sort; a map of edges cost a fifth of the node shape's time).
   std::vector<std::array<std::uint32_t, 3>> edges;
