@@ -48,7 +48,10 @@ SkeletonBuilder::SkeletonBuilder(const DistanceMap& map, const Aabb& bounds,
     : params_(params),
       options_(options),
       field_(map, bounds, params_),
-      polyhedra_(polyhedronCellSize(params_)),
+      // Polyhedra are made of node rays, which start inside the bounds.
+      polyhedra_(polyhedronCellSize(params_),
+                 Aabb{bounds.min - Vec3::Constant(params_.max_ray_length + 1),
+                      bounds.max + Vec3::Constant(params_.max_ray_length + 1)}),
       mesh_(makeDirectionMesh(params_.sampling_density)),
       pool_(options.threads),
       ray_scratch_(std::size_t(pool_.size())) {}

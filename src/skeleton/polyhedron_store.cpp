@@ -42,14 +42,10 @@ bool Polyhedron::contains(const Vec3& p) const {
   return false;  // direction slipped between facets (numerically): treat as outside
 }
 
-PolyhedronStore::PolyhedronStore(double cell_size) : cell_size_(cell_size) {}
-
-PolyhedronStore::CellKey PolyhedronStore::key(int x, int y, int z) const {
-  // 21 bits per axis: +-1M cells, i.e. +-1000 km at 1 m cells.
-  constexpr std::int64_t mask = (1 << 21) - 1;
-  return ((std::int64_t(x) & mask) << 42) | ((std::int64_t(y) & mask) << 21) |
-         (std::int64_t(z) & mask);
-}
+PolyhedronStore::PolyhedronStore(double cell_size, const std::optional<Aabb>& region)
+    : cell_size_(cell_size),
+      triangle_cells_(cell_size, region),
+      polyhedron_cells_(cell_size, region) {}
 
 std::array<int, 3> PolyhedronStore::cellOf(const Vec3& p) const {
   return {int(std::floor(p.x() / cell_size_)), int(std::floor(p.y() / cell_size_)),
@@ -71,12 +67,12 @@ std::uint32_t PolyhedronStore::add(Polyhedron polyhedron) {
     const auto c0 = cellOf(tlo), c1 = cellOf(thi);
     for (int x = c0[0]; x <= c1[0]; ++x)
       for (int y = c0[1]; y <= c1[1]; ++y)
-        for (int z = c0[2]; z <= c1[2]; ++z) triangle_cells_[key(x, y, z)].push_back(tri);
+        for (int z = c0[2]; z <= c1[2]; ++z) triangle_cells_.append(x, y, z, tri);
   }
   const auto c0 = cellOf(lo), c1 = cellOf(hi);
   for (int x = c0[0]; x <= c1[0]; ++x)
     for (int y = c0[1]; y <= c1[1]; ++y)
-      for (int z = c0[2]; z <= c1[2]; ++z) polyhedron_cells_[key(x, y, z)].push_back(id);
+      for (int z = c0[2]; z <= c1[2]; ++z) polyhedron_cells_.append(x, y, z, id);
   polyhedra_.push_back(std::move(polyhedron));
   return id;
 }
@@ -110,9 +106,8 @@ std::optional<PolyhedronRayHit> PolyhedronStore::castRay(const Vec3& origin, con
   }
   double t_enter = 0;
   while (t_enter <= best_t) {
-    auto it = triangle_cells_.find(key(cell[0], cell[1], cell[2]));
-    if (it != triangle_cells_.end()) {
-      for (std::uint32_t tri : it->second) {
+    if (const CellTable::Ids* ids = triangle_cells_.find(cell[0], cell[1], cell[2])) {
+      for (std::uint32_t tri : *ids) {
         if (scratch.visit_stamp[tri] == stamp) continue;
         scratch.visit_stamp[tri] = stamp;
         const Triangle& t = triangles_[tri];
@@ -138,9 +133,8 @@ std::optional<PolyhedronRayHit> PolyhedronStore::castRay(const Vec3& origin, con
 
 bool PolyhedronStore::near(const Vec3& p, double margin) const {
   const auto home = cellOf(p);
-  if (auto it = polyhedron_cells_.find(key(home[0], home[1], home[2]));
-      it != polyhedron_cells_.end()) {
-    for (std::uint32_t id : it->second) {
+  if (const CellTable::Ids* ids = polyhedron_cells_.find(home[0], home[1], home[2])) {
+    for (std::uint32_t id : *ids) {
       if (polyhedra_[id].contains(p)) return true;
     }
   }
@@ -149,9 +143,9 @@ bool PolyhedronStore::near(const Vec3& p, double margin) const {
   for (int x = c0[0]; x <= c1[0]; ++x)
     for (int y = c0[1]; y <= c1[1]; ++y)
       for (int z = c0[2]; z <= c1[2]; ++z) {
-        auto it = triangle_cells_.find(key(x, y, z));
-        if (it == triangle_cells_.end()) continue;
-        for (std::uint32_t tri : it->second) {
+        const CellTable::Ids* ids = triangle_cells_.find(x, y, z);
+        if (!ids) continue;
+        for (std::uint32_t tri : *ids) {
           const Triangle& t = triangles_[tri];
           if ((closestPointOnTriangle(p, t.a, t.b, t.c) - p).squaredNorm() < margin_sq) {
             return true;

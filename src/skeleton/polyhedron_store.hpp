@@ -5,12 +5,12 @@
 // and an inside test for star-shaped polyhedra, through one uniform hash grid over all
 // triangles, so a query costs the same however many polyhedra exist.
 
+#include "skeleton/cell_table.hpp"
 #include "skelgraph/types.hpp"
 
 #include <array>
 #include <cstdint>
 #include <optional>
-#include <unordered_map>
 #include <vector>
 
 namespace skelgraph::detail {
@@ -37,7 +37,9 @@ struct PolyhedronRayHit {
 
 class PolyhedronStore {
  public:
-  explicit PolyhedronStore(double cell_size);
+  /// Polyhedra indexed by cells of `cell_size`; cells meeting `region` (where the
+  /// polyhedra are expected) are looked up fastest, but any polyhedron may be added.
+  explicit PolyhedronStore(double cell_size, const std::optional<Aabb>& region = std::nullopt);
 
   /// Adds a polyhedron; its id is the number of polyhedra added before it.
   std::uint32_t add(Polyhedron polyhedron);
@@ -63,8 +65,6 @@ class PolyhedronStore {
   bool near(const Vec3& p, double margin) const;
 
  private:
-  using CellKey = std::int64_t;
-  CellKey key(int x, int y, int z) const;
   std::array<int, 3> cellOf(const Vec3& p) const;
 
   struct Triangle {
@@ -75,8 +75,8 @@ class PolyhedronStore {
   double cell_size_;
   std::vector<Polyhedron> polyhedra_;
   std::vector<Triangle> triangles_;
-  std::unordered_map<CellKey, std::vector<std::uint32_t>> triangle_cells_;
-  std::unordered_map<CellKey, std::vector<std::uint32_t>> polyhedron_cells_;
+  CellTable triangle_cells_;
+  CellTable polyhedron_cells_;
   mutable RayScratch scratch_;  ///< for single-threaded callers
 };
 
