@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <random>
 #include <set>
 #include <string>
@@ -351,9 +352,18 @@ TEST(Polyhedron, InsideTestMatchesRadialReference) {
   EXPECT_GT(inside, 100);
 }
 
-TEST(PolyhedronStore, RayAndNearQueriesMatchBruteForce) {
+class PolyhedronStoreTest : public ::testing::TestWithParam<std::optional<Aabb>> {};
+
+// Cells all hashed (no region), partly in the flat table and partly hashed (a region
+// covering some of the polyhedra), and all hashed again (a region too large to be flat).
+INSTANTIATE_TEST_SUITE_P(
+    Regions, PolyhedronStoreTest,
+    ::testing::Values(std::nullopt, std::optional<Aabb>(Aabb{Vec3(-1, -1, -1), Vec3(6, 3, 2)}),
+                      std::optional<Aabb>(Aabb{Vec3(-1e5, -1e5, -1e5), Vec3(1e5, 1e5, 1e5)})));
+
+TEST_P(PolyhedronStoreTest, RayAndNearQueriesMatchBruteForce) {
   const DirectionMesh mesh = makeDirectionMesh(60);
-  PolyhedronStore store(1.0);
+  PolyhedronStore store(1.0, GetParam());
   std::vector<Polyhedron> polys = {starPolyhedron(mesh, Vec3(0, 0, 0)),
                                    starPolyhedron(mesh, Vec3(5, 1, 0)),
                                    starPolyhedron(mesh, Vec3(-3, 4, 1))};
