@@ -437,6 +437,34 @@ TEST_F(CliTest, BuildWritesEveryFormatPolyhedraAndCorridors) {
   EXPECT_EQ(readFile(outPath("D.json")), readFile(outPath("C.json")));
 }
 
+TEST_F(CliTest, ExportReadsEveryMapFormatBuildReads) {
+  // A mesh (room 10 x 6 x 3 m around a pillar): export must sample it as build did, or the
+  // rebuilt polyhedra would differ (it once accepted only point clouds).
+  const std::string room = outPath("room.obj");
+  {
+    std::ofstream obj(room);
+    const auto box = [&](double x0, double y0, double x1, double y1, int base) {
+      for (double x : {x0, x1})
+        for (double y : {y0, y1})
+          for (double z : {0.0, 3.0}) obj << "v " << x << " " << y << " " << z << "\n";
+      const int faces[12][3] = {{0, 1, 3}, {0, 3, 2}, {4, 6, 7}, {4, 7, 5}, {0, 4, 5}, {0, 5, 1},
+                                {2, 3, 7}, {2, 7, 6}, {0, 2, 6}, {0, 6, 4}, {1, 5, 7}, {1, 7, 3}};
+      for (const auto& f : faces)
+        obj << "f " << f[0] + base << " " << f[1] + base << " " << f[2] + base << "\n";
+    };
+    box(0, 0, 10, 6, 1);
+    box(4.5, 2.5, 5.5, 3.5, 9);
+  }
+  const CliRun built = runCli({"build", room, "-o", outPath("R.json"), "--preset", "machine_hall",
+                               "--polyhedra", outPath("P.obj")});
+  ASSERT_EQ(built.status, 0) << built;
+  const CliRun exported =
+      runCli({"export", outPath("R.json"), "--map", room, "--polyhedra", outPath("Q.obj")});
+  ASSERT_EQ(exported.status, 0) << exported;
+  EXPECT_EQ(readFile(outPath("Q.obj")), readFile(outPath("P.obj")));
+  EXPECT_NE(readFile(outPath("Q.obj")).find("g node_"), std::string::npos);
+}
+
 TEST_F(CliTest, ExportErrorsLeaveNoFile) {
   ASSERT_EQ(build({}).status, 0);
   const std::string graph = (out_ / "G.json").string();

@@ -10,7 +10,6 @@
 #include "skelgraph/convex_corridor.hpp"
 #include "skelgraph/graph_formats.hpp"
 #include "skelgraph/graph_io.hpp"
-#include "skelgraph/io.hpp"
 #include "skelgraph/polyhedron_mesh.hpp"
 
 #include <chrono>
@@ -28,6 +27,7 @@ struct ExportArgs {
   std::string output;
   std::string map;
   GraphOutputOptions outputs;
+  MapOptions map_options;
   bool no_timings = false;
 };
 
@@ -55,7 +55,10 @@ void runExport(const ExportArgs& args) {
   checkArgs(args);
   const SkeletonGraph graph = loadGraph(args.graph);
   PointCloud cloud;
-  if (!args.map.empty()) cloud = loadPointCloud(args.map);
+  // Read as build, view and render read it: every map format, meshes sampled at the
+  // graph's resolution, OctoMap unknown space as asked.
+  if (!args.map.empty())
+    cloud = loadMapForBuild(args.map, graphParams(graph), args.map_options).cloud;
 
   view::RebuiltPolyhedra rebuilt;
   if (!args.outputs.polyhedra.empty()) {
@@ -109,6 +112,7 @@ void registerExportCommand(CLI::App& app) {
                   "the map the graph was built from (for --polyhedra and --corridors)");
   args->outputs.addTo(*cmd, true);
   cmd->add_flag("--no-timings", args->no_timings, "leave timings out of a JSON or GraphML output");
+  args->map_options.addTo(*cmd, "", false);
   cmd->callback([args] { runExport(*args); });
 }
 
