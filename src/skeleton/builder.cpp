@@ -34,8 +34,7 @@ Vec3 facetCentroid(const Polyhedron& poly, std::uint32_t f) {
 // Cell size of the polyhedron grid: a quarter of a ray keeps both the cells a ray crosses and
 // the triangles per cell few.
 // The grid searches below keep a label, parent, depth and queue entry per cell at most.
-static_assert(BuildOptions::kReseedBytesPerCell >=
-              plan::OccupancyGrid::kFaceOnlyBytesPerCell + 4 * 4);
+static_assert(BuildOptions::kReseedBytesPerCell >= plan::OccupancyGrid::kOwnBytesPerCell + 4 * 4);
 
 double polyhedronCellSize(const SkeletonParams& params) {
   return std::max(0.5, params.max_ray_length / 4.0);
@@ -569,7 +568,7 @@ const plan::OccupancyGrid& SkeletonBuilder::freeGrid() {
   if (!free_grid_) {
     free_grid_.emplace(field_, field_.bounds(), m, m, std::size_t(1) << 31,
                        options_.memory_limit_bytes, BuildOptions::kReseedBytesPerCell,
-                       plan::OccupancyGrid::Steps::FaceOnly);
+                       plan::OccupancyGrid::Steps::All);
   }
   return *free_grid_;
 }
@@ -634,9 +633,10 @@ void SkeletonBuilder::addRoute(std::uint32_t from, const std::vector<Vec3>& rout
 // are neighbours in free space; when the graph joins them only by a path longer than
 // loop_stretch times the string-pulled grid path between them, that path becomes a chain
 // of edges. Candidates are taken shortest first, and graph distances see the edges added.
-// The search steps between face neighbours only (regions of the city-block distance): a
-// quarter of the work of 26-connected steps, and on the five generated scenes the graphs
-// it gives are as good or better (median and worst query ratios; BENCHMARK.md).
+// The search takes 26-connected steps. Face steps only (city-block regions) cost a third
+// and gave better query ratios on the generated scenes (maze worst 1.40 -> 1.32), but their
+// fewer meetings cost coverage on the real maps (hku_hall 90.5 -> 88.3 %, geb079.bt 88.5 ->
+// 87.0 %), and a query that finds no path is worse than a longer one.
 void SkeletonBuilder::closeGridCycles() {
   const plan::OccupancyGrid& grid = freeGrid();
   constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
@@ -670,7 +670,7 @@ void SkeletonBuilder::closeGridCycles() {
     // Most cross neighbours of a cell are of one region: look the pair up once per run.
     std::uint32_t last_other = kNone;
     Meeting* last = nullptr;
-    grid.forEachFaceNeighbour(cell, [&](std::size_t next) {
+    grid.forEachNeighbour(cell, [&](std::size_t next) {
       const std::uint32_t other = label[next];
       if (other == kNone) {
         label[next] = own;
@@ -701,7 +701,7 @@ void SkeletonBuilder::closeGridCycles() {
 
   const double stretch = params_.loop_stretch;
   const double min_detour = minimumDetour();
-  const double longest_step = grid.resolution();
+  const double longest_step = std::sqrt(3.0) * grid.resolution();
   std::vector<double> dist;
   std::vector<std::uint32_t> touched;
   for (const auto& [steps, a, b] : order) {
@@ -709,8 +709,7 @@ void SkeletonBuilder::closeGridCycles() {
     const Vec3& pa = graph_.vertices[a].position;
     const Vec3& pb = graph_.vertices[b].position;
     // The pulled path is at least |pa - pb| and at most steps * longest_step (plus the
-    // ends; a face step is one cell long), so the graph distance decides most pairs before
-    // any path is built.
+    // ends), so the graph distance decides most pairs before any path is built.
     const double upper = (double(steps) + 2) * longest_step;
     graphDistancesWithin(a, std::max(stretch * upper, upper + min_detour), dist, touched);
     const double direct = (pa - pb).norm();
