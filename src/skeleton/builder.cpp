@@ -641,13 +641,18 @@ void SkeletonBuilder::closeGridCycles() {
   const plan::OccupancyGrid& grid = freeGrid();
   constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   const auto n = std::uint32_t(graph_.vertices.size());
-  std::vector<std::uint32_t> label(grid.cellCount(), kNone), parent(grid.cellCount(), kNone);
-  std::vector<std::uint32_t> depth(grid.cellCount(), 0);
+  // Region and depth side by side: the search reads both of every neighbour.
+  struct Tag {
+    std::uint32_t label = kNone;
+    std::uint32_t depth = 0;
+  };
+  std::vector<Tag> tag(grid.cellCount());
+  std::vector<std::uint32_t> parent(grid.cellCount(), kNone);
   std::vector<std::uint32_t> queue;
   for (std::uint32_t v = 0; v < n; ++v) {
     const auto cell = grid.cellOf(graph_.vertices[v].position);
-    if (!cell || !grid.isFree(*cell) || label[*cell] != kNone) continue;
-    label[*cell] = v;
+    if (!cell || !grid.isFree(*cell) || tag[*cell].label != kNone) continue;
+    tag[*cell].label = v;
     parent[*cell] = std::uint32_t(*cell);
     queue.push_back(std::uint32_t(*cell));
   }
@@ -666,21 +671,22 @@ void SkeletonBuilder::closeGridCycles() {
   meetings.reserve(8 * std::size_t(n));
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const std::uint32_t cell = queue[head];
-    const std::uint32_t own = label[cell];
+    const Tag mine = tag[cell];
+    const std::uint32_t own = mine.label;
     // Most cross neighbours of a cell are of one region: look the pair up once per run.
     std::uint32_t last_other = kNone;
     Meeting* last = nullptr;
     grid.forEachNeighbour(cell, [&](std::size_t next) {
-      const std::uint32_t other = label[next];
+      Tag& theirs = tag[next];
+      const std::uint32_t other = theirs.label;
       if (other == kNone) {
-        label[next] = own;
+        theirs = Tag{own, mine.depth + 1};
         parent[next] = cell;
-        depth[next] = depth[cell] + 1;
         queue.push_back(std::uint32_t(next));
         return;
       }
       if (other == own) return;
-      const std::uint32_t steps = depth[cell] + depth[next] + 1;
+      const std::uint32_t steps = mine.depth + theirs.depth + 1;
       const Meeting m = own < other ? Meeting{steps, cell, std::uint32_t(next)}
                                     : Meeting{steps, std::uint32_t(next), cell};
       // The fewest steps; among equals the first seen (deterministic: the queue's order).
