@@ -43,12 +43,9 @@ std::size_t offsetCell(const OccupancyGrid& grid, std::size_t cell, int dx, int 
 
 struct Grids {
   KdTreeMap map;
-  OccupancyGrid all, face_only;
+  OccupancyGrid all;
   explicit Grids(const Scene& scene)
-      : map(scene.cloud),
-        all(map, scene.bounds, 0.3, 0.25, 10'000'000),
-        face_only(map, scene.bounds, 0.3, 0.25, 10'000'000, kDefaultMemoryLimitBytes, 1,
-                  OccupancyGrid::Steps::FaceOnly) {}
+      : map(scene.cloud), all(map, scene.bounds, 0.3, 0.25, 10'000'000) {}
 };
 
 const Grids& caveGrids() {
@@ -70,7 +67,7 @@ TEST(OccupancyGrid, NeighboursAreExactlyTheAllowedStepsInMoveOrder) {
           if (std::abs(dx) + std::abs(dy) + std::abs(dz) == 1)
             expected_faces.push_back(offsetCell(grid, cell, dx, dy, dz));
         }
-    std::vector<std::size_t> got, got_steps, got_faces, got_faces_only;
+    std::vector<std::size_t> got, got_steps, got_faces;
     grid.forEachNeighbour(cell, [&](std::size_t n) { got.push_back(n); });
     grid.forEachStep(cell, [&](std::size_t n, double length, const std::array<std::size_t, 3>& c) {
       got_steps.push_back(n);
@@ -78,12 +75,9 @@ TEST(OccupancyGrid, NeighboursAreExactlyTheAllowedStepsInMoveOrder) {
       EXPECT_NEAR(length, (grid.center(n) - grid.center(cell)).norm(), 1e-9);
     });
     grid.forEachFaceNeighbour(cell, [&](std::size_t n) { got_faces.push_back(n); });
-    caveGrids().face_only.forEachFaceNeighbour(cell,
-                                               [&](std::size_t n) { got_faces_only.push_back(n); });
     ASSERT_EQ(got, expected) << "cell " << cell;
     ASSERT_EQ(got_steps, expected);
     ASSERT_EQ(got_faces, expected_faces);
-    ASSERT_EQ(got_faces_only, expected_faces);
     ++checked;
   }
   EXPECT_GT(checked, 10000u);

@@ -153,9 +153,9 @@ struct GridPlannerOptions {
   /// Memory cap (bytes): a grid whose cells need more (kBytesPerCell each) throws
   /// MemoryLimitError before anything is allocated.
   std::size_t memory_limit_bytes = kDefaultMemoryLimitBytes;
-  /// The grid's occupancy byte and move masks (1 + 4 bytes), and the search's cell-to-slot
+  /// The grid's occupancy byte and 4-byte open-move mask, and the search's cell-to-slot
   /// entry.
-  static constexpr std::size_t kBytesPerCell = 10;
+  static constexpr std::size_t kBytesPerCell = 9;
 };
 
 /// A* on a 26-connected occupancy grid over the bounds: a cell is free when the clearance

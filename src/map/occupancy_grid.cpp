@@ -38,7 +38,7 @@ void OccupancyGrid::checkMemory(const std::string& what, const Aabb& bounds, dou
 
 OccupancyGrid::OccupancyGrid(const DistanceMap& map, const Aabb& bounds, double resolution,
                              double margin, std::size_t max_cells, std::size_t memory_limit_bytes,
-                             std::size_t bytes_per_cell, Steps steps)
+                             std::size_t bytes_per_cell)
     : bounds_(bounds), resolution_(resolution), margin_(margin) {
   if (!bounds.min.allFinite() || !bounds.max.allFinite() || !bounds.isValid()) {
     throw std::invalid_argument("occupancy grid: bounds " + formatPoint(bounds.min) + " - " +
@@ -67,8 +67,6 @@ OccupancyGrid::OccupancyGrid(const DistanceMap& map, const Aabb& bounds, double 
   checkMemory("occupancy grid", bounds, resolution, bytes_per_cell, memory_limit_bytes);
   buildMoves();
   computeOccupancy(map);
-  computeFaceMoves();
-  if (steps == Steps::All) computeOpenMoves();
 }
 
 namespace {
@@ -90,6 +88,7 @@ void OccupancyGrid::buildMoves() {
         m.offset = std::ptrdiff_t(dx) +
                    std::ptrdiff_t(dims_[0]) * (std::ptrdiff_t(dy) + std::ptrdiff_t(dims_[1]) * dz);
         m.length = resolution_ * std::sqrt(double(dx * dx + dy * dy + dz * dz));
+        if (dx * dx + dy * dy + dz * dz == 1) face_moves_ |= std::uint32_t(1) << (i - 1);
         // The target and the cells passed between: every non-empty subset of the move's
         // non-zero components (the other cells of the 2x2 or 2x2x2 block it crosses).
         m.required = 0;
@@ -111,32 +110,7 @@ void OccupancyGrid::computeOccupancy(const DistanceMap& map) {
   lattice.dims = dims_;
   map.classifyLattice(lattice, margin_, free_);
   free_count_ = std::size_t(std::count(free_.begin(), free_.end(), std::uint8_t{1}));
-}
-
-// The face moves in the order they have among all 26 (-z, -y, -x, +x, +y, +z), so that a
-// search visits neighbours in the same order through either mask.
-void OccupancyGrid::computeFaceMoves() {
-  const std::size_t nx = dims_[0], ny = dims_[1], nz = dims_[2];
-  const auto sx = std::ptrdiff_t(1), sy = std::ptrdiff_t(nx), sz = std::ptrdiff_t(nx * ny);
-  face_offsets_ = {-sz, -sy, -sx, sx, sy, sz};
-  face_open_.assign(free_.size(), 0);
-  for (std::size_t z = 0; z < nz; ++z) {
-    for (std::size_t y = 0; y < ny; ++y) {
-      const std::size_t row = index(0, y, z);
-      for (std::size_t x = 0; x < nx; ++x) {
-        const std::size_t c = row + x;
-        if (free_[c] == 0) continue;
-        unsigned bits = 0;
-        if (z > 0 && free_[c - nx * ny]) bits |= 1u;
-        if (y > 0 && free_[c - nx]) bits |= 2u;
-        if (x > 0 && free_[c - 1]) bits |= 4u;
-        if (x + 1 < nx && free_[c + 1]) bits |= 8u;
-        if (y + 1 < ny && free_[c + nx]) bits |= 16u;
-        if (z + 1 < nz && free_[c + nx * ny]) bits |= 32u;
-        face_open_[c] = std::uint8_t(bits);
-      }
-    }
-  }
+  computeOpenMoves();
 }
 
 // Row by row along x, the free flags of the 3x3x3 block around the cell are kept as 27 bits

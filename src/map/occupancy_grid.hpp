@@ -18,11 +18,6 @@ namespace skelgraph::plan {
 
 class OccupancyGrid {
  public:
-  /// Which steps the grid prepares: all 26 (forEachStep, forEachNeighbour and
-  /// forEachFaceNeighbour) or only the 6 face steps (forEachFaceNeighbour), which a flood
-  /// fill or breadth-first search needs and which cost a fraction to prepare.
-  enum class Steps { All, FaceOnly };
-
   /// Cells of side `resolution` from bounds.min, enough to cover the bounds. Throws
   /// std::invalid_argument for invalid bounds, resolution or margin, or more than
   /// `max_cells` cells, and MemoryLimitError (before allocating) when the cells times
@@ -30,7 +25,7 @@ class OccupancyGrid {
   /// plus what its user keeps per cell (search tables, flags), so one check covers both.
   OccupancyGrid(const DistanceMap& map, const Aabb& bounds, double resolution, double margin,
                 std::size_t max_cells, std::size_t memory_limit_bytes = kDefaultMemoryLimitBytes,
-                std::size_t bytes_per_cell = 1, Steps steps = Steps::All);
+                std::size_t bytes_per_cell = 1);
 
   /// The number of cells a grid over `bounds` at `resolution` has (as a double: it may not
   /// fit an integer), for checking a limit before any grid exists.
@@ -48,10 +43,9 @@ class OccupancyGrid {
   double margin() const { return margin_; }
   const Aabb& bounds() const { return bounds_; }
 
-  /// Bytes the grid itself keeps per cell: the occupancy byte, the face-move mask and (for
-  /// Steps::All) the open-move mask. Callers' bytes_per_cell include these.
-  static constexpr std::size_t kOwnBytesPerCell = 6;
-  static constexpr std::size_t kFaceOnlyBytesPerCell = 2;
+  /// Bytes the grid itself keeps per cell: the occupancy byte and the open-move mask.
+  /// Callers' bytes_per_cell include these.
+  static constexpr std::size_t kOwnBytesPerCell = 5;
 
   bool isFree(std::size_t cell) const { return free_[cell] != 0; }
   /// The cell containing p; nullopt outside the grid.
@@ -94,7 +88,6 @@ class OccupancyGrid {
   void buildMoves();
   void computeOccupancy(const DistanceMap& map);
   void computeOpenMoves();
-  void computeFaceMoves();
 
   Aabb bounds_;
   double resolution_;
@@ -104,12 +97,10 @@ class OccupancyGrid {
   // Bit k: moves_[k] from this cell is a step (to a free cell, between free cells). Computed
   // once for all cells, so that each search visits neighbours through a bit scan instead of
   // bounds and side checks per move: the skeleton runs four searches over the same grid.
-  std::vector<std::uint32_t> open_;  ///< empty for Steps::FaceOnly
-  // Bit k: the k-th face move (in the order of moves_) leads to a free cell.
-  std::vector<std::uint8_t> face_open_;
-  std::array<std::ptrdiff_t, 6> face_offsets_{};
+  std::vector<std::uint32_t> open_;
   std::size_t free_count_ = 0;
   std::array<Move, 26> moves_{};
+  std::uint32_t face_moves_ = 0;  ///< the bits of the 6 face moves
 };
 
 template <class Step>
@@ -126,8 +117,8 @@ void OccupancyGrid::forEachStep(std::size_t cell, Step&& step) const {
 
 template <class Visit>
 void OccupancyGrid::forEachFaceNeighbour(std::size_t cell, Visit&& visit) const {
-  for (unsigned open = face_open_[cell]; open != 0; open &= open - 1) {
-    visit(std::size_t(std::ptrdiff_t(cell) + face_offsets_[std::size_t(std::countr_zero(open))]));
+  for (std::uint32_t open = open_[cell] & face_moves_; open != 0; open &= open - 1) {
+    visit(std::size_t(std::ptrdiff_t(cell) + moves_[std::size_t(std::countr_zero(open))].offset));
   }
 }
 

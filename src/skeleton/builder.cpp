@@ -567,8 +567,7 @@ const plan::OccupancyGrid& SkeletonBuilder::freeGrid() {
   const double m = params_.search_margin;
   if (!free_grid_) {
     free_grid_.emplace(field_, field_.bounds(), m, m, std::size_t(1) << 31,
-                       options_.memory_limit_bytes, BuildOptions::kReseedBytesPerCell,
-                       plan::OccupancyGrid::Steps::All);
+                       options_.memory_limit_bytes, BuildOptions::kReseedBytesPerCell);
   }
   return *free_grid_;
 }
