@@ -73,6 +73,33 @@ TEST(PointIndex, NearestMatchesBruteForce) {
   }
 }
 
+TEST(PointIndex, DistanceUpToIsTheDistanceBelowTheCapAndTheCapBeyond) {
+  std::mt19937 rng(4);
+  for (std::size_t n : {1u, 9u, 3000u}) {
+    const PointCloud cloud = randomCloud(rng, n);
+    const KdTreeMap map(cloud);
+    const BruteForceMap brute(cloud);
+    std::size_t capped = 0, below = 0;
+    for (int i = 0; i < 400; ++i) {
+      const Vec3 p = randomPoint(rng, 9);
+      const double cap = std::uniform_real_distribution<double>(0.1, 4)(rng);
+      const double exact = map.distance(p);
+      EXPECT_NEAR(exact, brute.distance(p), 1e-9);
+      const double got = map.distanceUpTo(p, cap);
+      if (exact < cap) {
+        EXPECT_EQ(got, exact) << "n=" << n;  // the same value, not only a close one
+        ++below;
+      } else {
+        EXPECT_EQ(got, cap) << "n=" << n;
+        ++capped;
+      }
+    }
+    EXPECT_GT(below, 0u);
+    EXPECT_GT(capped, 0u);
+  }
+  EXPECT_EQ(KdTreeMap(PointCloud{}).distanceUpTo(Vec3::Zero(), 2.5), 2.5);
+}
+
 // The first t at which the ray comes within r of q, by the closed form per point.
 double bruteFirstContact(const PointCloud& cloud, const Vec3& o, const Vec3& d, double max_t,
                          double r) {

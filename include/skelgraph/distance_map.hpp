@@ -5,6 +5,7 @@
 // default implementations built on it, which a backend may override with something faster
 // (one tree traversal instead of many sphere-tracing steps, say).
 
+#include <algorithm>
 #include "skelgraph/types.hpp"
 
 #include <array>
@@ -54,6 +55,13 @@ class DistanceMap {
 
   /// Distance only; backends may override it with something cheaper.
   virtual double distance(const Vec3& p) const { return nearest(p).distance; }
+
+  /// min(distance(p), cap), for callers that treat every distance from `cap` on alike (a
+  /// clearance beyond the ray length, say); backends may answer faster for points farther
+  /// than `cap` from everything.
+  virtual double distanceUpTo(const Vec3& p, double cap) const {
+    return std::min(distance(p), cap);
+  }
 
   /// Casts the ray origin + t * dir (dir of unit length), t in [0, max_t], against the
   /// obstacles inflated by `radius`. Returns nullopt only if every point of the ray is at

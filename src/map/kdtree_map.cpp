@@ -47,6 +47,11 @@ NearestObstacle KdTreeMap::nearest(const Vec3& p) const {
   return out;
 }
 
+double KdTreeMap::distanceUpTo(const Vec3& p, double cap) const {
+  if (index_->tree.empty()) return cap;
+  return index_->tree.nearestWithin(p, cap);
+}
+
 std::optional<RayContact> KdTreeMap::castSphere(const Vec3& origin, const Vec3& dir, double max_t,
                                                 double radius, double tolerance) const {
   // Exact: the first contact with the points inflated by radius + tolerance, the same

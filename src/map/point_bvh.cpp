@@ -133,8 +133,20 @@ double PointBvh::boxDistanceSquared(const Node& n, const Vec3& p) const {
 }
 
 PointBvh::Nearest PointBvh::nearest(const Vec3& p) const {
-  double best2 = std::numeric_limits<double>::infinity();
-  std::uint32_t best = 0;
+  Nearest n = nearestBelow(p, std::numeric_limits<double>::infinity());
+  if (n.index == kNoPoint) n.index = source_[0];  // only if every distance is infinite or NaN
+  return n;
+}
+
+double PointBvh::nearestWithin(const Vec3& p, double cap) const {
+  if (nodes_.empty()) return cap;
+  const Nearest n = nearestBelow(p, cap * cap);
+  return n.index == kNoPoint ? cap : std::min(cap, n.distance);
+}
+
+PointBvh::Nearest PointBvh::nearestBelow(const Vec3& p, double bound2) const {
+  double best2 = bound2;
+  std::uint32_t best = kNoPoint;
   struct Entry {
     std::uint32_t node;
     double d2;
@@ -167,7 +179,7 @@ PointBvh::Nearest PointBvh::nearest(const Vec3& p) const {
       if (db < best2) stack[top++] = {b, db};
     }
   }
-  return {std::sqrt(best2), source_[best]};
+  return {std::sqrt(best2), best == kNoPoint ? kNoPoint : source_[best]};
 }
 
 namespace {

@@ -42,6 +42,10 @@ class PointBvh {
   /// Nearest point to p (ties: the first in Morton order). Precondition: !empty().
   Nearest nearest(const Vec3& p) const;
 
+  /// min(distance to the nearest point, cap): the search starts with `cap` as its bound, so
+  /// it prunes every box farther than that (cheap for points far from everything).
+  double nearestWithin(const Vec3& p, double cap) const;
+
   struct Contact {
     double t;
     std::uint32_t index;
@@ -68,6 +72,9 @@ class PointBvh {
   std::uint32_t buildNode(const std::vector<std::uint64_t>& codes, std::uint32_t lo,
                           std::uint32_t hi);
   double boxDistanceSquared(const Node& n, const Vec3& p) const;
+  /// The nearest point closer than sqrt(bound2); index kNoPoint if none is.
+  Nearest nearestBelow(const Vec3& p, double bound2) const;
+  static constexpr std::uint32_t kNoPoint = 0xffffffffu;
 
   std::vector<Vec3f> points_;          ///< in Morton order
   std::vector<std::uint32_t> source_;  ///< original index of each stored point

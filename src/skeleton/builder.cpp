@@ -254,7 +254,7 @@ bool SkeletonBuilder::expandNode(const Vec3& origin, const std::optional<Growth>
   }
 
   auto shape = buildNodeShape(rays, mesh_, params_, [&](const Vec3& p) {
-    return field_.distance(p) > 2 * m && !polyhedra_.near(p, 2 * m);
+    return field_.distanceUpTo(p, 3 * m) > 2 * m && !polyhedra_.near(p, 2 * m);
   });
   if (!shape) {
     ++stats_.nodes_rejected_hull;
@@ -481,7 +481,7 @@ bool SkeletonBuilder::reseedUncovered() {
         const std::size_t cell = grid.index(x, y, z);
         if (!reached[cell]) continue;
         const Vec3 p = grid.center(cell);
-        const double clearance = field_.distance(p);
+        const double clearance = field_.distanceUpTo(p, params_.max_ray_length);
         if (clearance >= 2 * m && clearance < params_.max_ray_length)
           candidates.emplace_back(clearance, p);
       }

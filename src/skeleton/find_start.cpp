@@ -71,6 +71,12 @@ std::optional<Vec3> findStart(const DistanceMap& map, const Aabb& bounds,
     return std::min(bounds.max.z() - p.z(),
                     params.artificial_floor ? p.z() - bounds.min.z() : HUGE_VAL);
   };
+  // Clearances from max_ray_length on exclude a point, so the searches stop there (most of
+  // the lattice of an open or cave map is far from everything). A capped value is still a
+  // valid Lipschitz bound for every candidate, whose clearance is below the cap.
+  const auto clearance = [&](const Vec3& p) {
+    return field.distanceUpTo(p, params.max_ray_length);
+  };
   const std::size_t count = std::size_t(nx) * std::size_t(ny) * std::size_t(nz);
   std::vector<double> exact(count, std::nan(""));
   const auto coarse = [](int i) { return i % 2 == 0; };
@@ -78,7 +84,7 @@ std::optional<Vec3> findStart(const DistanceMap& map, const Aabb& bounds,
     for (int iy = 0; iy < ny; iy += 2)
       for (int ix = 0; ix < nx; ix += 2) {
         const Vec3 p = point(ix, iy, iz);
-        if (plane_bound(p) > min_clearance) exact[index(ix, iy, iz)] = field.distance(p);
+        if (plane_bound(p) > min_clearance) exact[index(ix, iy, iz)] = clearance(p);
       }
 
   struct Entry {
@@ -90,8 +96,8 @@ std::optional<Vec3> findStart(const DistanceMap& map, const Aabb& bounds,
     return a.key < b.key || (a.key == b.key && a.index > b.index);
   };
   std::priority_queue<Entry, std::vector<Entry>, decltype(before)> known(before), bounded(before);
-  const auto admit = [&](std::size_t i, double clearance) {
-    if (clearance > min_clearance && clearance < params.max_ray_length) known.push({clearance, i});
+  const auto admit = [&](std::size_t i, double value) {
+    if (value > min_clearance && value < params.max_ray_length) known.push({value, i});
   };
   for (int iz = 0; iz < nz; ++iz)
     for (int iy = 0; iy < ny; ++iy)
@@ -123,7 +129,7 @@ std::optional<Vec3> findStart(const DistanceMap& map, const Aabb& bounds,
       const std::size_t i = bounded.top().index;
       bounded.pop();
       const auto c = coords(i);
-      admit(i, field.distance(point(c[0], c[1], c[2])));
+      admit(i, clearance(point(c[0], c[1], c[2])));
     }
     if (known.empty()) return std::nullopt;
     const auto c = coords(known.top().index);

@@ -29,6 +29,13 @@ double ObstacleField::distance(const Vec3& p) const {
   return d;
 }
 
+double ObstacleField::distanceUpTo(const Vec3& p, double cap) const {
+  double d = map_.distanceUpTo(p, cap);
+  d = std::min(d, bounds_.max.z() - p.z());
+  if (floor_plane_) d = std::min(d, p.z() - bounds_.min.z());
+  return d;
+}
+
 NearestObstacle ObstacleField::nearest(const Vec3& p) const {
   const Probe q = probe(p);
   switch (q.target) {

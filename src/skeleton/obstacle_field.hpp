@@ -26,6 +26,7 @@ class ObstacleField final : public DistanceMap {
 
   NearestObstacle nearest(const Vec3& p) const override;
   double distance(const Vec3& p) const override;
+  double distanceUpTo(const Vec3& p, double cap) const override;
   /// The map's cast, and the planes' exactly.
   std::optional<RayContact> castSphere(const Vec3& origin, const Vec3& dir, double max_t,
                                        double radius, double tolerance) const override;
@@ -39,7 +40,7 @@ class ObstacleField final : public DistanceMap {
   ObstacleHit castRay(const Vec3& origin, const Vec3& dir, double max_length) const;
 
   /// At least search_margin (plus 1 mm, segmentClear's tolerance) from every obstacle.
-  bool isClear(const Vec3& p) const { return distance(p) - margin_ >= 1e-3; }
+  bool isClear(const Vec3& p) const { return distanceUpTo(p, 2 * margin_ + 1) - margin_ >= 1e-3; }
 
   double margin() const { return margin_; }
   const Aabb& bounds() const { return bounds_; }

@@ -10,7 +10,7 @@ std::optional<Vec3> verifyFrontierDirection(const ObstacleField& field,
                                             const Vec3& dir) {
   const double m = params.search_margin;
   const Vec3 start = origin + 2 * m * dir;
-  if (field.distance(start) < m || polyhedra.near(start, m)) return std::nullopt;
+  if (field.distanceUpTo(start, 2 * m) < m || polyhedra.near(start, m)) return std::nullopt;
   const double cutoff = params.max_expansion_ray_length;
   const RayVertex ray = castOneRay(field, polyhedra, start, dir, cutoff - 2 * m);
   Vec3 candidate;
