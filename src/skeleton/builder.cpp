@@ -132,6 +132,10 @@ std::optional<std::pair<SkeletonBuilder::Growth, Vec3>> SkeletonBuilder::verifyW
     }
   }
   for (std::size_t i = 0; i < tries.size(); ++i) {
+    // A try equal to an earlier one fails as it did (a one-facet frontier's normal is its
+    // facet's, so half of its tries repeat): skip it.
+    const auto same = [&](const auto& t) { return t == tries[i]; };
+    if (std::any_of(tries.begin(), tries.begin() + std::ptrdiff_t(i), same)) continue;
     if (auto candidate =
             verifyFrontierDirection(field_, polyhedra_, params_, tries[i].first, tries[i].second)) {
       if (i > (has_open ? 1u : 0u)) ++stats_.frontiers_fallback_used;

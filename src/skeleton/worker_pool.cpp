@@ -79,6 +79,9 @@ void WorkerPool::work(int slot) {
     unsigned now = generation_.load(std::memory_order_acquire);
     for (int k = 0; now == seen && !stop_.load(std::memory_order_relaxed); ++k) {
       relax();
+      // Now and then give the core away: with more threads than cores, spinning workers
+      // would otherwise starve the thread that is producing their next job.
+      if (k % 256 == 255) std::this_thread::yield();
       if (k % 256 == 255 && std::chrono::steady_clock::now() > spin_until) {
         std::unique_lock<std::mutex> lock(mutex_);
         sleeping_.fetch_add(1);
