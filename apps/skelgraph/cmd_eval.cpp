@@ -8,8 +8,6 @@
 #include "skelgraph/io.hpp"
 #include "skelgraph/kdtree_map.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -33,80 +31,6 @@ struct EvalArgs {
   double clearance_weight = 0;
   bool json = false;
 };
-
-// NaN (an undefined fraction or median) becomes null.
-nlohmann::ordered_json number(double v) {
-  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json();
-}
-
-nlohmann::ordered_json pointJson(const Vec3& p) {
-  return nlohmann::ordered_json::array({p.x(), p.y(), p.z()});
-}
-
-nlohmann::ordered_json offendersJson(const std::vector<Offender>& list, bool edges) {
-  nlohmann::ordered_json out = nlohmann::ordered_json::array();
-  for (const Offender& o : list) {
-    nlohmann::ordered_json j;
-    j["id"] = o.id;
-    if (edges) {
-      j["source"] = o.source;
-      j["target"] = o.target;
-    }
-    j["position"] = pointJson(o.position);
-    j["clearance_m"] = o.clearance;
-    out.push_back(std::move(j));
-  }
-  return out;
-}
-
-nlohmann::ordered_json reportJson(const EvalReport& r) {
-  nlohmann::ordered_json j;
-  j["margin_m"] = r.margin;
-  j["grid_resolution_m"] = r.grid_resolution;
-  j["counts"] = {{"nodes", r.nodes},
-                 {"gates", r.gates},
-                 {"edges", r.edges},
-                 {"components", r.components},
-                 {"largest_component", r.largest_component}};
-  j["validity"] = {{"valid_vertex_fraction", number(r.valid_vertex_fraction)},
-                   {"valid_edge_fraction", number(r.valid_edge_fraction)},
-                   {"invalid_vertices", r.invalid_vertices},
-                   {"invalid_edges", r.invalid_edges},
-                   {"worst_vertices", offendersJson(r.worst_vertices, false)},
-                   {"worst_edges", offendersJson(r.worst_edges, true)}};
-  nlohmann::ordered_json uncovered = nlohmann::ordered_json::array();
-  for (const Vec3& p : r.uncovered_examples) uncovered.push_back(pointJson(p));
-  j["free_space"] = {{"grid_dims", r.grid_dims},
-                     {"free_cells", r.grid_free_cells},
-                     {"component_cells", r.component_cells}};
-  j["coverage"] = {{"fraction", number(r.coverage)},
-                   {"samples", r.coverage_samples},
-                   {"covered", r.covered_samples},
-                   {"uncovered_examples", std::move(uncovered)}};
-  nlohmann::ordered_json failures = nlohmann::ordered_json::object();
-  for (const auto& [reason, count] : r.failures) failures[reason] = count;
-  j["queries"] = {{"count", r.queries},
-                  {"found", r.queries_found},
-                  {"success_rate", number(r.success_rate)},
-                  {"median_length_ratio", number(r.median_length_ratio)},
-                  {"max_length_ratio", number(r.max_length_ratio)},
-                  {"median_time_us", number(r.median_query_time_us)},
-                  {"median_grid_time_us", number(r.median_grid_query_time_us)},
-                  {"failures", std::move(failures)}};
-  nlohmann::ordered_json worst = nlohmann::ordered_json::array();
-  for (const auto& w : r.worst_queries) {
-    worst.push_back({{"start", {w.start.x(), w.start.y(), w.start.z()}},
-                     {"goal", {w.goal.x(), w.goal.y(), w.goal.z()}},
-                     {"graph_length_m", w.graph_length_m},
-                     {"grid_length_m", w.grid_length_m},
-                     {"ratio", w.ratio}});
-  }
-  j["queries"]["worst"] = std::move(worst);
-  nlohmann::ordered_json timings = nlohmann::ordered_json::object();
-  for (const auto& [phase, seconds] : r.timings_s) timings[phase] = seconds;
-  j["timings_s"] = std::move(timings);
-  return j;
-}
 
 std::string format(const char* pattern, ...) __attribute__((format(printf, 1, 2)));
 std::string format(const char* pattern, ...) {
@@ -192,7 +116,7 @@ void runEval(const EvalArgs& args) {
   options.memory_limit_bytes = args.map_options.memoryLimitBytes();
   const EvalReport report = evaluate(graph, map, options);
   if (args.json) {
-    std::cout << reportJson(report).dump(2) << "\n";
+    std::cout << evalReportToJson(report) << "\n";
   } else {
     std::cout << reportText(report, options.max_segment);
   }

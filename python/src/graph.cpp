@@ -226,79 +226,38 @@ py::dict planDict(const PlanResult& r) {
   return out;
 }
 
-py::list offendersList(const std::vector<Offender>& list, bool edges) {
-  py::list out;
-  for (const Offender& o : list) {
-    py::dict d;
-    d["id"] = o.id;
-    if (edges) {
-      d["source"] = o.source;
-      d["target"] = o.target;
+// JSON as Python values: objects as dicts (in document order), arrays as lists, and null
+// as NaN (the report's undefined fractions and medians, NaN in Python as in C++).
+py::object pythonOf(const nlohmann::ordered_json& j) {
+  switch (j.type()) {
+    case nlohmann::ordered_json::value_t::object: {
+      py::dict out;
+      for (const auto& [key, value] : j.items()) out[py::str(key)] = pythonOf(value);
+      return out;
     }
-    d["position"] = listOf(o.position);
-    d["clearance_m"] = o.clearance;
-    out.append(std::move(d));
+    case nlohmann::ordered_json::value_t::array: {
+      py::list out;
+      for (const auto& value : j) out.append(pythonOf(value));
+      return out;
+    }
+    case nlohmann::ordered_json::value_t::string:
+      return py::str(j.get<std::string>());
+    case nlohmann::ordered_json::value_t::boolean:
+      return py::bool_(j.get<bool>());
+    case nlohmann::ordered_json::value_t::number_integer:
+      return py::int_(j.get<long long>());
+    case nlohmann::ordered_json::value_t::number_unsigned:
+      return py::int_(j.get<unsigned long long>());
+    case nlohmann::ordered_json::value_t::number_float:
+      return py::float_(j.get<double>());
+    default:
+      return py::float_(std::nan(""));
   }
-  return out;
 }
 
-// The report with the keys of `skelgraph eval --json` (undefined fractions and medians are
-// NaN here, null there).
+// The report of `skelgraph eval --json`, from the same serialisation.
 py::dict reportDict(const EvalReport& r) {
-  py::dict out;
-  out["margin_m"] = r.margin;
-  out["grid_resolution_m"] = r.grid_resolution;
-  py::dict counts;
-  counts["nodes"] = r.nodes;
-  counts["gates"] = r.gates;
-  counts["edges"] = r.edges;
-  counts["components"] = r.components;
-  counts["largest_component"] = r.largest_component;
-  out["counts"] = std::move(counts);
-  py::dict validity;
-  validity["valid_vertex_fraction"] = r.valid_vertex_fraction;
-  validity["valid_edge_fraction"] = r.valid_edge_fraction;
-  validity["invalid_vertices"] = r.invalid_vertices;
-  validity["invalid_edges"] = r.invalid_edges;
-  validity["worst_vertices"] = offendersList(r.worst_vertices, false);
-  validity["worst_edges"] = offendersList(r.worst_edges, true);
-  out["validity"] = std::move(validity);
-  py::dict free_space;
-  free_space["grid_dims"] = py::make_tuple(r.grid_dims[0], r.grid_dims[1], r.grid_dims[2]);
-  free_space["free_cells"] = r.grid_free_cells;
-  free_space["component_cells"] = r.component_cells;
-  out["free_space"] = std::move(free_space);
-  py::dict coverage;
-  coverage["fraction"] = r.coverage;
-  coverage["samples"] = r.coverage_samples;
-  coverage["covered"] = r.covered_samples;
-  py::list uncovered;
-  for (const Vec3& p : r.uncovered_examples) uncovered.append(listOf(p));
-  coverage["uncovered_examples"] = std::move(uncovered);
-  out["coverage"] = std::move(coverage);
-  py::dict queries;
-  queries["count"] = r.queries;
-  queries["found"] = r.queries_found;
-  queries["success_rate"] = r.success_rate;
-  queries["median_length_ratio"] = r.median_length_ratio;
-  queries["max_length_ratio"] = r.max_length_ratio;
-  queries["median_time_us"] = r.median_query_time_us;
-  queries["median_grid_time_us"] = r.median_grid_query_time_us;
-  queries["failures"] = dictOf(r.failures);
-  py::list worst;
-  for (const auto& w : r.worst_queries) {
-    py::dict q;
-    q["start"] = listOf(w.start);
-    q["goal"] = listOf(w.goal);
-    q["graph_length_m"] = w.graph_length_m;
-    q["grid_length_m"] = w.grid_length_m;
-    q["ratio"] = w.ratio;
-    worst.append(std::move(q));
-  }
-  queries["worst"] = std::move(worst);
-  out["queries"] = std::move(queries);
-  out["timings_s"] = dictOf(r.timings_s);
-  return out;
+  return pythonOf(nlohmann::ordered_json::parse(evalReportToJson(r, -1)));
 }
 
 std::string reprOf(const PyGraph& g) {
