@@ -1,13 +1,16 @@
 #pragma once
 // Running commands and reading their output files, for the tests that drive the CLI.
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <ostream>
 #include <string>
+#include <vector>
 
 namespace skelgraph::testing {
 
@@ -33,6 +36,49 @@ inline int exitStatus(int raw) {
 inline int runShell(const std::string& command, const std::filesystem::path& log) {
   return exitStatus(
       std::system((command + " >" + shellQuote(log.string()) + " 2>&1 </dev/null").c_str()));
+}
+
+/// One run of the command-line tool.
+struct CliRun {
+  int status = -1;  ///< exit status (WEXITSTATUS), -1 if the process did not exit normally
+  std::string out;
+  std::string err;
+  std::string command;
+};
+
+inline std::ostream& operator<<(std::ostream& os, const CliRun& r) {
+  return os << "command: " << r.command << "\nexit status: " << r.status << "\nstdout:\n"
+            << r.out << "\nstderr:\n"
+            << r.err;
+}
+
+/// Runs `cli` with `args` (no stdin), its stdout and stderr kept in numbered files under
+/// `logs`; under `timeout` when timeout_seconds > 0.
+inline CliRun runCliLogged(const std::string& cli, const std::vector<std::string>& args,
+                           const std::filesystem::path& logs, int timeout_seconds = 0) {
+  static int counter = 0;
+  ++counter;
+  const std::filesystem::path out = logs / (std::to_string(counter) + ".out");
+  const std::filesystem::path err = logs / (std::to_string(counter) + ".err");
+  CliRun r;
+  r.command = (timeout_seconds > 0 ? "timeout " + std::to_string(timeout_seconds) + " " : "") +
+              shellQuote(cli);
+  for (const auto& a : args) r.command += " " + shellQuote(a);
+  const std::string line = r.command + " >" + shellQuote(out.string()) + " 2>" +
+                           shellQuote(err.string()) + " </dev/null";
+  r.status = exitStatus(std::system(line.c_str()));
+  r.out = readFile(out);
+  r.err = readFile(err);
+  return r;
+}
+
+/// A fresh, empty directory root/out_<name of the running test>.
+inline std::filesystem::path freshTestDirectory(const std::filesystem::path& root) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::filesystem::path dir = root / (std::string("out_") + info->name());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
 }
 
 }  // namespace skelgraph::testing

@@ -29,9 +29,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-using skelgraph::testing::exitStatus;
 using skelgraph::testing::readFile;
-using skelgraph::testing::shellQuote;
 
 // Far above what any case needs (they fail while loading or checking arguments, in well
 // under a second); a hang shows as status 124 instead of a stuck test suite.
@@ -85,15 +83,7 @@ std::vector<std::string> nonEmptyLines(const std::string& text) {
   return lines;
 }
 
-struct CliRun {
-  int status = -1;
-  std::string err;
-  std::string command;
-};
-
-std::ostream& operator<<(std::ostream& os, const CliRun& r) {
-  return os << "command: " << r.command << "\nexit status: " << r.status << "\nstderr:\n" << r.err;
-}
+using skelgraph::testing::CliRun;
 
 // A small valid graph in the maze of the fixture: two nodes in the corridor at y = -4.5.
 nlohmann::json validGraph() {
@@ -129,22 +119,11 @@ class BadInputTest : public ::testing::Test {
 
   void SetUp() override {
     ASSERT_TRUE(fs::exists(maze_)) << "the shared maze was not generated";
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    out_ = root_ / (std::string("out_") + info->name());
-    fs::remove_all(out_);
-    fs::create_directories(out_);
+    out_ = skelgraph::testing::freshTestDirectory(root_);
   }
 
   static CliRun runCli(const std::vector<std::string>& args) {
-    static int counter = 0;
-    const fs::path err = root_ / "logs" / (std::to_string(++counter) + ".err");
-    CliRun r;
-    r.command = "timeout " + std::to_string(kTimeoutSeconds) + " " + shellQuote(SKELGRAPH_CLI);
-    for (const auto& a : args) r.command += " " + shellQuote(a);
-    r.status = exitStatus(std::system(
-        (r.command + " >/dev/null 2>" + shellQuote(err.string()) + " </dev/null").c_str()));
-    r.err = readFile(err);
-    return r;
+    return skelgraph::testing::runCliLogged(SKELGRAPH_CLI, args, root_ / "logs", kTimeoutSeconds);
   }
 
   // A corpus file: written under bad/, its path returned.

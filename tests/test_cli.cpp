@@ -30,9 +30,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-using skelgraph::testing::exitStatus;
 using skelgraph::testing::readFile;
-using skelgraph::testing::shellQuote;
 
 void writeFile(const fs::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
@@ -64,18 +62,7 @@ std::string joined(const std::vector<std::string>& items) {
   return s;
 }
 
-struct CliRun {
-  int status = -1;  ///< exit status (WEXITSTATUS), -1 if the process did not exit normally
-  std::string out;
-  std::string err;
-  std::string command;
-};
-
-std::ostream& operator<<(std::ostream& os, const CliRun& r) {
-  return os << "command: " << r.command << "\nexit status: " << r.status << "\nstdout:\n"
-            << r.out << "\nstderr:\n"
-            << r.err;
-}
+using skelgraph::testing::CliRun;
 
 class CliTest : public ::testing::Test {
  protected:
@@ -102,27 +89,11 @@ class CliTest : public ::testing::Test {
   void SetUp() override {
     ASSERT_FALSE(root_.empty());
     ASSERT_TRUE(fs::exists(maze_)) << "the shared maze was not generated";
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    out_ = root_ / (std::string("out_") + info->name());
-    fs::remove_all(out_);
-    fs::create_directories(out_);
+    out_ = skelgraph::testing::freshTestDirectory(root_);
   }
 
   static CliRun runCli(const std::vector<std::string>& args) {
-    static int counter = 0;
-    ++counter;
-    const fs::path out = root_ / "logs" / (std::to_string(counter) + ".out");
-    const fs::path err = root_ / "logs" / (std::to_string(counter) + ".err");
-    CliRun r;
-    r.command = shellQuote(SKELGRAPH_CLI);
-    for (const auto& a : args) r.command += " " + shellQuote(a);
-    const std::string line = r.command + " >" + shellQuote(out.string()) + " 2>" +
-                             shellQuote(err.string()) + " </dev/null";
-    const int raw = std::system(line.c_str());
-    r.status = exitStatus(raw);
-    r.out = readFile(out);
-    r.err = readFile(err);
-    return r;
+    return skelgraph::testing::runCliLogged(SKELGRAPH_CLI, args, root_ / "logs");
   }
 
   std::string outPath(const std::string& name) const { return (out_ / name).string(); }
