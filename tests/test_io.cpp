@@ -4,6 +4,8 @@
 
 #include "skelgraph/io.hpp"
 
+#include "temp_dir_test.hpp"
+
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -24,23 +26,9 @@ using skelgraph::Vec3f;
 
 namespace {
 
-class IoTest : public ::testing::Test {
+class IoTest : public skelgraph::testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("skelgraph_test_io_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
-  static void write(const std::string& p, const std::string& bytes) {
-    std::ofstream out(p, std::ios::binary);
-    out.write(bytes.data(), std::streamsize(bytes.size()));
-  }
+  IoTest() : TempDirTest("skelgraph_test_io_") {}
 
   // Expects loadPointCloud to throw a runtime_error starting with the path and saying `why`.
   static void expectRefused(const std::string& p, const std::string& why) {
@@ -55,8 +43,6 @@ class IoTest : public ::testing::Test {
       EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
     }
   }
-
-  fs::path dir_;
 };
 
 PointCloud sampleCloud(std::size_t n) {

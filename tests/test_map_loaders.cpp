@@ -7,6 +7,8 @@
 #include "io/triangle_mesh.hpp"
 #include "skelgraph/io.hpp"
 
+#include "temp_dir_test.hpp"
+
 #include <gtest/gtest.h>
 #include <octomap/ColorOcTree.h>
 #include <octomap/OcTree.h>
@@ -33,22 +35,9 @@ using skelgraph::Vec3f;
 
 namespace {
 
-class MapLoaderTest : public ::testing::Test {
+class MapLoaderTest : public skelgraph::testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("skelgraph_test_maps_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  static void write(const std::string& p, const std::string& bytes) {
-    std::ofstream out(p, std::ios::binary);
-    out.write(bytes.data(), std::streamsize(bytes.size()));
-  }
+  MapLoaderTest() : TempDirTest("skelgraph_test_maps_") {}
   static void expectRefused(const std::string& p, const std::string& why,
                             const LoadOptions& options = {}) {
     try {
@@ -60,7 +49,6 @@ class MapLoaderTest : public ::testing::Test {
       EXPECT_NE(msg.find(why), std::string::npos) << "'" << msg << "' lacks '" << why << "'";
     }
   }
-  fs::path dir_;
 };
 
 double nearestSample(const PointCloud& cloud, const Vec3& p) {
