@@ -75,13 +75,7 @@ std::string plyHeader(const std::string& format, std::size_t vertices) {
          "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
 }
 
-std::vector<std::string> nonEmptyLines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);)
-    if (line.find_first_not_of(" \t\r") != std::string::npos) lines.push_back(line);
-  return lines;
-}
+using skelgraph::testing::nonEmptyLines;
 
 using skelgraph::testing::CliRun;
 

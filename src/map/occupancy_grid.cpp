@@ -120,6 +120,9 @@ void OccupancyGrid::computeOpenMoves() {
   open_.assign(free_.size(), 0);
   constexpr std::uint32_t kColumn = 0b001001001001001001001001001u;  // dx = -1 of each row
   const std::size_t nx = dims_[0], ny = dims_[1], nz = dims_[2];
+  // The masks in a plain array, so the test of all 26 below vectorises.
+  std::array<std::uint32_t, 26> required{};
+  for (std::size_t k = 0; k < moves_.size(); ++k) required[k] = moves_[k].required;
   for (std::size_t z = 0; z < nz; ++z) {
     for (std::size_t y = 0; y < ny; ++y) {
       // Rows of the 3x3 neighbourhood in (y, z); null outside the grid.
@@ -140,9 +143,6 @@ void OccupancyGrid::computeOpenMoves() {
         }
         return bits;
       };
-      // The masks in a plain array, so the test of all 26 below vectorises.
-      std::array<std::uint32_t, 26> required{};
-      for (std::size_t k = 0; k < moves_.size(); ++k) required[k] = moves_[k].required;
       std::uint32_t block = column(0) << 1;  // x = 0: nothing at dx = -1
       const std::size_t row_start = index(0, y, z);
       for (std::size_t x = 0; x < nx; ++x) {

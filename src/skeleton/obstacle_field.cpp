@@ -22,18 +22,18 @@ ObstacleField::ObstacleField(const DistanceMap& map, const Aabb& bounds,
       floor_plane_(params.artificial_floor),
       detect_surfaces_(params.detect_scanned_floor) {}
 
-double ObstacleField::distance(const Vec3& p) const {
-  double d = map_.distance(p);
-  d = std::min(d, bounds_.max.z() - p.z());
+double ObstacleField::withPlanes(const Vec3& p, double map_distance) const {
+  double d = std::min(map_distance, bounds_.max.z() - p.z());
   if (floor_plane_) d = std::min(d, p.z() - bounds_.min.z());
   return d;
 }
 
+double ObstacleField::distance(const Vec3& p) const {
+  return withPlanes(p, map_.distance(p));
+}
+
 double ObstacleField::distanceUpTo(const Vec3& p, double cap) const {
-  double d = map_.distanceUpTo(p, cap);
-  d = std::min(d, bounds_.max.z() - p.z());
-  if (floor_plane_) d = std::min(d, p.z() - bounds_.min.z());
-  return d;
+  return withPlanes(p, map_.distanceUpTo(p, cap));
 }
 
 NearestObstacle ObstacleField::nearest(const Vec3& p) const {

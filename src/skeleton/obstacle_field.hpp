@@ -46,6 +46,8 @@ class ObstacleField final : public DistanceMap {
   const Aabb& bounds() const { return bounds_; }
 
  private:
+  /// The smaller of a distance to the map and the distances to the planes.
+  double withPlanes(const Vec3& p, double map_distance) const;
   /// Nearest obstacle with what it is: the map (and its nearest point) or a plane.
   struct Probe {
     double distance;
