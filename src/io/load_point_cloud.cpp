@@ -8,14 +8,16 @@
 #include "io/triangle_mesh.hpp"
 #include "skelgraph/io.hpp"
 
+#include <fcntl.h>
 #include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
+#include <sys/mman.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
@@ -42,6 +44,28 @@ void checkFile(const std::string& path) {
   if (fs::file_size(path) == 0) throw std::runtime_error("empty file (0 bytes)");
 }
 
+// A file mapped read-only into memory (what PCL's own reader does), unmapped on destruction.
+class MappedFile {
+ public:
+  explicit MappedFile(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY);
+    if (fd < 0) throw std::runtime_error("cannot open the file for reading");
+    size_ = fs::file_size(path);
+    void* map = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd, 0);
+    ::close(fd);
+    if (map == MAP_FAILED) throw std::runtime_error("cannot map the file into memory");
+    data_ = static_cast<const unsigned char*>(map);
+  }
+  ~MappedFile() { ::munmap(const_cast<unsigned char*>(data_), size_); }
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  const unsigned char* data() const { return data_; }
+
+ private:
+  const unsigned char* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
 PointCloud loadPcd(const std::string& path, LoadReport& report) {
   const PcdHeader header = readPcdHeader(path);
   report.format = "pcd-" + header.encoding;
@@ -58,13 +82,10 @@ PointCloud loadPcd(const std::string& path, LoadReport& report) {
   }
   // PCL 1.13's readHeader(file) goes on reading "lines" after the DATA line through the whole
   // binary body (65 ms of the 90 ms load of a 1.09 M point maze), so PCL parses the header
-  // text alone here and then decodes the body from memory, as its read() would.
-  std::ifstream in(path, std::ios::binary);
-  std::vector<unsigned char> bytes(fs::file_size(path));
-  if (!in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size())))
-    throw std::runtime_error("cannot read the file");
-  std::istringstream head(
-      std::string(bytes.begin(), bytes.begin() + std::ptrdiff_t(header.data_offset)));
+  // text alone here and then decodes the body from the mapped file, as its read() would.
+  const MappedFile file(path);
+  const unsigned char* bytes = file.data();
+  std::istringstream head(std::string(bytes, bytes + header.data_offset));
   pcl::PCDReader reader;
   Eigen::Vector4f origin;
   Eigen::Quaternionf orientation;
@@ -72,8 +93,8 @@ PointCloud loadPcd(const std::string& path, LoadReport& report) {
   unsigned int data_index = 0;
   if (reader.readHeader(head, blob, origin, orientation, version, data_type, data_index) < 0 ||
       data_type == 0 ||
-      reader.readBodyBinary(bytes.data(), blob, version, data_type == 2,
-                            unsigned(header.data_offset)) < 0) {
+      reader.readBodyBinary(bytes, blob, version, data_type == 2, unsigned(header.data_offset)) <
+          0) {
     throw corrupt();
   }
   return cloud2ToPoints(blob, header.points, report);
