@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <vector>
 
@@ -83,6 +84,7 @@ TEST(OccupancyGrid, NeighboursAreExactlyTheAllowedStepsInMoveOrder) {
   EXPECT_GT(checked, 10000u);
 }
 
+// The scanline fill of reachableFrom reaches the same cells as both searches.
 TEST(OccupancyGrid, FaceStepsReachTheSameCellsAsAllSteps) {
   const OccupancyGrid& grid = caveGrids().all;
   const auto flood = [&](std::size_t seed, bool faces) {
@@ -109,7 +111,12 @@ TEST(OccupancyGrid, FaceStepsReachTheSameCellsAsAllSteps) {
   std::size_t seeds = 0;
   for (std::size_t cell = 0; cell < grid.cellCount(); cell += grid.cellCount() / 37) {
     if (!grid.isFree(cell)) continue;
-    EXPECT_EQ(flood(cell, true), flood(cell, false)) << "seed " << cell;
+    const auto by_faces = flood(cell, true);
+    EXPECT_EQ(by_faces, flood(cell, false)) << "seed " << cell;
+    const auto scanline = grid.reachableFrom({cell});
+    EXPECT_TRUE(std::equal(by_faces.begin(), by_faces.end(), scanline.begin(), scanline.end(),
+                           [](char a, std::uint8_t b) { return (a != 0) == (b != 0); }))
+        << "scanline fill from seed " << cell;
     ++seeds;
   }
   EXPECT_GT(seeds, 5u);

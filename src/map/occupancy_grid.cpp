@@ -89,6 +89,7 @@ void OccupancyGrid::buildMoves() {
                    std::ptrdiff_t(dims_[0]) * (std::ptrdiff_t(dy) + std::ptrdiff_t(dims_[1]) * dz);
         m.length = resolution_ * std::sqrt(double(dx * dx + dy * dy + dz * dz));
         if (dx * dx + dy * dy + dz * dz == 1) face_moves_ |= std::uint32_t(1) << (i - 1);
+        if (m.offset > 0) forward_moves_ |= std::uint32_t(1) << (i - 1);
         // The target and the cells passed between: every non-empty subset of the move's
         // non-zero components (the other cells of the 2x2 or 2x2x2 block it crosses).
         m.required = 0;
@@ -119,6 +120,8 @@ void OccupancyGrid::computeOccupancy(const DistanceMap& map) {
 void OccupancyGrid::computeOpenMoves() {
   open_.assign(free_.size(), 0);
   constexpr std::uint32_t kColumn = 0b001001001001001001001001001u;  // dx = -1 of each row
+  constexpr std::uint32_t kFullBlock = (std::uint32_t(1) << 27) - 1;
+  constexpr std::uint32_t kAllMoves = (std::uint32_t(1) << 26) - 1;
   const std::size_t nx = dims_[0], ny = dims_[1], nz = dims_[2];
   // The masks in a plain array, so the test of all 26 below vectorises.
   std::array<std::uint32_t, 26> required{};
@@ -147,7 +150,9 @@ void OccupancyGrid::computeOpenMoves() {
       const std::size_t row_start = index(0, y, z);
       for (std::size_t x = 0; x < nx; ++x) {
         block |= column(x + 1) << 2;
-        if (free_[row_start + x] != 0) {
+        if (block == kFullBlock) {
+          open_[row_start + x] = kAllMoves;  // deep in free space: every move (most cells)
+        } else if (free_[row_start + x] != 0) {
           std::uint32_t open = 0;
           for (std::size_t k = 0; k < required.size(); ++k) {
             open |= std::uint32_t((block & required[k]) == required[k]) << k;
@@ -158,6 +163,44 @@ void OccupancyGrid::computeOpenMoves() {
       }
     }
   }
+}
+
+// Each stack entry is a free cell not yet reached; it is widened to the whole free run along
+// x around it, the run is marked, and each free run of the four rows beside it (y +- 1,
+// z +- 1) that overlaps it and is not yet reached gets one entry. Face steps along x stay
+// in the run, the others land in those rows: the same cells as the face-step flood fill.
+std::vector<std::uint8_t> OccupancyGrid::reachableFrom(
+    const std::vector<std::size_t>& seeds) const {
+  std::vector<std::uint8_t> reached(free_.size(), 0);
+  const std::size_t nx = dims_[0], ny = dims_[1], nz = dims_[2];
+  std::vector<std::size_t> stack;
+  for (const std::size_t s : seeds)
+    if (s < free_.size() && free_[s] != 0 && reached[s] == 0) stack.push_back(s);
+  while (!stack.empty()) {
+    const std::size_t cell = stack.back();
+    stack.pop_back();
+    if (reached[cell] != 0) continue;
+    const std::size_t row = cell - cell % nx;
+    std::size_t lo = cell, hi = cell + 1;  // the run [lo, hi)
+    while (lo > row && free_[lo - 1] != 0) --lo;
+    while (hi < row + nx && free_[hi] != 0) ++hi;
+    std::fill(reached.begin() + std::ptrdiff_t(lo), reached.begin() + std::ptrdiff_t(hi), 1);
+    const std::size_t y = (cell / nx) % ny, z = cell / (nx * ny);
+    const auto scan_row = [&](std::size_t other_row) {
+      const std::size_t a = other_row + (lo - row), b = other_row + (hi - row);
+      for (std::size_t c = a; c < b; ++c) {
+        // One entry per free, unreached run: at its first cell within [a, b).
+        if (free_[c] != 0 && reached[c] == 0 &&
+            (c == a || free_[c - 1] == 0 || reached[c - 1] != 0))
+          stack.push_back(c);
+      }
+    };
+    if (y > 0) scan_row(row - nx);
+    if (y + 1 < ny) scan_row(row + nx);
+    if (z > 0) scan_row(row - nx * ny);
+    if (z + 1 < nz) scan_row(row + nx * ny);
+  }
+  return reached;
 }
 
 std::optional<std::size_t> OccupancyGrid::cellOf(const Vec3& p) const {

@@ -76,6 +76,25 @@ class OccupancyGrid {
   template <class Visit>
   void forEachFaceNeighbour(std::size_t cell, Visit&& visit) const;
 
+  /// Calls visit(neighbour) for the cells of forEachNeighbour with a higher index: the 13
+  /// moves of positive offset, so a pass over all cells sees each open pair of neighbours
+  /// once (moves are symmetric: the step back passes between the same cells).
+  template <class Visit>
+  void forEachForwardNeighbour(std::size_t cell, Visit&& visit) const;
+
+  /// Flags (1 byte per cell, 1 = reached) of the free cells connected to the free ones of
+  /// `seeds`: the cells a flood fill over forEachFaceNeighbour (or forEachNeighbour, the
+  /// same cells) reaches. A scanline fill, run by run along x, several times faster than a
+  /// breadth-first search over single cells.
+  std::vector<std::uint8_t> reachableFrom(const std::vector<std::size_t>& seeds) const;
+
+  /// The open-move mask of a cell (bit k: move k is a step) and the moves' linear offsets,
+  /// for searches that test several moves at once. Move k = (dx, dy, dz) is the k-th of the
+  /// 3x3x3 block in x-fastest order with the centre left out.
+  std::uint32_t openMoves(std::size_t cell) const { return open_[cell]; }
+  std::ptrdiff_t moveOffset(std::size_t k) const { return moves_[k].offset; }
+  std::uint32_t forwardMoves() const { return forward_moves_; }
+
  private:
   struct Move {
     std::array<int, 3> delta;
@@ -100,7 +119,8 @@ class OccupancyGrid {
   std::vector<std::uint32_t> open_;
   std::size_t free_count_ = 0;
   std::array<Move, 26> moves_{};
-  std::uint32_t face_moves_ = 0;  ///< the bits of the 6 face moves
+  std::uint32_t face_moves_ = 0;     ///< the bits of the 6 face moves
+  std::uint32_t forward_moves_ = 0;  ///< the bits of the 13 moves of positive offset
 };
 
 template <class Step>
@@ -118,6 +138,13 @@ void OccupancyGrid::forEachStep(std::size_t cell, Step&& step) const {
 template <class Visit>
 void OccupancyGrid::forEachFaceNeighbour(std::size_t cell, Visit&& visit) const {
   for (std::uint32_t open = open_[cell] & face_moves_; open != 0; open &= open - 1) {
+    visit(std::size_t(std::ptrdiff_t(cell) + moves_[std::size_t(std::countr_zero(open))].offset));
+  }
+}
+
+template <class Visit>
+void OccupancyGrid::forEachForwardNeighbour(std::size_t cell, Visit&& visit) const {
+  for (std::uint32_t open = open_[cell] & forward_moves_; open != 0; open &= open - 1) {
     visit(std::size_t(std::ptrdiff_t(cell) + moves_[std::size_t(std::countr_zero(open))].offset));
   }
 }

@@ -3,8 +3,6 @@
 #include "plan/evaluate_internal.hpp"
 #include "plan/random01.hpp"
 
-#include <algorithm>
-
 namespace skelgraph::plan {
 
 FreeComponent findFreeComponent(const EvalContext& context) {
@@ -14,24 +12,15 @@ FreeComponent findFreeComponent(const EvalContext& context) {
                                   context.options->memory_limit_bytes, kEvalBytesPerCell),
                     {},
                     {}};
-  out.member.assign(out.grid.cellCount(), 0);
-  // Breadth-first flood fill; `cells` doubles as the queue.
+  std::vector<std::size_t> seeds;
   for (std::size_t v = 0; v < graph.vertices.size(); ++v) {
     if (context.component_of[v] != context.largest_component) continue;
-    const auto cell = out.grid.cellOf(graph.vertices[v].position);
-    if (!cell || !out.grid.isFree(*cell) || out.member[*cell] != 0) continue;
-    out.member[*cell] = 1;
-    out.cells.push_back(*cell);
+    if (const auto cell = out.grid.cellOf(graph.vertices[v].position)) seeds.push_back(*cell);
   }
-  for (std::size_t head = 0; head < out.cells.size(); ++head) {
-    out.grid.forEachFaceNeighbour(out.cells[head], [&](std::size_t next) {
-      if (out.member[next] != 0) return;
-      out.member[next] = 1;
-      out.cells.push_back(next);
-    });
-  }
-  // Sorted so that sampling does not depend on the order the seeds were found in.
-  std::sort(out.cells.begin(), out.cells.end());
+  out.member = out.grid.reachableFrom(seeds);
+  // In index order, so that sampling does not depend on the order the seeds were found in.
+  for (std::size_t cell = 0; cell < out.member.size(); ++cell)
+    if (out.member[cell] != 0) out.cells.push_back(cell);
   return out;
 }
 

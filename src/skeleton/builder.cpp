@@ -459,31 +459,30 @@ bool SkeletonBuilder::grow() {
 bool SkeletonBuilder::reseedUncovered() {
   const double m = params_.search_margin;
   const plan::OccupancyGrid& grid = freeGrid();
-  std::vector<char> reached(grid.cellCount(), 0);
-  std::vector<std::size_t> queue;
+  std::vector<std::size_t> seeds;
   for (const NodeRecord& n : nodes_) {
-    const auto c = grid.cellOf(n.position);
-    if (c && grid.isFree(*c) && !reached[*c]) {
-      reached[*c] = 1;
-      queue.push_back(*c);
-    }
+    if (const auto c = grid.cellOf(n.position)) seeds.push_back(*c);
   }
-  for (std::size_t head = 0; head < queue.size(); ++head) {
-    grid.forEachFaceNeighbour(queue[head], [&](std::size_t next) {
-      if (!reached[next]) {
-        reached[next] = 1;
-        queue.push_back(next);
-      }
-    });
-  }
+  const std::vector<std::uint8_t> reached = grid.reachableFrom(seeds);
+  // Clearance of 2 margins at a cell centre leaves a margin at the centres of its face
+  // neighbours (one margin away), so a face neighbour in the grid that is not free rules
+  // the cell out before any distance query.
+  const auto& dims = grid.dims();
+  const auto room_around = [&](std::size_t x, std::size_t y, std::size_t z) {
+    const std::size_t cell = grid.index(x, y, z);
+    return (x == 0 || grid.isFree(cell - 1)) && (x + 1 == dims[0] || grid.isFree(cell + 1)) &&
+           (y == 0 || grid.isFree(cell - dims[0])) &&
+           (y + 1 == dims[1] || grid.isFree(cell + dims[0])) &&
+           (z == 0 || grid.isFree(cell - dims[0] * dims[1])) &&
+           (z + 1 == dims[2] || grid.isFree(cell + dims[0] * dims[1]));
+  };
   const auto stride = std::size_t(std::max(1.0, std::round(params_.reseed_spacing / m)));
   std::vector<std::pair<double, Vec3>> candidates;
-  const auto& dims = grid.dims();
   for (std::size_t z = stride / 2; z < dims[2]; z += stride) {
     for (std::size_t y = stride / 2; y < dims[1]; y += stride) {
       for (std::size_t x = stride / 2; x < dims[0]; x += stride) {
         const std::size_t cell = grid.index(x, y, z);
-        if (!reached[cell]) continue;
+        if (!reached[cell] || !room_around(x, y, z)) continue;
         const Vec3 p = grid.center(cell);
         const double clearance = field_.distanceUpTo(p, params_.max_ray_length);
         if (clearance >= 2 * m && clearance < params_.max_ray_length)
@@ -556,7 +555,6 @@ void SkeletonBuilder::bridgeComponents() {
       root[std::max(ra, rz)] = std::min(ra, rz);
     }
   }
-  bridgeAlongGridPaths();
 }
 
 // Cycle closing skips detours shorter than one ray length: in cluttered 3D space (caves)
@@ -629,114 +627,83 @@ void SkeletonBuilder::addRoute(std::uint32_t from, const std::vector<Vec3>& rout
   link(prev, to);
 }
 
-// Cycles that no straight segment closes (a door beside which the skeleton passed, a
-// corridor around a corner) are found on the occupancy grid: one breadth-first search from
-// every vertex's cell at once labels each free cell with the vertex that reached it first,
-// a discrete Voronoi partition of the free space. Where two regions touch, their vertices
-// are neighbours in free space; when the graph joins them only by a path longer than
-// loop_stretch times the string-pulled grid path between them, that path becomes a chain
-// of edges. Candidates are taken shortest first, and graph distances see the edges added.
-// The search takes 26-connected steps. Face steps only (city-block regions) cost a third
-// and gave better query ratios on the generated scenes (maze worst 1.40 -> 1.32), but their
-// fewer meetings cost coverage on the real maps (hku_hall 90.5 -> 88.3 %, geb079.bt 88.5 ->
-// 87.0 %), and a query that finds no path is worse than a longer one.
-void SkeletonBuilder::closeGridCycles() {
+GridVoronoi SkeletonBuilder::gridVoronoi() {
   const plan::OccupancyGrid& grid = freeGrid();
-  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
-  const auto n = std::uint32_t(graph_.vertices.size());
-  // Region and depth side by side: the search reads both of every neighbour.
-  struct Tag {
-    std::uint32_t label = kNone;
-    std::uint32_t depth = 0;
-  };
-  std::vector<Tag> tag(grid.cellCount());
-  std::vector<std::uint32_t> parent(grid.cellCount(), kNone);
-  std::vector<std::uint32_t> queue;
-  for (std::uint32_t v = 0; v < n; ++v) {
-    const auto cell = grid.cellOf(graph_.vertices[v].position);
-    if (!cell || !grid.isFree(*cell) || tag[*cell].label != kNone) continue;
-    tag[*cell].label = v;
-    parent[*cell] = std::uint32_t(*cell);
-    queue.push_back(std::uint32_t(*cell));
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> sources;
+  sources.reserve(graph_.vertices.size());
+  for (std::uint32_t v = 0; v < graph_.vertices.size(); ++v) {
+    if (const auto cell = grid.cellOf(graph_.vertices[v].position))
+      sources.emplace_back(std::uint32_t(*cell), v);
   }
-  // Touching regions: for each vertex pair, the meeting with the fewest steps. They are
-  // found during the search itself: when a cell is taken from the queue, each neighbour
-  // already labelled by another region is a meeting whose depths are final (breadth-first),
-  // and of two neighbouring cells of different regions the later one taken sees the other
-  // labelled, so every meeting is seen.
-  struct Meeting {
-    std::uint32_t steps, cell_a, cell_b;
-  };
-  const auto pair_key = [](std::uint32_t a, std::uint32_t b) {
-    return std::uint64_t(a) << 32 | std::uint64_t(b);
-  };
-  std::unordered_map<std::uint64_t, Meeting> meetings;
-  meetings.reserve(8 * std::size_t(n));
-  for (std::size_t head = 0; head < queue.size(); ++head) {
-    const std::uint32_t cell = queue[head];
-    const Tag mine = tag[cell];
-    const std::uint32_t own = mine.label;
-    // Most cross neighbours of a cell are of one region: look the pair up once per run.
-    std::uint32_t last_other = kNone;
-    Meeting* last = nullptr;
-    grid.forEachNeighbour(cell, [&](std::size_t next) {
-      Tag& theirs = tag[next];
-      const std::uint32_t other = theirs.label;
-      if (other == kNone) {
-        theirs = Tag{own, mine.depth + 1};
-        parent[next] = cell;
-        queue.push_back(std::uint32_t(next));
-        return;
-      }
-      if (other == own) return;
-      const std::uint32_t steps = mine.depth + theirs.depth + 1;
-      const Meeting m = own < other ? Meeting{steps, cell, std::uint32_t(next)}
-                                    : Meeting{steps, std::uint32_t(next), cell};
-      // The fewest steps; among equals the first seen (deterministic: the queue's order).
-      if (other == last_other) {
-        if (m.steps < last->steps) *last = m;
-        return;
-      }
-      auto [it, added] = meetings.emplace(pair_key(std::min(own, other), std::max(own, other)), m);
-      if (!added && m.steps < it->second.steps) it->second = m;
-      last_other = other;
-      last = &it->second;  // elements of an unordered_map stay put when it grows
-    });
-  }
-  std::vector<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>> order;
-  for (const auto& [ab, m] : meetings)
-    order.emplace_back(m.steps, std::uint32_t(ab >> 32), std::uint32_t(ab & 0xffffffffu));
-  std::sort(order.begin(), order.end());
+  return GridVoronoi(grid, sources);
+}
 
+std::vector<Vec3> SkeletonBuilder::gridChain(const GridVoronoi& voronoi,
+                                             const GridVoronoi::Meeting& m) const {
+  const plan::OccupancyGrid& grid = *free_grid_;
+  std::vector<Vec3> chain{graph_.vertices[m.a].position};
+  const auto to_a = voronoi.pathToSource(m.cell_a);
+  for (auto it = to_a.rbegin(); it != to_a.rend(); ++it) chain.push_back(grid.center(*it));
+  for (const std::uint32_t c : voronoi.pathToSource(m.cell_b)) chain.push_back(grid.center(c));
+  chain.push_back(graph_.vertices[m.b].position);
+  return chain;
+}
+
+// What straight segments cannot join (a pocket behind two corners) is joined along grid
+// paths between touching Voronoi regions of different pieces, fewest steps first, each
+// joining two pieces not yet joined (union-find: a shortest spanning forest of the pieces),
+// string-pulled; every edge added is checked like all others.
+void SkeletonBuilder::bridgeAlongGridPaths(const GridVoronoi& voronoi) {
+  std::vector<std::uint32_t> component;
+  const std::size_t pieces = graph_.connectedComponents(&component);
+  if (pieces <= 1) return;
+  std::vector<std::uint32_t> root(pieces);
+  for (std::uint32_t k = 0; k < pieces; ++k) root[k] = k;
+  const auto find = [&](std::uint32_t k) {
+    while (root[k] != k) k = root[k] = root[root[k]];
+    return k;
+  };
+  std::size_t joined = 1;
+  for (const GridVoronoi::Meeting& m : voronoi.meetings()) {
+    const std::uint32_t ra = find(component[m.a]), rb = find(component[m.b]);
+    if (ra == rb) continue;
+    const auto route = pullString(gridChain(voronoi, m));
+    if (!route) continue;
+    addRoute(m.a, *route, m.b);
+    ++stats_.bridges_added;
+    root[std::max(ra, rb)] = std::min(ra, rb);
+    if (++joined == pieces) return;
+  }
+}
+
+// Cycles that no straight segment closes (a door beside which the skeleton passed, a
+// corridor around a corner) are found on the grid's Voronoi partition of the vertices:
+// where two regions touch, their vertices are neighbours in free space; when the graph
+// joins them only by a path longer than loop_stretch times the string-pulled grid path
+// between them, that path becomes a chain of edges. Candidates are taken shortest first,
+// and graph distances see the edges added. The partition takes 26-connected steps. Face
+// steps only (city-block regions) gave better query ratios on the generated scenes (maze
+// worst 1.40 -> 1.32), but their fewer meetings cost coverage on the real maps (hku_hall
+// 90.5 -> 88.3 %, geb079.bt 88.5 -> 87.0 %), and a query that finds no path is worse than
+// a longer one.
+void SkeletonBuilder::closeGridCycles(const GridVoronoi& voronoi) {
   const double stretch = params_.loop_stretch;
   const double min_detour = minimumDetour();
-  const double longest_step = std::sqrt(3.0) * grid.resolution();
+  const double longest_step = std::sqrt(3.0) * free_grid_->resolution();
   std::vector<double> dist;
   std::vector<std::uint32_t> touched;
-  for (const auto& [steps, a, b] : order) {
+  for (const GridVoronoi::Meeting& m : voronoi.meetings()) {
+    const std::uint32_t a = m.a, b = m.b;
     if (linked(a, b)) continue;
     const Vec3& pa = graph_.vertices[a].position;
     const Vec3& pb = graph_.vertices[b].position;
     // The pulled path is at least |pa - pb| and at most steps * longest_step (plus the
     // ends), so the graph distance decides most pairs before any path is built.
-    const double upper = (double(steps) + 2) * longest_step;
+    const double upper = (double(m.steps) + 2) * longest_step;
     graphDistancesWithin(a, std::max(stretch * upper, upper + min_detour), dist, touched);
     const double direct = (pa - pb).norm();
     if (dist[b] <= std::max(stretch * direct, direct + min_detour)) continue;
-    const Meeting& m = meetings.at(pair_key(a, b));
-    std::vector<Vec3> chain{pa};
-    std::vector<Vec3> back;
-    for (std::uint32_t c = m.cell_a;; c = parent[c]) {
-      back.push_back(grid.center(c));
-      if (parent[c] == c) break;
-    }
-    chain.insert(chain.end(), back.rbegin(), back.rend());
-    for (std::uint32_t c = m.cell_b;; c = parent[c]) {
-      chain.push_back(grid.center(c));
-      if (parent[c] == c) break;
-    }
-    chain.push_back(pb);
-    const auto route = pullString(chain);
+    const auto route = pullString(gridChain(voronoi, m));
     if (!route) continue;
     double length = 0;
     for (std::size_t k = 1; k < route->size(); ++k)
@@ -744,85 +711,6 @@ void SkeletonBuilder::closeGridCycles() {
     if (dist[b] <= std::max(stretch * length, length + min_detour)) continue;
     addRoute(a, *route, b);
     ++stats_.grid_cycles_added;
-  }
-}
-
-// What straight segments cannot join (a pocket behind two corners) is joined along a path
-// through the re-seeding's occupancy grid: a breadth-first search from the cells of the
-// first component's vertices to the nearest cell holding a vertex of another piece, then
-// string-pulled. Every edge added is checked like all others. The search is one for all
-// pieces: once a piece is joined, its vertices' cells become sources and the same search
-// goes on (one pass over the grid, not one per piece).
-void SkeletonBuilder::bridgeAlongGridPaths() {
-  const plan::OccupancyGrid& grid = freeGrid();
-  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
-  std::vector<std::uint32_t> component;
-  if (graph_.connectedComponents(&component) <= 1) return;
-  std::uint32_t main = component[nodes_[0].vertex];
-  std::vector<std::uint32_t> parent(grid.cellCount(), kNone);
-  // Free cell -> a vertex of another piece (the first one, as the map's emplace kept), and
-  // the cells that have one: the flag is what the search reads for every cell it visits.
-  std::map<std::uint32_t, std::uint32_t> target_at;
-  std::vector<std::uint8_t> is_target(grid.cellCount(), 0);
-  std::vector<std::uint32_t> queue;
-  const auto add_sources_and_targets = [&] {
-    for (const auto& [cell, v] : target_at) is_target[cell] = 0;
-    target_at.clear();
-    for (std::uint32_t v = 0; v < component.size(); ++v) {
-      const auto cell = grid.cellOf(graph_.vertices[v].position);
-      if (!cell || !grid.isFree(*cell)) continue;
-      const auto c = std::uint32_t(*cell);
-      if (component[v] != main) {
-        if (parent[c] == kNone && target_at.emplace(c, v).second) is_target[c] = 1;
-      } else if (parent[c] == kNone) {
-        parent[c] = c;
-        queue.push_back(c);
-      }
-    }
-  };
-  add_sources_and_targets();
-  std::size_t head = 0;
-  for (;;) {
-    std::uint32_t found = kNone;
-    for (; head < queue.size() && found == kNone; ++head) {
-      const std::uint32_t cell = queue[head];
-      grid.forEachFaceNeighbour(cell, [&](std::size_t next) {
-        if (parent[next] != kNone) return;
-        parent[next] = cell;
-        queue.push_back(std::uint32_t(next));
-        if (found == kNone && is_target[next]) found = std::uint32_t(next);
-      });
-    }
-    if (found == kNone) return;
-    // Cells from the piece's vertex back to a source cell (a vertex of the main component).
-    const std::uint32_t from = target_at.at(found);
-    std::vector<Vec3> cells{graph_.vertices[from].position};
-    std::uint32_t cell = found;
-    while (parent[cell] != cell) {
-      cell = parent[cell];
-      cells.push_back(grid.center(cell));
-    }
-    // The nearest main-component vertex in clear view of the source cell (nearest first, so
-    // that usually one segment test decides).
-    std::vector<std::pair<double, std::uint32_t>> candidates;
-    for (std::uint32_t v = 0; v < component.size(); ++v) {
-      if (component[v] == main)
-        candidates.emplace_back((graph_.vertices[v].position - cells.back()).norm(), v);
-    }
-    std::sort(candidates.begin(), candidates.end());
-    const auto seen = std::find_if(candidates.begin(), candidates.end(), [&](const auto& c) {
-      return segmentClearOfObstacles(graph_.vertices[c.second].position, cells.back());
-    });
-    if (seen == candidates.end()) return;
-    const std::uint32_t to = seen->second;
-    cells.push_back(graph_.vertices[to].position);
-    const auto route = pullString(cells);
-    if (!route) return;  // cannot be made clear: give up on bridging
-    addRoute(from, *route, to);
-    ++stats_.bridges_added;
-    if (graph_.connectedComponents(&component) <= 1) return;
-    main = component[nodes_[0].vertex];
-    add_sources_and_targets();  // the joined piece's cells search on from here
   }
 }
 
@@ -904,15 +792,24 @@ BuildResult SkeletonBuilder::run(const Vec3& start) {
   };
   bool complete = grow();
   lap("growth");
-  if (complete && params_.reseed_spacing > 0) {
+  const bool reseed = complete && params_.reseed_spacing > 0;
+  if (reseed) {
     complete = reseedUncovered();
     lap("reseed");
     bridgeComponents();
     lap("bridge");
   }
-  if (params_.loop_stretch > 0) {
-    closeGridCycles();
-    lap("close_cycles");
+  if (reseed || params_.loop_stretch > 0) {
+    const GridVoronoi voronoi = gridVoronoi();
+    lap("grid_voronoi");
+    if (reseed) {
+      bridgeAlongGridPaths(voronoi);
+      lap("grid_bridge");
+    }
+    if (params_.loop_stretch > 0) {
+      closeGridCycles(voronoi);
+      lap("close_cycles");
+    }
   }
   BuildResult result;
   if (options_.keep_polyhedra) {

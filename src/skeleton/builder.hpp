@@ -5,6 +5,7 @@
 
 #include "map/occupancy_grid.hpp"
 #include "skeleton/directions.hpp"
+#include "skeleton/grid_voronoi.hpp"
 #include "skeleton/node_rays.hpp"
 #include "skeleton/node_shape.hpp"
 #include "skeleton/obstacle_field.hpp"
@@ -80,9 +81,15 @@ class SkeletonBuilder {
   /// Ours: seeds growth in uncovered free space, then bridges the new pieces.
   bool reseedUncovered();
   void bridgeComponents();
+  /// Ours: the Voronoi partition of the free grid cells among the vertices, read by the
+  /// two passes below.
+  GridVoronoi gridVoronoi();
+  /// The chain vertex a -> grid cells -> vertex b of a meeting, for string pulling.
+  std::vector<Vec3> gridChain(const GridVoronoi& voronoi, const GridVoronoi::Meeting& m) const;
+  /// Ours: joins the pieces straight bridging left along grid paths.
+  void bridgeAlongGridPaths(const GridVoronoi& voronoi);
   /// Ours: closes cycles along occupancy-grid paths where no straight segment can.
-  void closeGridCycles();
-  void bridgeAlongGridPaths();
+  void closeGridCycles(const GridVoronoi& voronoi);
   const plan::OccupancyGrid& freeGrid();
   double minimumDetour() const;
   /// Graph distances from `source` up to `limit` into dist (touched: entries set).

@@ -11,14 +11,27 @@ std::optional<double> rayTriangle(const Vec3& origin, const Vec3& dir, const Vec
   const Vec3 pvec = dir.cross(e2);
   const double det = e1.dot(pvec);
   if (std::abs(det) < 1e-14) return std::nullopt;  // ray parallel to the plane
-  const double inv = 1.0 / det;
   const Vec3 tvec = origin - a;
-  const double u = tvec.dot(pvec) * inv;
-  if (u < 0.0 || u > 1.0) return std::nullopt;
+  // Most triangles a ray is tested against are misses: reject them on u, v and t scaled by
+  // det, before the division. Only clear misses are rejected here (a relative slack far
+  // above the rounding of the division), so the exact test below decides the same as
+  // without this step, bit for bit.
+  const double sign = det > 0 ? 1.0 : -1.0;
+  const double scale = std::abs(det) * (1 + 1e-12);
+  const double su = sign * tvec.dot(pvec);
+  if (su < 0 || su > scale) return std::nullopt;
   const Vec3 qvec = tvec.cross(e1);
-  const double v = dir.dot(qvec) * inv;
+  const double sv = sign * dir.dot(qvec);
+  if (sv < 0 || su + sv > scale) return std::nullopt;
+  const double st = sign * e2.dot(qvec);
+  if (st < 0 || st > max_t * scale) return std::nullopt;
+  const double inv = 1.0 / det;
+  // sign * s undoes the scaling exactly (a negation), so u, v, t are the plain products.
+  const double u = (sign * su) * inv;
+  if (u < 0.0 || u > 1.0) return std::nullopt;
+  const double v = (sign * sv) * inv;
   if (v < 0.0 || u + v > 1.0) return std::nullopt;
-  const double t = e2.dot(qvec) * inv;
+  const double t = (sign * st) * inv;
   if (t < 0.0 || t > max_t) return std::nullopt;
   return t;
 }

@@ -1,0 +1,53 @@
+#pragma once
+// A discrete Voronoi partition of the free cells of an occupancy grid among graph vertices:
+// one breadth-first search (26-connected steps) from every vertex's cell at once labels each
+// reachable free cell with the vertex that reached it first. Where two regions touch, their
+// vertices are neighbours in free space, and the cells back to each vertex are a grid path
+// between them. Grid bridging (joining graph pieces) and grid cycle closing both read it.
+//
+// Layout for speed (the search is the largest grid pass of a build): the search reads a
+// bitmap of visited cells (one bit per cell, cache-resident) instead of the labels, and the
+// meetings are collected afterwards in one linear pass over the cells and their 13 forward
+// neighbours, which streams through memory where the search jumps. No parent is stored:
+// a cell's path back to its vertex descends the depths through its own region.
+
+#include "map/occupancy_grid.hpp"
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace skelgraph::detail {
+
+class GridVoronoi {
+ public:
+  static constexpr std::uint32_t kNone = 0xffffffffu;
+
+  /// `sources` are (cell, label) pairs; a cell's first pair wins, occupied cells are skipped.
+  GridVoronoi(const plan::OccupancyGrid& grid,
+              const std::vector<std::pair<std::uint32_t, std::uint32_t>>& sources);
+
+  /// Two touching regions: labels a < b, the fewest steps of a grid path between their
+  /// sources through the touching cells cell_a (region a) and cell_b (region b).
+  struct Meeting {
+    std::uint32_t steps, a, b, cell_a, cell_b;
+  };
+  /// One meeting per touching pair of regions (the fewest steps; among equals the first in
+  /// cell order), sorted by steps, then labels.
+  const std::vector<Meeting>& meetings() const { return meetings_; }
+
+  std::uint32_t label(std::uint32_t cell) const { return label_[cell]; }
+  std::uint32_t depth(std::uint32_t cell) const { return depth_[cell]; }
+
+  /// The cells from `cell` back to its region's source cell, both included: each next cell
+  /// is the first neighbour (in move order) of the same region one step shallower.
+  std::vector<std::uint32_t> pathToSource(std::uint32_t cell) const;
+
+ private:
+  const plan::OccupancyGrid& grid_;
+  std::vector<std::uint32_t> label_;
+  std::vector<std::uint32_t> depth_;
+  std::vector<Meeting> meetings_;
+};
+
+}  // namespace skelgraph::detail
