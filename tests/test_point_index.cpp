@@ -119,33 +119,37 @@ double bruteFirstContact(const PointCloud& cloud, const Vec3& o, const Vec3& d, 
   return best;
 }
 
+// Also far from the origin, where the float box tests of the traversal round the most (their
+// padding must cover it: a missed box would lose a contact).
 TEST(PointIndex, FirstContactMatchesBruteForce) {
   std::mt19937 rng(2);
-  for (std::size_t n : {1u, 50u, 4000u}) {
-    const PointCloud cloud = randomCloud(rng, n);
-    const detail::PointBvh tree(cloud.points);
-    int hits = 0, misses = 0;
-    for (int i = 0; i < 400; ++i) {
-      const Vec3 o = randomPoint(rng, 6), d = randomDirection(rng);
-      const double max_t = 0.5 + 4.0 * double(rng() % 100) / 100.0, r = 0.05 + 0.3 * (i % 4);
-      const double want = bruteFirstContact(cloud, o, d, max_t, r);
-      const auto got = tree.firstContact(o, d, max_t, r);
-      ASSERT_EQ(got.has_value(), std::isfinite(want)) << "n=" << n << " i=" << i;
-      if (got) {
-        ++hits;
-        EXPECT_NEAR(got->t, want, 1e-9);
-        // The reported point is the one touched: at distance r from the contact position.
-        EXPECT_NEAR((cloud.points[got->index].cast<double>() - (o + got->t * d)).norm(),
-                    got->t > 0 ? r : 0.0, got->t > 0 ? 1e-6 : r);
-      } else {
-        ++misses;
+  for (const Vec3f offset : {Vec3f(0, 0, 0), Vec3f(3000.f, -2000.f, 700.f)})
+    for (std::size_t n : {1u, 50u, 4000u}) {
+      PointCloud cloud = randomCloud(rng, n);
+      for (Vec3f& p : cloud.points) p += offset;
+      const detail::PointBvh tree(cloud.points);
+      int hits = 0, misses = 0;
+      for (int i = 0; i < 400; ++i) {
+        const Vec3 o = randomPoint(rng, 6) + offset.cast<double>(), d = randomDirection(rng);
+        const double max_t = 0.5 + 4.0 * double(rng() % 100) / 100.0, r = 0.05 + 0.3 * (i % 4);
+        const double want = bruteFirstContact(cloud, o, d, max_t, r);
+        const auto got = tree.firstContact(o, d, max_t, r);
+        ASSERT_EQ(got.has_value(), std::isfinite(want)) << "n=" << n << " i=" << i;
+        if (got) {
+          ++hits;
+          EXPECT_NEAR(got->t, want, 1e-9);
+          // The reported point is the one touched: at distance r from the contact position.
+          EXPECT_NEAR((cloud.points[got->index].cast<double>() - (o + got->t * d)).norm(),
+                      got->t > 0 ? r : 0.0, got->t > 0 ? 1e-6 : r);
+        } else {
+          ++misses;
+        }
+      }
+      if (n > 1) {
+        EXPECT_GT(hits, 20);
+        EXPECT_GT(misses, 5);
       }
     }
-    if (n > 1) {
-      EXPECT_GT(hits, 20);
-      EXPECT_GT(misses, 5);
-    }
-  }
 }
 
 // The DistanceMap contract of castSphere, for the exact backend and for the default

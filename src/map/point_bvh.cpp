@@ -1,8 +1,13 @@
 #include "map/point_bvh.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace skelgraph::detail {
 
@@ -75,11 +80,50 @@ PointBvh::PointBvh(const std::vector<Vec3f>& points) {
   for (std::size_t i = 0; i < points.size(); ++i) points_[i] = points[source_[i]];
   nodes_.reserve(2 * (points.size() / 4 + 1));
   buildNode(codes, 0, std::uint32_t(points.size()));
+  coordinate_bound_ = std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff());
+  if (nodes_[0].count == 0) {
+    wide_.reserve(nodes_.size() / 3 + 1);
+    buildWide(0);
+  }
+}
+
+std::uint32_t PointBvh::buildWide(std::uint32_t id) {
+  const auto index = std::uint32_t(wide_.size());
+  wide_.emplace_back();
+  // The children two levels down, in the binary tree's order; a leaf child stays a child.
+  std::array<std::uint32_t, 4> kids{};
+  int n = 0;
+  for (const std::uint32_t c : {id + 1, nodes_[id].begin}) {
+    if (nodes_[c].count > 0) {
+      kids[std::size_t(n++)] = c;
+    } else {
+      kids[std::size_t(n++)] = c + 1;
+      kids[std::size_t(n++)] = nodes_[c].begin;
+    }
+  }
+  WideNode node{};
+  for (int i = 0; i < 4; ++i) {
+    const auto lane = std::size_t(i);
+    if (i >= n) {
+      // A box far beyond any map (no ray meets it), never followed.
+      for (int a = 0; a < 3; ++a) node.lo[a][lane] = node.hi[a][lane] = 1e30f;
+      continue;
+    }
+    const Node& kid = nodes_[kids[lane]];
+    for (int a = 0; a < 3; ++a) {
+      node.lo[a][lane] = kid.lo[a];
+      node.hi[a][lane] = kid.hi[a];
+    }
+    node.count[lane] = kid.count;
+    node.begin[lane] = kid.count > 0 ? kid.begin : buildWide(kids[lane]);
+  }
+  wide_[index] = node;  // after the recursion, which may move wide_
+  return index;
 }
 
 std::size_t PointBvh::memoryBytes() const {
   return points_.capacity() * sizeof(Vec3f) + source_.capacity() * sizeof(std::uint32_t) +
-         nodes_.capacity() * sizeof(Node);
+         nodes_.capacity() * sizeof(Node) + wide_.capacity() * sizeof(WideNode);
 }
 
 std::uint32_t PointBvh::buildNode(const std::vector<std::uint64_t>& codes, std::uint32_t lo,
@@ -209,6 +253,50 @@ double rayBoxEntry(const float* lo, const float* hi, double r, const Vec3& o, co
 
 }  // namespace
 
+namespace {
+
+// The four boxes of a wide node against a ray, in floats, four at once. Conservative: the
+// boxes are grown by `pad` beyond the radius, more than the rounding of floats can move a
+// slab (see firstContact), so a box the exact test enters is always entered here, and at
+// a t no later than the exact one. Writes the entry t of each lane; returns the lanes hit.
+struct WideRay {
+  float lo_shift[3];  ///< origin + grown radius, per axis: (lo - r - o) = lo - lo_shift
+  float hi_shift[3];  ///< origin - grown radius
+  float inv[3];       ///< 1 / dir, finite
+};
+
+int wideEntry(const float (&lo)[3][4], const float (&hi)[3][4], const WideRay& ray, float limit,
+              float (&t_out)[4]) {
+#if defined(__SSE2__)
+  __m128 t0 = _mm_setzero_ps(), t1 = _mm_set1_ps(limit);
+  for (int a = 0; a < 3; ++a) {
+    const __m128 inv = _mm_set1_ps(ray.inv[a]);
+    const __m128 ta = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(lo[a]), _mm_set1_ps(ray.lo_shift[a])), inv);
+    const __m128 tb = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(hi[a]), _mm_set1_ps(ray.hi_shift[a])), inv);
+    t0 = _mm_max_ps(t0, _mm_min_ps(ta, tb));
+    t1 = _mm_min_ps(t1, _mm_max_ps(ta, tb));
+  }
+  _mm_storeu_ps(t_out, t0);
+  return _mm_movemask_ps(_mm_cmple_ps(t0, t1));
+#else
+  int mask = 0;
+  for (int i = 0; i < 4; ++i) {
+    float t0 = 0, t1 = limit;
+    for (int a = 0; a < 3; ++a) {
+      const float ta = (lo[a][i] - ray.lo_shift[a]) * ray.inv[a];
+      const float tb = (hi[a][i] - ray.hi_shift[a]) * ray.inv[a];
+      t0 = std::max(t0, std::min(ta, tb));
+      t1 = std::min(t1, std::max(ta, tb));
+    }
+    t_out[i] = t0;
+    if (t0 <= t1) mask |= 1 << i;
+  }
+  return mask;
+#endif
+}
+
+}  // namespace
+
 std::optional<PointBvh::Contact> PointBvh::firstContact(const Vec3& origin, const Vec3& dir,
                                                         double max_t, double radius) const {
   if (nodes_.empty() || !(max_t >= 0)) return std::nullopt;
@@ -216,50 +304,77 @@ std::optional<PointBvh::Contact> PointBvh::firstContact(const Vec3& origin, cons
   const double r2 = radius * radius;
   double best_t = std::numeric_limits<double>::infinity();
   std::uint32_t best = 0;
-  struct Entry {
-    std::uint32_t node;
-    double t;
-  };
-  Entry stack[128];
-  int top = 0;
-  const double root_t = rayBoxEntry(nodes_[0].lo, nodes_[0].hi, radius, origin, inv, max_t);
-  if (root_t <= max_t) stack[top++] = {0, root_t};
-  while (top > 0) {
-    const Entry e = stack[--top];
-    if (e.t > best_t) continue;
-    const Node& n = nodes_[e.node];
-    if (n.count > 0) {
-      for (std::uint32_t i = n.begin; i < n.begin + n.count; ++i) {
-        // |o + t d - q|^2 = r^2 with w = q - o: t^2 - 2 t (w.d) + |w|^2 - r^2 = 0.
-        const Vec3 w = points_[i].cast<double>() - origin;
-        const double c = w.squaredNorm() - r2;
-        double t;
-        if (c <= 0) {
-          t = 0;  // the origin is already within the radius
-        } else {
-          const double b = w.dot(dir);
-          const double disc = b * b - c;
-          if (b <= 0 || disc < 0) continue;  // moving away, or passing wide
-          t = b - std::sqrt(disc);
-        }
-        if (t <= max_t && t < best_t) {
-          best_t = t;
-          best = i;
-        }
+  // The exact test of a leaf's points, in doubles: the answer depends on these alone.
+  const auto test_points = [&](std::uint32_t begin, std::uint32_t count) {
+    for (std::uint32_t i = begin; i < begin + count; ++i) {
+      // |o + t d - q|^2 = r^2 with w = q - o: t^2 - 2 t (w.d) + |w|^2 - r^2 = 0.
+      const Vec3 w = points_[i].cast<double>() - origin;
+      const double c = w.squaredNorm() - r2;
+      double t;
+      if (c <= 0) {
+        t = 0;  // the origin is already within the radius
+      } else {
+        const double b = w.dot(dir);
+        const double disc = b * b - c;
+        if (b <= 0 || disc < 0) continue;  // moving away, or passing wide
+        t = b - std::sqrt(disc);
       }
-      continue;
+      if (t <= max_t && t < best_t) {
+        best_t = t;
+        best = i;
+      }
     }
-    const std::uint32_t a = e.node + 1, b = n.begin;
-    const double ta = rayBoxEntry(nodes_[a].lo, nodes_[a].hi, radius, origin, inv, max_t);
-    const double tb = rayBoxEntry(nodes_[b].lo, nodes_[b].hi, radius, origin, inv, max_t);
-    // The child the ray enters first goes on top. A miss is +inf, beyond any limit.
-    const double limit = std::min(best_t, max_t);
-    if (ta <= tb) {
-      if (tb <= limit) stack[top++] = {b, tb};
-      if (ta <= limit) stack[top++] = {a, ta};
-    } else {
-      if (ta <= limit) stack[top++] = {a, ta};
-      if (tb <= limit) stack[top++] = {b, tb};
+  };
+  const Node& root = nodes_[0];
+  if (root.count > 0) {
+    if (rayBoxEntry(root.lo, root.hi, radius, origin, inv, max_t) <= max_t)
+      test_points(root.begin, root.count);
+  } else {
+    // Float rounding moves a computed slab by a few units in the last place of the
+    // coordinates (|x| 2^-23 each), and a computed t by a relative 2^-23 (at most max_t
+    // 2^-23 along the ray): growing every box by 0.1 mm plus 4e-7 times the largest
+    // coordinate and ray length covers both with a wide margin.
+    const double extent = std::max({double(coordinate_bound_), origin.cwiseAbs().maxCoeff(),
+                                    std::isfinite(max_t) ? max_t : 0.0});
+    const double grown = radius + 1e-4 + 4e-7 * extent;
+    WideRay ray{};
+    for (int a = 0; a < 3; ++a) {
+      ray.lo_shift[a] = float(origin[a] + grown);
+      ray.hi_shift[a] = float(origin[a] - grown);
+      ray.inv[a] = float(std::clamp(inv[a], -1e30, 1e30));
+    }
+    struct Entry {
+      std::uint32_t begin;
+      std::uint32_t count;  ///< > 0: a leaf's points; 0: the wide node `begin`
+      float t;              ///< no later than the exact entry into its box
+    };
+    // Each level pushes at most four entries and pops one; the tree is at most ~45 wide
+    // levels deep (63 Morton bits plus halving of coincident points, two levels at once).
+    Entry stack[192];
+    int top = 0;
+    stack[top++] = {0, 0, 0.0f};
+    while (top > 0) {
+      const Entry e = stack[--top];
+      if (double(e.t) > best_t) continue;
+      if (e.count > 0) {
+        test_points(e.begin, e.count);
+        continue;
+      }
+      const WideNode& n = wide_[e.begin];
+      // Rounded up (the float conversion moves it by a relative 2^-24 at most).
+      const auto limit_f = float(std::min(best_t, max_t) * (1 + 1e-6));
+      float t[4];
+      int mask = wideEntry(n.lo, n.hi, ray, limit_f, t);
+      // The hit children onto the stack sorted in place, farthest lowest, so the nearest is
+      // taken next (an insertion into at most four entries).
+      const int base = top;
+      for (; mask != 0; mask &= mask - 1) {
+        const int lane = __builtin_ctz(unsigned(mask));
+        const Entry x{n.begin[lane], n.count[lane], t[lane]};
+        int j = top++;
+        for (; j > base && stack[j - 1].t < x.t; --j) stack[j] = stack[j - 1];
+        stack[j] = x;
+      }
     }
   }
   if (!std::isfinite(best_t)) return std::nullopt;

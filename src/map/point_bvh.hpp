@@ -10,7 +10,10 @@
 //
 // Layout: points sorted by Morton code, stored as float triples; leaves of up to kLeafSize
 // consecutive points; inner nodes split where the Morton codes of their range first differ
-// (a binary radix tree, so every node is a region of an octree-like subdivision).
+// (a binary radix tree, so every node is a region of an octree-like subdivision). Ray casts
+// walk a 4-wide copy of the same tree (two binary levels per node, the four child boxes
+// side by side), testing four boxes at once with SIMD floats: half the node visits, a
+// quarter of the box tests.
 
 #include "skelgraph/types.hpp"
 
@@ -69,8 +72,21 @@ class PointBvh {
     std::uint32_t count;  ///< leaf: number of points; inner: 0
   };
 
+  /// Four child boxes per node, axis by axis (lane i = child i); an unused lane holds a box
+  /// no ray meets. Child i is a leaf (points begin .. begin + count) when count > 0, else
+  /// the wide node `begin`.
+  struct alignas(16) WideNode {
+    float lo[3][4];
+    float hi[3][4];
+    std::uint32_t begin[4];
+    std::uint32_t count[4];
+  };
+
   std::uint32_t buildNode(const std::vector<std::uint64_t>& codes, std::uint32_t lo,
                           std::uint32_t hi);
+  /// The wide node whose children are those of binary node `id` (two levels down where
+  /// there are inner nodes); returns its index.
+  std::uint32_t buildWide(std::uint32_t id);
   double boxDistanceSquared(const Node& n, const Vec3& p) const;
   /// The nearest point closer than sqrt(bound2); index kNoPoint if none is.
   Nearest nearestBelow(const Vec3& p, double bound2) const;
@@ -79,6 +95,8 @@ class PointBvh {
   std::vector<Vec3f> points_;          ///< in Morton order
   std::vector<std::uint32_t> source_;  ///< original index of each stored point
   std::vector<Node> nodes_;            ///< depth-first; root at 0
+  std::vector<WideNode> wide_;         ///< the same tree 4-wide, root at 0 (if nodes_[0] is inner)
+  float coordinate_bound_ = 0;         ///< largest |coordinate| of any point
 };
 
 template <class F>
