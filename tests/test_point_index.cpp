@@ -152,6 +152,40 @@ TEST(PointIndex, FirstContactMatchesBruteForce) {
     }
 }
 
+// Rays grazing the cloud's outermost point along an axis, a hair inside the radius: that
+// point lies on the faces of every box holding it, so a box test that rounds the wrong way
+// by any amount loses the contact.
+TEST(PointIndex, FirstContactGrazingTheOutermostPoint) {
+  std::mt19937 rng(5);
+  for (const Vec3f offset : {Vec3f(0, 0, 0), Vec3f(3000.f, -2000.f, 700.f)}) {
+    PointCloud cloud = randomCloud(rng, 4000);
+    for (Vec3f& p : cloud.points) p += offset;
+    const detail::PointBvh tree(cloud.points);
+    for (int axis = 0; axis < 3; ++axis) {
+      for (const double side : {1.0, -1.0}) {
+        const Vec3 e = side * Vec3::Unit(axis);
+        std::size_t far = 0;
+        for (std::size_t i = 1; i < cloud.points.size(); ++i) {
+          if (side * cloud.points[i][axis] > side * cloud.points[far][axis]) far = i;
+        }
+        const Vec3 q = cloud.points[far].cast<double>();
+        for (int k = 0; k < 20; ++k) {
+          Vec3 d = randomDirection(rng);
+          d = (d - d.dot(e) * e).normalized();  // perpendicular to the axis
+          if (!d.allFinite()) continue;
+          const double r = 0.05 + 0.3 * (k % 4);
+          const Vec3 o = q + e * (r * (1 - 1e-9)) - 2.0 * d;
+          const double want = bruteFirstContact(cloud, o, d, 4.0, r);
+          ASSERT_TRUE(std::isfinite(want));
+          const auto got = tree.firstContact(o, d, 4.0, r);
+          ASSERT_TRUE(got.has_value()) << "axis " << axis << " side " << side << " k " << k;
+          EXPECT_NEAR(got->t, want, 1e-9);
+        }
+      }
+    }
+  }
+}
+
 // The DistanceMap contract of castSphere, for the exact backend and for the default
 // sphere tracing: no point before the contact is closer than the radius, the contact is
 // closer than radius + tolerance, and a miss means the whole ray keeps the radius.
