@@ -73,30 +73,46 @@ TEST(PointIndex, NearestMatchesBruteForce) {
   }
 }
 
+// Also far from the origin (the traversal's float box distances round the most there), and
+// just outside the outermost point along each axis, which lies on the faces of its boxes.
 TEST(PointIndex, DistanceUpToIsTheDistanceBelowTheCapAndTheCapBeyond) {
   std::mt19937 rng(4);
-  for (std::size_t n : {1u, 9u, 3000u}) {
-    const PointCloud cloud = randomCloud(rng, n);
-    const KdTreeMap map(cloud);
-    const BruteForceMap brute(cloud);
-    std::size_t capped = 0, below = 0;
-    for (int i = 0; i < 400; ++i) {
-      const Vec3 p = randomPoint(rng, 9);
-      const double cap = std::uniform_real_distribution<double>(0.1, 4)(rng);
-      const double exact = map.distance(p);
-      EXPECT_NEAR(exact, brute.distance(p), 1e-9);
-      const double got = map.distanceUpTo(p, cap);
-      if (exact < cap) {
-        EXPECT_EQ(got, exact) << "n=" << n;  // the same value, not only a close one
-        ++below;
-      } else {
-        EXPECT_EQ(got, cap) << "n=" << n;
-        ++capped;
+  for (const Vec3f offset : {Vec3f(0, 0, 0), Vec3f(3000.f, -2000.f, 700.f)})
+    for (std::size_t n : {1u, 9u, 3000u}) {
+      PointCloud cloud = randomCloud(rng, n);
+      for (Vec3f& p : cloud.points) p += offset;
+      const KdTreeMap map(cloud);
+      const BruteForceMap brute(cloud);
+      for (int axis = 0; axis < 3; ++axis) {
+        for (const double side : {1.0, -1.0}) {
+          std::size_t far = 0;
+          for (std::size_t i = 1; i < cloud.points.size(); ++i) {
+            if (side * cloud.points[i][axis] > side * cloud.points[far][axis]) far = i;
+          }
+          for (const double gap : {1e-7, 1e-3, 0.2}) {
+            const Vec3 p = cloud.points[far].cast<double>() + side * gap * Vec3::Unit(axis);
+            EXPECT_EQ(map.distanceUpTo(p, 10.0), map.distance(p)) << "axis " << axis;
+          }
+        }
       }
+      std::size_t capped = 0, below = 0;
+      for (int i = 0; i < 400; ++i) {
+        const Vec3 p = randomPoint(rng, 9) + offset.cast<double>();
+        const double cap = std::uniform_real_distribution<double>(0.1, 4)(rng);
+        const double exact = map.distance(p);
+        EXPECT_NEAR(exact, brute.distance(p), 1e-9);
+        const double got = map.distanceUpTo(p, cap);
+        if (exact < cap) {
+          EXPECT_EQ(got, exact) << "n=" << n;  // the same value, not only a close one
+          ++below;
+        } else {
+          EXPECT_EQ(got, cap) << "n=" << n;
+          ++capped;
+        }
+      }
+      EXPECT_GT(below, 0u);
+      EXPECT_GT(capped, 0u);
     }
-    EXPECT_GT(below, 0u);
-    EXPECT_GT(capped, 0u);
-  }
   EXPECT_EQ(KdTreeMap(PointCloud{}).distanceUpTo(Vec3::Zero(), 2.5), 2.5);
 }
 

@@ -182,10 +182,96 @@ PointBvh::Nearest PointBvh::nearest(const Vec3& p) const {
   return n;
 }
 
+namespace {
+
+// Squared distances from p to the four boxes of a wide node, in floats, four at once, each
+// no larger than the exact one: every gap is shrunk by `pad` (more than float rounding can
+// add) and the sum scaled down a little (its own rounding). Writes them; returns the lanes
+// below `bound2`.
+int wideDistances(const float (&lo)[3][4], const float (&hi)[3][4], const float (&p)[3], float pad,
+                  float bound2, float (&d2_out)[4]) {
+#if defined(__SSE2__)
+  const __m128 zero = _mm_setzero_ps(), shrink = _mm_set1_ps(pad);
+  __m128 d2 = zero;
+  for (int a = 0; a < 3; ++a) {
+    const __m128 q = _mm_set1_ps(p[a]);
+    __m128 g = _mm_max_ps(_mm_sub_ps(_mm_load_ps(lo[a]), q), _mm_sub_ps(q, _mm_load_ps(hi[a])));
+    g = _mm_max_ps(_mm_sub_ps(g, shrink), zero);
+    d2 = _mm_add_ps(d2, _mm_mul_ps(g, g));
+  }
+  d2 = _mm_mul_ps(d2, _mm_set1_ps(1 - 1e-6f));
+  _mm_storeu_ps(d2_out, d2);
+  return _mm_movemask_ps(_mm_cmplt_ps(d2, _mm_set1_ps(bound2)));
+#else
+  int mask = 0;
+  for (int i = 0; i < 4; ++i) {
+    float d2 = 0;
+    for (int a = 0; a < 3; ++a) {
+      float g = std::max(lo[a][i] - p[a], p[a] - hi[a][i]);
+      g = std::max(g - pad, 0.0f);
+      d2 += g * g;
+    }
+    d2 *= 1 - 1e-6f;
+    d2_out[i] = d2;
+    if (d2 < bound2) mask |= 1 << i;
+  }
+  return mask;
+#endif
+}
+
+}  // namespace
+
+// The wide tree with float box distances, the points in doubles: the same distance as
+// nearestBelow (a distance has no ties to break, unlike nearest()'s index).
 double PointBvh::nearestWithin(const Vec3& p, double cap) const {
   if (nodes_.empty()) return cap;
-  const Nearest n = nearestBelow(p, cap * cap);
-  return n.index == kNoPoint ? cap : std::min(cap, n.distance);
+  if (wide_.empty()) {
+    const Nearest n = nearestBelow(p, cap * cap);
+    return n.index == kNoPoint ? cap : std::min(cap, n.distance);
+  }
+  double best2 = cap * cap;
+  bool found = false;
+  float q[3];
+  for (int a = 0; a < 3; ++a) q[a] = float(p[a]);
+  // Rounding of the float coordinates and gaps: a few units in the last place of the
+  // largest coordinate (see firstContact), covered by 0.1 mm plus 4e-7 of it.
+  const auto pad =
+      float(1e-4 + 4e-7 * std::max(double(coordinate_bound_), p.cwiseAbs().maxCoeff()));
+  struct Entry {
+    std::uint32_t begin;
+    std::uint32_t count;  ///< > 0: a leaf's points; 0: the wide node `begin`
+    float d2;             ///< no more than the exact squared distance to its box
+  };
+  Entry stack[192];  // as in firstContact
+  int top = 0;
+  stack[top++] = {0, 0, 0.0f};
+  while (top > 0) {
+    const Entry e = stack[--top];
+    if (double(e.d2) >= best2) continue;
+    if (e.count > 0) {
+      for (std::uint32_t i = e.begin; i < e.begin + e.count; ++i) {
+        const double d2 = (points_[i].cast<double>() - p).squaredNorm();
+        if (d2 < best2) {
+          best2 = d2;
+          found = true;
+        }
+      }
+      continue;
+    }
+    const WideNode& n = wide_[e.begin];
+    float d2[4];
+    int mask = wideDistances(n.lo, n.hi, q, pad, float(best2 * (1 + 1e-6)), d2);
+    // Nearest on top, so it tightens best2 early.
+    const int base = top;
+    for (; mask != 0; mask &= mask - 1) {
+      const int lane = __builtin_ctz(unsigned(mask));
+      const Entry x{n.begin[lane], n.count[lane], d2[lane]};
+      int j = top++;
+      for (; j > base && stack[j - 1].d2 < x.d2; --j) stack[j] = stack[j - 1];
+      stack[j] = x;
+    }
+  }
+  return found ? std::min(cap, std::sqrt(best2)) : cap;
 }
 
 PointBvh::Nearest PointBvh::nearestBelow(const Vec3& p, double bound2) const {
