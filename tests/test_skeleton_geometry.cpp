@@ -352,6 +352,26 @@ TEST(Polyhedron, InsideTestMatchesRadialReference) {
   EXPECT_GT(inside, 100);
 }
 
+// The walk of contains() finds, for every direction, the facet the ray from the centre
+// crosses (so the linear fallback is the exception).
+TEST(Polyhedron, FacetWalkFindsTheCrossedFacet) {
+  const DirectionMesh mesh = makeDirectionMesh(100);
+  const Vec3 centre(-1, 0.5, 2);
+  const Polyhedron poly = starPolyhedron(mesh, centre);
+  std::mt19937_64 rng(12);
+  std::normal_distribution<double> g;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const Vec3 dir = Vec3(g(rng), g(rng), g(rng)).normalized();
+    const std::uint32_t f = poly.facetToward(dir);
+    ASSERT_NE(f, Polyhedron::kNoFacet) << trial;
+    const auto& t = poly.facets[f];
+    EXPECT_TRUE(
+        rayTriangle(centre, dir, poly.vertices[t[0]], poly.vertices[t[1]], poly.vertices[t[2]], 100)
+            .has_value())
+        << trial;
+  }
+}
+
 class PolyhedronStoreTest : public ::testing::TestWithParam<std::optional<Aabb>> {};
 
 // Cells all hashed (no region), partly in the flat table and partly hashed (a region

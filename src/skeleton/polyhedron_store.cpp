@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 namespace skelgraph::detail {
 
@@ -25,6 +26,60 @@ void Polyhedron::finalize() {
     inner_radius = std::min(inner_radius, n.dot(a - center));
   }
   inner_radius = std::max(0.0, inner_radius);
+  // Facet adjacency: the undirected edges sorted, so the two facets of an edge are adjacent.
+  struct EdgeUse {
+    std::uint32_t lo, hi, facet, edge;
+  };
+  std::vector<EdgeUse> uses;
+  uses.reserve(3 * facets.size());
+  for (std::uint32_t f = 0; f < facets.size(); ++f) {
+    for (std::uint32_t e = 0; e < 3; ++e) {
+      const std::uint32_t a = facets[f][e], b = facets[f][(e + 1) % 3];
+      uses.push_back({std::min(a, b), std::max(a, b), f, e});
+    }
+  }
+  std::sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
+    return std::tie(x.lo, x.hi, x.facet) < std::tie(y.lo, y.hi, y.facet);
+  });
+  across.assign(facets.size(), {kNoFacet, kNoFacet, kNoFacet});
+  for (std::size_t i = 0; i + 1 < uses.size(); ++i) {
+    const EdgeUse& x = uses[i];
+    const EdgeUse& y = uses[i + 1];
+    const bool pair = x.lo == y.lo && x.hi == y.hi;
+    const bool only_two =
+        (i + 2 >= uses.size() || uses[i + 2].lo != x.lo || uses[i + 2].hi != x.hi) &&
+        (i == 0 || uses[i - 1].lo != x.lo || uses[i - 1].hi != x.hi);
+    if (pair && only_two) {
+      across[x.facet][x.edge] = y.facet;
+      across[y.facet][y.edge] = x.facet;
+    }
+  }
+}
+
+std::uint32_t Polyhedron::facetToward(const Vec3& dir) const {
+  if (facets.empty()) return kNoFacet;
+  std::uint32_t f = 0;
+  // A walk on a triangulated sphere crosses each facet at most once when it converges;
+  // more steps than facets means it does not.
+  for (std::size_t step = 0; step <= facets.size(); ++step) {
+    const auto& t = facets[f];
+    const Vec3 a = vertices[t[0]] - center, b = vertices[t[1]] - center,
+               c = vertices[t[2]] - center;
+    // Orientation of the facet's cone: dir is inside when it is on the same side of each of
+    // the three planes (center, corner, next corner) as the opposite corner.
+    const double orient = a.cross(b).dot(c);
+    if (orient == 0) return kNoFacet;
+    const Vec3* corner[3] = {&a, &b, &c};
+    int leave = -1;
+    for (int e = 0; e < 3 && leave < 0; ++e) {
+      const double side = corner[e]->cross(*corner[(e + 1) % 3]).dot(dir);
+      if (orient > 0 ? side < 0 : side > 0) leave = e;
+    }
+    if (leave < 0) return f;
+    f = across[f][std::size_t(leave)];
+    if (f == kNoFacet) return kNoFacet;
+  }
+  return kNoFacet;
 }
 
 bool Polyhedron::contains(const Vec3& p) const {
@@ -33,6 +88,15 @@ bool Polyhedron::contains(const Vec3& p) const {
   if (dist < inner_radius) return true;
   if (dist > outer_radius) return false;
   const Vec3 dir = u / dist;
+  // The facet the walk finds is the one the ray from center crosses; when the walk fails or
+  // the ray slips past that facet's edge (rounding), every facet is tried, as before.
+  if (const std::uint32_t f = facetToward(dir); f != kNoFacet) {
+    const auto& t = facets[f];
+    if (auto hit = rayTriangle(center, dir, vertices[t[0]], vertices[t[1]], vertices[t[2]],
+                               outer_radius + 1.0)) {
+      return dist < *hit;
+    }
+  }
   for (const auto& f : facets) {
     if (auto t = rayTriangle(center, dir, vertices[f[0]], vertices[f[1]], vertices[f[2]],
                              outer_radius + 1.0)) {

@@ -23,11 +23,19 @@ struct Polyhedron {
   std::vector<Vec3> normals;  ///< outward unit normal per facet
   double inner_radius = 0;    ///< ball about center that is surely inside
   double outer_radius = 0;    ///< ball about center that surely contains it
+  /// Per facet and edge e (corners e, e + 1): the facet across it, or kNoFacet.
+  std::vector<std::array<std::uint32_t, 3>> across;
+  static constexpr std::uint32_t kNoFacet = 0xffffffffu;
 
-  /// Fills normals (oriented away from center) and the two radii.
+  /// Fills normals (oriented away from center), the two radii and the facet adjacency.
   void finalize();
-  /// Exact inside test through the facet that the direction center -> p passes.
+  /// Exact inside test through the facet that the direction center -> p passes, found by a
+  /// walk over the facets (seen from center they tile the sphere of directions).
   bool contains(const Vec3& p) const;
+  /// The facet whose cone from center holds unit direction `dir`, by walking across the
+  /// edge that separates the current facet from it; kNoFacet if the walk fails (open mesh,
+  /// a direction on an edge that rounding bounces between two facets).
+  std::uint32_t facetToward(const Vec3& dir) const;
 };
 
 struct PolyhedronRayHit {
