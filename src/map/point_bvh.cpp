@@ -82,12 +82,31 @@ PointBvh::PointBvh(const std::vector<Vec3f>& points) {
   buildNode(codes, 0, std::uint32_t(points.size()));
   coordinate_bound_ = std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff());
   if (nodes_[0].count == 0) {
+    std::vector<std::uint32_t> leaf_group(nodes_.size(), 0);
+    std::size_t groups = 0;
+    for (std::size_t i = 0; i < nodes_.size(); ++i) {
+      if (nodes_[i].count == 0) continue;
+      leaf_group[i] = std::uint32_t(groups);
+      groups += (nodes_[i].count + 3) / 4;
+    }
+    groups_.assign(groups, PointGroup{});
+    for (std::size_t i = 0; i < nodes_.size(); ++i) {
+      const Node& leaf = nodes_[i];
+      if (leaf.count == 0) continue;
+      for (std::uint32_t k = 0; k < (leaf.count + 3) / 4 * 4; ++k) {
+        PointGroup& g = groups_[leaf_group[i] + k / 4];
+        const bool real = k < leaf.count;
+        g.x[k % 4] = real ? points_[leaf.begin + k].x() : 1e30f;
+        g.y[k % 4] = real ? points_[leaf.begin + k].y() : 1e30f;
+        g.z[k % 4] = real ? points_[leaf.begin + k].z() : 1e30f;
+      }
+    }
     wide_.reserve(nodes_.size() / 3 + 1);
-    buildWide(0);
+    buildWide(0, leaf_group);
   }
 }
 
-std::uint32_t PointBvh::buildWide(std::uint32_t id) {
+std::uint32_t PointBvh::buildWide(std::uint32_t id, const std::vector<std::uint32_t>& leaf_group) {
   const auto index = std::uint32_t(wide_.size());
   wide_.emplace_back();
   // The children two levels down, in the binary tree's order; a leaf child stays a child.
@@ -115,7 +134,8 @@ std::uint32_t PointBvh::buildWide(std::uint32_t id) {
       node.hi[a][lane] = kid.hi[a];
     }
     node.count[lane] = kid.count;
-    node.begin[lane] = kid.count > 0 ? kid.begin : buildWide(kids[lane]);
+    node.group[lane] = kid.count > 0 ? leaf_group[kids[lane]] : 0;
+    node.begin[lane] = kid.count > 0 ? kid.begin : buildWide(kids[lane], leaf_group);
   }
   wide_[index] = node;  // after the recursion, which may move wide_
   return index;
@@ -123,7 +143,8 @@ std::uint32_t PointBvh::buildWide(std::uint32_t id) {
 
 std::size_t PointBvh::memoryBytes() const {
   return points_.capacity() * sizeof(Vec3f) + source_.capacity() * sizeof(std::uint32_t) +
-         nodes_.capacity() * sizeof(Node) + wide_.capacity() * sizeof(WideNode);
+         nodes_.capacity() * sizeof(Node) + wide_.capacity() * sizeof(WideNode) +
+         groups_.capacity() * sizeof(PointGroup);
 }
 
 std::uint32_t PointBvh::buildNode(const std::vector<std::uint64_t>& codes, std::uint32_t lo,
@@ -390,26 +411,27 @@ std::optional<PointBvh::Contact> PointBvh::firstContact(const Vec3& origin, cons
   const double r2 = radius * radius;
   double best_t = std::numeric_limits<double>::infinity();
   std::uint32_t best = 0;
-  // The exact test of a leaf's points, in doubles: the answer depends on these alone.
-  const auto test_points = [&](std::uint32_t begin, std::uint32_t count) {
-    for (std::uint32_t i = begin; i < begin + count; ++i) {
-      // |o + t d - q|^2 = r^2 with w = q - o: t^2 - 2 t (w.d) + |w|^2 - r^2 = 0.
-      const Vec3 w = points_[i].cast<double>() - origin;
-      const double c = w.squaredNorm() - r2;
-      double t;
-      if (c <= 0) {
-        t = 0;  // the origin is already within the radius
-      } else {
-        const double b = w.dot(dir);
-        const double disc = b * b - c;
-        if (b <= 0 || disc < 0) continue;  // moving away, or passing wide
-        t = b - std::sqrt(disc);
-      }
-      if (t <= max_t && t < best_t) {
-        best_t = t;
-        best = i;
-      }
+  // The exact test of a point, in doubles: the answer depends on these alone.
+  const auto test_point = [&](std::uint32_t i, const Vec3f& q) {
+    // |o + t d - q|^2 = r^2 with w = q - o: t^2 - 2 t (w.d) + |w|^2 - r^2 = 0.
+    const Vec3 w = q.cast<double>() - origin;
+    const double c = w.squaredNorm() - r2;
+    double t;
+    if (c <= 0) {
+      t = 0;  // the origin is already within the radius
+    } else {
+      const double b = w.dot(dir);
+      const double disc = b * b - c;
+      if (b <= 0 || disc < 0) return;  // moving away, or passing wide
+      t = b - std::sqrt(disc);
     }
+    if (t <= max_t && t < best_t) {
+      best_t = t;
+      best = i;
+    }
+  };
+  const auto test_points = [&](std::uint32_t begin, std::uint32_t count) {
+    for (std::uint32_t i = begin; i < begin + count; ++i) test_point(i, points_[i]);
   };
   const Node& root = nodes_[0];
   if (root.count > 0) {
@@ -429,21 +451,58 @@ std::optional<PointBvh::Contact> PointBvh::firstContact(const Vec3& origin, cons
       ray.hi_shift[a] = float(origin[a] - grown);
       ray.inv[a] = float(std::clamp(inv[a], -1e30, 1e30));
     }
+    // The points of a leaf, four at a time: the distance from each to the ray's segment up
+    // to the current best, in floats, against the radius grown by the same margin; only
+    // the points within it (a few per ray) take the exact test.
+    const auto test_leaf = [&](std::uint32_t begin, std::uint32_t count, std::uint32_t group) {
+#if defined(__SSE2__)
+      const __m128 ox = _mm_set1_ps(float(origin.x())), oy = _mm_set1_ps(float(origin.y())),
+                   oz = _mm_set1_ps(float(origin.z()));
+      const __m128 dx = _mm_set1_ps(float(dir.x())), dy = _mm_set1_ps(float(dir.y())),
+                   dz = _mm_set1_ps(float(dir.z()));
+      const __m128 reach = _mm_set1_ps(float(std::min(best_t, max_t) * (1 + 1e-6)));
+      const __m128 grown2 = _mm_set1_ps(float(grown * grown * (1 + 1e-6)));
+      const __m128 zero = _mm_setzero_ps();
+      for (std::uint32_t k = 0; k < count; k += 4) {
+        const PointGroup& g = groups_[group + k / 4];
+        const __m128 wx = _mm_sub_ps(_mm_load_ps(g.x), ox), wy = _mm_sub_ps(_mm_load_ps(g.y), oy),
+                     wz = _mm_sub_ps(_mm_load_ps(g.z), oz);
+        const __m128 b =
+            _mm_add_ps(_mm_add_ps(_mm_mul_ps(wx, dx), _mm_mul_ps(wy, dy)), _mm_mul_ps(wz, dz));
+        const __m128 tc = _mm_min_ps(_mm_max_ps(b, zero), reach);
+        const __m128 ex = _mm_sub_ps(wx, _mm_mul_ps(tc, dx)),
+                     ey = _mm_sub_ps(wy, _mm_mul_ps(tc, dy)),
+                     ez = _mm_sub_ps(wz, _mm_mul_ps(tc, dz));
+        const __m128 d2 =
+            _mm_add_ps(_mm_add_ps(_mm_mul_ps(ex, ex), _mm_mul_ps(ey, ey)), _mm_mul_ps(ez, ez));
+        for (int mask = _mm_movemask_ps(_mm_cmple_ps(d2, grown2)); mask != 0; mask &= mask - 1) {
+          const auto lane = std::uint32_t(__builtin_ctz(unsigned(mask)));
+          // The group holds the same floats as points_, and is in cache already.
+          if (k + lane < count)
+            test_point(begin + k + lane, Vec3f(g.x[lane], g.y[lane], g.z[lane]));
+        }
+      }
+#else
+      (void)group;
+      test_points(begin, count);
+#endif
+    };
     struct Entry {
       std::uint32_t begin;
       std::uint32_t count;  ///< > 0: a leaf's points; 0: the wide node `begin`
+      std::uint32_t group;  ///< leaf: its first PointGroup
       float t;              ///< no later than the exact entry into its box
     };
     // Each level pushes at most four entries and pops one; the tree is at most ~45 wide
     // levels deep (63 Morton bits plus halving of coincident points, two levels at once).
     Entry stack[192];
     int top = 0;
-    stack[top++] = {0, 0, 0.0f};
+    stack[top++] = {0, 0, 0, 0.0f};
     while (top > 0) {
       const Entry e = stack[--top];
       if (double(e.t) > best_t) continue;
       if (e.count > 0) {
-        test_points(e.begin, e.count);
+        test_leaf(e.begin, e.count, e.group);
         continue;
       }
       const WideNode& n = wide_[e.begin];
@@ -456,7 +515,7 @@ std::optional<PointBvh::Contact> PointBvh::firstContact(const Vec3& origin, cons
       const int base = top;
       for (; mask != 0; mask &= mask - 1) {
         const int lane = __builtin_ctz(unsigned(mask));
-        const Entry x{n.begin[lane], n.count[lane], t[lane]};
+        const Entry x{n.begin[lane], n.count[lane], n.group[lane], t[lane]};
         int j = top++;
         for (; j > base && stack[j - 1].t < x.t; --j) stack[j] = stack[j - 1];
         stack[j] = x;

@@ -80,13 +80,21 @@ class PointBvh {
     float hi[3][4];
     std::uint32_t begin[4];
     std::uint32_t count[4];
+    std::uint32_t group[4];  ///< leaf: its first PointGroup
+  };
+  /// Four points of a leaf, coordinate by coordinate, for the SIMD pre-test of ray casts; a
+  /// leaf's points fill ceil(count / 4) groups, the rest of the last one far away.
+  struct alignas(16) PointGroup {
+    float x[4];
+    float y[4];
+    float z[4];
   };
 
   std::uint32_t buildNode(const std::vector<std::uint64_t>& codes, std::uint32_t lo,
                           std::uint32_t hi);
   /// The wide node whose children are those of binary node `id` (two levels down where
   /// there are inner nodes); returns its index.
-  std::uint32_t buildWide(std::uint32_t id);
+  std::uint32_t buildWide(std::uint32_t id, const std::vector<std::uint32_t>& leaf_group);
   double boxDistanceSquared(const Node& n, const Vec3& p) const;
   /// The nearest point closer than sqrt(bound2); index kNoPoint if none is.
   Nearest nearestBelow(const Vec3& p, double bound2) const;
@@ -96,6 +104,7 @@ class PointBvh {
   std::vector<std::uint32_t> source_;  ///< original index of each stored point
   std::vector<Node> nodes_;            ///< depth-first; root at 0
   std::vector<WideNode> wide_;         ///< the same tree 4-wide, root at 0 (if nodes_[0] is inner)
+  std::vector<PointGroup> groups_;     ///< the leaves' points in groups of four (wide tree only)
   float coordinate_bound_ = 0;         ///< largest |coordinate| of any point
 };
 
