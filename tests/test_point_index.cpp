@@ -276,6 +276,31 @@ TEST(PointIndex, LatticeSplatMatchesDistanceQueries) {
   }
 }
 
+// Points a hair inside and a hair outside the radius of lattice points (closer to it than
+// the float pre-test can tell apart): the exact test decides them.
+TEST(PointIndex, LatticeSplatDecidesPointsAtTheRadiusExactly) {
+  Lattice lattice;
+  lattice.origin = Vec3(1.05, -2.15, 0.55);
+  lattice.spacing = 0.25;
+  lattice.dims = {30, 30, 12};
+  const double radius = 0.25;
+  std::mt19937 rng(8);
+  PointCloud cloud;
+  for (int n = 0; n < 600; ++n) {
+    const Vec3 c = lattice.point(rng() % 30, rng() % 30, rng() % 12);
+    const double scale = n % 2 == 0 ? 1 - 2e-5 : 1 + 2e-5;  // blocks c, or just misses it
+    const Vec3 p = c + scale * radius * randomDirection(rng);
+    cloud.points.push_back(p.cast<float>());
+  }
+  const BruteForceMap brute(cloud);
+  const KdTreeMap map(cloud);
+  std::vector<std::uint8_t> splat, queried;
+  map.classifyLattice(lattice, radius, splat);
+  brute.classifyLattice(lattice, radius, queried);
+  EXPECT_EQ(splat, queried);
+  EXPECT_GT(std::count(splat.begin(), splat.end(), std::uint8_t{0}), 200);
+}
+
 TEST(PointIndex, EmptyCloud) {
   const KdTreeMap map{PointCloud{}};
   EXPECT_TRUE(std::isinf(map.distance(Vec3::Zero())));

@@ -6,6 +6,10 @@
 #include <cmath>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace skelgraph {
 
 Aabb boundingBox(const PointCloud& cloud) {
@@ -71,33 +75,69 @@ void KdTreeMap::classifyLattice(const Lattice& lattice, double radius,
   free.assign(lattice.size(), 1);
   const auto& dims = lattice.dims;
   const double r2 = radius * radius, inv_s = 1.0 / lattice.spacing;
-  index_->tree.forEachLeaf(
-      [&](const float* box_lo, const float* box_hi, const Vec3f* points, std::uint32_t count) {
-        std::array<std::size_t, 3> lo{}, hi{};
-        for (std::size_t a = 0; a < 3; ++a) {
-          const double l = std::ceil((double(box_lo[a]) - radius - lattice.origin[a]) * inv_s);
-          const double h = std::floor((double(box_hi[a]) + radius - lattice.origin[a]) * inv_s);
-          const double hmax = double(dims[a]) - 1;
-          if (h < 0 || l > hmax) return;
-          lo[a] = std::size_t(std::max(0.0, l));
-          hi[a] = std::size_t(std::min(hmax, h));
-        }
-        for (std::size_t k = lo[2]; k <= hi[2]; ++k) {
-          for (std::size_t j = lo[1]; j <= hi[1]; ++j) {
-            const std::size_t row = dims[0] * (j + dims[1] * k);
-            for (std::size_t i = lo[0]; i <= hi[0]; ++i) {
-              if (!free[row + i]) continue;
-              const Vec3 c = lattice.point(i, j, k);
-              for (std::uint32_t n = 0; n < count; ++n) {
-                if ((points[n].cast<double>() - c).squaredNorm() < r2) {
-                  free[row + i] = 0;
-                  break;
-                }
-              }
-            }
+  // Four points at a time in floats where the index keeps them grouped: a lattice point
+  // nearer than radius - pad to one of them is blocked, one farther than radius + pad from
+  // all four is not, and only the rare ones in between take the exact test (pad: float
+  // rounding of the coordinates, as in the index's own searches).
+  double extent = 0;
+  for (int a = 0; a < 3; ++a) {
+    extent =
+        std::max({extent, std::abs(lattice.origin[a]),
+                  std::abs(lattice.origin[a] + lattice.spacing * double(dims[std::size_t(a)]))});
+  }
+  const double pad = 1e-4 + 4e-7 * extent;
+  const auto inner2 = float(std::max(0.0, radius - pad) * std::max(0.0, radius - pad) * (1 - 1e-6));
+  const auto outer2 = float((radius + pad) * (radius + pad) * (1 + 1e-6));
+  index_->tree.forEachLeafGrouped([&](const float* box_lo, const float* box_hi, const Vec3f* points,
+                                      std::uint32_t count,
+                                      const detail::PointBvh::PointGroup* groups) {
+    std::array<std::size_t, 3> lo{}, hi{};
+    for (std::size_t a = 0; a < 3; ++a) {
+      const double l = std::ceil((double(box_lo[a]) - radius - lattice.origin[a]) * inv_s);
+      const double h = std::floor((double(box_hi[a]) + radius - lattice.origin[a]) * inv_s);
+      const double hmax = double(dims[a]) - 1;
+      if (h < 0 || l > hmax) return;
+      lo[a] = std::size_t(std::max(0.0, l));
+      hi[a] = std::size_t(std::min(hmax, h));
+    }
+    const auto blocked_exact = [&](const Vec3& c, std::uint32_t first, std::uint32_t end) {
+      for (std::uint32_t n = first; n < end; ++n) {
+        if ((points[n].cast<double>() - c).squaredNorm() < r2) return true;
+      }
+      return false;
+    };
+    const auto blocked = [&](const Vec3& c) {
+#if defined(__SSE2__)
+      if (groups) {
+        const __m128 cx = _mm_set1_ps(float(c.x())), cy = _mm_set1_ps(float(c.y())),
+                     cz = _mm_set1_ps(float(c.z()));
+        const __m128 in2 = _mm_set1_ps(inner2), out2 = _mm_set1_ps(outer2);
+        for (std::uint32_t k = 0; k < count; k += 4) {
+          const auto& g = groups[k / 4];
+          const __m128 dx = _mm_sub_ps(_mm_load_ps(g.x), cx), dy = _mm_sub_ps(_mm_load_ps(g.y), cy),
+                       dz = _mm_sub_ps(_mm_load_ps(g.z), cz);
+          const __m128 d2 =
+              _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+          if (_mm_movemask_ps(_mm_cmplt_ps(d2, in2)) != 0) return true;
+          if (_mm_movemask_ps(_mm_cmplt_ps(d2, out2)) != 0 &&
+              blocked_exact(c, k, std::min(count, k + 4))) {
+            return true;
           }
         }
-      });
+        return false;
+      }
+#endif
+      return blocked_exact(c, 0, count);
+    };
+    for (std::size_t k = lo[2]; k <= hi[2]; ++k) {
+      for (std::size_t j = lo[1]; j <= hi[1]; ++j) {
+        const std::size_t row = dims[0] * (j + dims[1] * k);
+        for (std::size_t i = lo[0]; i <= hi[0]; ++i) {
+          if (free[row + i] && blocked(lattice.point(i, j, k))) free[row + i] = 0;
+        }
+      }
+    }
+  });
 }
 
 }  // namespace skelgraph

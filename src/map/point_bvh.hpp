@@ -38,6 +38,31 @@ class PointBvh {
     }
   }
 
+  /// The points of leaves in groups of four, coordinate by coordinate (lane i of x, y, z is
+  /// one point); a leaf's last group is filled with points far away (1e30).
+  struct alignas(16) PointGroup {
+    float x[4];
+    float y[4];
+    float z[4];
+  };
+  /// Like forEachLeaf, also passing the leaf's ceil(count / 4) point groups (in the same
+  /// order as its points), or null where the tree keeps none (a single-leaf tree).
+  template <class F>
+  void forEachLeafGrouped(F&& f) const {
+    if (wide_.empty()) {
+      forEachLeaf([&](const float* lo, const float* hi, const Vec3f* points, std::uint32_t count) {
+        f(lo, hi, points, count, static_cast<const PointGroup*>(nullptr));
+      });
+      return;
+    }
+    std::size_t group = 0;
+    for (const Node& n : nodes_) {
+      if (n.count == 0) continue;
+      f(n.lo, n.hi, points_.data() + n.begin, n.count, groups_.data() + group);
+      group += (n.count + 3) / 4;
+    }
+  }
+
   struct Nearest {
     double distance;
     std::uint32_t index;  ///< into the points given to the constructor
@@ -81,13 +106,6 @@ class PointBvh {
     std::uint32_t begin[4];
     std::uint32_t count[4];
     std::uint32_t group[4];  ///< leaf: its first PointGroup
-  };
-  /// Four points of a leaf, coordinate by coordinate, for the SIMD pre-test of ray casts; a
-  /// leaf's points fill ceil(count / 4) groups, the rest of the last one far away.
-  struct alignas(16) PointGroup {
-    float x[4];
-    float y[4];
-    float z[4];
   };
 
   std::uint32_t buildNode(const std::vector<std::uint64_t>& codes, std::uint32_t lo,
