@@ -311,7 +311,19 @@ std::optional<NodeShape> buildNodeShape(const NodeRays& rays, const DirectionMes
   for (auto i : kept) poly.vertices.push_back(rays.vertices[i].position);
   poly.finalize();
 
-  const auto nbrs = facetNeighbours(poly.facets);
+  // The neighbours finalize found for the inside test, when every facet has three distinct
+  // ones (a closed hull); the general search otherwise.
+  std::vector<std::vector<std::uint32_t>> nbrs(poly.facets.size());
+  for (std::size_t f = 0; f < poly.facets.size() && !nbrs.empty(); ++f) {
+    auto a = poly.across[f];
+    std::sort(a.begin(), a.end());
+    if (a[2] == Polyhedron::kNoFacet || a[0] == a[1] || a[1] == a[2]) {
+      nbrs.clear();
+    } else {
+      nbrs[f].assign(a.begin(), a.end());
+    }
+  }
+  if (nbrs.empty()) nbrs = facetNeighbours(poly.facets);
   const std::size_t facet_count = poly.facets.size();
   auto ray_of = [&](std::uint32_t facet, int corner) {
     return kept[poly.facets[facet][std::size_t(corner)]];

@@ -26,7 +26,38 @@ void Polyhedron::finalize() {
     inner_radius = std::min(inner_radius, n.dot(a - center));
   }
   inner_radius = std::max(0.0, inner_radius);
-  // Facet adjacency: the undirected edges sorted, so the two facets of an edge are adjacent.
+  computeAdjacency();
+}
+
+void Polyhedron::computeAdjacency() {
+  across.assign(facets.size(), {kNoFacet, kNoFacet, kNoFacet});
+  // A closed, consistently oriented mesh (what the hull gives): the facet across a -> b
+  // holds b -> a, found in a table of directed edges.
+  std::uint32_t n = 0;
+  for (const auto& t : facets) n = std::max({n, t[0] + 1, t[1] + 1, t[2] + 1});
+  if (n <= 256) {
+    constexpr std::uint32_t kMany = 0xfffffffeu;
+    thread_local std::vector<std::uint32_t> owner;
+    owner.assign(std::size_t(n) * n, kNoFacet);
+    for (std::uint32_t f = 0; f < facets.size(); ++f) {
+      for (std::size_t e = 0; e < 3; ++e) {
+        std::uint32_t& o = owner[facets[f][e] * n + facets[f][(e + 1) % 3]];
+        o = o == kNoFacet ? f : kMany;
+      }
+    }
+    bool closed = true;
+    for (std::uint32_t f = 0; f < facets.size() && closed; ++f) {
+      for (std::size_t e = 0; e < 3; ++e) {
+        const std::uint32_t g = owner[facets[f][(e + 1) % 3] * n + facets[f][e]];
+        closed = closed && g != kNoFacet && g != kMany && g != f;
+        across[f][e] = g;
+      }
+    }
+    if (closed) return;
+    across.assign(facets.size(), {kNoFacet, kNoFacet, kNoFacet});
+  }
+  // Otherwise the undirected edges sorted, so the facets of an edge are adjacent; an edge of
+  // exactly two facets joins them, any other stays without a neighbour.
   struct EdgeUse {
     std::uint32_t lo, hi, facet, edge;
   };
@@ -41,18 +72,14 @@ void Polyhedron::finalize() {
   std::sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
     return std::tie(x.lo, x.hi, x.facet) < std::tie(y.lo, y.hi, y.facet);
   });
-  across.assign(facets.size(), {kNoFacet, kNoFacet, kNoFacet});
-  for (std::size_t i = 0; i + 1 < uses.size(); ++i) {
-    const EdgeUse& x = uses[i];
-    const EdgeUse& y = uses[i + 1];
-    const bool pair = x.lo == y.lo && x.hi == y.hi;
-    const bool only_two =
-        (i + 2 >= uses.size() || uses[i + 2].lo != x.lo || uses[i + 2].hi != x.hi) &&
-        (i == 0 || uses[i - 1].lo != x.lo || uses[i - 1].hi != x.hi);
-    if (pair && only_two) {
-      across[x.facet][x.edge] = y.facet;
-      across[y.facet][y.edge] = x.facet;
+  for (std::size_t i = 0; i < uses.size();) {
+    std::size_t j = i + 1;
+    while (j < uses.size() && uses[j].lo == uses[i].lo && uses[j].hi == uses[i].hi) ++j;
+    if (j - i == 2) {
+      across[uses[i].facet][uses[i].edge] = uses[i + 1].facet;
+      across[uses[i + 1].facet][uses[i + 1].edge] = uses[i].facet;
     }
+    i = j;
   }
 }
 

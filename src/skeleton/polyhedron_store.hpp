@@ -36,6 +36,9 @@ struct Polyhedron {
   /// edge that separates the current facet from it; kNoFacet if the walk fails (open mesh,
   /// a direction on an edge that rounding bounces between two facets).
   std::uint32_t facetToward(const Vec3& dir) const;
+
+ private:
+  void computeAdjacency();
 };
 
 struct PolyhedronRayHit {
