@@ -92,6 +92,8 @@ class OccupancyGrid {
   /// for searches that test several moves at once. Move k = (dx, dy, dz) is the k-th of the
   /// 3x3x3 block in x-fastest order with the centre left out.
   std::uint32_t openMoves(std::size_t cell) const { return open_[cell]; }
+  /// All cells' open-move masks, in cell order (for scans that read many at once).
+  const std::uint32_t* openMovesData() const { return open_.data(); }
   std::ptrdiff_t moveOffset(std::size_t k) const { return moves_[k].offset; }
   std::uint32_t forwardMoves() const { return forward_moves_; }
 

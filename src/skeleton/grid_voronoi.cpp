@@ -5,6 +5,10 @@
 #include <bit>
 #include <tuple>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace skelgraph::detail {
 
 namespace {
@@ -96,6 +100,7 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
   std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> met(labels);
   const std::size_t cells = label_.size();
   const std::uint32_t* label = label_.data();
+  const std::uint32_t* open = grid.openMovesData();
   std::uint32_t last_a = kNone, last_b = kNone;
   std::size_t last = 0;
   for (std::size_t row = 0; row < cells; row += dims[0]) {
@@ -104,9 +109,10 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
       const auto off = std::size_t(offset[k]);
       if (row + off >= cells) continue;
       const std::size_t end = std::min(row + dims[0], cells - off);
+      // An open move from `cell` between different labels (a labelled cell's open moves
+      // lead to labelled cells, so neither is kNone).
       const auto meet = [&](std::size_t cell) {
         const std::uint32_t own = label[cell], other = label[cell + off];
-        if (own == other || own == kNone || ((grid.openMoves(cell) >> k) & 1u) == 0) return;
         const std::uint32_t steps = depth_[cell] + depth_[cell + off] + 1;
         const auto here = std::uint32_t(cell), there = std::uint32_t(cell + off);
         const Meeting m = own < other ? Meeting{steps, own, other, here, there}
@@ -128,18 +134,25 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
         }
         if (m.steps < meetings_[last].steps) meetings_[last] = m;  // among equals: the first
       };
-      // Eight at a time: in almost every block each open move joins equal labels, decided
+      // Four at a time: in almost every block each open move joins equal labels, decided
       // by one test (a closed move, as into a wall, counts as equal).
       std::size_t cell = row;
-      for (; cell + 8 <= end; cell += 8) {
-        std::uint32_t lanes = 0;
-        for (std::size_t i = 0; i < 8; ++i) {
-          const std::uint32_t open = (grid.openMoves(cell + i) >> k) & 1u;
-          lanes |= (std::uint32_t(label[cell + i] != label[cell + off + i]) & open) << i;
-        }
+#if defined(__SSE2__)
+      const __m128i bit = _mm_set1_epi32(int(1u << k)), zero = _mm_setzero_si128();
+      for (; cell + 4 <= end; cell += 4) {
+        const auto* here = reinterpret_cast<const __m128i*>(label + cell);
+        const auto* there = reinterpret_cast<const __m128i*>(label + cell + off);
+        const auto* moves_here = reinterpret_cast<const __m128i*>(open + cell);
+        const __m128i same = _mm_cmpeq_epi32(_mm_loadu_si128(here), _mm_loadu_si128(there));
+        const __m128i closed =
+            _mm_cmpeq_epi32(_mm_and_si128(_mm_loadu_si128(moves_here), bit), zero);
+        auto lanes = unsigned(~_mm_movemask_ps(_mm_castsi128_ps(_mm_or_si128(same, closed)))) & 15u;
         for (; lanes != 0; lanes &= lanes - 1) meet(cell + std::size_t(std::countr_zero(lanes)));
       }
-      for (; cell < end; ++cell) meet(cell);
+#endif
+      for (; cell < end; ++cell) {
+        if (label[cell] != label[cell + off] && ((open[cell] >> k) & 1u) != 0) meet(cell);
+      }
     }
   }
   std::sort(meetings_.begin(), meetings_.end(), [](const Meeting& x, const Meeting& y) {
