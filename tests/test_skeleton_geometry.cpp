@@ -358,6 +358,7 @@ TEST(Polyhedron, FacetWalkFindsTheCrossedFacet) {
   const DirectionMesh mesh = makeDirectionMesh(100);
   const Vec3 centre(-1, 0.5, 2);
   const Polyhedron poly = starPolyhedron(mesh, centre);
+  ASSERT_TRUE(poly.cones_tile);
   std::mt19937_64 rng(12);
   std::normal_distribution<double> g;
   for (int trial = 0; trial < 2000; ++trial) {
@@ -369,6 +370,28 @@ TEST(Polyhedron, FacetWalkFindsTheCrossedFacet) {
         rayTriangle(centre, dir, poly.vertices[t[0]], poly.vertices[t[1]], poly.vertices[t[2]], 100)
             .has_value())
         << trial;
+  }
+}
+
+// The centre outside the hull of the vertex directions (every vertex above it): the cones
+// overlap, and the inside test keeps the first facet in order that the ray crosses.
+TEST(Polyhedron, OverlappingConesUseTheFirstFacetCrossed) {
+  const DirectionMesh mesh = makeDirectionMesh(100);
+  Polyhedron poly = starPolyhedron(mesh, Vec3::Zero());
+  poly.center = Vec3(0, 0, -3);  // below every vertex
+  poly.finalize();
+  EXPECT_FALSE(poly.cones_tile);
+  std::mt19937_64 rng(13);
+  for (int trial = 0; trial < 500; ++trial) {
+    const Vec3 p(uniform(rng, -2, 2), uniform(rng, -2, 2), uniform(rng, -2, 2));
+    const Vec3 dir = (p - poly.center).normalized();
+    std::optional<double> first;
+    for (const auto& t : poly.facets) {
+      first = rayTriangle(poly.center, dir, poly.vertices[t[0]], poly.vertices[t[1]],
+                          poly.vertices[t[2]], poly.outer_radius + 1.0);
+      if (first) break;
+    }
+    EXPECT_EQ(poly.contains(p), first && (p - poly.center).norm() < *first) << trial;
   }
 }
 

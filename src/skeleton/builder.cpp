@@ -31,11 +31,11 @@ Vec3 facetCentroid(const Polyhedron& poly, std::uint32_t f) {
   return (poly.vertices[t[0]] + poly.vertices[t[1]] + poly.vertices[t[2]]) / 3.0;
 }
 
-// Cell size of the polyhedron grid: a quarter of a ray keeps both the cells a ray crosses and
-// the triangles per cell few.
-// The grid searches below keep a label, parent, depth and queue entry per cell at most.
-static_assert(BuildOptions::kReseedBytesPerCell >= plan::OccupancyGrid::kOwnBytesPerCell + 4 * 4);
+// The grid Voronoi keeps a label, depth and queue entry per cell and a visited bit.
+static_assert(BuildOptions::kReseedBytesPerCell >= plan::OccupancyGrid::kOwnBytesPerCell + 3 * 4 + 1);
 
+// Cell size of the polyhedron grid: a quarter of a ray keeps both the cells a ray crosses and
+// the triangles per cell few (tried: an eighth, a sixth, a third, a half, all slower).
 double polyhedronCellSize(const SkeletonParams& params) {
   return std::max(0.5, params.max_ray_length / 4.0);
 }

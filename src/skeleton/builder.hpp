@@ -117,7 +117,7 @@ class SkeletonBuilder {
   std::deque<std::uint32_t> pending_;
   BuildStats stats_;
   std::chrono::steady_clock::time_point started_;
-  /// Occupancy grid of one-margin cells, built by re-seeding, reused by bridging.
+  /// Occupancy grid of one-margin cells, built by re-seeding, reused by the grid Voronoi.
   std::optional<plan::OccupancyGrid> free_grid_;
   /// BuildOptions::threads; casts the rays of a node in parallel.
   WorkerPool pool_;

@@ -26,6 +26,15 @@ void Polyhedron::finalize() {
     inner_radius = std::min(inner_radius, n.dot(a - center));
   }
   inner_radius = std::max(0.0, inner_radius);
+  int positive = 0, negative = 0;
+  for (const auto& f : facets) {
+    const double orient =
+        (vertices[f[0]] - center).cross(vertices[f[1]] - center).dot(vertices[f[2]] - center);
+    positive += orient > 0 ? 1 : 0;
+    negative += orient < 0 ? 1 : 0;
+  }
+  cones_tile =
+      !facets.empty() && (positive == int(facets.size()) || negative == int(facets.size()));
   computeAdjacency();
 }
 
@@ -115,9 +124,10 @@ bool Polyhedron::contains(const Vec3& p) const {
   if (dist < inner_radius) return true;
   if (dist > outer_radius) return false;
   const Vec3 dir = u / dist;
-  // The facet the walk finds is the one the ray from center crosses; when the walk fails or
-  // the ray slips past that facet's edge (rounding), every facet is tried, as before.
-  if (const std::uint32_t f = facetToward(dir); f != kNoFacet) {
+  // Where the cones tile, the facet the walk finds is the one facet the ray from center
+  // crosses; when the walk fails or the ray slips past that facet's edge (rounding), or
+  // the cones overlap, every facet is tried in order.
+  if (const std::uint32_t f = cones_tile ? facetToward(dir) : kNoFacet; f != kNoFacet) {
     const auto& t = facets[f];
     if (auto hit = rayTriangle(center, dir, vertices[t[0]], vertices[t[1]], vertices[t[2]],
                                outer_radius + 1.0)) {

@@ -26,6 +26,11 @@ struct Polyhedron {
   /// Per facet and edge e (corners e, e + 1): the facet across it, or kNoFacet.
   std::vector<std::array<std::uint32_t, 3>> across;
   static constexpr std::uint32_t kNoFacet = 0xffffffffu;
+  /// Every facet winds the same way seen from center: their cones from center tile the
+  /// sphere of directions (center inside the hull of the vertex directions), each direction
+  /// in one cone. Not so when all vertices lie to one side of center; the inside test then
+  /// takes the first facet the ray from center crosses, in facet order.
+  bool cones_tile = false;
 
   /// Fills normals (oriented away from center), the two radii and the facet adjacency.
   void finalize();
