@@ -112,6 +112,58 @@ void checkAgainstReference(const OccupancyGrid& grid,
   EXPECT_EQ(got, fewest);
 }
 
+// The meetings a search finds while it runs (as the cycle closing once did): each cell taken
+// from the queue looks at its labelled neighbours of other regions; per pair the fewest
+// steps, among equals the first seen. GridVoronoi finds them after the search, and must pick
+// the same cells.
+void checkMeetingsAsSeenDuringTheSearch(
+    const OccupancyGrid& grid,
+    const std::vector<std::pair<std::uint32_t, std::uint32_t>>& sources) {
+  constexpr std::uint32_t kNone = GridVoronoi::kNone;
+  std::vector<std::uint32_t> label(grid.cellCount(), kNone), depth(grid.cellCount(), 0);
+  std::vector<std::size_t> queue;
+  for (const auto& [cell, l] : sources) {
+    if (!grid.isFree(cell) || label[cell] != kNone) continue;
+    label[cell] = l;
+    queue.push_back(cell);
+  }
+  std::map<std::pair<std::uint32_t, std::uint32_t>, GridVoronoi::Meeting> first;
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const std::size_t cell = queue[head];
+    grid.forEachNeighbour(cell, [&](std::size_t n) {
+      if (label[n] == kNone) {
+        label[n] = label[cell];
+        depth[n] = depth[cell] + 1;
+        queue.push_back(n);
+        return;
+      }
+      if (label[n] == label[cell]) return;
+      const std::uint32_t steps = depth[cell] + depth[n] + 1;
+      const bool low = label[cell] < label[n];
+      const GridVoronoi::Meeting m{steps, std::min(label[cell], label[n]),
+                                   std::max(label[cell], label[n]), std::uint32_t(low ? cell : n),
+                                   std::uint32_t(low ? n : cell)};
+      auto [it, added] = first.emplace(std::make_pair(m.a, m.b), m);
+      if (!added && steps < it->second.steps) it->second = m;
+    });
+  }
+  const GridVoronoi voronoi(grid, sources);
+  ASSERT_EQ(voronoi.meetings().size(), first.size());
+  for (const GridVoronoi::Meeting& m : voronoi.meetings()) {
+    const GridVoronoi::Meeting& want = first.at({m.a, m.b});
+    EXPECT_EQ(m.steps, want.steps);
+    EXPECT_EQ(m.cell_a, want.cell_a) << m.a << "-" << m.b;
+    EXPECT_EQ(m.cell_b, want.cell_b) << m.a << "-" << m.b;
+  }
+}
+
+TEST(GridVoronoi, PicksTheMeetingsASearchSeesFirst) {
+  const Fixture office("office");
+  checkMeetingsAsSeenDuringTheSearch(office.grid, spreadSources(office.grid, 2000));
+  const Fixture cave("cave");
+  checkMeetingsAsSeenDuringTheSearch(cave.grid, spreadSources(cave.grid, 700));
+}
+
 TEST(GridVoronoi, MatchesAPlainSearchInAnOffice) {
   const Fixture f("office");
   checkAgainstReference(f.grid, spreadSources(f.grid, 2000));

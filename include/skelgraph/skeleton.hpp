@@ -48,9 +48,9 @@ struct BuildOptions {
   /// before it is allocated (buildFromCloud checks it before the build starts).
   std::size_t memory_limit_bytes = kDefaultMemoryLimitBytes;
   /// The most the build's grid searches keep per cell at once: the grid's occupancy byte
-  /// and 4-byte open-move mask, and the Voronoi partition's label, depth and queue entries
-  /// (4 bytes each) and visited bit.
-  static constexpr std::size_t kReseedBytesPerCell = 18;
+  /// and 4-byte open-move mask, and the Voronoi partition's label, depth, parent, queue and
+  /// order entries (4 bytes each) and visited bit.
+  static constexpr std::size_t kReseedBytesPerCell = 26;
 };
 
 inline constexpr int kMaxBuildThreads = 256;

@@ -102,6 +102,8 @@ void OccupancyGrid::buildMoves() {
       }
     }
   }
+  if (face_moves_ != kFaceMoveBits)
+    throw std::logic_error("occupancy grid: face moves out of order");
 }
 
 void OccupancyGrid::computeOccupancy(const DistanceMap& map) {

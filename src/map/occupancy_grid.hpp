@@ -96,6 +96,10 @@ class OccupancyGrid {
   const std::uint32_t* openMovesData() const { return open_.data(); }
   std::ptrdiff_t moveOffset(std::size_t k) const { return moves_[k].offset; }
   std::uint32_t forwardMoves() const { return forward_moves_; }
+  /// The bits of the 6 face moves: -z, -y, -x, +x, +y, +z are moves 4, 10, 12, 13, 15, 21.
+  std::uint32_t faceMoves() const { return face_moves_; }
+  static constexpr std::uint32_t kFaceMoveBits =
+      1u << 4 | 1u << 10 | 1u << 12 | 1u << 13 | 1u << 15 | 1u << 21;
 
  private:
   struct Move {

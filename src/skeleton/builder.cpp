@@ -1,5 +1,7 @@
 #include "skeleton/builder.hpp"
 
+#include "map/visited_bits.hpp"
+
 #include "map/occupancy_grid.hpp"
 #include "skeleton/floor_check.hpp"
 #include "skeleton/geometry.hpp"
@@ -32,7 +34,8 @@ Vec3 facetCentroid(const Polyhedron& poly, std::uint32_t f) {
 }
 
 // The grid Voronoi keeps a label, depth and queue entry per cell and a visited bit.
-static_assert(BuildOptions::kReseedBytesPerCell >= plan::OccupancyGrid::kOwnBytesPerCell + 3 * 4 + 1);
+static_assert(BuildOptions::kReseedBytesPerCell >=
+              plan::OccupancyGrid::kOwnBytesPerCell + 3 * 4 + 1);
 
 // Cell size of the polyhedron grid: a quarter of a ray keeps both the cells a ray crosses and
 // the triangles per cell few (tried: an eighth, a sixth, a third, a half, all slower).
@@ -555,6 +558,7 @@ void SkeletonBuilder::bridgeComponents() {
       root[std::max(ra, rz)] = std::min(ra, rz);
     }
   }
+  bridgeAlongGridPaths();
 }
 
 // Cycle closing skips detours shorter than one ray length: in cluttered 3D space (caves)
@@ -649,30 +653,104 @@ std::vector<Vec3> SkeletonBuilder::gridChain(const GridVoronoi& voronoi,
   return chain;
 }
 
-// What straight segments cannot join (a pocket behind two corners) is joined along grid
-// paths between touching Voronoi regions of different pieces, fewest steps first, each
-// joining two pieces not yet joined (union-find: a shortest spanning forest of the pieces),
-// string-pulled; every edge added is checked like all others.
-void SkeletonBuilder::bridgeAlongGridPaths(const GridVoronoi& voronoi) {
+// What straight segments cannot join (a pocket behind two corners) is joined along a path
+// through the re-seeding's occupancy grid: a breadth-first search from the cells of the
+// first component's vertices to the nearest cell holding a vertex of another piece, then
+// string-pulled. Every edge added is checked like all others. The search is one for all
+// pieces: once a piece is joined, its vertices' cells become sources and the same search
+// goes on (one pass over the grid, not one per piece).
+void SkeletonBuilder::bridgeAlongGridPaths() {
+  const plan::OccupancyGrid& grid = freeGrid();
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   std::vector<std::uint32_t> component;
-  const std::size_t pieces = graph_.connectedComponents(&component);
-  if (pieces <= 1) return;
-  std::vector<std::uint32_t> root(pieces);
-  for (std::uint32_t k = 0; k < pieces; ++k) root[k] = k;
-  const auto find = [&](std::uint32_t k) {
-    while (root[k] != k) k = root[k] = root[root[k]];
-    return k;
+  if (graph_.connectedComponents(&component) <= 1) return;
+  std::uint32_t main = component[nodes_[0].vertex];
+  std::vector<std::uint32_t> parent(grid.cellCount(), kNone);
+  // parent[c] != kNone, as bits: the search reads these for every neighbour (a cache-resident
+  // 70 KB on the 60 m maze, where the parents are 2.3 MB).
+  const auto& dims = grid.dims();
+  const auto nx = std::ptrdiff_t(dims[0]), nxy = std::ptrdiff_t(dims[0] * dims[1]);
+  plan::VisitedBits visited(grid.cellCount(), std::size_t(nxy + nx + 64));
+  const auto visit = [&](std::uint32_t c, std::uint32_t from) {
+    parent[c] = from;
+    visited.testAndSet(c);
   };
-  std::size_t joined = 1;
-  for (const GridVoronoi::Meeting& m : voronoi.meetings()) {
-    const std::uint32_t ra = find(component[m.a]), rb = find(component[m.b]);
-    if (ra == rb) continue;
-    const auto route = pullString(gridChain(voronoi, m));
-    if (!route) continue;
-    addRoute(m.a, *route, m.b);
+  // Free cell -> a vertex of another piece (the first one, as the map's emplace kept), and
+  // the cells that have one: the flag is what the search reads for every cell it visits.
+  std::map<std::uint32_t, std::uint32_t> target_at;
+  std::vector<std::uint8_t> is_target(grid.cellCount(), 0);
+  std::vector<std::uint32_t> queue;
+  const auto add_sources_and_targets = [&] {
+    for (const auto& [cell, v] : target_at) is_target[cell] = 0;
+    target_at.clear();
+    for (std::uint32_t v = 0; v < component.size(); ++v) {
+      const auto cell = grid.cellOf(graph_.vertices[v].position);
+      if (!cell || !grid.isFree(*cell)) continue;
+      const auto c = std::uint32_t(*cell);
+      if (component[v] != main) {
+        if (parent[c] == kNone && target_at.emplace(c, v).second) is_target[c] = 1;
+      } else if (parent[c] == kNone) {
+        visit(c, c);
+        queue.push_back(c);
+      }
+    }
+  };
+  add_sources_and_targets();
+  std::size_t head = 0;
+  for (;;) {
+    std::uint32_t found = kNone;
+    const std::uint32_t* open = grid.openMovesData();
+    for (; head < queue.size() && found == kNone; ++head) {
+      const std::uint32_t cell = queue[head];
+      const auto c = std::ptrdiff_t(cell);
+      // The queue jumps through memory: fetch the masks of cells a little ahead (the misses
+      // were most of the search's time).
+      if (head + 16 < queue.size()) __builtin_prefetch(open + queue[head + 16]);
+      // The face moves (bits 4, 10, 12, 13, 15, 21: -z, -y, -x, +x, +y, +z) to cells not
+      // visited yet, in move order, as forEachFaceNeighbour visits them.
+      const std::uint32_t row = visited.threeAt(c);
+      const std::uint32_t seen =
+          std::uint32_t(visited.test(c - nxy)) << 4 | std::uint32_t(visited.test(c - nx)) << 10 |
+          (row & 1u) << 12 | ((row >> 2) & 1u) << 13 | std::uint32_t(visited.test(c + nx)) << 15 |
+          std::uint32_t(visited.test(c + nxy)) << 21;
+      for (std::uint32_t fresh = open[cell] & plan::OccupancyGrid::kFaceMoveBits & ~seen;
+           fresh != 0; fresh &= fresh - 1) {
+        const auto next = std::uint32_t(c + grid.moveOffset(std::size_t(std::countr_zero(fresh))));
+        visit(next, cell);
+        queue.push_back(next);
+        if (found == kNone && is_target[next]) found = next;
+      }
+    }
+    if (found == kNone) return;
+    // Cells from the piece's vertex back to a source cell (a vertex of the main component).
+    const std::uint32_t from = target_at.at(found);
+    std::vector<Vec3> cells{graph_.vertices[from].position};
+    std::uint32_t cell = found;
+    while (parent[cell] != cell) {
+      cell = parent[cell];
+      cells.push_back(grid.center(cell));
+    }
+    // The nearest main-component vertex in clear view of the source cell (nearest first, so
+    // that usually one segment test decides).
+    std::vector<std::pair<double, std::uint32_t>> candidates;
+    for (std::uint32_t v = 0; v < component.size(); ++v) {
+      if (component[v] == main)
+        candidates.emplace_back((graph_.vertices[v].position - cells.back()).norm(), v);
+    }
+    std::sort(candidates.begin(), candidates.end());
+    const auto seen = std::find_if(candidates.begin(), candidates.end(), [&](const auto& c) {
+      return segmentClearOfObstacles(graph_.vertices[c.second].position, cells.back());
+    });
+    if (seen == candidates.end()) return;
+    const std::uint32_t to = seen->second;
+    cells.push_back(graph_.vertices[to].position);
+    const auto route = pullString(cells);
+    if (!route) return;  // cannot be made clear: give up on bridging
+    addRoute(from, *route, to);
     ++stats_.bridges_added;
-    root[std::max(ra, rb)] = std::min(ra, rb);
-    if (++joined == pieces) return;
+    if (graph_.connectedComponents(&component) <= 1) return;
+    main = component[nodes_[0].vertex];
+    add_sources_and_targets();  // the joined piece's cells search on from here
   }
 }
 
@@ -799,17 +877,11 @@ BuildResult SkeletonBuilder::run(const Vec3& start) {
     bridgeComponents();
     lap("bridge");
   }
-  if (reseed || params_.loop_stretch > 0) {
+  if (params_.loop_stretch > 0) {
     const GridVoronoi voronoi = gridVoronoi();
     lap("grid_voronoi");
-    if (reseed) {
-      bridgeAlongGridPaths(voronoi);
-      lap("grid_bridge");
-    }
-    if (params_.loop_stretch > 0) {
-      closeGridCycles(voronoi);
-      lap("close_cycles");
-    }
+    closeGridCycles(voronoi);
+    lap("close_cycles");
   }
   BuildResult result;
   if (options_.keep_polyhedra) {

@@ -87,7 +87,7 @@ class SkeletonBuilder {
   /// The chain vertex a -> grid cells -> vertex b of a meeting, for string pulling.
   std::vector<Vec3> gridChain(const GridVoronoi& voronoi, const GridVoronoi::Meeting& m) const;
   /// Ours: joins the pieces straight bridging left along grid paths.
-  void bridgeAlongGridPaths(const GridVoronoi& voronoi);
+  void bridgeAlongGridPaths();
   /// Ours: closes cycles along occupancy-grid paths where no straight segment can.
   void closeGridCycles(const GridVoronoi& voronoi);
   const plan::OccupancyGrid& freeGrid();

@@ -1,5 +1,7 @@
 #include "skeleton/grid_voronoi.hpp"
 
+#include "map/visited_bits.hpp"
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -11,45 +13,15 @@
 
 namespace skelgraph::detail {
 
-namespace {
-
-// Visited flags, one bit per cell, padded by one z-layer and a word on both sides so that
-// the 3x3x3 block of any cell can be read without bounds checks.
-class VisitedBits {
- public:
-  VisitedBits(std::size_t cells, std::size_t pad)
-      : pad_(pad), words_((cells + 2 * pad + 127) / 64, 0) {}
-  bool testAndSet(std::size_t cell) {
-    const std::size_t p = cell + pad_;
-    std::uint64_t& word = words_[p >> 6];
-    const std::uint64_t bit = std::uint64_t(1) << (p & 63);
-    const bool was = (word & bit) != 0;
-    word |= bit;
-    return was;
-  }
-  /// Bits of cells first - 1, first, first + 1 (bit 0 first - 1). `first` may be any cell
-  /// index displaced by at most the padding.
-  std::uint32_t threeAt(std::ptrdiff_t first) const {
-    const std::size_t p = std::size_t(std::ptrdiff_t(pad_) + first - 1);
-    const std::size_t w = p >> 6, s = p & 63;
-    // (next << 1) << (63 - s): the next word's low bits above the first word's, no branch.
-    const std::uint64_t bits = (words_[w] >> s) | ((words_[w + 1] << 1) << (63 - s));
-    return std::uint32_t(bits & 7);
-  }
-
- private:
-  std::size_t pad_;
-  std::vector<std::uint64_t> words_;
-};
-
-}  // namespace
-
 GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
                          const std::vector<std::pair<std::uint32_t, std::uint32_t>>& sources)
-    : grid_(grid), label_(grid.cellCount(), kNone), depth_(grid.cellCount(), 0) {
+    : grid_(grid),
+      label_(grid.cellCount(), kNone),
+      depth_(grid.cellCount(), 0),
+      parent_(grid.cellCount(), kNone) {
   const auto& dims = grid.dims();
   const auto nx = std::ptrdiff_t(dims[0]), nxy = std::ptrdiff_t(dims[0] * dims[1]);
-  VisitedBits visited(grid.cellCount(), std::size_t(nxy + nx + 64));
+  plan::VisitedBits visited(grid.cellCount(), std::size_t(nxy + nx + 64));
   // Row (dy, dz) of the 3x3x3 block starts `row_offset` from the cell; its three cells are
   // the block bits 3 j .. 3 j + 2 with j = (dy + 1) + 3 (dz + 1), the moves' order.
   std::array<std::ptrdiff_t, 9> row_offset{};
@@ -64,18 +36,22 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
   for (const auto& [cell, label] : sources) {
     if (!grid.isFree(cell) || visited.testAndSet(cell)) continue;
     label_[cell] = label;
+    parent_[cell] = cell;
     queue.push_back(cell);
   }
   // The same search as visiting the open moves one by one (same order, same labels), but
   // the visited flags of all 26 neighbours are read as 9 triples of bits, so only the moves
   // to unvisited cells (about one per cell) are taken one by one.
+  const std::uint32_t* open = grid.openMovesData();
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const std::uint32_t cell = queue[head];
+    // The queue jumps through memory: fetch the masks of cells a little ahead.
+    if (head + 16 < queue.size()) __builtin_prefetch(open + queue[head + 16]);
     std::uint32_t block = 0;
     for (std::size_t j = 0; j < 9; ++j)
       block |= visited.threeAt(std::ptrdiff_t(cell) + row_offset[j]) << (3 * j);
     const std::uint32_t seen = (block & 0x1fffu) | ((block >> 14) << 13);  // drop the centre
-    std::uint32_t fresh = grid.openMoves(cell) & ~seen;
+    std::uint32_t fresh = open[cell] & ~seen;
     if (fresh == 0) continue;
     const std::uint32_t own = label_[cell], next_depth = depth_[cell] + 1;
     for (; fresh != 0; fresh &= fresh - 1) {
@@ -84,9 +60,29 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
       visited.testAndSet(next);
       label_[next] = own;
       depth_[next] = next_depth;
+      parent_[next] = cell;
       queue.push_back(std::uint32_t(next));
     }
   }
+
+  // Each cell's place in the queue: the order the search took the cells in.
+  std::vector<std::uint32_t> order(grid.cellCount(), kNone);
+  for (std::size_t i = 0; i < queue.size(); ++i) order[queue[i]] = std::uint32_t(i);
+  queue = {};
+  // When a search that looked for meetings while running would first see the open pair
+  // (cell, cell + offset of move k): taking a cell from the queue, it sees a neighbour of
+  // another region when that neighbour was labelled before (by a cell taken earlier, or as
+  // a source), moves in their order; the key orders these events.
+  const auto labelled_before = [&](std::uint32_t x, std::uint32_t at) {
+    return parent_[x] == x || order[parent_[x]] < at;
+  };
+  const auto first_seen = [&](std::uint32_t c, std::uint32_t n, std::size_t k) {
+    std::uint64_t key = ~std::uint64_t(0);
+    if (labelled_before(n, order[c])) key = std::uint64_t(order[c]) << 5 | k;
+    if (labelled_before(c, order[n])) key = std::min(key, std::uint64_t(order[n]) << 5 | (25 - k));
+    return key;  // the move back from n is 25 - k (the moves are in lexicographic order)
+  };
+  std::vector<std::uint64_t> seen_at;
 
   // Meetings: every open pair of neighbouring cells is seen once, from its lower cell, as
   // a difference between a row of labels and the same row shifted by a forward move (a
@@ -100,7 +96,6 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
   std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> met(labels);
   const std::size_t cells = label_.size();
   const std::uint32_t* label = label_.data();
-  const std::uint32_t* open = grid.openMovesData();
   std::uint32_t last_a = kNone, last_b = kNone;
   std::size_t last = 0;
   for (std::size_t row = 0; row < cells; row += dims[0]) {
@@ -128,11 +123,17 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
             last = meetings_.size();
             known.emplace_back(m.b, std::uint32_t(last));
             meetings_.push_back(m);
+            seen_at.push_back(first_seen(here, there, k));
             return;
           }
           last = it->second;
         }
-        if (m.steps < meetings_[last].steps) meetings_[last] = m;  // among equals: the first
+        if (m.steps > meetings_[last].steps) return;
+        const std::uint64_t key = first_seen(here, there, k);
+        if (m.steps < meetings_[last].steps || key < seen_at[last]) {
+          meetings_[last] = m;
+          seen_at[last] = key;
+        }
       };
       // Four at a time: in almost every block each open move joins equal labels, decided
       // by one test (a closed move, as into a wall, counts as equal).
@@ -162,18 +163,7 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
 
 std::vector<std::uint32_t> GridVoronoi::pathToSource(std::uint32_t cell) const {
   std::vector<std::uint32_t> path{cell};
-  const std::uint32_t own = label_[cell];
-  while (depth_[cell] > 0) {
-    const std::uint32_t want = depth_[cell] - 1;
-    std::uint32_t next = kNone;
-    grid_.forEachNeighbour(cell, [&](std::size_t n) {
-      if (next == kNone && label_[n] == own && depth_[n] == want) next = std::uint32_t(n);
-    });
-    // The cell that labelled this one is such a neighbour (moves are symmetric), so the
-    // search always finds one.
-    cell = next;
-    path.push_back(cell);
-  }
+  for (; parent_[cell] != cell; cell = parent_[cell]) path.push_back(parent_[cell]);
   return path;
 }
 

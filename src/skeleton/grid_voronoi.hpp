@@ -8,8 +8,7 @@
 // Layout for speed (the search is the largest grid pass of a build): the search reads a
 // bitmap of visited cells (one bit per cell, cache-resident) instead of the labels, and the
 // meetings are collected afterwards in one linear pass over the cells and their 13 forward
-// neighbours, which streams through memory where the search jumps. No parent is stored:
-// a cell's path back to its vertex descends the depths through its own region.
+// neighbours, which streams through memory where the search jumps.
 
 #include "map/occupancy_grid.hpp"
 
@@ -32,21 +31,24 @@ class GridVoronoi {
   struct Meeting {
     std::uint32_t steps, a, b, cell_a, cell_b;
   };
-  /// One meeting per touching pair of regions (the fewest steps; among equals the first in
-  /// cell order), sorted by steps, then labels.
+  /// One meeting per touching pair of regions, sorted by steps, then labels: the fewest
+  /// steps, and among equals the one a search that looks for meetings while it runs would
+  /// see first (the earlier cell taken from the queue, then the earlier move), so that the
+  /// cells chosen follow the search rather than the grid's memory order.
   const std::vector<Meeting>& meetings() const { return meetings_; }
 
   std::uint32_t label(std::uint32_t cell) const { return label_[cell]; }
   std::uint32_t depth(std::uint32_t cell) const { return depth_[cell]; }
 
-  /// The cells from `cell` back to its region's source cell, both included: each next cell
-  /// is the first neighbour (in move order) of the same region one step shallower.
+  /// The cells from `cell` back to its region's source cell, both included, along the
+  /// search's own steps (each cell to the one that labelled it).
   std::vector<std::uint32_t> pathToSource(std::uint32_t cell) const;
 
  private:
   const plan::OccupancyGrid& grid_;
   std::vector<std::uint32_t> label_;
   std::vector<std::uint32_t> depth_;
+  std::vector<std::uint32_t> parent_;  ///< the cell that labelled each cell (a source: itself)
   std::vector<Meeting> meetings_;
 };
 

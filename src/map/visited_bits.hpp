@@ -1,0 +1,43 @@
+#pragma once
+// Visited flags of a grid search, one bit per cell: a search over a grid of 500 k cells keeps
+// them in 64 KB (cache-resident) where a byte or a parent index per cell does not, and reads
+// the flags of three cells in a row at once.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace skelgraph::plan {
+
+/// One bit per cell of a grid with `pad` cells of padding on both sides; with pad at least
+/// one z-layer, one row and 64 (nx ny + nx + 64), the 3x3x3 block of any cell can be read
+/// without bounds checks.
+class VisitedBits {
+ public:
+  VisitedBits(std::size_t cells, std::size_t pad)
+      : pad_(pad), words_((cells + 2 * pad + 127) / 64, 0) {}
+  bool testAndSet(std::size_t cell) {
+    const std::size_t p = cell + pad_;
+    std::uint64_t& word = words_[p >> 6];
+    const std::uint64_t bit = std::uint64_t(1) << (p & 63);
+    const bool was = (word & bit) != 0;
+    word |= bit;
+    return was;
+  }
+  bool test(std::ptrdiff_t cell) const { return ((threeAt(cell) >> 1) & 1u) != 0; }
+  /// Bits of cells first - 1, first, first + 1 (bit 0 first - 1). `first` may be any cell
+  /// index displaced by at most the padding.
+  std::uint32_t threeAt(std::ptrdiff_t first) const {
+    const std::size_t p = std::size_t(std::ptrdiff_t(pad_) + first - 1);
+    const std::size_t w = p >> 6, s = p & 63;
+    // (next << 1) << (63 - s): the next word's low bits above the first word's, no branch.
+    const std::uint64_t bits = (words_[w] >> s) | ((words_[w + 1] << 1) << (63 - s));
+    return std::uint32_t(bits & 7);
+  }
+
+ private:
+  std::size_t pad_;
+  std::vector<std::uint64_t> words_;
+};
+
+}  // namespace skelgraph::plan
