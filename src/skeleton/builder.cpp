@@ -1,6 +1,6 @@
 #include "skeleton/builder.hpp"
 
-#include "map/visited_bits.hpp"
+#include "map/cell_bits.hpp"
 
 #include "map/occupancy_grid.hpp"
 #include "skeleton/floor_check.hpp"
@@ -670,7 +670,7 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
   // 70 KB on the 60 m maze, where the parents are 2.3 MB).
   const auto& dims = grid.dims();
   const auto nx = std::ptrdiff_t(dims[0]), nxy = std::ptrdiff_t(dims[0] * dims[1]);
-  plan::VisitedBits visited(grid.cellCount(), std::size_t(nxy + nx + 64));
+  plan::CellBits visited(grid.cellCount(), std::size_t(nxy + nx + 64));
   const auto visit = [&](std::uint32_t c, std::uint32_t from) {
     parent[c] = from;
     visited.testAndSet(c);
@@ -678,17 +678,17 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
   // Free cell -> a vertex of another piece (the first one, as the map's emplace kept), and
   // the cells that have one: the flag is what the search reads for every cell it visits.
   std::map<std::uint32_t, std::uint32_t> target_at;
-  std::vector<std::uint8_t> is_target(grid.cellCount(), 0);
+  plan::CellBits is_target(grid.cellCount(), std::size_t(nxy + nx + 64));
   std::vector<std::uint32_t> queue;
   const auto add_sources_and_targets = [&] {
-    for (const auto& [cell, v] : target_at) is_target[cell] = 0;
+    for (const auto& [cell, v] : target_at) is_target.clear(cell);
     target_at.clear();
     for (std::uint32_t v = 0; v < component.size(); ++v) {
       const auto cell = grid.cellOf(graph_.vertices[v].position);
       if (!cell || !grid.isFree(*cell)) continue;
       const auto c = std::uint32_t(*cell);
       if (component[v] != main) {
-        if (parent[c] == kNone && target_at.emplace(c, v).second) is_target[c] = 1;
+        if (parent[c] == kNone && target_at.emplace(c, v).second) is_target.testAndSet(c);
       } else if (parent[c] == kNone) {
         visit(c, c);
         queue.push_back(c);
@@ -718,7 +718,7 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
         const auto next = std::uint32_t(c + grid.moveOffset(std::size_t(std::countr_zero(fresh))));
         visit(next, cell);
         queue.push_back(next);
-        if (found == kNone && is_target[next]) found = next;
+        if (found == kNone && is_target.test(std::ptrdiff_t(next))) found = next;
       }
     }
     if (found == kNone) return;

@@ -1,6 +1,6 @@
 #include "skeleton/grid_voronoi.hpp"
 
-#include "map/visited_bits.hpp"
+#include "map/cell_bits.hpp"
 
 #include <algorithm>
 #include <array>
@@ -21,7 +21,7 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
       parent_(grid.cellCount(), kNone) {
   const auto& dims = grid.dims();
   const auto nx = std::ptrdiff_t(dims[0]), nxy = std::ptrdiff_t(dims[0] * dims[1]);
-  plan::VisitedBits visited(grid.cellCount(), std::size_t(nxy + nx + 64));
+  plan::CellBits visited(grid.cellCount(), std::size_t(nxy + nx + 64));
   // Row (dy, dz) of the 3x3x3 block starts `row_offset` from the cell; its three cells are
   // the block bits 3 j .. 3 j + 2 with j = (dy + 1) + 3 (dz + 1), the moves' order.
   std::array<std::ptrdiff_t, 9> row_offset{};

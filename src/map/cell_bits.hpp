@@ -1,7 +1,7 @@
 #pragma once
-// Visited flags of a grid search, one bit per cell: a search over a grid of 500 k cells keeps
-// them in 64 KB (cache-resident) where a byte or a parent index per cell does not, and reads
-// the flags of three cells in a row at once.
+// Flags of grid cells, one bit per cell (visited by a search, holding a target): a search
+// over a grid of 500 k cells keeps them in 64 KB (cache-resident) where a byte or a parent
+// index per cell does not, and reads the flags of three cells in a row at once.
 
 #include <cstddef>
 #include <cstdint>
@@ -12,9 +12,9 @@ namespace skelgraph::plan {
 /// One bit per cell of a grid with `pad` cells of padding on both sides; with pad at least
 /// one z-layer, one row and 64 (nx ny + nx + 64), the 3x3x3 block of any cell can be read
 /// without bounds checks.
-class VisitedBits {
+class CellBits {
  public:
-  VisitedBits(std::size_t cells, std::size_t pad)
+  CellBits(std::size_t cells, std::size_t pad)
       : pad_(pad), words_((cells + 2 * pad + 127) / 64, 0) {}
   bool testAndSet(std::size_t cell) {
     const std::size_t p = cell + pad_;
@@ -23,6 +23,10 @@ class VisitedBits {
     const bool was = (word & bit) != 0;
     word |= bit;
     return was;
+  }
+  void clear(std::size_t cell) {
+    const std::size_t p = cell + pad_;
+    words_[p >> 6] &= ~(std::uint64_t(1) << (p & 63));
   }
   bool test(std::ptrdiff_t cell) const { return ((threeAt(cell) >> 1) & 1u) != 0; }
   /// Bits of cells first - 1, first, first + 1 (bit 0 first - 1). `first` may be any cell
