@@ -45,16 +45,24 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> spreadSources(const Occupan
   return sources;
 }
 
+// The reference searches' start: each source's free cell labelled, the first label winning.
+std::vector<std::size_t> seedSearch(
+    const OccupancyGrid& grid, const std::vector<std::pair<std::uint32_t, std::uint32_t>>& sources,
+    std::vector<std::uint32_t>& label) {
+  std::vector<std::size_t> queue;
+  for (const auto& [cell, l] : sources) {
+    if (!grid.isFree(cell) || label[cell] != GridVoronoi::kNone) continue;
+    label[cell] = l;
+    queue.push_back(cell);
+  }
+  return queue;
+}
+
 void checkAgainstReference(const OccupancyGrid& grid,
                            const std::vector<std::pair<std::uint32_t, std::uint32_t>>& sources) {
   constexpr std::uint32_t kNone = GridVoronoi::kNone;
   std::vector<std::uint32_t> label(grid.cellCount(), kNone), depth(grid.cellCount(), 0);
-  std::vector<std::size_t> queue;
-  for (const auto& [cell, l] : sources) {
-    if (!grid.isFree(cell) || label[cell] != kNone) continue;
-    label[cell] = l;
-    queue.push_back(cell);
-  }
+  std::vector<std::size_t> queue = seedSearch(grid, sources, label);
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const std::size_t cell = queue[head];
     grid.forEachNeighbour(cell, [&](std::size_t n) {
@@ -121,12 +129,7 @@ void checkMeetingsAsSeenDuringTheSearch(
     const std::vector<std::pair<std::uint32_t, std::uint32_t>>& sources) {
   constexpr std::uint32_t kNone = GridVoronoi::kNone;
   std::vector<std::uint32_t> label(grid.cellCount(), kNone), depth(grid.cellCount(), 0);
-  std::vector<std::size_t> queue;
-  for (const auto& [cell, l] : sources) {
-    if (!grid.isFree(cell) || label[cell] != kNone) continue;
-    label[cell] = l;
-    queue.push_back(cell);
-  }
+  std::vector<std::size_t> queue = seedSearch(grid, sources, label);
   std::map<std::pair<std::uint32_t, std::uint32_t>, GridVoronoi::Meeting> first;
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const std::size_t cell = queue[head];

@@ -62,38 +62,19 @@ std::vector<std::vector<std::uint32_t>> connectedPieces(
   return pieces;
 }
 
-}  // namespace
-
-namespace {
-
-// A closed, consistently oriented mesh (what the hull gives): the neighbour across edge
-// a -> b is the facet holding b -> a, looked up in a table of directed edges. Empty when
-// the mesh is not like that (the general code then decides).
-std::vector<std::vector<std::uint32_t>> neighboursOfClosedMesh(
-    const std::vector<std::array<std::uint32_t, 3>>& facets) {
-  constexpr std::uint32_t kNone = 0xffffffffu, kMany = 0xfffffffeu;
-  std::uint32_t n = 0;
-  for (const auto& t : facets) n = std::max({n, t[0] + 1, t[1] + 1, t[2] + 1});
-  if (n > 256) return {};
-  thread_local std::vector<std::uint32_t> owner;
-  owner.assign(std::size_t(n) * n, kNone);
-  for (std::uint32_t f = 0; f < facets.size(); ++f) {
-    for (std::size_t e = 0; e < 3; ++e) {
-      std::uint32_t& o = owner[facets[f][e] * n + facets[f][(e + 1) % 3]];
-      o = o == kNone ? f : kMany;
+// The facets across each facet's three edges, sorted, when they are three distinct others for
+// every facet (a closed hull); empty otherwise.
+std::vector<std::vector<std::uint32_t>> threeNeighbours(
+    const std::vector<std::array<std::uint32_t, 3>>& across) {
+  std::vector<std::vector<std::uint32_t>> nbrs(across.size());
+  for (std::size_t f = 0; f < across.size(); ++f) {
+    auto a = across[f];
+    std::sort(a.begin(), a.end());
+    if (a[2] == Polyhedron::kNoFacet || a[0] == a[1] || a[1] == a[2] || a[0] == f || a[1] == f ||
+        a[2] == f) {
+      return {};
     }
-  }
-  std::vector<std::vector<std::uint32_t>> nbrs(facets.size());
-  for (std::uint32_t f = 0; f < facets.size(); ++f) {
-    auto& mine = nbrs[f];
-    mine.reserve(3);
-    for (std::size_t e = 0; e < 3; ++e) {
-      const std::uint32_t g = owner[facets[f][(e + 1) % 3] * n + facets[f][e]];
-      if (g == kNone || g == kMany || g == f) return {};
-      mine.push_back(g);
-    }
-    std::sort(mine.begin(), mine.end());
-    if (mine[0] == mine[1] || mine[1] == mine[2]) return {};  // two shared edges: degenerate
+    nbrs[f].assign(a.begin(), a.end());
   }
   return nbrs;
 }
@@ -102,7 +83,9 @@ std::vector<std::vector<std::uint32_t>> neighboursOfClosedMesh(
 
 std::vector<std::vector<std::uint32_t>> facetNeighbours(
     const std::vector<std::array<std::uint32_t, 3>>& facets) {
-  if (auto nbrs = neighboursOfClosedMesh(facets); !nbrs.empty() || facets.empty()) return nbrs;
+  // Where every facet has three distinct facets across its edges (a closed hull), those.
+  if (auto closed = threeNeighbours(facetsAcrossEdges(facets)); !closed.empty() || facets.empty())
+    return closed;
   // Every edge as (low vertex, high vertex, facet), sorted: the facets of one edge are then
   // adjacent (a flat sort; a map of edges cost a fifth of the node shape's time).
   std::vector<std::array<std::uint32_t, 3>> edges;
@@ -311,18 +294,9 @@ std::optional<NodeShape> buildNodeShape(const NodeRays& rays, const DirectionMes
   for (auto i : kept) poly.vertices.push_back(rays.vertices[i].position);
   poly.finalize();
 
-  // The neighbours finalize found for the inside test, when every facet has three distinct
-  // ones (a closed hull); the general search otherwise.
-  std::vector<std::vector<std::uint32_t>> nbrs(poly.facets.size());
-  for (std::size_t f = 0; f < poly.facets.size() && !nbrs.empty(); ++f) {
-    auto a = poly.across[f];
-    std::sort(a.begin(), a.end());
-    if (a[2] == Polyhedron::kNoFacet || a[0] == a[1] || a[1] == a[2]) {
-      nbrs.clear();
-    } else {
-      nbrs[f].assign(a.begin(), a.end());
-    }
-  }
+  // The neighbours finalize found for the inside test where the hull is closed; the general
+  // search otherwise.
+  auto nbrs = threeNeighbours(poly.across);
   if (nbrs.empty()) nbrs = facetNeighbours(poly.facets);
   const std::size_t facet_count = poly.facets.size();
   auto ray_of = [&](std::uint32_t facet, int corner) {

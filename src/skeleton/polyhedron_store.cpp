@@ -35,11 +35,13 @@ void Polyhedron::finalize() {
   }
   cones_tile =
       !facets.empty() && (positive == int(facets.size()) || negative == int(facets.size()));
-  computeAdjacency();
+  across = facetsAcrossEdges(facets);
 }
 
-void Polyhedron::computeAdjacency() {
-  across.assign(facets.size(), {kNoFacet, kNoFacet, kNoFacet});
+std::vector<std::array<std::uint32_t, 3>> facetsAcrossEdges(
+    const std::vector<std::array<std::uint32_t, 3>>& facets) {
+  constexpr std::uint32_t kNoFacet = Polyhedron::kNoFacet;
+  std::vector<std::array<std::uint32_t, 3>> across(facets.size(), {kNoFacet, kNoFacet, kNoFacet});
   // A closed, consistently oriented mesh (what the hull gives): the facet across a -> b
   // holds b -> a, found in a table of directed edges.
   std::uint32_t n = 0;
@@ -62,7 +64,7 @@ void Polyhedron::computeAdjacency() {
         across[f][e] = g;
       }
     }
-    if (closed) return;
+    if (closed) return across;
     across.assign(facets.size(), {kNoFacet, kNoFacet, kNoFacet});
   }
   // Otherwise the undirected edges sorted, so the facets of an edge are adjacent; an edge of
@@ -90,6 +92,7 @@ void Polyhedron::computeAdjacency() {
     }
     i = j;
   }
+  return across;
 }
 
 std::uint32_t Polyhedron::facetToward(const Vec3& dir) const {

@@ -41,10 +41,13 @@ struct Polyhedron {
   /// edge that separates the current facet from it; kNoFacet if the walk fails (open mesh,
   /// a direction on an edge that rounding bounces between two facets).
   std::uint32_t facetToward(const Vec3& dir) const;
-
- private:
-  void computeAdjacency();
 };
+
+/// Per facet and edge e (corners e, e + 1) the facet across it: by a table of directed edges
+/// for a closed, consistently oriented mesh (what the hull gives), else by sorting the
+/// edges, where an edge of exactly two facets joins them; Polyhedron::kNoFacet elsewhere.
+std::vector<std::array<std::uint32_t, 3>> facetsAcrossEdges(
+    const std::vector<std::array<std::uint32_t, 3>>& facets);
 
 struct PolyhedronRayHit {
   double length = 0;
