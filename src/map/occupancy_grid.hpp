@@ -76,28 +76,21 @@ class OccupancyGrid {
   template <class Visit>
   void forEachFaceNeighbour(std::size_t cell, Visit&& visit) const;
 
-  /// Calls visit(neighbour) for the cells of forEachNeighbour with a higher index: the 13
-  /// moves of positive offset, so a pass over all cells sees each open pair of neighbours
-  /// once (moves are symmetric: the step back passes between the same cells).
-  template <class Visit>
-  void forEachForwardNeighbour(std::size_t cell, Visit&& visit) const;
-
   /// Flags (1 byte per cell, 1 = reached) of the free cells connected to the free ones of
   /// `seeds`: the cells a flood fill over forEachFaceNeighbour (or forEachNeighbour, the
   /// same cells) reaches. A scanline fill, run by run along x, several times faster than a
   /// breadth-first search over single cells.
   std::vector<std::uint8_t> reachableFrom(const std::vector<std::size_t>& seeds) const;
 
-  /// The open-move mask of a cell (bit k: move k is a step) and the moves' linear offsets,
-  /// for searches that test several moves at once. Move k = (dx, dy, dz) is the k-th of the
-  /// 3x3x3 block in x-fastest order with the centre left out.
-  std::uint32_t openMoves(std::size_t cell) const { return open_[cell]; }
-  /// All cells' open-move masks, in cell order (for scans that read many at once).
+  /// All cells' open-move masks in cell order (bit k: move k is a step) and the moves'
+  /// linear offsets, for searches that test several moves at once. Move k = (dx, dy, dz) is
+  /// the k-th of the 3x3x3 block in x-fastest order with the centre left out.
   const std::uint32_t* openMovesData() const { return open_.data(); }
   std::ptrdiff_t moveOffset(std::size_t k) const { return moves_[k].offset; }
+  /// The bits of the 13 moves of positive offset: a pass over all cells that follows these
+  /// sees each open pair of neighbours once (the step back passes between the same cells).
   std::uint32_t forwardMoves() const { return forward_moves_; }
   /// The bits of the 6 face moves: -z, -y, -x, +x, +y, +z are moves 4, 10, 12, 13, 15, 21.
-  std::uint32_t faceMoves() const { return face_moves_; }
   static constexpr std::uint32_t kFaceMoveBits =
       1u << 4 | 1u << 10 | 1u << 12 | 1u << 13 | 1u << 15 | 1u << 21;
 
@@ -144,13 +137,6 @@ void OccupancyGrid::forEachStep(std::size_t cell, Step&& step) const {
 template <class Visit>
 void OccupancyGrid::forEachFaceNeighbour(std::size_t cell, Visit&& visit) const {
   for (std::uint32_t open = open_[cell] & face_moves_; open != 0; open &= open - 1) {
-    visit(std::size_t(std::ptrdiff_t(cell) + moves_[std::size_t(std::countr_zero(open))].offset));
-  }
-}
-
-template <class Visit>
-void OccupancyGrid::forEachForwardNeighbour(std::size_t cell, Visit&& visit) const {
-  for (std::uint32_t open = open_[cell] & forward_moves_; open != 0; open &= open - 1) {
     visit(std::size_t(std::ptrdiff_t(cell) + moves_[std::size_t(std::countr_zero(open))].offset));
   }
 }

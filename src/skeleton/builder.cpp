@@ -1,7 +1,6 @@
 #include "skeleton/builder.hpp"
 
 #include "map/cell_bits.hpp"
-
 #include "map/occupancy_grid.hpp"
 #include "skeleton/floor_check.hpp"
 #include "skeleton/geometry.hpp"
@@ -33,9 +32,10 @@ Vec3 facetCentroid(const Polyhedron& poly, std::uint32_t f) {
   return (poly.vertices[t[0]] + poly.vertices[t[1]] + poly.vertices[t[2]]) / 3.0;
 }
 
-// The grid Voronoi keeps a label, depth and queue entry per cell and a visited bit.
+// The grid Voronoi keeps a label, depth, parent, queue and order entry per cell and a
+// visited bit.
 static_assert(BuildOptions::kReseedBytesPerCell >=
-              plan::OccupancyGrid::kOwnBytesPerCell + 3 * 4 + 1);
+              plan::OccupancyGrid::kOwnBytesPerCell + 5 * 4 + 1);
 
 // Cell size of the polyhedron grid: a quarter of a ray keeps both the cells a ray crosses and
 // the triangles per cell few (tried: an eighth, a sixth, a third, a half, all slower).
@@ -697,9 +697,9 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
   };
   add_sources_and_targets();
   std::size_t head = 0;
+  const std::uint32_t* open = grid.openMovesData();
   for (;;) {
     std::uint32_t found = kNone;
-    const std::uint32_t* open = grid.openMovesData();
     for (; head < queue.size() && found == kNone; ++head) {
       const std::uint32_t cell = queue[head];
       const auto c = std::ptrdiff_t(cell);
@@ -870,8 +870,7 @@ BuildResult SkeletonBuilder::run(const Vec3& start) {
   };
   bool complete = grow();
   lap("growth");
-  const bool reseed = complete && params_.reseed_spacing > 0;
-  if (reseed) {
+  if (complete && params_.reseed_spacing > 0) {
     complete = reseedUncovered();
     lap("reseed");
     bridgeComponents();

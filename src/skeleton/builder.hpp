@@ -81,8 +81,8 @@ class SkeletonBuilder {
   /// Ours: seeds growth in uncovered free space, then bridges the new pieces.
   bool reseedUncovered();
   void bridgeComponents();
-  /// Ours: the Voronoi partition of the free grid cells among the vertices, read by the
-  /// two passes below.
+  /// Ours: the Voronoi partition of the free grid cells among the vertices, for the cycle
+  /// closing.
   GridVoronoi gridVoronoi();
   /// The chain vertex a -> grid cells -> vertex b of a meeting, for string pulling.
   std::vector<Vec3> gridChain(const GridVoronoi& voronoi, const GridVoronoi::Meeting& m) const;

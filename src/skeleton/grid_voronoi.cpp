@@ -15,8 +15,7 @@ namespace skelgraph::detail {
 
 GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
                          const std::vector<std::pair<std::uint32_t, std::uint32_t>>& sources)
-    : grid_(grid),
-      label_(grid.cellCount(), kNone),
+    : label_(grid.cellCount(), kNone),
       depth_(grid.cellCount(), 0),
       parent_(grid.cellCount(), kNone) {
   const auto& dims = grid.dims();

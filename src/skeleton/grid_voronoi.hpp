@@ -3,7 +3,7 @@
 // one breadth-first search (26-connected steps) from every vertex's cell at once labels each
 // reachable free cell with the vertex that reached it first. Where two regions touch, their
 // vertices are neighbours in free space, and the cells back to each vertex are a grid path
-// between them. Grid bridging (joining graph pieces) and grid cycle closing both read it.
+// between them. Grid cycle closing reads it.
 //
 // Layout for speed (the search is the largest grid pass of a build): the search reads a
 // bitmap of visited cells (one bit per cell, cache-resident) instead of the labels, and the
@@ -45,7 +45,6 @@ class GridVoronoi {
   std::vector<std::uint32_t> pathToSource(std::uint32_t cell) const;
 
  private:
-  const plan::OccupancyGrid& grid_;
   std::vector<std::uint32_t> label_;
   std::vector<std::uint32_t> depth_;
   std::vector<std::uint32_t> parent_;  ///< the cell that labelled each cell (a source: itself)

@@ -34,8 +34,8 @@ struct Polyhedron {
 
   /// Fills normals (oriented away from center), the two radii and the facet adjacency.
   void finalize();
-  /// Exact inside test through the facet that the direction center -> p passes, found by a
-  /// walk over the facets (seen from center they tile the sphere of directions).
+  /// Exact inside test through the facet that the direction center -> p passes: found by a
+  /// walk over the facets where their cones tile (cones_tile), else the first in order.
   bool contains(const Vec3& p) const;
   /// The facet whose cone from center holds unit direction `dir`, by walking across the
   /// edge that separates the current facet from it; kNoFacet if the walk fails (open mesh,
