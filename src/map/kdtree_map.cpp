@@ -77,15 +77,15 @@ void KdTreeMap::classifyLattice(const Lattice& lattice, double radius,
   const double r2 = radius * radius, inv_s = 1.0 / lattice.spacing;
   // Four points at a time in floats where the index keeps them grouped: a lattice point
   // nearer than radius - pad to one of them is blocked, one farther than radius + pad from
-  // all four is not, and only the rare ones in between take the exact test (pad: float
-  // rounding of the coordinates, as in the index's own searches).
+  // all four is not, and only the rare ones in between take the exact test (pad: the
+  // index's float margin for the lattice's coordinates).
   double extent = 0;
   for (int a = 0; a < 3; ++a) {
     extent =
         std::max({extent, std::abs(lattice.origin[a]),
                   std::abs(lattice.origin[a] + lattice.spacing * double(dims[std::size_t(a)]))});
   }
-  const double pad = 1e-4 + 4e-7 * extent;
+  const double pad = detail::PointBvh::floatMargin(extent);
   const auto inner2 = float(std::max(0.0, radius - pad) * std::max(0.0, radius - pad) * (1 - 1e-6));
   const auto outer2 = float((radius + pad) * (radius + pad) * (1 + 1e-6));
   index_->tree.forEachLeafGrouped([&](const float* box_lo, const float* box_hi, const Vec3f* points,

@@ -254,10 +254,7 @@ double PointBvh::nearestWithin(const Vec3& p, double cap) const {
   bool found = false;
   float q[3];
   for (int a = 0; a < 3; ++a) q[a] = float(p[a]);
-  // Rounding of the float coordinates and gaps: a few units in the last place of the
-  // largest coordinate (see firstContact), covered by 0.1 mm plus 4e-7 of it.
-  const auto pad =
-      float(1e-4 + 4e-7 * std::max(double(coordinate_bound_), p.cwiseAbs().maxCoeff()));
+  const auto pad = float(floatMargin(std::max(double(coordinate_bound_), p.cwiseAbs().maxCoeff())));
   struct Entry {
     std::uint32_t begin;
     std::uint32_t count;  ///< > 0: a leaf's points; 0: the wide node `begin`
@@ -438,13 +435,10 @@ std::optional<PointBvh::Contact> PointBvh::firstContact(const Vec3& origin, cons
     if (rayBoxEntry(root.lo, root.hi, radius, origin, inv, max_t) <= max_t)
       test_points(root.begin, root.count);
   } else {
-    // Float rounding moves a computed slab by a few units in the last place of the
-    // coordinates (|x| 2^-23 each), and a computed t by a relative 2^-23 (at most max_t
-    // 2^-23 along the ray): growing every box by 0.1 mm plus 4e-7 times the largest
-    // coordinate and ray length covers both with a wide margin.
+    // Boxes and points grown by the float margin of the largest coordinate and ray length.
     const double extent = std::max({double(coordinate_bound_), origin.cwiseAbs().maxCoeff(),
                                     std::isfinite(max_t) ? max_t : 0.0});
-    const double grown = radius + 1e-4 + 4e-7 * extent;
+    const double grown = radius + floatMargin(extent);
     WideRay ray{};
     for (int a = 0; a < 3; ++a) {
       ray.lo_shift[a] = float(origin[a] + grown);

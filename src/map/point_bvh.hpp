@@ -38,6 +38,14 @@ class PointBvh {
     }
   }
 
+  /// The margin, in metres, by which the float pre-tests (box and point tests four at a time)
+  /// grow what they keep, so that they never drop what the exact test in doubles would
+  /// keep: float rounding moves a computed coordinate or gap by a few units in the last
+  /// place (2^-23 of the largest magnitude each) and a computed ray parameter by a relative
+  /// 2^-23; 0.1 mm plus 4e-7 of the largest coordinate or length involved covers both with
+  /// a wide margin.
+  static double floatMargin(double extent) { return 1e-4 + 4e-7 * extent; }
+
   /// The points of leaves in groups of four, coordinate by coordinate (lane i of x, y, z is
   /// one point); a leaf's last group is filled with points far away (1e30).
   struct alignas(16) PointGroup {
