@@ -45,6 +45,23 @@ PointCloud randomCloud(std::mt19937& rng, std::size_t n) {
   return c;
 }
 
+// randomCloud moved by `offset` (far from the origin, floats round the most).
+PointCloud randomCloudAt(std::mt19937& rng, std::size_t n, const Vec3f& offset) {
+  PointCloud c = randomCloud(rng, n);
+  for (Vec3f& p : c.points) p += offset;
+  return c;
+}
+
+// The cloud's outermost point along +axis (side 1) or -axis (side -1): it lies on the faces
+// of every index box that holds it.
+Vec3 outermostPoint(const PointCloud& cloud, int axis, double side) {
+  std::size_t far = 0;
+  for (std::size_t i = 1; i < cloud.points.size(); ++i) {
+    if (side * cloud.points[i][axis] > side * cloud.points[far][axis]) far = i;
+  }
+  return cloud.points[far].cast<double>();
+}
+
 Vec3 randomPoint(std::mt19937& rng, double half) {
   std::uniform_real_distribution<double> u(-half, half);
   return {u(rng), u(rng), u(rng)};
@@ -79,18 +96,14 @@ TEST(PointIndex, DistanceUpToIsTheDistanceBelowTheCapAndTheCapBeyond) {
   std::mt19937 rng(4);
   for (const Vec3f offset : {Vec3f(0, 0, 0), Vec3f(3000.f, -2000.f, 700.f)})
     for (std::size_t n : {1u, 9u, 3000u}) {
-      PointCloud cloud = randomCloud(rng, n);
-      for (Vec3f& p : cloud.points) p += offset;
+      const PointCloud cloud = randomCloudAt(rng, n, offset);
       const KdTreeMap map(cloud);
       const BruteForceMap brute(cloud);
       for (int axis = 0; axis < 3; ++axis) {
         for (const double side : {1.0, -1.0}) {
-          std::size_t far = 0;
-          for (std::size_t i = 1; i < cloud.points.size(); ++i) {
-            if (side * cloud.points[i][axis] > side * cloud.points[far][axis]) far = i;
-          }
+          const Vec3 outer = outermostPoint(cloud, axis, side);
           for (const double gap : {1e-7, 1e-3, 0.2}) {
-            const Vec3 p = cloud.points[far].cast<double>() + side * gap * Vec3::Unit(axis);
+            const Vec3 p = outer + side * gap * Vec3::Unit(axis);
             EXPECT_EQ(map.distanceUpTo(p, 10.0), map.distance(p)) << "axis " << axis;
           }
         }
@@ -141,8 +154,7 @@ TEST(PointIndex, FirstContactMatchesBruteForce) {
   std::mt19937 rng(2);
   for (const Vec3f offset : {Vec3f(0, 0, 0), Vec3f(3000.f, -2000.f, 700.f)})
     for (std::size_t n : {1u, 50u, 4000u}) {
-      PointCloud cloud = randomCloud(rng, n);
-      for (Vec3f& p : cloud.points) p += offset;
+      const PointCloud cloud = randomCloudAt(rng, n, offset);
       const detail::PointBvh tree(cloud.points);
       int hits = 0, misses = 0;
       for (int i = 0; i < 400; ++i) {
@@ -174,17 +186,12 @@ TEST(PointIndex, FirstContactMatchesBruteForce) {
 TEST(PointIndex, FirstContactGrazingTheOutermostPoint) {
   std::mt19937 rng(5);
   for (const Vec3f offset : {Vec3f(0, 0, 0), Vec3f(3000.f, -2000.f, 700.f)}) {
-    PointCloud cloud = randomCloud(rng, 4000);
-    for (Vec3f& p : cloud.points) p += offset;
+    const PointCloud cloud = randomCloudAt(rng, 4000, offset);
     const detail::PointBvh tree(cloud.points);
     for (int axis = 0; axis < 3; ++axis) {
       for (const double side : {1.0, -1.0}) {
         const Vec3 e = side * Vec3::Unit(axis);
-        std::size_t far = 0;
-        for (std::size_t i = 1; i < cloud.points.size(); ++i) {
-          if (side * cloud.points[i][axis] > side * cloud.points[far][axis]) far = i;
-        }
-        const Vec3 q = cloud.points[far].cast<double>();
+        const Vec3 q = outermostPoint(cloud, axis, side);
         for (int k = 0; k < 20; ++k) {
           Vec3 d = randomDirection(rng);
           d = (d - d.dot(e) * e).normalized();  // perpendicular to the axis
