@@ -487,6 +487,10 @@ bool SkeletonBuilder::reseedUncovered() {
         const std::size_t cell = grid.index(x, y, z);
         if (!reached[cell] || !room_around(x, y, z)) continue;
         const Vec3 p = grid.center(cell);
+        // Most candidates lie in the polyhedra already built, and the loop below skips
+        // those: the store only grows, so testing now first skips the same ones and spares
+        // their distance queries.
+        if (polyhedra_.near(p, 2 * m)) continue;
         const double clearance = field_.distanceUpTo(p, params_.max_ray_length);
         if (clearance >= 2 * m && clearance < params_.max_ray_length)
           candidates.emplace_back(clearance, p);

@@ -16,8 +16,7 @@ namespace skelgraph::detail {
 GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
                          const std::vector<std::pair<std::uint32_t, std::uint32_t>>& sources)
     : label_(grid.cellCount(), kNone),
-      depth_(grid.cellCount(), 0),
-      parent_(grid.cellCount(), kNone) {
+      step_(std::make_unique_for_overwrite<Step[]>(grid.cellCount())) {
   const auto& dims = grid.dims();
   const auto nx = std::ptrdiff_t(dims[0]), nxy = std::ptrdiff_t(dims[0] * dims[1]);
   plan::CellBits visited(grid.cellCount(), std::size_t(nxy + nx + 64));
@@ -30,12 +29,13 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
   std::array<std::ptrdiff_t, 26> offset{};
   for (std::size_t k = 0; k < offset.size(); ++k) offset[k] = grid.moveOffset(k);
 
-  std::vector<std::uint32_t> queue;
+  std::vector<std::uint32_t>& queue = queue_;
   queue.reserve(grid.freeCount());
   for (const auto& [cell, label] : sources) {
     if (!grid.isFree(cell) || visited.testAndSet(cell)) continue;
     label_[cell] = label;
-    parent_[cell] = cell;
+    const auto order = std::uint32_t(queue.size());
+    step_[cell] = Step{0, order, order};
     queue.push_back(cell);
   }
   // The same search as visiting the open moves one by one (same order, same labels), but
@@ -52,33 +52,28 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
     const std::uint32_t seen = (block & 0x1fffu) | ((block >> 14) << 13);  // drop the centre
     std::uint32_t fresh = open[cell] & ~seen;
     if (fresh == 0) continue;
-    const std::uint32_t own = label_[cell], next_depth = depth_[cell] + 1;
+    const std::uint32_t own = label_[cell], next_depth = step_[cell].depth + 1;
+    const auto parent_order = std::uint32_t(head);
     for (; fresh != 0; fresh &= fresh - 1) {
       const auto next =
           std::size_t(std::ptrdiff_t(cell) + offset[std::size_t(std::countr_zero(fresh))]);
       visited.testAndSet(next);
       label_[next] = own;
-      depth_[next] = next_depth;
-      parent_[next] = cell;
+      step_[next] = Step{next_depth, std::uint32_t(queue.size()), parent_order};
       queue.push_back(std::uint32_t(next));
     }
   }
-
-  // Each cell's place in the queue: the order the search took the cells in.
-  std::vector<std::uint32_t> order(grid.cellCount(), kNone);
-  for (std::size_t i = 0; i < queue.size(); ++i) order[queue[i]] = std::uint32_t(i);
-  queue = {};
   // When a search that looked for meetings while running would first see the open pair
   // (cell, cell + offset of move k): taking a cell from the queue, it sees a neighbour of
   // another region when that neighbour was labelled before (by a cell taken earlier, or as
   // a source), moves in their order; the key orders these events.
-  const auto labelled_before = [&](std::uint32_t x, std::uint32_t at) {
-    return parent_[x] == x || order[parent_[x]] < at;
+  const auto labelled_before = [](const Step& x, std::uint32_t at) {
+    return x.parent_order == x.order || x.parent_order < at;
   };
-  const auto first_seen = [&](std::uint32_t c, std::uint32_t n, std::size_t k) {
+  const auto first_seen = [&](const Step& c, const Step& n, std::size_t k) {
     std::uint64_t key = ~std::uint64_t(0);
-    if (labelled_before(n, order[c])) key = std::uint64_t(order[c]) << 5 | k;
-    if (labelled_before(c, order[n])) key = std::min(key, std::uint64_t(order[n]) << 5 | (25 - k));
+    if (labelled_before(n, c.order)) key = std::uint64_t(c.order) << 5 | k;
+    if (labelled_before(c, n.order)) key = std::min(key, std::uint64_t(n.order) << 5 | (25 - k));
     return key;  // the move back from n is 25 - k (the moves are in lexicographic order)
   };
   std::vector<std::uint64_t> seen_at;
@@ -107,7 +102,9 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
       // lead to labelled cells, so neither is kNone).
       const auto meet = [&](std::size_t cell) {
         const std::uint32_t own = label[cell], other = label[cell + off];
-        const std::uint32_t steps = depth_[cell] + depth_[cell + off] + 1;
+        const Step& step_here = step_[cell];
+        const Step& step_there = step_[cell + off];
+        const std::uint32_t steps = step_here.depth + step_there.depth + 1;
         const auto here = std::uint32_t(cell), there = std::uint32_t(cell + off);
         const Meeting m = own < other ? Meeting{steps, own, other, here, there}
                                       : Meeting{steps, other, own, there, here};
@@ -122,13 +119,13 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
             last = meetings_.size();
             known.emplace_back(m.b, std::uint32_t(last));
             meetings_.push_back(m);
-            seen_at.push_back(first_seen(here, there, k));
+            seen_at.push_back(first_seen(step_here, step_there, k));
             return;
           }
           last = it->second;
         }
         if (m.steps > meetings_[last].steps) return;
-        const std::uint64_t key = first_seen(here, there, k);
+        const std::uint64_t key = first_seen(step_here, step_there, k);
         if (m.steps < meetings_[last].steps || key < seen_at[last]) {
           meetings_[last] = m;
           seen_at[last] = key;
@@ -162,7 +159,10 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
 
 std::vector<std::uint32_t> GridVoronoi::pathToSource(std::uint32_t cell) const {
   std::vector<std::uint32_t> path{cell};
-  for (; parent_[cell] != cell; cell = parent_[cell]) path.push_back(parent_[cell]);
+  for (const Step* step = &step_[cell]; step->parent_order != step->order;
+       step = &step_[path.back()]) {
+    path.push_back(queue_[step->parent_order]);
+  }
   return path;
 }
 

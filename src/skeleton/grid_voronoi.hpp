@@ -13,6 +13,7 @@
 #include "map/occupancy_grid.hpp"
 
 #include <cstdint>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -38,16 +39,27 @@ class GridVoronoi {
   const std::vector<Meeting>& meetings() const { return meetings_; }
 
   std::uint32_t label(std::uint32_t cell) const { return label_[cell]; }
-  std::uint32_t depth(std::uint32_t cell) const { return depth_[cell]; }
+  /// Steps from the cell's source; only for a labelled cell (label(cell) != kNone).
+  std::uint32_t depth(std::uint32_t cell) const { return step_[cell].depth; }
 
   /// The cells from `cell` back to its region's source cell, both included, along the
   /// search's own steps (each cell to the one that labelled it).
   std::vector<std::uint32_t> pathToSource(std::uint32_t cell) const;
 
  private:
-  std::vector<std::uint32_t> label_;
-  std::vector<std::uint32_t> depth_;
-  std::vector<std::uint32_t> parent_;  ///< the cell that labelled each cell (a source: itself)
+  /// How the search reached a labelled cell. One record, written once when the cell is
+  /// labelled, so the search writes two cache lines per cell (label and record), not one per
+  /// field; records of unlabelled cells are never read and stay uninitialised.
+  /// The parent is kept by its place in the queue, so the meeting scan learns whether a
+  /// cell was labelled before another from the two records it reads anyway.
+  struct Step {
+    std::uint32_t depth;         ///< steps from the source
+    std::uint32_t order;         ///< its place in the search's queue
+    std::uint32_t parent_order;  ///< the place of the cell that labelled it (a source: own)
+  };
+  std::vector<std::uint32_t> label_;  ///< its own array: the meeting scan streams through it
+  std::unique_ptr<Step[]> step_;
+  std::vector<std::uint32_t> queue_;  ///< the cells in the order the search took them
   std::vector<Meeting> meetings_;
 };
 

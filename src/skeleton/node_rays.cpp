@@ -8,12 +8,24 @@ namespace skelgraph::detail {
 RayVertex castOneRay(const ObstacleField& field, const PolyhedronStore& polyhedra,
                      const Vec3& origin, const Vec3& dir, double max_length,
                      PolyhedronStore::RayScratch* scratch) {
+  // The ray ends at the first obstacle hit, unless it crosses a polyhedron earlier than
+  // a margin before that hit; it then ends a margin before the crossing. The obstacle ray
+  // goes first: walls are usually nearer than polyhedra, and a polyhedron crossed more
+  // than a margin beyond the obstacle hit cannot matter, so the polyhedron ray stops
+  // there. The result is that of casting the polyhedron ray first, over the full length,
+  // and the obstacle ray up to the crossing: the same first crossing and first hit, and
+  // the same comparison decides.
   RayVertex v;
-  const auto poly_hit = scratch ? polyhedra.castRay(origin, dir, max_length, *scratch)
-                                : polyhedra.castRay(origin, dir, max_length);
+  const ObstacleHit hit = field.castRay(origin, dir, max_length);
+  const bool hit_obstacle = hit.target != HitTarget::None;
+  // Rounded up, so no crossing whose backed-off point lies before the hit is cut off.
+  const double poly_reach =
+      hit_obstacle ? std::min(max_length, (hit.length + field.margin()) * (1 + 1e-12) + 1e-12)
+                   : max_length;
+  const auto poly_hit = scratch ? polyhedra.castRay(origin, dir, poly_reach, *scratch)
+                                : polyhedra.castRay(origin, dir, poly_reach);
   const double limit = poly_hit ? std::max(0.0, poly_hit->length - field.margin()) : max_length;
-  const ObstacleHit hit = field.castRay(origin, dir, limit);
-  if (hit.target != HitTarget::None) {
+  if (hit_obstacle && hit.length <= limit) {
     v.black = true;
     v.target = hit.target;
     v.length = hit.length;
