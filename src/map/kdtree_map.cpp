@@ -62,7 +62,7 @@ std::optional<RayContact> KdTreeMap::castSphere(const Vec3& origin, const Vec3& 
   // threshold at which sphere tracing stops, so that backends agree on what is blocked.
   const auto c = index_->tree.firstContact(origin, dir, max_t, radius + tolerance);
   if (!c) return std::nullopt;
-  return RayContact{c->t, index_->cloud.points[c->index].cast<double>()};
+  return RayContact{c->t, c->point.cast<double>()};
 }
 
 void KdTreeMap::classifyLattice(const Lattice& lattice, double radius,

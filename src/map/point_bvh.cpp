@@ -407,9 +407,9 @@ std::optional<PointBvh::Contact> PointBvh::firstContact(const Vec3& origin, cons
   const Vec3 inv = slabFactors(dir);
   const double r2 = radius * radius;
   double best_t = std::numeric_limits<double>::infinity();
-  std::uint32_t best = 0;
+  Vec3f best = Vec3f::Zero();
   // The exact test of a point, in doubles: the answer depends on these alone.
-  const auto test_point = [&](std::uint32_t i, const Vec3f& q) {
+  const auto test_point = [&](const Vec3f& q) {
     // |o + t d - q|^2 = r^2 with w = q - o: t^2 - 2 t (w.d) + |w|^2 - r^2 = 0.
     const Vec3 w = q.cast<double>() - origin;
     const double c = w.squaredNorm() - r2;
@@ -424,11 +424,11 @@ std::optional<PointBvh::Contact> PointBvh::firstContact(const Vec3& origin, cons
     }
     if (t <= max_t && t < best_t) {
       best_t = t;
-      best = i;
+      best = q;
     }
   };
   const auto test_points = [&](std::uint32_t begin, std::uint32_t count) {
-    for (std::uint32_t i = begin; i < begin + count; ++i) test_point(i, points_[i]);
+    for (std::uint32_t i = begin; i < begin + count; ++i) test_point(points_[i]);
   };
   const Node& root = nodes_[0];
   if (root.count > 0) {
@@ -448,7 +448,7 @@ std::optional<PointBvh::Contact> PointBvh::firstContact(const Vec3& origin, cons
     // The points of a leaf, four at a time: the distance from each to the ray's segment up
     // to the current best, in floats, against the radius grown by the same margin; only
     // the points within it (a few per ray) take the exact test.
-    const auto test_leaf = [&](std::uint32_t begin, std::uint32_t count, std::uint32_t group) {
+    const auto test_leaf = [&]([[maybe_unused]] std::uint32_t begin, std::uint32_t count, std::uint32_t group) {
 #if defined(__SSE2__)
       const __m128 ox = _mm_set1_ps(float(origin.x())), oy = _mm_set1_ps(float(origin.y())),
                    oz = _mm_set1_ps(float(origin.z()));
@@ -473,7 +473,7 @@ std::optional<PointBvh::Contact> PointBvh::firstContact(const Vec3& origin, cons
           const auto lane = std::uint32_t(__builtin_ctz(unsigned(mask)));
           // The group holds the same floats as points_, and is in cache already.
           if (k + lane < count)
-            test_point(begin + k + lane, Vec3f(g.x[lane], g.y[lane], g.z[lane]));
+            test_point(Vec3f(g.x[lane], g.y[lane], g.z[lane]));
         }
       }
 #else
@@ -517,7 +517,7 @@ std::optional<PointBvh::Contact> PointBvh::firstContact(const Vec3& origin, cons
     }
   }
   if (!std::isfinite(best_t)) return std::nullopt;
-  return Contact{best_t, source_[best]};
+  return Contact{best_t, best};
 }
 
 }  // namespace skelgraph::detail

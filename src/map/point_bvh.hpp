@@ -84,7 +84,7 @@ class PointBvh {
 
   struct Contact {
     double t;
-    std::uint32_t index;
+    Vec3f point;  ///< the point touched (from the index's own copy, which the cast just read)
   };
   /// Smallest t in [0, max_t] at which origin + t * dir (dir of unit length) is within
   /// `radius` of a point, or nullopt. t = 0 when the origin already is.
