@@ -510,6 +510,13 @@ std::optional<PointBvh::Contact> PointBvh::firstContact(const Vec3& origin, cons
       for (; mask != 0; mask &= mask - 1) {
         const int lane = __builtin_ctz(unsigned(mask));
         const Entry x{n.begin[lane], n.count[lane], n.group[lane], t[lane]};
+        // Fetch what the child will read when it is taken (most of a cast's time was
+        // waiting for these): a leaf's point groups, or the wide node.
+        const char* memory = x.count > 0 ? reinterpret_cast<const char*>(&groups_[x.group])
+                                         : reinterpret_cast<const char*>(&wide_[x.begin]);
+        __builtin_prefetch(memory);
+        __builtin_prefetch(memory + 64);
+        __builtin_prefetch(memory + 128);
         int j = top++;
         for (; j > base && stack[j - 1].t < x.t; --j) stack[j] = stack[j - 1];
         stack[j] = x;
