@@ -17,9 +17,6 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
                          const std::vector<std::pair<std::uint32_t, std::uint32_t>>& sources)
     : label_(grid.cellCount(), kNone),
       step_(std::make_unique_for_overwrite<Step[]>(grid.cellCount())) {
-  std::uint32_t labels = 0;
-  for (const auto& source : sources) labels = std::max(labels, source.second + 1);
-  narrow_ = labels < kNarrowNone;
   const auto& dims = grid.dims();
   const auto nx = std::ptrdiff_t(dims[0]), nxy = std::ptrdiff_t(dims[0] * dims[1]);
   plan::CellBits visited(grid.cellCount(), std::size_t(nxy + nx + 64));
@@ -36,7 +33,7 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
   queue.reserve(grid.freeCount());
   for (const auto& [cell, label] : sources) {
     if (!grid.isFree(cell) || visited.testAndSet(cell)) continue;
-    label_[cell] = label;  // narrow or not: depth 0
+    label_[cell] = label;
     const auto order = std::uint32_t(queue.size());
     step_[cell] = Step{0, order, order};
     queue.push_back(cell);
@@ -55,15 +52,7 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
     const std::uint32_t seen = (block & 0x1fffu) | ((block >> 14) << 13);  // drop the centre
     std::uint32_t fresh = open[cell] & ~seen;
     if (fresh == 0) continue;
-    // Narrow: the cell's word holds its depth too (unless it saturated), so the record,
-    // written long ago, is not read back here.
-    const std::uint32_t word = label_[cell];
-    const std::uint32_t depth = !narrow_ ? step_[cell].depth
-                                : (word >> 16) == kNarrowNone ? step_[cell].depth
-                                                              : word >> 16;
-    const std::uint32_t next_depth = depth + 1;
-    const std::uint32_t own =
-        narrow_ ? (word & kNarrowNone) | std::min(next_depth, kNarrowNone) << 16 : word;
+    const std::uint32_t own = label_[cell], next_depth = step_[cell].depth + 1;
     const auto parent_order = std::uint32_t(head);
     for (; fresh != 0; fresh &= fresh - 1) {
       const auto next =
@@ -96,6 +85,8 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
   // carry labels.
   // Per lower label, the higher labels it meets and where their meeting is kept: a region
   // touches a handful of others, so a short scan beats hashing the ~400 k touching pairs.
+  std::uint32_t labels = 0;
+  for (const auto& source : sources) labels = std::max(labels, source.second + 1);
   std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> met(labels);
   const std::size_t cells = label_.size();
   const std::uint32_t* label = label_.data();
@@ -110,8 +101,10 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
       // An open move from `cell` between different labels (a labelled cell's open moves
       // lead to labelled cells, so neither is kNone).
       const auto meet = [&](std::size_t cell) {
-        const std::uint32_t own = labelOf(label[cell]), other = labelOf(label[cell + off]);
-        const std::uint32_t steps = depthOf(cell) + depthOf(cell + off) + 1;
+        const std::uint32_t own = label[cell], other = label[cell + off];
+        const Step& step_here = step_[cell];
+        const Step& step_there = step_[cell + off];
+        const std::uint32_t steps = step_here.depth + step_there.depth + 1;
         const auto here = std::uint32_t(cell), there = std::uint32_t(cell + off);
         const Meeting m = own < other ? Meeting{steps, own, other, here, there}
                                       : Meeting{steps, other, own, there, here};
@@ -126,58 +119,36 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
             last = meetings_.size();
             known.emplace_back(m.b, std::uint32_t(last));
             meetings_.push_back(m);
-            seen_at.push_back(first_seen(step_[cell], step_[cell + off], k));
+            seen_at.push_back(first_seen(step_here, step_there, k));
             return;
           }
           last = it->second;
         }
         if (m.steps > meetings_[last].steps) return;
-        const std::uint64_t key = first_seen(step_[cell], step_[cell + off], k);
+        const std::uint64_t key = first_seen(step_here, step_there, k);
         if (m.steps < meetings_[last].steps || key < seen_at[last]) {
           meetings_[last] = m;
           seen_at[last] = key;
         }
       };
+      // Four at a time: in almost every block each open move joins equal labels, decided
+      // by one test (a closed move, as into a wall, counts as equal).
       std::size_t cell = row;
 #if defined(__SSE2__)
-      if (narrow_) {
-        // Four at a time: in almost every block each pair of cells has equal labels, or
-        // one is unlabelled (a wall), which no open move joins; only the others (a few per
-        // row) take the test of the move itself.
-        const __m128i mask = _mm_set1_epi32(int(kNarrowNone));
-        for (; cell + 4 <= end; cell += 4) {
-          const __m128i a = _mm_and_si128(
-              _mm_loadu_si128(reinterpret_cast<const __m128i*>(label + cell)), mask);
-          const __m128i b = _mm_and_si128(
-              _mm_loadu_si128(reinterpret_cast<const __m128i*>(label + cell + off)), mask);
-          const __m128i skip = _mm_or_si128(
-              _mm_cmpeq_epi32(a, b), _mm_or_si128(_mm_cmpeq_epi32(a, mask), _mm_cmpeq_epi32(b, mask)));
-          auto lanes = unsigned(~_mm_movemask_ps(_mm_castsi128_ps(skip))) & 15u;
-          for (; lanes != 0; lanes &= lanes - 1) {
-            const std::size_t c = cell + std::size_t(std::countr_zero(lanes));
-            if (((open[c] >> k) & 1u) != 0) meet(c);
-          }
-        }
-      } else {
-        // Four at a time, the move's own test in the same pass (a closed move, as into a
-        // wall, counts as equal).
-        const __m128i bit = _mm_set1_epi32(int(1u << k)), zero = _mm_setzero_si128();
-        for (; cell + 4 <= end; cell += 4) {
-          const auto* here = reinterpret_cast<const __m128i*>(label + cell);
-          const auto* there = reinterpret_cast<const __m128i*>(label + cell + off);
-          const auto* moves_here = reinterpret_cast<const __m128i*>(open + cell);
-          const __m128i same = _mm_cmpeq_epi32(_mm_loadu_si128(here), _mm_loadu_si128(there));
-          const __m128i closed =
-              _mm_cmpeq_epi32(_mm_and_si128(_mm_loadu_si128(moves_here), bit), zero);
-          auto lanes =
-              unsigned(~_mm_movemask_ps(_mm_castsi128_ps(_mm_or_si128(same, closed)))) & 15u;
-          for (; lanes != 0; lanes &= lanes - 1) meet(cell + std::size_t(std::countr_zero(lanes)));
-        }
+      const __m128i bit = _mm_set1_epi32(int(1u << k)), zero = _mm_setzero_si128();
+      for (; cell + 4 <= end; cell += 4) {
+        const auto* here = reinterpret_cast<const __m128i*>(label + cell);
+        const auto* there = reinterpret_cast<const __m128i*>(label + cell + off);
+        const auto* moves_here = reinterpret_cast<const __m128i*>(open + cell);
+        const __m128i same = _mm_cmpeq_epi32(_mm_loadu_si128(here), _mm_loadu_si128(there));
+        const __m128i closed =
+            _mm_cmpeq_epi32(_mm_and_si128(_mm_loadu_si128(moves_here), bit), zero);
+        auto lanes = unsigned(~_mm_movemask_ps(_mm_castsi128_ps(_mm_or_si128(same, closed)))) & 15u;
+        for (; lanes != 0; lanes &= lanes - 1) meet(cell + std::size_t(std::countr_zero(lanes)));
       }
 #endif
       for (; cell < end; ++cell) {
-        if (labelOf(label[cell]) != labelOf(label[cell + off]) && ((open[cell] >> k) & 1u) != 0)
-          meet(cell);
+        if (label[cell] != label[cell + off] && ((open[cell] >> k) & 1u) != 0) meet(cell);
       }
     }
   }

@@ -38,7 +38,7 @@ class GridVoronoi {
   /// cells chosen follow the search rather than the grid's memory order.
   const std::vector<Meeting>& meetings() const { return meetings_; }
 
-  std::uint32_t label(std::uint32_t cell) const { return labelOf(label_[cell]); }
+  std::uint32_t label(std::uint32_t cell) const { return label_[cell]; }
   /// Steps from the cell's source; only for a labelled cell (label(cell) != kNone).
   std::uint32_t depth(std::uint32_t cell) const { return step_[cell].depth; }
 
@@ -57,19 +57,6 @@ class GridVoronoi {
     std::uint32_t order;         ///< its place in the search's queue
     std::uint32_t parent_order;  ///< the place of the cell that labelled it (a source: own)
   };
-  /// Fewer labels than this: each cell's word holds its label in the low 16 bits (this
-  /// value: none) and its depth in the high 16 (this value: deeper, see the record), so the
-  /// meeting scan finds both in the array it streams through.
-  static constexpr std::uint32_t kNarrowNone = 0xffffu;
-  bool narrow_ = false;
-  std::uint32_t labelOf(std::uint32_t word) const {
-    if (!narrow_) return word;
-    return (word & kNarrowNone) == kNarrowNone ? kNone : word & kNarrowNone;
-  }
-  std::uint32_t depthOf(std::size_t cell) const {
-    if (!narrow_ || (label_[cell] >> 16) == kNarrowNone) return step_[cell].depth;
-    return label_[cell] >> 16;
-  }
   std::vector<std::uint32_t> label_;  ///< its own array: the meeting scan streams through it
   std::unique_ptr<Step[]> step_;
   std::vector<std::uint32_t> queue_;  ///< the cells in the order the search took them
