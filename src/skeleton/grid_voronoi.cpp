@@ -13,6 +13,47 @@
 
 namespace skelgraph::detail {
 
+namespace {
+
+// Where each touching pair of regions keeps its meeting: open addressing on the pair, at most
+// half full. The scan looks a pair up at every change of pair along a row (~260 k times on
+// the 60 m maze), where a search through the lower label's list took 10 % longer.
+class PairIndex {
+ public:
+  /// The value stored for (a, b), or `value` stored now (second: true) if there was none.
+  std::pair<std::uint32_t, bool> findOrAdd(std::uint32_t a, std::uint32_t b, std::uint32_t value) {
+    const std::uint64_t key = std::uint64_t(a) << 32 | b;
+    std::size_t slot = find(key);
+    if (slots_[slot].key == key) return {slots_[slot].value, false};
+    slots_[slot] = {key, value};
+    if (2 * ++size_ > slots_.size()) grow();
+    return {value, true};
+  }
+
+ private:
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t(0);  // labels are below kNone
+  struct Slot {
+    std::uint64_t key = kEmpty;
+    std::uint32_t value = 0;
+  };
+  std::size_t find(std::uint64_t key) const {
+    const std::size_t mask = slots_.size() - 1;
+    std::size_t slot = std::size_t((key * 0x9E3779B97F4A7C15ull) >> 32) & mask;
+    while (slots_[slot].key != kEmpty && slots_[slot].key != key) slot = (slot + 1) & mask;
+    return slot;
+  }
+  void grow() {
+    std::vector<Slot> old(slots_.size() * 2);
+    old.swap(slots_);
+    for (const Slot& e : old)
+      if (e.key != kEmpty) slots_[find(e.key)] = e;
+  }
+  std::vector<Slot> slots_ = std::vector<Slot>(4096);
+  std::size_t size_ = 0;
+};
+
+}  // namespace
+
 GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
                          const std::vector<std::pair<std::uint32_t, std::uint32_t>>& sources)
     : label_(grid.cellCount(), kNone),
@@ -83,11 +124,7 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
   // streaming comparison; the rare differences are then checked). The cells reached are
   // closed under open moves (the search took them all), so both cells of an open pair
   // carry labels.
-  // Per lower label, the higher labels it meets and where their meeting is kept: a region
-  // touches a handful of others, so a short scan beats hashing the ~400 k touching pairs.
-  std::uint32_t labels = 0;
-  for (const auto& source : sources) labels = std::max(labels, source.second + 1);
-  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> met(labels);
+  PairIndex met;
   const std::size_t cells = label_.size();
   const std::uint32_t* label = label_.data();
   std::uint32_t last_a = kNone, last_b = kNone;
@@ -112,17 +149,14 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
         if (m.a != last_a || m.b != last_b) {
           last_a = m.a;
           last_b = m.b;
-          auto& known = met[m.a];
-          const auto it = std::find_if(known.begin(), known.end(),
-                                       [&](const auto& e) { return e.first == m.b; });
-          if (it == known.end()) {
+          const auto [index, added] = met.findOrAdd(m.a, m.b, std::uint32_t(meetings_.size()));
+          if (added) {
             last = meetings_.size();
-            known.emplace_back(m.b, std::uint32_t(last));
             meetings_.push_back(m);
             seen_at.push_back(first_seen(step_here, step_there, k));
             return;
           }
-          last = it->second;
+          last = index;
         }
         if (m.steps > meetings_[last].steps) return;
         const std::uint64_t key = first_seen(step_here, step_there, k);
