@@ -112,6 +112,8 @@ void OccupancyGrid::computeOccupancy(const DistanceMap& map) {
   lattice.spacing = resolution_;
   lattice.dims = dims_;
   map.classifyLattice(lattice, margin_, free_);
+  // Flags are 0 or 1 from here on (the open moves add them as bits).
+  for (std::uint8_t& f : free_) f = f != 0 ? 1 : 0;
   free_count_ = std::size_t(std::count(free_.begin(), free_.end(), std::uint8_t{1}));
   computeOpenMoves();
 }
@@ -128,24 +130,26 @@ void OccupancyGrid::computeOpenMoves() {
   // The masks in a plain array, so the test of all 26 below vectorises.
   std::array<std::uint32_t, 26> required{};
   for (std::size_t k = 0; k < moves_.size(); ++k) required[k] = moves_[k].required;
+  // Rows outside the grid read from a row of occupied cells, so the column below needs no
+  // test per row.
+  const std::vector<std::uint8_t> outside(nx, 0);
   for (std::size_t z = 0; z < nz; ++z) {
     for (std::size_t y = 0; y < ny; ++y) {
-      // Rows of the 3x3 neighbourhood in (y, z); null outside the grid.
+      // Rows of the 3x3 neighbourhood in (y, z).
       std::array<const std::uint8_t*, 9> rows{};
       for (int dz = -1; dz <= 1; ++dz) {
         for (int dy = -1; dy <= 1; ++dy) {
           const auto yy = std::ptrdiff_t(y) + dy, zz = std::ptrdiff_t(z) + dz;
-          if (yy < 0 || zz < 0 || yy >= std::ptrdiff_t(ny) || zz >= std::ptrdiff_t(nz)) continue;
+          const bool inside =
+              yy >= 0 && zz >= 0 && yy < std::ptrdiff_t(ny) && zz < std::ptrdiff_t(nz);
           rows[std::size_t((dy + 1) + 3 * (dz + 1))] =
-              free_.data() + index(0, std::size_t(yy), std::size_t(zz));
+              inside ? free_.data() + index(0, std::size_t(yy), std::size_t(zz)) : outside.data();
         }
       }
       const auto column = [&](std::size_t x) {  // flags of column x, at the dx = -1 bits
         std::uint32_t bits = 0;
         if (x >= nx) return bits;
-        for (std::size_t j = 0; j < 9; ++j) {
-          if (rows[j] && rows[j][x] != 0) bits |= std::uint32_t(1) << (3 * j);
-        }
+        for (std::size_t j = 0; j < 9; ++j) bits |= std::uint32_t(rows[j][x]) << (3 * j);
         return bits;
       };
       std::uint32_t block = column(0) << 1;  // x = 0: nothing at dx = -1
