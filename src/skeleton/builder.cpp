@@ -573,12 +573,21 @@ double SkeletonBuilder::minimumDetour() const {
   return params_.max_ray_length;
 }
 
-const plan::OccupancyGrid& SkeletonBuilder::freeGrid() {
+void SkeletonBuilder::buildFreeGrid() {
   const double m = params_.search_margin;
-  if (!free_grid_) {
-    free_grid_.emplace(field_, field_.bounds(), m, m, std::size_t(1) << 31,
-                       options_.memory_limit_bytes, BuildOptions::kReseedBytesPerCell);
-  }
+  free_grid_.emplace(field_, field_.bounds(), m, m, std::size_t(1) << 31,
+                     options_.memory_limit_bytes, BuildOptions::kReseedBytesPerCell);
+}
+
+void SkeletonBuilder::startFreeGrid() {
+  if (pool_.size() < 2 || free_grid_ || free_grid_ready_.valid()) return;
+  if (params_.reseed_spacing <= 0 && params_.loop_stretch <= 0) return;  // never needed
+  free_grid_ready_ = pool_.runAside([this] { buildFreeGrid(); });
+}
+
+const plan::OccupancyGrid& SkeletonBuilder::freeGrid() {
+  if (free_grid_ready_.valid()) free_grid_ready_.get();  // rethrows what the build threw
+  if (!free_grid_) buildFreeGrid();
   return *free_grid_;
 }
 
@@ -864,6 +873,7 @@ BuildResult SkeletonBuilder::run(const Vec3& start) {
     throw std::invalid_argument("the start node at " + formatPoint(start) +
                                 " could not be expanded: " + why);
   }
+  startFreeGrid();
   // Phase timings: where the expansion time goes, for users and benchmarks.
   std::vector<std::pair<std::string, double>> phases;
   auto clock = std::chrono::steady_clock::now();

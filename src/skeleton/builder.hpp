@@ -16,6 +16,7 @@
 
 #include <chrono>
 #include <deque>
+#include <future>
 #include <optional>
 #include <set>
 #include <utility>
@@ -90,7 +91,13 @@ class SkeletonBuilder {
   void bridgeAlongGridPaths();
   /// Ours: closes cycles along occupancy-grid paths where no straight segment can.
   void closeGridCycles(const GridVoronoi& voronoi);
+  /// The occupancy grid of one-margin cells, built on first use, or waited for if a worker
+  /// is building it (startFreeGrid).
   const plan::OccupancyGrid& freeGrid();
+  /// With more than one thread, a worker builds the grid while growth runs: it needs only
+  /// the map and the bounds, and growth does not read it.
+  void startFreeGrid();
+  void buildFreeGrid();
   double minimumDetour() const;
   /// Graph distances from `source` up to `limit` into dist (touched: entries set).
   void graphDistancesWithin(std::uint32_t source, double limit, std::vector<double>& dist,
@@ -119,6 +126,7 @@ class SkeletonBuilder {
   std::chrono::steady_clock::time_point started_;
   /// Occupancy grid of one-margin cells, built by re-seeding, reused by the grid Voronoi.
   std::optional<plan::OccupancyGrid> free_grid_;
+  std::future<void> free_grid_ready_;  ///< valid while a worker builds free_grid_
   /// BuildOptions::threads; casts the rays of a node in parallel.
   WorkerPool pool_;
   std::vector<PolyhedronStore::RayScratch> ray_scratch_;

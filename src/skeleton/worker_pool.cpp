@@ -72,6 +72,32 @@ void WorkerPool::run(std::size_t n, const std::function<void(std::size_t, std::s
   job_ = nullptr;
 }
 
+std::future<void> WorkerPool::runAside(std::function<void()> task) {
+  std::promise<void> done;
+  std::future<void> result = done.get_future();
+  if (workers_.empty()) {
+    try {
+      task();
+      done.set_value();
+    } catch (...) {
+      done.set_exception(std::current_exception());
+    }
+    return result;
+  }
+  aside_task_ = std::move(task);
+  aside_done_ = std::move(done);
+  aside_pending_.store(true);
+  // A new generation with no job open wakes a worker, which then finds the task.
+  unsigned generation = generation_.load() + 1;
+  if (generation == 0) generation = 1;
+  generation_.store(generation);
+  if (sleeping_.load() > 0) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    wake_.notify_all();
+  }
+  return result;
+}
+
 void WorkerPool::work(int slot) {
   unsigned seen = 0;
   for (;;) {
@@ -92,6 +118,18 @@ void WorkerPool::work(int slot) {
     }
     if (stop_.load()) return;
     seen = now;
+    if (aside_pending_.exchange(false)) {
+      // Taken by this worker alone; jobs meanwhile run without it.
+      std::function<void()> task = std::move(aside_task_);
+      std::promise<void> done = std::move(aside_done_);
+      try {
+        task();
+        done.set_value();
+      } catch (...) {
+        done.set_exception(std::current_exception());
+      }
+      continue;
+    }
     inside_.fetch_add(1);
     if (open_.load() == now) takeChunks(slot);
     inside_.fetch_sub(1);

@@ -15,6 +15,7 @@
 #include <condition_variable>
 #include <cstddef>
 #include <functional>
+#include <future>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -38,6 +39,12 @@ class WorkerPool {
   void run(std::size_t n, const std::function<void(std::size_t, std::size_t, int)>& fn,
            std::size_t grain = 1);
 
+  /// Hands `task` to one worker, which runs it instead of joining jobs until it is done,
+  /// and returns its future (an exception it throws comes out of get()). For work that
+  /// needs nothing the caller does meanwhile (the occupancy grid, during growth). Without
+  /// workers the caller runs it at once. One task at a time: call again only after get().
+  std::future<void> runAside(std::function<void()> task);
+
  private:
   void work(int slot);
   void takeChunks(int slot);
@@ -53,6 +60,9 @@ class WorkerPool {
   std::atomic<unsigned> open_{0};  ///< the generation workers may still join; 0: none
   std::atomic<int> sleeping_{0};
   std::atomic<bool> stop_{false};
+  std::atomic<bool> aside_pending_{false};  ///< a task waits for a worker to take it
+  std::function<void()> aside_task_;
+  std::promise<void> aside_done_;
   std::mutex mutex_;
   std::condition_variable wake_;
 };
