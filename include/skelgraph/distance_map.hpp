@@ -3,7 +3,8 @@
 // representation, as long as a collision checking interface is available"). Like OMPL's
 // StateValidityChecker it has one required method, nearest(); the others have correct
 // default implementations built on it, which a backend may override with something faster
-// (one tree traversal instead of many sphere-tracing steps, say).
+// (one tree traversal instead of many sphere-tracing steps, say). A build with more than one
+// thread (BuildOptions::threads) calls these const methods from several threads at once.
 
 #include <algorithm>
 #include "skelgraph/types.hpp"

@@ -40,16 +40,18 @@ struct BuildOptions {
   /// Receives one line per processed frontier (what was tried, what happened); for
   /// debugging a skeleton. Empty: no trace is formatted at all.
   std::function<void(const std::string&)> on_trace;
-  /// Threads in all (1..kMaxBuildThreads): the rays of each node are cast in parallel. The
-  /// graph is byte-identical for every thread count.
+  /// Threads in all (1..kMaxBuildThreads): the rays of each node are cast in parallel, and
+  /// one worker builds the re-seeding's occupancy grid while growth runs. The map is then
+  /// queried from several threads at once (its const methods must allow that). The graph is
+  /// byte-identical for every thread count.
   int threads = 1;
   /// Memory cap (bytes) for the build's grids: the re-seeding's occupancy grid (cells of one
   /// search_margin over the bounds, kReseedBytesPerCell each) throws MemoryLimitError
   /// before it is allocated (buildFromCloud checks it before the build starts).
   std::size_t memory_limit_bytes = kDefaultMemoryLimitBytes;
   /// The most the build's grid searches keep per cell at once: the grid's occupancy byte
-  /// and 4-byte open-move mask, and the Voronoi partition's label, depth, parent, queue and
-  /// order entries (4 bytes each) and visited bit.
+  /// and 4-byte open-move mask, and the Voronoi partition's label, depth, queue place,
+  /// parent's place and queue entries (4 bytes each) and visited bit.
   static constexpr std::size_t kReseedBytesPerCell = 26;
 };
 

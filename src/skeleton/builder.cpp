@@ -32,8 +32,8 @@ Vec3 facetCentroid(const Polyhedron& poly, std::uint32_t f) {
   return (poly.vertices[t[0]] + poly.vertices[t[1]] + poly.vertices[t[2]]) / 3.0;
 }
 
-// The grid Voronoi keeps a label, depth, parent, queue and order entry per cell and a
-// visited bit.
+// The grid Voronoi keeps per cell a label, a record of depth, queue place and parent's
+// place (three entries), a queue entry and a visited bit.
 static_assert(BuildOptions::kReseedBytesPerCell >=
               plan::OccupancyGrid::kOwnBytesPerCell + 5 * 4 + 1);
 
