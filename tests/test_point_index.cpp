@@ -167,8 +167,8 @@ TEST(PointIndex, FirstContactMatchesBruteForce) {
           ++hits;
           EXPECT_NEAR(got->t, want, 1e-9);
           // The reported point is the one touched: at distance r from the contact position.
-          EXPECT_NEAR((got->point.cast<double>() - (o + got->t * d)).norm(),
-                      got->t > 0 ? r : 0.0, got->t > 0 ? 1e-6 : r);
+          EXPECT_NEAR((got->point.cast<double>() - (o + got->t * d)).norm(), got->t > 0 ? r : 0.0,
+                      got->t > 0 ? 1e-6 : r);
         } else {
           ++misses;
         }

@@ -448,7 +448,8 @@ std::optional<PointBvh::Contact> PointBvh::firstContact(const Vec3& origin, cons
     // The points of a leaf, four at a time: the distance from each to the ray's segment up
     // to the current best, in floats, against the radius grown by the same margin; only
     // the points within it (a few per ray) take the exact test.
-    const auto test_leaf = [&]([[maybe_unused]] std::uint32_t begin, std::uint32_t count, std::uint32_t group) {
+    const auto test_leaf = [&]([[maybe_unused]] std::uint32_t begin, std::uint32_t count,
+                               std::uint32_t group) {
 #if defined(__SSE2__)
       const __m128 ox = _mm_set1_ps(float(origin.x())), oy = _mm_set1_ps(float(origin.y())),
                    oz = _mm_set1_ps(float(origin.z()));
@@ -472,8 +473,7 @@ std::optional<PointBvh::Contact> PointBvh::firstContact(const Vec3& origin, cons
         for (int mask = _mm_movemask_ps(_mm_cmple_ps(d2, grown2)); mask != 0; mask &= mask - 1) {
           const auto lane = std::uint32_t(__builtin_ctz(unsigned(mask)));
           // The group holds the same floats as points_, and is in cache already.
-          if (k + lane < count)
-            test_point(Vec3f(g.x[lane], g.y[lane], g.z[lane]));
+          if (k + lane < count) test_point(Vec3f(g.x[lane], g.y[lane], g.z[lane]));
         }
       }
 #else
