@@ -124,10 +124,10 @@ class SkeletonBuilder {
   std::deque<std::uint32_t> pending_;
   BuildStats stats_;
   std::chrono::steady_clock::time_point started_;
-  /// Occupancy grid of one-margin cells, built by re-seeding, reused by the grid Voronoi.
+  /// Occupancy grid of one-margin cells, for re-seeding, grid bridging and the grid Voronoi.
   std::optional<plan::OccupancyGrid> free_grid_;
   std::future<void> free_grid_ready_;  ///< valid while a worker builds free_grid_
-  /// BuildOptions::threads; casts the rays of a node in parallel.
+  /// BuildOptions::threads; casts the rays of a node in parallel, builds free_grid_ aside.
   WorkerPool pool_;
   std::vector<PolyhedronStore::RayScratch> ray_scratch_;
 };

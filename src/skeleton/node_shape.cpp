@@ -83,9 +83,14 @@ std::vector<std::vector<std::uint32_t>> threeNeighbours(
 
 std::vector<std::vector<std::uint32_t>> facetNeighbours(
     const std::vector<std::array<std::uint32_t, 3>>& facets) {
+  return facetNeighbours(facets, facetsAcrossEdges(facets));
+}
+
+std::vector<std::vector<std::uint32_t>> facetNeighbours(
+    const std::vector<std::array<std::uint32_t, 3>>& facets,
+    const std::vector<std::array<std::uint32_t, 3>>& across) {
   // Where every facet has three distinct facets across its edges (a closed hull), those.
-  if (auto closed = threeNeighbours(facetsAcrossEdges(facets)); !closed.empty() || facets.empty())
-    return closed;
+  if (auto closed = threeNeighbours(across); !closed.empty() || facets.empty()) return closed;
   // Every edge as (low vertex, high vertex, facet), sorted: the facets of one edge are then
   // adjacent (a flat sort; a map of edges cost a fifth of the node shape's time).
   std::vector<std::array<std::uint32_t, 3>> edges;
@@ -294,10 +299,8 @@ std::optional<NodeShape> buildNodeShape(const NodeRays& rays, const DirectionMes
   for (auto i : kept) poly.vertices.push_back(rays.vertices[i].position);
   poly.finalize();
 
-  // The neighbours finalize found for the inside test where the hull is closed; the general
-  // search otherwise.
-  auto nbrs = threeNeighbours(poly.across);
-  if (nbrs.empty()) nbrs = facetNeighbours(poly.facets);
+  // From the adjacency finalize found for the inside test.
+  const auto nbrs = facetNeighbours(poly.facets, poly.across);
   const std::size_t facet_count = poly.facets.size();
   auto ray_of = [&](std::uint32_t facet, int corner) {
     return kept[poly.facets[facet][std::size_t(corner)]];

@@ -56,6 +56,11 @@ void placeFrontier(Frontier& frontier, const Polyhedron& polyhedron,
 /// Edge-adjacency of the facets of a closed triangle mesh.
 std::vector<std::vector<std::uint32_t>> facetNeighbours(
     const std::vector<std::array<std::uint32_t, 3>>& facets);
+/// The same, given the facets across each edge (facetsAcrossEdges(facets), as
+/// Polyhedron::finalize keeps them), so that a closed hull's adjacency is not found again.
+std::vector<std::vector<std::uint32_t>> facetNeighbours(
+    const std::vector<std::array<std::uint32_t, 3>>& facets,
+    const std::vector<std::array<std::uint32_t, 3>>& across);
 
 /// Builds the node's star-shaped polyhedron and its frontiers; nullopt if too few vertices
 /// remain for a hull.
