@@ -53,15 +53,9 @@ void WorkerPool::run(std::size_t n, const std::function<void(std::size_t, std::s
   n_ = n;
   grain_ = grain;
   next_.store(0, std::memory_order_relaxed);
-  // Generation 0 means "no job open", so it is skipped when the counter wraps.
-  unsigned generation = generation_.load() + 1;
-  if (generation == 0) generation = 1;
+  const unsigned generation = nextGeneration();
   open_.store(generation);
-  generation_.store(generation);  // publishes the job (seq_cst: before the sleeping_ check)
-  if (sleeping_.load() > 0) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    wake_.notify_all();
-  }
+  publish(generation);
   takeChunks(0);
   // Every item is handed out: close the job, then wait for the workers inside it to finish
   // their last chunk. A worker joins by entering and then checking that the job is open;
@@ -72,29 +66,44 @@ void WorkerPool::run(std::size_t n, const std::function<void(std::size_t, std::s
   job_ = nullptr;
 }
 
+unsigned WorkerPool::nextGeneration() const {
+  // Generation 0 means "no job open", so it is skipped when the counter wraps.
+  const unsigned generation = generation_.load() + 1;
+  return generation == 0 ? 1 : generation;
+}
+
+void WorkerPool::publish(unsigned generation) {
+  generation_.store(generation);  // seq_cst: before the sleeping_ check
+  if (sleeping_.load() > 0) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    wake_.notify_all();
+  }
+}
+
+namespace {
+
+void runInto(const std::function<void()>& task, std::promise<void>& done) {
+  try {
+    task();
+    done.set_value();
+  } catch (...) {
+    done.set_exception(std::current_exception());
+  }
+}
+
+}  // namespace
+
 std::future<void> WorkerPool::runAside(std::function<void()> task) {
   std::promise<void> done;
   std::future<void> result = done.get_future();
   if (workers_.empty()) {
-    try {
-      task();
-      done.set_value();
-    } catch (...) {
-      done.set_exception(std::current_exception());
-    }
+    runInto(task, done);
     return result;
   }
   aside_task_ = std::move(task);
   aside_done_ = std::move(done);
   aside_pending_.store(true);
-  // A new generation with no job open wakes a worker, which then finds the task.
-  unsigned generation = generation_.load() + 1;
-  if (generation == 0) generation = 1;
-  generation_.store(generation);
-  if (sleeping_.load() > 0) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    wake_.notify_all();
-  }
+  publish(nextGeneration());  // with no job open: wakes a worker, which finds the task
   return result;
 }
 
@@ -120,14 +129,9 @@ void WorkerPool::work(int slot) {
     seen = now;
     if (aside_pending_.exchange(false)) {
       // Taken by this worker alone; jobs meanwhile run without it.
-      std::function<void()> task = std::move(aside_task_);
+      const std::function<void()> task = std::move(aside_task_);
       std::promise<void> done = std::move(aside_done_);
-      try {
-        task();
-        done.set_value();
-      } catch (...) {
-        done.set_exception(std::current_exception());
-      }
+      runInto(task, done);
       continue;
     }
     inside_.fetch_add(1);

@@ -48,6 +48,9 @@ class WorkerPool {
  private:
   void work(int slot);
   void takeChunks(int slot);
+  unsigned nextGeneration() const;
+  /// Makes `generation` current and wakes sleeping workers to look at it.
+  void publish(unsigned generation);
 
   std::vector<std::thread> workers_;
   // The current job; written by run() before the generation is published.
