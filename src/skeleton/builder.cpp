@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
 #include <queue>
 #include <sstream>
 #include <stdexcept>
@@ -678,14 +679,17 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
   std::vector<std::uint32_t> component;
   if (graph_.connectedComponents(&component) <= 1) return;
   std::uint32_t main = component[nodes_[0].vertex];
-  std::vector<std::uint32_t> parent(grid.cellCount(), kNone);
-  // parent[c] != kNone, as bits: the search reads these for every neighbour (a cache-resident
-  // 70 KB on the 60 m maze, where the parents are 2.3 MB).
+  // Visited cells, as bits: the search reads these for every neighbour (a cache-resident
+  // 70 KB on the 60 m maze). Each visited cell keeps the move that reached it (kSource for
+  // a source) in a byte, 0.6 MB where parent indices took 2.3 MB; the bytes of unvisited
+  // cells are never read, so they are left uninitialised.
+  constexpr std::uint8_t kSource = 0xff;
+  const auto reached_by = std::make_unique_for_overwrite<std::uint8_t[]>(grid.cellCount());
   const auto& dims = grid.dims();
   const auto nx = std::ptrdiff_t(dims[0]), nxy = std::ptrdiff_t(dims[0] * dims[1]);
   plan::CellBits visited(grid.cellCount(), std::size_t(nxy + nx + 64));
-  const auto visit = [&](std::uint32_t c, std::uint32_t from) {
-    parent[c] = from;
+  const auto visit = [&](std::uint32_t c, std::uint8_t move) {
+    reached_by[c] = move;
     visited.testAndSet(c);
   };
   // Free cell -> a vertex of another piece (the first one, as the map's emplace kept), and
@@ -701,9 +705,9 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
       if (!cell || !grid.isFree(*cell)) continue;
       const auto c = std::uint32_t(*cell);
       if (component[v] != main) {
-        if (parent[c] == kNone && target_at.emplace(c, v).second) is_target.testAndSet(c);
-      } else if (parent[c] == kNone) {
-        visit(c, c);
+        if (!visited.test(c) && target_at.emplace(c, v).second) is_target.testAndSet(c);
+      } else if (!visited.test(c)) {
+        visit(c, kSource);
         queue.push_back(c);
       }
     }
@@ -728,8 +732,9 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
           std::uint32_t(visited.test(c + nxy)) << 21;
       for (std::uint32_t fresh = open[cell] & plan::OccupancyGrid::kFaceMoveBits & ~seen;
            fresh != 0; fresh &= fresh - 1) {
-        const auto next = std::uint32_t(c + grid.moveOffset(std::size_t(std::countr_zero(fresh))));
-        visit(next, cell);
+        const auto move = std::countr_zero(fresh);
+        const auto next = std::uint32_t(c + grid.moveOffset(std::size_t(move)));
+        visit(next, std::uint8_t(move));
         queue.push_back(next);
         if (found == kNone && is_target.test(std::ptrdiff_t(next))) found = next;
       }
@@ -739,8 +744,8 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
     const std::uint32_t from = target_at.at(found);
     std::vector<Vec3> cells{graph_.vertices[from].position};
     std::uint32_t cell = found;
-    while (parent[cell] != cell) {
-      cell = parent[cell];
+    while (reached_by[cell] != kSource) {
+      cell = std::uint32_t(std::ptrdiff_t(cell) - grid.moveOffset(reached_by[cell]));
       cells.push_back(grid.center(cell));
     }
     // The nearest main-component vertex in clear view of the source cell (nearest first, so
