@@ -129,11 +129,25 @@ void KdTreeMap::classifyLattice(const Lattice& lattice, double radius,
 #endif
       return blocked_exact(c, 0, count);
     };
+    // The corners of that range are farther than `radius` from the box, so from every point
+    // in it: a lattice point whose distance to the box is at least `radius` (with a relative
+    // slack far above rounding) is skipped, as the exact test would find nothing. Squared
+    // gaps to the box per axis, summed.
+    const auto gap2 = [&](std::size_t a, double c) {
+      const double g = std::max({double(box_lo[a]) - c, 0.0, c - double(box_hi[a])});
+      return g * g;
+    };
+    const double beyond2 = r2 * (1 + 1e-9);
     for (std::size_t k = lo[2]; k <= hi[2]; ++k) {
+      const double gz = gap2(2, lattice.origin.z() + lattice.spacing * double(k));
       for (std::size_t j = lo[1]; j <= hi[1]; ++j) {
+        const double gyz = gap2(1, lattice.origin.y() + lattice.spacing * double(j)) + gz;
+        if (gyz >= beyond2) continue;
         const std::size_t row = dims[0] * (j + dims[1] * k);
         for (std::size_t i = lo[0]; i <= hi[0]; ++i) {
-          if (free[row + i] && blocked(lattice.point(i, j, k))) free[row + i] = 0;
+          if (!free[row + i]) continue;
+          const Vec3 c = lattice.point(i, j, k);
+          if (gap2(0, c.x()) + gyz < beyond2 && blocked(c)) free[row + i] = 0;
         }
       }
     }
