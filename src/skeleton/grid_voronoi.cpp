@@ -83,7 +83,15 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
   // the visited flags of all 26 neighbours are read as 9 triples of bits, so only the moves
   // to unvisited cells (about one per cell) are taken one by one.
   const std::uint32_t* open = grid.openMovesData();
+  // The queue holds the cells by depth (a breadth-first search): counting where each depth's
+  // cells end gives a cell's depth without reading its record.
+  std::uint32_t depth = 0;
+  std::size_t depth_end = queue.size();
   for (std::size_t head = 0; head < queue.size(); ++head) {
+    if (head == depth_end) {
+      ++depth;
+      depth_end = queue.size();
+    }
     const std::uint32_t cell = queue[head];
     // The queue jumps through memory: fetch the masks of cells a little ahead.
     if (head + 16 < queue.size()) __builtin_prefetch(open + queue[head + 16]);
@@ -93,7 +101,7 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
     const std::uint32_t seen = (block & 0x1fffu) | ((block >> 14) << 13);  // drop the centre
     std::uint32_t fresh = open[cell] & ~seen;
     if (fresh == 0) continue;
-    const std::uint32_t own = label_[cell], next_depth = step_[cell].depth + 1;
+    const std::uint32_t own = label_[cell], next_depth = depth + 1;
     const auto parent_order = std::uint32_t(head);
     for (; fresh != 0; fresh &= fresh - 1) {
       const auto next =
@@ -120,70 +128,93 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
   std::vector<std::uint64_t> seen_at;
 
   // Meetings: every open pair of neighbouring cells is seen once, from its lower cell, as
-  // a difference between a row of labels and the same row shifted by a forward move (a
+  // a difference between the labels of a cell and of its neighbour by a forward move (a
   // streaming comparison; the rare differences are then checked). The cells reached are
   // closed under open moves (the search took them all), so both cells of an open pair
-  // carry labels.
+  // carry labels. What a pair keeps is the least (steps, first seen) over its meetings, so
+  // the order in which the cells are compared does not matter: the cells go in one linear
+  // pass over the grid (an open move never wraps past a row's end, as it leads to a cell
+  // that is free), four at a time, all forward moves at once.
   PairIndex met;
   const std::size_t cells = label_.size();
   const std::uint32_t* label = label_.data();
   std::uint32_t last_a = kNone, last_b = kNone;
   std::size_t last = 0;
-  for (std::size_t row = 0; row < cells; row += dims[0]) {
-    for (std::uint32_t moves = grid.forwardMoves(); moves != 0; moves &= moves - 1) {
-      const auto k = std::size_t(std::countr_zero(moves));
-      const auto off = std::size_t(offset[k]);
-      if (row + off >= cells) continue;
-      const std::size_t end = std::min(row + dims[0], cells - off);
-      // An open move from `cell` between different labels (a labelled cell's open moves
-      // lead to labelled cells, so neither is kNone).
-      const auto meet = [&](std::size_t cell) {
-        const std::uint32_t own = label[cell], other = label[cell + off];
-        const Step& step_here = step_[cell];
-        const Step& step_there = step_[cell + off];
-        const std::uint32_t steps = step_here.depth + step_there.depth + 1;
-        const auto here = std::uint32_t(cell), there = std::uint32_t(cell + off);
-        const Meeting m = own < other ? Meeting{steps, own, other, here, there}
-                                      : Meeting{steps, other, own, there, here};
-        // Runs of cells meet the same pair: look it up once per run.
-        if (m.a != last_a || m.b != last_b) {
-          last_a = m.a;
-          last_b = m.b;
-          const auto [index, added] = met.findOrAdd(m.a, m.b, std::uint32_t(meetings_.size()));
-          if (added) {
-            last = meetings_.size();
-            meetings_.push_back(m);
-            seen_at.push_back(first_seen(step_here, step_there, k));
-            return;
-          }
-          last = index;
-        }
-        if (m.steps > meetings_[last].steps) return;
-        const std::uint64_t key = first_seen(step_here, step_there, k);
-        if (m.steps < meetings_[last].steps || key < seen_at[last]) {
-          meetings_[last] = m;
-          seen_at[last] = key;
-        }
-      };
-      // Four at a time: in almost every block each open move joins equal labels, decided
-      // by one test (a closed move, as into a wall, counts as equal).
-      std::size_t cell = row;
+  // An open move k from `cell` between different labels (neither is kNone).
+  const auto meet = [&](std::size_t cell, std::size_t k) {
+    const std::size_t off = std::size_t(offset[k]);
+    const std::uint32_t own = label[cell], other = label[cell + off];
+    const Step& step_here = step_[cell];
+    const Step& step_there = step_[cell + off];
+    const std::uint32_t steps = step_here.depth + step_there.depth + 1;
+    const auto here = std::uint32_t(cell), there = std::uint32_t(cell + off);
+    const Meeting m = own < other ? Meeting{steps, own, other, here, there}
+                                  : Meeting{steps, other, own, there, here};
+    // Runs of cells meet the same pair: look it up once per run.
+    if (m.a != last_a || m.b != last_b) {
+      last_a = m.a;
+      last_b = m.b;
+      const auto [index, added] = met.findOrAdd(m.a, m.b, std::uint32_t(meetings_.size()));
+      if (added) {
+        last = meetings_.size();
+        meetings_.push_back(m);
+        seen_at.push_back(first_seen(step_here, step_there, k));
+        return;
+      }
+      last = index;
+    }
+    if (m.steps > meetings_[last].steps) return;
+    const std::uint64_t key = first_seen(step_here, step_there, k);
+    if (m.steps < meetings_[last].steps || key < seen_at[last]) {
+      meetings_[last] = m;
+      seen_at[last] = key;
+    }
+  };
+  const std::uint32_t forward = grid.forwardMoves();
+  // The cells from which every forward move stays inside the grid, then the rest one by one.
+  std::size_t max_forward = 0;
+  for (std::uint32_t moves = forward; moves != 0; moves &= moves - 1)
+    max_forward = std::max(max_forward, std::size_t(offset[std::size_t(std::countr_zero(moves))]));
+  const std::size_t bulk_end = cells > max_forward ? cells - max_forward : 0;
+  std::size_t cell = 0;
 #if defined(__SSE2__)
-      const __m128i bit = _mm_set1_epi32(int(1u << k)), zero = _mm_setzero_si128();
-      for (; cell + 4 <= end; cell += 4) {
-        const auto* here = reinterpret_cast<const __m128i*>(label + cell);
-        const auto* there = reinterpret_cast<const __m128i*>(label + cell + off);
-        const auto* moves_here = reinterpret_cast<const __m128i*>(open + cell);
-        const __m128i same = _mm_cmpeq_epi32(_mm_loadu_si128(here), _mm_loadu_si128(there));
-        const __m128i closed =
-            _mm_cmpeq_epi32(_mm_and_si128(_mm_loadu_si128(moves_here), bit), zero);
-        auto lanes = unsigned(~_mm_movemask_ps(_mm_castsi128_ps(_mm_or_si128(same, closed)))) & 15u;
-        for (; lanes != 0; lanes &= lanes - 1) meet(cell + std::size_t(std::countr_zero(lanes)));
+  std::array<std::size_t, 13> forward_move{};
+  std::size_t forward_count = 0;
+  for (std::uint32_t moves = forward; moves != 0 && forward_count < forward_move.size();
+       moves &= moves - 1)
+    forward_move[forward_count++] = std::size_t(std::countr_zero(moves));
+  if (forward_count == 13) {
+    const __m128i zero = _mm_setzero_si128();
+    for (; cell + 4 <= bulk_end; cell += 4) {
+      const __m128i here = _mm_loadu_si128(reinterpret_cast<const __m128i*>(label + cell));
+      const __m128i moves = _mm_loadu_si128(reinterpret_cast<const __m128i*>(open + cell));
+      // Per lane, the open forward moves to another label (a closed move, as into a wall,
+      // counts as equal).
+      __m128i differing = zero;
+      for (std::size_t m = 0; m < 13; ++m) {
+        const std::size_t k = forward_move[m];
+        const __m128i there = _mm_loadu_si128(
+            reinterpret_cast<const __m128i*>(label + cell + std::size_t(offset[k])));
+        const __m128i other =
+            _mm_andnot_si128(_mm_cmpeq_epi32(here, there), _mm_set1_epi32(int(1u << k)));
+        differing = _mm_or_si128(differing, other);
       }
+      differing = _mm_and_si128(differing, moves);
+      if (_mm_movemask_epi8(_mm_cmpeq_epi32(differing, zero)) == 0xffff) continue;
+      alignas(16) std::uint32_t lanes[4];
+      _mm_store_si128(reinterpret_cast<__m128i*>(lanes), differing);
+      for (std::size_t lane = 0; lane < 4; ++lane)
+        for (std::uint32_t bits = lanes[lane]; bits != 0; bits &= bits - 1)
+          meet(cell + lane, std::size_t(std::countr_zero(bits)));
+    }
+  }
 #endif
-      for (; cell < end; ++cell) {
-        if (label[cell] != label[cell + off] && ((open[cell] >> k) & 1u) != 0) meet(cell);
-      }
+  for (; cell < cells; ++cell) {
+    for (std::uint32_t moves = forward & open[cell]; moves != 0; moves &= moves - 1) {
+      const auto k = std::size_t(std::countr_zero(moves));
+      if (cell + std::size_t(offset[k]) < cells &&
+          label[cell] != label[cell + std::size_t(offset[k])])
+        meet(cell, k);
     }
   }
   std::sort(meetings_.begin(), meetings_.end(), [](const Meeting& x, const Meeting& y) {
