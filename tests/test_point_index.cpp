@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <vector>
 
 namespace skelgraph {
 namespace {
@@ -239,6 +240,71 @@ TEST(PointIndex, CastSphereKeepsTheContract) {
   const KdTreeMap map(cloud);
   expectCastSphereContract(map, brute, rng);
   expectCastSphereContract(brute, brute, rng);
+}
+
+// A batch of casts (several in flight, taking turns) answers each ray exactly as a cast
+// alone: the same contact parameter and point, bit for bit, for every batch size (a batch
+// smaller than, equal to and larger than the number in flight, and one that refills), for a
+// tree of one leaf, and for rays with a negative or NaN length.
+TEST(PointIndex, BatchedCastsMatchSingleCastsExactly) {
+  std::mt19937 rng(11);
+  for (std::size_t n : {0u, 10u, 4000u}) {
+    const PointCloud cloud = randomCloud(rng, n);
+    const detail::PointBvh tree(cloud.points);
+    const KdTreeMap map(cloud);
+    for (std::size_t count : {1u, 5u, 8u, 37u, 300u}) {
+      std::vector<detail::PointBvh::Ray> rays;
+      std::vector<SphereCast> casts;
+      const Vec3 shared_origin = randomPoint(rng, 4);
+      for (std::size_t i = 0; i < count; ++i) {
+        const Vec3 o = i % 2 == 0 ? shared_origin : randomPoint(rng, 6);
+        double max_t = 0.5 + 4.0 * double(rng() % 100) / 100.0;
+        if (i % 17 == 5) max_t = -1;
+        if (i % 29 == 7) max_t = std::numeric_limits<double>::quiet_NaN();
+        rays.push_back({o, randomDirection(rng), max_t});
+        casts.push_back({rays.back().origin, rays.back().dir, max_t});
+      }
+      const double r = 0.25;
+      std::vector<std::optional<detail::PointBvh::Contact>> got(count);
+      tree.firstContacts(rays.data(), count, r, got.data());
+      std::vector<std::optional<RayContact>> got_map(count);
+      map.castSpheres(casts, r, 0.01, got_map);
+      int hits = 0;
+      for (std::size_t i = 0; i < count; ++i) {
+        const auto want = tree.firstContact(rays[i].origin, rays[i].dir, rays[i].max_t, r);
+        ASSERT_EQ(got[i].has_value(), want.has_value()) << "n=" << n << " i=" << i;
+        const auto want_map =
+            map.castSphere(casts[i].origin, casts[i].dir, casts[i].max_t, r, 0.01);
+        ASSERT_EQ(got_map[i].has_value(), want_map.has_value()) << "n=" << n << " i=" << i;
+        if (want) {
+          ++hits;
+          EXPECT_EQ(got[i]->t, want->t);
+          EXPECT_EQ(got[i]->point, want->point);
+        }
+        if (want_map) {
+          EXPECT_EQ(got_map[i]->t, want_map->t);
+          EXPECT_EQ(got_map[i]->obstacle, want_map->obstacle);
+        }
+      }
+      if (n == 4000 && count >= 37) EXPECT_GT(hits, int(count) / 4);
+    }
+  }
+}
+
+// The default castSpheres (one castSphere per ray) for a map that only answers nearest().
+TEST(PointIndex, DefaultBatchedCastsAreSingleCasts) {
+  std::mt19937 rng(12);
+  const PointCloud cloud = randomCloud(rng, 300);
+  const BruteForceMap brute(cloud);
+  std::vector<SphereCast> casts;
+  for (int i = 0; i < 20; ++i) casts.push_back({randomPoint(rng, 6), randomDirection(rng), 3.0});
+  std::vector<std::optional<RayContact>> got(casts.size());
+  brute.castSpheres(casts, 0.2, 0.01, got);
+  for (std::size_t i = 0; i < casts.size(); ++i) {
+    const auto want = brute.castSphere(casts[i].origin, casts[i].dir, 3.0, 0.2, 0.01);
+    ASSERT_EQ(got[i].has_value(), want.has_value());
+    if (want) EXPECT_EQ(got[i]->t, want->t);
+  }
 }
 
 TEST(PointIndex, SegmentClearAgreesWithBruteForce) {

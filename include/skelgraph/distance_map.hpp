@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <span>
 #include <vector>
 
 namespace skelgraph {
@@ -32,6 +33,14 @@ struct NearestObstacle {
 struct RayContact {
   double t = 0;                  ///< distance travelled along the ray (m)
   Vec3 obstacle = Vec3::Zero();  ///< the obstacle point it came close to
+};
+
+/// One ray of a DistanceMap::castSpheres batch: origin + t * dir (dir of unit length), t in
+/// [0, max_t].
+struct SphereCast {
+  Vec3 origin = Vec3::Zero();
+  Vec3 dir = Vec3::UnitX();
+  double max_t = 0;
 };
 
 /// A regular lattice of points: origin + spacing * (i, j, k), i < dims[0], ... Index of
@@ -73,6 +82,13 @@ class DistanceMap {
   /// steps); exact backends return the first point at radius + tolerance.
   virtual std::optional<RayContact> castSphere(const Vec3& origin, const Vec3& dir, double max_t,
                                                double radius, double tolerance) const;
+
+  /// castSphere for each ray of a batch, all with the same radius and tolerance: out[i] is
+  /// castSphere(casts[i]) (out has casts.size() elements). Nodes cast ~100 rays from one
+  /// point, and a backend may answer them together faster, with the same answers; the
+  /// default casts them one by one.
+  virtual void castSpheres(std::span<const SphereCast> casts, double radius, double tolerance,
+                           std::span<std::optional<RayContact>> out) const;
 
   /// free[index] = 1 where the lattice point is at least `radius` from every obstacle, else
   /// 0 (free is resized to lattice.size()). For a map that only gives lower bounds, free

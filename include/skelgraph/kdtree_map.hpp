@@ -22,6 +22,9 @@ class KdTreeMap final : public DistanceMap {
   /// Exact, in one tree traversal.
   std::optional<RayContact> castSphere(const Vec3& origin, const Vec3& dir, double max_t,
                                        double radius, double tolerance) const override;
+  /// The rays of a batch cast a few at a time in turns (same answers as castSphere).
+  void castSpheres(std::span<const SphereCast> casts, double radius, double tolerance,
+                   std::span<std::optional<RayContact>> out) const override;
   /// Exact, by splatting every point onto the lattice.
   void classifyLattice(const Lattice& lattice, double radius,
                        std::vector<std::uint8_t>& free) const override;

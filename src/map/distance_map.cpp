@@ -21,6 +21,12 @@ std::optional<RayContact> DistanceMap::castSphere(const Vec3& origin, const Vec3
   }
 }
 
+void DistanceMap::castSpheres(std::span<const SphereCast> casts, double radius, double tolerance,
+                              std::span<std::optional<RayContact>> out) const {
+  for (std::size_t i = 0; i < casts.size(); ++i)
+    out[i] = castSphere(casts[i].origin, casts[i].dir, casts[i].max_t, radius, tolerance);
+}
+
 void DistanceMap::classifyLattice(const Lattice& lattice, double radius,
                                   std::vector<std::uint8_t>& free) const {
   free.assign(lattice.size(), 0);

@@ -3,6 +3,7 @@
 #include "map/point_bvh.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -63,6 +64,26 @@ std::optional<RayContact> KdTreeMap::castSphere(const Vec3& origin, const Vec3& 
   const auto c = index_->tree.firstContact(origin, dir, max_t, radius + tolerance);
   if (!c) return std::nullopt;
   return RayContact{c->t, c->point.cast<double>()};
+}
+
+void KdTreeMap::castSpheres(std::span<const SphereCast> casts, double radius, double tolerance,
+                            std::span<std::optional<RayContact>> out) const {
+  constexpr std::size_t kBatch = 128;
+  std::array<detail::PointBvh::Ray, kBatch> rays;
+  std::array<std::optional<detail::PointBvh::Contact>, kBatch> contacts;
+  for (std::size_t first = 0; first < casts.size(); first += kBatch) {
+    const std::size_t n = std::min(kBatch, casts.size() - first);
+    for (std::size_t i = 0; i < n; ++i) {
+      const SphereCast& c = casts[first + i];
+      rays[i] = {c.origin, c.dir, c.max_t};
+    }
+    index_->tree.firstContacts(rays.data(), n, radius + tolerance, contacts.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto& c = contacts[i];
+      out[first + i] =
+          c ? std::optional<RayContact>(RayContact{c->t, c->point.cast<double>()}) : std::nullopt;
+    }
+  }
 }
 
 void KdTreeMap::classifyLattice(const Lattice& lattice, double radius,

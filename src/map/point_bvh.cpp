@@ -401,130 +401,223 @@ int wideEntry(const float (&lo)[3][4], const float (&hi)[3][4], const WideRay& r
 
 }  // namespace
 
-std::optional<PointBvh::Contact> PointBvh::firstContact(const Vec3& origin, const Vec3& dir,
-                                                        double max_t, double radius) const {
-  if (nodes_.empty() || !(max_t >= 0)) return std::nullopt;
-  const Vec3 inv = slabFactors(dir);
-  const double r2 = radius * radius;
-  double best_t = std::numeric_limits<double>::infinity();
-  Vec3f best = Vec3f::Zero();
-  // The exact test of a point, in doubles: the answer depends on these alone.
-  const auto test_point = [&](const Vec3f& q) {
+// One ray's cast through the wide tree, advanced one tree node or leaf at a time, so that
+// firstContacts can let several casts take turns: each step ends where the next one will
+// read memory that is not in cache yet (a child's node or points, fetched as it was
+// pushed), and the other casts' steps run while it arrives. A cast alone (firstContact)
+// runs its steps in a row; the steps are the same either way, and so is the answer.
+class PointBvh::Cast {
+ public:
+  /// Precondition: max_t >= 0; step() also needs a wide tree (the root is an inner node).
+  void start(const PointBvh& tree, const Vec3& origin, const Vec3& dir, double max_t,
+             double radius) {
+    tree_ = &tree;
+    origin_ = origin;
+    dir_ = dir;
+    max_t_ = max_t;
+    r2_ = radius * radius;
+    best_t_ = std::numeric_limits<double>::infinity();
+    best_ = Vec3f::Zero();
+    const Vec3 inv = slabFactors(dir);
+    // Boxes and points grown by the float margin of the largest coordinate and ray length.
+    const double extent = std::max({double(tree.coordinate_bound_), origin.cwiseAbs().maxCoeff(),
+                                    std::isfinite(max_t) ? max_t : 0.0});
+    grown_ = radius + floatMargin(extent);
+    for (int a = 0; a < 3; ++a) {
+      ray_.lo_shift[a] = float(origin[a] + grown_);
+      ray_.hi_shift[a] = float(origin[a] - grown_);
+      ray_.inv[a] = float(std::clamp(inv[a], -1e30, 1e30));
+    }
+    top_ = 0;
+    stack_[top_++] = {0, 0, 0, 0.0f};
+  }
+
+  /// One node expanded or one leaf tested (after dropping any entries beyond the best hit);
+  /// false when nothing is left.
+  bool step() {
+    while (top_ > 0) {
+      const Entry e = stack_[--top_];
+      if (double(e.t) > best_t_) continue;
+      if (e.count > 0) {
+        testLeaf(e);
+      } else {
+        expand(tree_->wide_[e.begin]);
+      }
+      return true;
+    }
+    return false;
+  }
+
+  std::optional<Contact> result() const {
+    if (!std::isfinite(best_t_)) return std::nullopt;
+    return Contact{best_t_, best_};
+  }
+
+  /// The exact test of a point, in doubles: the answer depends on these alone.
+  void testPoint(const Vec3f& q) {
     // |o + t d - q|^2 = r^2 with w = q - o: t^2 - 2 t (w.d) + |w|^2 - r^2 = 0.
-    const Vec3 w = q.cast<double>() - origin;
-    const double c = w.squaredNorm() - r2;
+    const Vec3 w = q.cast<double>() - origin_;
+    const double c = w.squaredNorm() - r2_;
     double t;
     if (c <= 0) {
       t = 0;  // the origin is already within the radius
     } else {
-      const double b = w.dot(dir);
+      const double b = w.dot(dir_);
       const double disc = b * b - c;
       if (b <= 0 || disc < 0) return;  // moving away, or passing wide
       t = b - std::sqrt(disc);
     }
-    if (t <= max_t && t < best_t) {
-      best_t = t;
-      best = q;
+    if (t <= max_t_ && t < best_t_) {
+      best_t_ = t;
+      best_ = q;
     }
+  }
+
+ private:
+  struct Entry {
+    std::uint32_t begin;  ///< leaf: first point; else the wide node
+    std::uint32_t count;  ///< > 0: a leaf's points; 0: the wide node `begin`
+    std::uint32_t group;  ///< leaf: its first PointGroup
+    float t;              ///< no later than the exact entry into its box
   };
-  const auto test_points = [&](std::uint32_t begin, std::uint32_t count) {
-    for (std::uint32_t i = begin; i < begin + count; ++i) test_point(points_[i]);
-  };
+
+  // The points of a leaf, four at a time: the distance from each to the ray's segment up to
+  // the current best, in floats, against the radius grown by the same margin; only the
+  // points within it (a few per ray) take the exact test.
+  void testLeaf(const Entry& e) {
+#if defined(__SSE2__)
+    const PointGroup* groups = tree_->groups_.data() + e.group;
+    const __m128 ox = _mm_set1_ps(float(origin_.x())), oy = _mm_set1_ps(float(origin_.y())),
+                 oz = _mm_set1_ps(float(origin_.z()));
+    const __m128 dx = _mm_set1_ps(float(dir_.x())), dy = _mm_set1_ps(float(dir_.y())),
+                 dz = _mm_set1_ps(float(dir_.z()));
+    const __m128 reach = _mm_set1_ps(float(std::min(best_t_, max_t_) * (1 + 1e-6)));
+    const __m128 grown2 = _mm_set1_ps(float(grown_ * grown_ * (1 + 1e-6)));
+    const __m128 zero = _mm_setzero_ps();
+    for (std::uint32_t k = 0; k < e.count; k += 4) {
+      const PointGroup& g = groups[k / 4];
+      const __m128 wx = _mm_sub_ps(_mm_load_ps(g.x), ox), wy = _mm_sub_ps(_mm_load_ps(g.y), oy),
+                   wz = _mm_sub_ps(_mm_load_ps(g.z), oz);
+      const __m128 b =
+          _mm_add_ps(_mm_add_ps(_mm_mul_ps(wx, dx), _mm_mul_ps(wy, dy)), _mm_mul_ps(wz, dz));
+      const __m128 tc = _mm_min_ps(_mm_max_ps(b, zero), reach);
+      const __m128 ex = _mm_sub_ps(wx, _mm_mul_ps(tc, dx)), ey = _mm_sub_ps(wy, _mm_mul_ps(tc, dy)),
+                   ez = _mm_sub_ps(wz, _mm_mul_ps(tc, dz));
+      const __m128 d2 =
+          _mm_add_ps(_mm_add_ps(_mm_mul_ps(ex, ex), _mm_mul_ps(ey, ey)), _mm_mul_ps(ez, ez));
+      for (int mask = _mm_movemask_ps(_mm_cmple_ps(d2, grown2)); mask != 0; mask &= mask - 1) {
+        const auto lane = std::uint32_t(__builtin_ctz(unsigned(mask)));
+        // The group holds the same floats as points_, and is in cache already.
+        if (k + lane < e.count) testPoint(Vec3f(g.x[lane], g.y[lane], g.z[lane]));
+      }
+    }
+#else
+    for (std::uint32_t i = e.begin; i < e.begin + e.count; ++i) testPoint(tree_->points_[i]);
+#endif
+  }
+
+  void expand(const WideNode& n) {
+    // Rounded up (the float conversion moves it by a relative 2^-24 at most).
+    const auto limit_f = float(std::min(best_t_, max_t_) * (1 + 1e-6));
+    float t[4];
+    int mask = wideEntry(n.lo, n.hi, ray_, limit_f, t);
+    // The hit children onto the stack sorted in place, farthest lowest, so the nearest is
+    // taken next (an insertion into at most four entries).
+    const int base = top_;
+    for (; mask != 0; mask &= mask - 1) {
+      const int lane = __builtin_ctz(unsigned(mask));
+      const Entry x{n.begin[lane], n.count[lane], n.group[lane], t[lane]};
+      // Fetch what the child will read when it is taken (most of a cast's time was
+      // waiting for these): a leaf's point groups, or the wide node.
+      const char* memory = x.count > 0 ? reinterpret_cast<const char*>(&tree_->groups_[x.group])
+                                       : reinterpret_cast<const char*>(&tree_->wide_[x.begin]);
+      __builtin_prefetch(memory);
+      __builtin_prefetch(memory + 64);
+      __builtin_prefetch(memory + 128);
+      int j = top_++;
+      for (; j > base && stack_[j - 1].t < x.t; --j) stack_[j] = stack_[j - 1];
+      stack_[j] = x;
+    }
+  }
+
+  const PointBvh* tree_ = nullptr;
+  Vec3 origin_, dir_;
+  double max_t_ = 0, r2_ = 0, grown_ = 0, best_t_ = 0;
+  Vec3f best_;
+  WideRay ray_{};
+  int top_ = 0;
+  // Each level pushes at most four entries and pops one; the tree is at most ~45 wide
+  // levels deep (63 Morton bits plus halving of coincident points, two levels at once).
+  Entry stack_[192];
+};
+
+std::optional<PointBvh::Contact> PointBvh::firstContact(const Vec3& origin, const Vec3& dir,
+                                                        double max_t, double radius) const {
+  if (nodes_.empty() || !(max_t >= 0)) return std::nullopt;
   const Node& root = nodes_[0];
   if (root.count > 0) {
-    if (rayBoxEntry(root.lo, root.hi, radius, origin, inv, max_t) <= max_t)
-      test_points(root.begin, root.count);
-  } else {
-    // Boxes and points grown by the float margin of the largest coordinate and ray length.
-    const double extent = std::max({double(coordinate_bound_), origin.cwiseAbs().maxCoeff(),
-                                    std::isfinite(max_t) ? max_t : 0.0});
-    const double grown = radius + floatMargin(extent);
-    WideRay ray{};
-    for (int a = 0; a < 3; ++a) {
-      ray.lo_shift[a] = float(origin[a] + grown);
-      ray.hi_shift[a] = float(origin[a] - grown);
-      ray.inv[a] = float(std::clamp(inv[a], -1e30, 1e30));
+    Cast cast;
+    cast.start(*this, origin, dir, max_t, radius);  // for testPoint: no steps without a wide tree
+    if (rayBoxEntry(root.lo, root.hi, radius, origin, slabFactors(dir), max_t) <= max_t) {
+      for (std::uint32_t i = root.begin; i < root.begin + root.count; ++i)
+        cast.testPoint(points_[i]);
     }
-    // The points of a leaf, four at a time: the distance from each to the ray's segment up
-    // to the current best, in floats, against the radius grown by the same margin; only
-    // the points within it (a few per ray) take the exact test.
-    const auto test_leaf = [&]([[maybe_unused]] std::uint32_t begin, std::uint32_t count,
-                               std::uint32_t group) {
-#if defined(__SSE2__)
-      const __m128 ox = _mm_set1_ps(float(origin.x())), oy = _mm_set1_ps(float(origin.y())),
-                   oz = _mm_set1_ps(float(origin.z()));
-      const __m128 dx = _mm_set1_ps(float(dir.x())), dy = _mm_set1_ps(float(dir.y())),
-                   dz = _mm_set1_ps(float(dir.z()));
-      const __m128 reach = _mm_set1_ps(float(std::min(best_t, max_t) * (1 + 1e-6)));
-      const __m128 grown2 = _mm_set1_ps(float(grown * grown * (1 + 1e-6)));
-      const __m128 zero = _mm_setzero_ps();
-      for (std::uint32_t k = 0; k < count; k += 4) {
-        const PointGroup& g = groups_[group + k / 4];
-        const __m128 wx = _mm_sub_ps(_mm_load_ps(g.x), ox), wy = _mm_sub_ps(_mm_load_ps(g.y), oy),
-                     wz = _mm_sub_ps(_mm_load_ps(g.z), oz);
-        const __m128 b =
-            _mm_add_ps(_mm_add_ps(_mm_mul_ps(wx, dx), _mm_mul_ps(wy, dy)), _mm_mul_ps(wz, dz));
-        const __m128 tc = _mm_min_ps(_mm_max_ps(b, zero), reach);
-        const __m128 ex = _mm_sub_ps(wx, _mm_mul_ps(tc, dx)),
-                     ey = _mm_sub_ps(wy, _mm_mul_ps(tc, dy)),
-                     ez = _mm_sub_ps(wz, _mm_mul_ps(tc, dz));
-        const __m128 d2 =
-            _mm_add_ps(_mm_add_ps(_mm_mul_ps(ex, ex), _mm_mul_ps(ey, ey)), _mm_mul_ps(ez, ez));
-        for (int mask = _mm_movemask_ps(_mm_cmple_ps(d2, grown2)); mask != 0; mask &= mask - 1) {
-          const auto lane = std::uint32_t(__builtin_ctz(unsigned(mask)));
-          // The group holds the same floats as points_, and is in cache already.
-          if (k + lane < count) test_point(Vec3f(g.x[lane], g.y[lane], g.z[lane]));
-        }
-      }
-#else
-      (void)group;
-      test_points(begin, count);
-#endif
-    };
-    struct Entry {
-      std::uint32_t begin;
-      std::uint32_t count;  ///< > 0: a leaf's points; 0: the wide node `begin`
-      std::uint32_t group;  ///< leaf: its first PointGroup
-      float t;              ///< no later than the exact entry into its box
-    };
-    // Each level pushes at most four entries and pops one; the tree is at most ~45 wide
-    // levels deep (63 Morton bits plus halving of coincident points, two levels at once).
-    Entry stack[192];
-    int top = 0;
-    stack[top++] = {0, 0, 0, 0.0f};
-    while (top > 0) {
-      const Entry e = stack[--top];
-      if (double(e.t) > best_t) continue;
-      if (e.count > 0) {
-        test_leaf(e.begin, e.count, e.group);
+    return cast.result();
+  }
+  Cast cast;
+  cast.start(*this, origin, dir, max_t, radius);
+  while (cast.step()) {
+  }
+  return cast.result();
+}
+
+void PointBvh::firstContacts(const Ray* rays, std::size_t count, double radius,
+                             std::optional<Contact>* out) const {
+  if (nodes_.empty() || nodes_[0].count > 0) {
+    for (std::size_t i = 0; i < count; ++i)
+      out[i] = firstContact(rays[i].origin, rays[i].dir, rays[i].max_t, radius);
+    return;
+  }
+  // Casts in flight, each taking one step in turn; a finished one hands its slot to the
+  // next ray. Four keep a few fetches from memory under way at once.
+  constexpr std::size_t kInFlight = 8;
+  std::array<Cast, kInFlight> casts;
+  std::array<std::size_t, kInFlight> ray_of{};
+  std::size_t flying = 0, next = 0;
+  const auto launch = [&](std::size_t slot) {
+    for (; next < count; ++next) {
+      const Ray& r = rays[next];
+      if (!(r.max_t >= 0)) {
+        out[next] = std::nullopt;
         continue;
       }
-      const WideNode& n = wide_[e.begin];
-      // Rounded up (the float conversion moves it by a relative 2^-24 at most).
-      const auto limit_f = float(std::min(best_t, max_t) * (1 + 1e-6));
-      float t[4];
-      int mask = wideEntry(n.lo, n.hi, ray, limit_f, t);
-      // The hit children onto the stack sorted in place, farthest lowest, so the nearest is
-      // taken next (an insertion into at most four entries).
-      const int base = top;
-      for (; mask != 0; mask &= mask - 1) {
-        const int lane = __builtin_ctz(unsigned(mask));
-        const Entry x{n.begin[lane], n.count[lane], n.group[lane], t[lane]};
-        // Fetch what the child will read when it is taken (most of a cast's time was
-        // waiting for these): a leaf's point groups, or the wide node.
-        const char* memory = x.count > 0 ? reinterpret_cast<const char*>(&groups_[x.group])
-                                         : reinterpret_cast<const char*>(&wide_[x.begin]);
-        __builtin_prefetch(memory);
-        __builtin_prefetch(memory + 64);
-        __builtin_prefetch(memory + 128);
-        int j = top++;
-        for (; j > base && stack[j - 1].t < x.t; --j) stack[j] = stack[j - 1];
-        stack[j] = x;
+      casts[slot].start(*this, r.origin, r.dir, r.max_t, radius);
+      ray_of[slot] = next++;
+      return true;
+    }
+    return false;
+  };
+  for (; flying < kInFlight && launch(flying); ++flying) {
+  }
+  while (flying > 0) {
+    for (std::size_t slot = 0; slot < flying;) {
+      if (casts[slot].step()) {
+        ++slot;
+        continue;
+      }
+      out[ray_of[slot]] = casts[slot].result();
+      if (launch(slot)) {
+        ++slot;
+        continue;
+      }
+      // No ray left: the last cast in flight takes this slot.
+      --flying;
+      if (slot < flying) {
+        casts[slot] = casts[flying];
+        ray_of[slot] = ray_of[flying];
       }
     }
   }
-  if (!std::isfinite(best_t)) return std::nullopt;
-  return Contact{best_t, best};
 }
 
 }  // namespace skelgraph::detail

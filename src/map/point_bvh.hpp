@@ -91,12 +91,25 @@ class PointBvh {
   std::optional<Contact> firstContact(const Vec3& origin, const Vec3& dir, double max_t,
                                       double radius) const;
 
+  /// A ray for firstContacts: origin + t * dir (dir of unit length), t in [0, max_t].
+  struct Ray {
+    Vec3 origin;
+    Vec3 dir;
+    double max_t;
+  };
+  /// out[i] = firstContact(rays[i], radius) for each of `count` rays, the same answers
+  /// bit for bit, faster: a few casts take turns one tree node at a time, so that while one
+  /// waits for memory the others work (a cast alone mostly waits).
+  void firstContacts(const Ray* rays, std::size_t count, double radius,
+                     std::optional<Contact>* out) const;
+
   /// Calls f(index, point) for every point whose distance to p is below `radius`; stops early
   /// when f returns false.
   template <class F>
   void forEachWithin(const Vec3& p, double radius, F&& f) const;
 
  private:
+  class Cast;  ///< one ray's cast, step by step (point_bvh.cpp)
   static constexpr std::uint32_t kLeafSize = 16;
   struct Node {
     float lo[3];

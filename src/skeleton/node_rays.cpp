@@ -1,6 +1,7 @@
 #include "skeleton/node_rays.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace skelgraph::detail {
@@ -15,8 +16,14 @@ RayVertex castOneRay(const ObstacleField& field, const PolyhedronStore& polyhedr
   // there. The result is that of casting the polyhedron ray first, over the full length,
   // and the obstacle ray up to the crossing: the same first crossing and first hit, and
   // the same comparison decides.
+  return finishRay(field.castRay(origin, dir, max_length), field, polyhedra, origin, dir,
+                   max_length, scratch);
+}
+
+RayVertex finishRay(const ObstacleHit& hit, const ObstacleField& field,
+                    const PolyhedronStore& polyhedra, const Vec3& origin, const Vec3& dir,
+                    double max_length, PolyhedronStore::RayScratch* scratch) {
   RayVertex v;
-  const ObstacleHit hit = field.castRay(origin, dir, max_length);
   const bool hit_obstacle = hit.target != HitTarget::None;
   // Rounded up, so no crossing whose backed-off point lies before the hit is cut off.
   const double poly_reach =
@@ -51,9 +58,17 @@ NodeRays castNodeRays(const ObstacleField& field, const PolyhedronStore& polyhed
   const auto cast = [&](std::size_t begin, std::size_t end, int slot) {
     PolyhedronStore::RayScratch* scratch =
         workers.scratch ? &(*workers.scratch)[std::size_t(slot)] : nullptr;
+    // The obstacle rays first, as one batch (the map casts several at a time), then each
+    // polyhedron ray up to its obstacle hit.
+    constexpr std::size_t kBatch = 128;
+    std::array<ObstacleHit, kBatch> hits;
     for (std::size_t i = begin; i < end; ++i) {
+      if ((i - begin) % kBatch == 0)
+        field.castRays(origin, mesh.directions.data() + i, std::min(kBatch, end - i), max_length,
+                       hits.data());
       const Vec3& dir = mesh.directions[i];
-      RayVertex v = castOneRay(field, polyhedra, origin, dir, max_length, scratch);
+      RayVertex v =
+          finishRay(hits[(i - begin) % kBatch], field, polyhedra, origin, dir, max_length, scratch);
       const bool on_plane = v.target == HitTarget::Floor || v.target == HitTarget::Ceiling;
       const double horizontal = v.length * std::sqrt(std::max(0.0, 1.0 - dir.z() * dir.z()));
       if (open_horizontal > 0 && on_plane && horizontal >= open_horizontal) {

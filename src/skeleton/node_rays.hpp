@@ -35,6 +35,12 @@ RayVertex castOneRay(const ObstacleField& field, const PolyhedronStore& polyhedr
                      const Vec3& origin, const Vec3& dir, double max_length,
                      PolyhedronStore::RayScratch* scratch = nullptr);
 
+/// castOneRay from the ray's obstacle hit (ObstacleField::castRay): the polyhedron ray and
+/// the comparison.
+RayVertex finishRay(const ObstacleHit& hit, const ObstacleField& field,
+                    const PolyhedronStore& polyhedra, const Vec3& origin, const Vec3& dir,
+                    double max_length, PolyhedronStore::RayScratch* scratch = nullptr);
+
 /// Threads for casting the rays of a node: a pool and one scratch per pool slot.
 struct RayWorkers {
   WorkerPool* pool = nullptr;

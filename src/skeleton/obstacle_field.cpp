@@ -1,6 +1,7 @@
 #include "skeleton/obstacle_field.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 
@@ -124,13 +125,45 @@ void ObstacleField::classifyLattice(const Lattice& lattice, double radius,
   }
 }
 
+ObstacleHit ObstacleField::rayHit(const Vec3& origin, const Vec3& dir, double max_length,
+                                  double plane_t, HitTarget plane,
+                                  const std::optional<RayContact>& contact) const {
+  if (contact && contact->t <= plane_t) {
+    const Vec3 p = origin + contact->t * dir;
+    return {classify(p, Probe{(p - contact->obstacle).norm(), HitTarget::Map, contact->obstacle}),
+            contact->t};
+  }
+  if (plane == HitTarget::None) return {HitTarget::None, max_length};
+  return {plane, plane_t};
+}
+
 ObstacleHit ObstacleField::castRay(const Vec3& origin, const Vec3& dir, double max_length) const {
-  const auto contact = firstContact(origin, dir, max_length, margin_, tolerance_);
-  if (!contact) return {HitTarget::None, max_length};
-  const auto& [at, target] = *contact;
-  if (target != HitTarget::Map) return {target, at.t};
-  const Vec3 p = origin + at.t * dir;
-  return {classify(p, Probe{(p - at.obstacle).norm(), HitTarget::Map, at.obstacle}), at.t};
+  const auto [plane_t, plane] = planeContact(origin, dir, max_length, margin_, tolerance_);
+  const auto contact =
+      map_.castSphere(origin, dir, std::min(max_length, plane_t), margin_, tolerance_);
+  return rayHit(origin, dir, max_length, plane_t, plane, contact);
+}
+
+void ObstacleField::castRays(const Vec3& origin, const Vec3* dirs, std::size_t count,
+                             double max_length, ObstacleHit* out) const {
+  constexpr std::size_t kBatch = 128;
+  std::array<SphereCast, kBatch> casts;
+  std::array<std::pair<double, HitTarget>, kBatch> planes;
+  std::array<std::optional<RayContact>, kBatch> contacts;
+  for (std::size_t first = 0; first < count; first += kBatch) {
+    const std::size_t n = std::min(kBatch, count - first);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3& dir = dirs[first + i];
+      planes[i] = planeContact(origin, dir, max_length, margin_, tolerance_);
+      casts[i] = {origin, dir, std::min(max_length, planes[i].first)};
+    }
+    map_.castSpheres(std::span(casts.data(), n), margin_, tolerance_,
+                     std::span(contacts.data(), n));
+    for (std::size_t i = 0; i < n; ++i) {
+      out[first + i] = rayHit(origin, dirs[first + i], max_length, planes[i].first,
+                              planes[i].second, contacts[i]);
+    }
+  }
 }
 
 }  // namespace skelgraph::detail

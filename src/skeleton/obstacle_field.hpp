@@ -7,6 +7,7 @@
 #include "skelgraph/distance_map.hpp"
 #include "skelgraph/params.hpp"
 
+#include <cstddef>
 #include <cstdint>
 #include <utility>
 
@@ -38,6 +39,10 @@ class ObstacleField final : public DistanceMap {
   /// obstacle (a hit) or `max_length` travelled (no hit). A hit on the artificial planes, or
   /// (with detect_scanned_floor) on a horizontal scanned surface, reports Floor/Ceiling.
   ObstacleHit castRay(const Vec3& origin, const Vec3& dir, double max_length) const;
+  /// castRay for each of `count` directions from one origin (out[i] for dirs[i]), the same
+  /// answers; the map casts them as one batch.
+  void castRays(const Vec3& origin, const Vec3* dirs, std::size_t count, double max_length,
+                ObstacleHit* out) const;
 
   /// At least search_margin (plus 1 mm, segmentClear's tolerance) from every obstacle.
   bool isClear(const Vec3& p) const { return distanceUpTo(p, 2 * margin_ + 1) - margin_ >= 1e-3; }
@@ -60,6 +65,10 @@ class ObstacleField final : public DistanceMap {
   /// (+inf if never), and which plane.
   std::pair<double, HitTarget> planeContact(const Vec3& origin, const Vec3& dir, double max_t,
                                             double radius, double tolerance) const;
+  /// castRay's answer from the planes' contact (planeContact) and the map's (cast up to
+  /// the planes' contact or max_length).
+  ObstacleHit rayHit(const Vec3& origin, const Vec3& dir, double max_length, double plane_t,
+                     HitTarget plane, const std::optional<RayContact>& contact) const;
   /// castSphere's contact, with what was hit: the map or a plane (Floor/Ceiling).
   std::optional<std::pair<RayContact, HitTarget>> firstContact(const Vec3& origin, const Vec3& dir,
                                                                double max_t, double radius,
