@@ -150,13 +150,17 @@ void checkMeetingsAsSeenDuringTheSearch(
       if (!added && steps < it->second.steps) it->second = m;
     });
   }
-  const GridVoronoi voronoi(grid, sources);
-  ASSERT_EQ(voronoi.meetings().size(), first.size());
-  for (const GridVoronoi::Meeting& m : voronoi.meetings()) {
-    const GridVoronoi::Meeting& want = first.at({m.a, m.b});
-    EXPECT_EQ(m.steps, want.steps);
-    EXPECT_EQ(m.cell_a, want.cell_a) << m.a << "-" << m.b;
-    EXPECT_EQ(m.cell_b, want.cell_b) << m.a << "-" << m.b;
+  // Alone, and with workers collecting the meetings of parts of the grid in parallel.
+  for (const int threads : {1, 2, 3}) {
+    detail::WorkerPool pool(threads);
+    const GridVoronoi voronoi(grid, sources, &pool);
+    ASSERT_EQ(voronoi.meetings().size(), first.size()) << threads << " threads";
+    for (const GridVoronoi::Meeting& m : voronoi.meetings()) {
+      const GridVoronoi::Meeting& want = first.at({m.a, m.b});
+      EXPECT_EQ(m.steps, want.steps);
+      EXPECT_EQ(m.cell_a, want.cell_a) << m.a << "-" << m.b << ", " << threads << " threads";
+      EXPECT_EQ(m.cell_b, want.cell_b) << m.a << "-" << m.b << ", " << threads << " threads";
+    }
   }
 }
 

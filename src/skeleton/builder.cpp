@@ -653,7 +653,7 @@ GridVoronoi SkeletonBuilder::gridVoronoi() {
     if (const auto cell = grid.cellOf(graph_.vertices[v].position))
       sources.emplace_back(std::uint32_t(*cell), v);
   }
-  return GridVoronoi(grid, sources);
+  return GridVoronoi(grid, sources, &pool_);
 }
 
 std::vector<Vec3> SkeletonBuilder::gridChain(const GridVoronoi& voronoi,

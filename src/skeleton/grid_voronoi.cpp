@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <exception>
 #include <tuple>
 
 #if defined(__SSE2__)
@@ -55,7 +56,8 @@ class PairIndex {
 }  // namespace
 
 GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
-                         const std::vector<std::pair<std::uint32_t, std::uint32_t>>& sources)
+                         const std::vector<std::pair<std::uint32_t, std::uint32_t>>& sources,
+                         WorkerPool* pool)
     : label_(grid.cellCount(), kNone),
       step_(std::make_unique_for_overwrite<Step[]>(grid.cellCount())) {
   const auto& dims = grid.dims();
@@ -125,98 +127,140 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
     if (labelled_before(c, n.order)) key = std::min(key, std::uint64_t(n.order) << 5 | (25 - k));
     return key;  // the move back from n is 25 - k (the moves are in lexicographic order)
   };
-  std::vector<std::uint64_t> seen_at;
 
   // Meetings: every open pair of neighbouring cells is seen once, from its lower cell, as
   // a difference between the labels of a cell and of its neighbour by a forward move (a
   // streaming comparison; the rare differences are then checked). The cells reached are
   // closed under open moves (the search took them all), so both cells of an open pair
-  // carry labels. What a pair keeps is the least (steps, first seen) over its meetings, so
-  // the order in which the cells are compared does not matter: the cells go in one linear
-  // pass over the grid (an open move never wraps past a row's end, as it leads to a cell
-  // that is free), four at a time, all forward moves at once.
-  PairIndex met;
+  // carry labels. What a pair keeps is the least (steps, first seen) over its meetings (no
+  // two meetings are first seen alike), so the order in which cells are compared does not
+  // matter: the cells go in linear passes over ranges of the grid (an open move never wraps
+  // past a row's end, as it leads to a cell that is free), four at a time, all forward
+  // moves at once; with workers, the ranges in parallel, their pairs merged in range order.
   const std::size_t cells = label_.size();
   const std::uint32_t* label = label_.data();
-  std::uint32_t last_a = kNone, last_b = kNone;
-  std::size_t last = 0;
-  // An open move k from `cell` between different labels (neither is kNone).
-  const auto meet = [&](std::size_t cell, std::size_t k) {
-    const std::size_t off = std::size_t(offset[k]);
-    const std::uint32_t own = label[cell], other = label[cell + off];
-    const Step& step_here = step_[cell];
-    const Step& step_there = step_[cell + off];
-    const std::uint32_t steps = step_here.depth + step_there.depth + 1;
-    const auto here = std::uint32_t(cell), there = std::uint32_t(cell + off);
-    const Meeting m = own < other ? Meeting{steps, own, other, here, there}
-                                  : Meeting{steps, other, own, there, here};
-    // Runs of cells meet the same pair: look it up once per run.
-    if (m.a != last_a || m.b != last_b) {
-      last_a = m.a;
-      last_b = m.b;
-      const auto [index, added] = met.findOrAdd(m.a, m.b, std::uint32_t(meetings_.size()));
-      if (added) {
-        last = meetings_.size();
-        meetings_.push_back(m);
-        seen_at.push_back(first_seen(step_here, step_there, k));
-        return;
-      }
-      last = index;
-    }
-    if (m.steps > meetings_[last].steps) return;
-    const std::uint64_t key = first_seen(step_here, step_there, k);
-    if (m.steps < meetings_[last].steps || key < seen_at[last]) {
-      meetings_[last] = m;
-      seen_at[last] = key;
-    }
-  };
   const std::uint32_t forward = grid.forwardMoves();
-  // The cells from which every forward move stays inside the grid, then the rest one by one.
+  // The cells from which every forward move stays inside the grid (a vector load each).
   std::size_t max_forward = 0;
   for (std::uint32_t moves = forward; moves != 0; moves &= moves - 1)
     max_forward = std::max(max_forward, std::size_t(offset[std::size_t(std::countr_zero(moves))]));
   const std::size_t bulk_end = cells > max_forward ? cells - max_forward : 0;
-  std::size_t cell = 0;
-#if defined(__SSE2__)
   std::array<std::size_t, 13> forward_move{};
   std::size_t forward_count = 0;
   for (std::uint32_t moves = forward; moves != 0 && forward_count < forward_move.size();
        moves &= moves - 1)
     forward_move[forward_count++] = std::size_t(std::countr_zero(moves));
-  if (forward_count == 13) {
-    const __m128i zero = _mm_setzero_si128();
-    for (; cell + 4 <= bulk_end; cell += 4) {
-      const __m128i here = _mm_loadu_si128(reinterpret_cast<const __m128i*>(label + cell));
-      const __m128i moves = _mm_loadu_si128(reinterpret_cast<const __m128i*>(open + cell));
-      // Per lane, the open forward moves to another label (a closed move, as into a wall,
-      // counts as equal).
-      __m128i differing = zero;
-      for (std::size_t m = 0; m < 13; ++m) {
-        const std::size_t k = forward_move[m];
-        const __m128i there = _mm_loadu_si128(
-            reinterpret_cast<const __m128i*>(label + cell + std::size_t(offset[k])));
-        const __m128i other =
-            _mm_andnot_si128(_mm_cmpeq_epi32(here, there), _mm_set1_epi32(int(1u << k)));
-        differing = _mm_or_si128(differing, other);
+
+  struct Found {
+    std::vector<Meeting> meetings;
+    std::vector<std::uint64_t> seen_at;  ///< first seen, per meeting
+    PairIndex index;
+  };
+  // Keeps m for its pair where it is less in (steps, first seen) than what the pair has.
+  const auto keep = [](Found& found, const Meeting& m, std::uint64_t key, std::size_t& last) {
+    const auto [index, added] =
+        found.index.findOrAdd(m.a, m.b, std::uint32_t(found.meetings.size()));
+    last = index;
+    if (added) {
+      found.meetings.push_back(m);
+      found.seen_at.push_back(key);
+    } else if (m.steps < found.meetings[index].steps ||
+               (m.steps == found.meetings[index].steps && key < found.seen_at[index])) {
+      found.meetings[index] = m;
+      found.seen_at[index] = key;
+    }
+  };
+  const auto scan = [&](std::size_t begin, std::size_t end, Found& found) {
+    std::uint32_t last_a = kNone, last_b = kNone;
+    std::size_t last = 0;
+    // An open move k from `cell` between different labels (neither is kNone).
+    const auto meet = [&](std::size_t cell, std::size_t k) {
+      const std::size_t off = std::size_t(offset[k]);
+      const std::uint32_t own = label[cell], other = label[cell + off];
+      const Step& step_here = step_[cell];
+      const Step& step_there = step_[cell + off];
+      const std::uint32_t steps = step_here.depth + step_there.depth + 1;
+      const auto here = std::uint32_t(cell), there = std::uint32_t(cell + off);
+      const Meeting m = own < other ? Meeting{steps, own, other, here, there}
+                                    : Meeting{steps, other, own, there, here};
+      // Runs of cells meet the same pair: look it up once per run.
+      if (m.a != last_a || m.b != last_b) {
+        last_a = m.a;
+        last_b = m.b;
+        keep(found, m, first_seen(step_here, step_there, k), last);
+        return;
       }
-      differing = _mm_and_si128(differing, moves);
-      if (_mm_movemask_epi8(_mm_cmpeq_epi32(differing, zero)) == 0xffff) continue;
-      alignas(16) std::uint32_t lanes[4];
-      _mm_store_si128(reinterpret_cast<__m128i*>(lanes), differing);
-      for (std::size_t lane = 0; lane < 4; ++lane)
-        for (std::uint32_t bits = lanes[lane]; bits != 0; bits &= bits - 1)
-          meet(cell + lane, std::size_t(std::countr_zero(bits)));
+      if (m.steps > found.meetings[last].steps) return;
+      const std::uint64_t key = first_seen(step_here, step_there, k);
+      if (m.steps < found.meetings[last].steps || key < found.seen_at[last]) {
+        found.meetings[last] = m;
+        found.seen_at[last] = key;
+      }
+    };
+    std::size_t cell = begin;
+#if defined(__SSE2__)
+    if (forward_count == 13) {
+      const __m128i zero = _mm_setzero_si128();
+      for (const std::size_t simd_end = std::min(end, bulk_end); cell + 4 <= simd_end; cell += 4) {
+        const __m128i here = _mm_loadu_si128(reinterpret_cast<const __m128i*>(label + cell));
+        const __m128i moves = _mm_loadu_si128(reinterpret_cast<const __m128i*>(open + cell));
+        // Per lane, the open forward moves to another label (a closed move, as into a wall,
+        // counts as equal).
+        __m128i differing = zero;
+        for (std::size_t m = 0; m < 13; ++m) {
+          const std::size_t k = forward_move[m];
+          const __m128i there = _mm_loadu_si128(
+              reinterpret_cast<const __m128i*>(label + cell + std::size_t(offset[k])));
+          const __m128i other =
+              _mm_andnot_si128(_mm_cmpeq_epi32(here, there), _mm_set1_epi32(int(1u << k)));
+          differing = _mm_or_si128(differing, other);
+        }
+        differing = _mm_and_si128(differing, moves);
+        if (_mm_movemask_epi8(_mm_cmpeq_epi32(differing, zero)) == 0xffff) continue;
+        alignas(16) std::uint32_t lanes[4];
+        _mm_store_si128(reinterpret_cast<__m128i*>(lanes), differing);
+        for (std::size_t lane = 0; lane < 4; ++lane)
+          for (std::uint32_t bits = lanes[lane]; bits != 0; bits &= bits - 1)
+            meet(cell + lane, std::size_t(std::countr_zero(bits)));
+      }
     }
-  }
 #endif
-  for (; cell < cells; ++cell) {
-    for (std::uint32_t moves = forward & open[cell]; moves != 0; moves &= moves - 1) {
-      const auto k = std::size_t(std::countr_zero(moves));
-      if (cell + std::size_t(offset[k]) < cells &&
-          label[cell] != label[cell + std::size_t(offset[k])])
-        meet(cell, k);
+    for (; cell < end; ++cell) {
+      for (std::uint32_t moves = forward & open[cell]; moves != 0; moves &= moves - 1) {
+        const auto k = std::size_t(std::countr_zero(moves));
+        const std::size_t there = cell + std::size_t(offset[k]);
+        if (there < cells && label[cell] != label[there]) meet(cell, k);
+      }
     }
+  };
+  const std::size_t parts = pool && pool->size() > 1 ? 4 * std::size_t(pool->size()) : 1;
+  std::vector<Found> found(parts);
+  const std::size_t part_cells = (cells + parts - 1) / parts;
+  std::vector<std::exception_ptr> failed(parts);  // the pool's jobs must not throw
+  const auto scan_parts = [&](std::size_t first, std::size_t last, int) {
+    for (std::size_t part = first; part < last; ++part) {
+      try {
+        scan(std::min(cells, part * part_cells), std::min(cells, (part + 1) * part_cells),
+             found[part]);
+      } catch (...) {
+        failed[part] = std::current_exception();
+      }
+    }
+  };
+  if (parts > 1) {
+    pool->run(parts, scan_parts, 1);
+  } else {
+    scan_parts(0, 1, 0);
   }
+  for (const auto& e : failed)
+    if (e) std::rethrow_exception(e);
+  Found& all = found[0];
+  for (std::size_t part = 1; part < parts; ++part) {
+    std::size_t ignored = 0;
+    for (std::size_t i = 0; i < found[part].meetings.size(); ++i)
+      keep(all, found[part].meetings[i], found[part].seen_at[i], ignored);
+  }
+  meetings_ = std::move(all.meetings);
   std::sort(meetings_.begin(), meetings_.end(), [](const Meeting& x, const Meeting& y) {
     return std::tie(x.steps, x.a, x.b) < std::tie(y.steps, y.a, y.b);
   });

@@ -11,6 +11,7 @@
 // neighbours, which streams through memory where the search jumps.
 
 #include "map/occupancy_grid.hpp"
+#include "skeleton/worker_pool.hpp"
 
 #include <cstdint>
 #include <memory>
@@ -24,8 +25,10 @@ class GridVoronoi {
   static constexpr std::uint32_t kNone = 0xffffffffu;
 
   /// `sources` are (cell, label) pairs; a cell's first pair wins, occupied cells are skipped.
+  /// With a pool of workers the meetings are collected in parallel (the same meetings).
   GridVoronoi(const plan::OccupancyGrid& grid,
-              const std::vector<std::pair<std::uint32_t, std::uint32_t>>& sources);
+              const std::vector<std::pair<std::uint32_t, std::uint32_t>>& sources,
+              WorkerPool* pool = nullptr);
 
   /// Two touching regions: labels a < b, the fewest steps of a grid path between their
   /// sources through the touching cells cell_a (region a) and cell_b (region b).
