@@ -134,8 +134,7 @@ std::uint32_t PointBvh::buildWide(std::uint32_t id, const std::vector<std::uint3
       node.hi[a][lane] = kid.hi[a];
     }
     node.count[lane] = kid.count;
-    node.group[lane] = kid.count > 0 ? leaf_group[kids[lane]] : 0;
-    node.begin[lane] = kid.count > 0 ? kid.begin : buildWide(kids[lane], leaf_group);
+    node.index[lane] = kid.count > 0 ? leaf_group[kids[lane]] : buildWide(kids[lane], leaf_group);
   }
   wide_[index] = node;  // after the recursion, which may move wide_
   return index;
@@ -256,8 +255,8 @@ double PointBvh::nearestWithin(const Vec3& p, double cap) const {
   for (int a = 0; a < 3; ++a) q[a] = float(p[a]);
   const auto pad = float(floatMargin(std::max(double(coordinate_bound_), p.cwiseAbs().maxCoeff())));
   struct Entry {
-    std::uint32_t begin;
-    std::uint32_t count;  ///< > 0: a leaf's points; 0: the wide node `begin`
+    std::uint32_t index;  ///< a leaf's first point group, or the wide node
+    std::uint32_t count;  ///< > 0: a leaf's points; 0: the wide node `index`
     float d2;             ///< no more than the exact squared distance to its box
   };
   Entry stack[192];  // as in firstContact
@@ -267,8 +266,12 @@ double PointBvh::nearestWithin(const Vec3& p, double cap) const {
     const Entry e = stack[--top];
     if (double(e.d2) >= best2) continue;
     if (e.count > 0) {
-      for (std::uint32_t i = e.begin; i < e.begin + e.count; ++i) {
-        const double d2 = (points_[i].cast<double>() - p).squaredNorm();
+      // The leaf's points from its groups (the same floats as points_, in the same order).
+      const PointGroup* groups = groups_.data() + e.index;
+      for (std::uint32_t i = 0; i < e.count; ++i) {
+        const PointGroup& g = groups[i / 4];
+        const Vec3f q_i(g.x[i % 4], g.y[i % 4], g.z[i % 4]);
+        const double d2 = (q_i.cast<double>() - p).squaredNorm();
         if (d2 < best2) {
           best2 = d2;
           found = true;
@@ -276,14 +279,14 @@ double PointBvh::nearestWithin(const Vec3& p, double cap) const {
       }
       continue;
     }
-    const WideNode& n = wide_[e.begin];
+    const WideNode& n = wide_[e.index];
     float d2[4];
     int mask = wideDistances(n.lo, n.hi, q, pad, float(best2 * (1 + 1e-6)), d2);
     // Nearest on top, so it tightens best2 early.
     const int base = top;
     for (; mask != 0; mask &= mask - 1) {
       const int lane = __builtin_ctz(unsigned(mask));
-      const Entry x{n.begin[lane], n.count[lane], d2[lane]};
+      const Entry x{n.index[lane], n.count[lane], d2[lane]};
       int j = top++;
       for (; j > base && stack[j - 1].d2 < x.d2; --j) stack[j] = stack[j - 1];
       stack[j] = x;
@@ -429,7 +432,7 @@ class PointBvh::Cast {
       ray_.inv[a] = float(std::clamp(inv[a], -1e30, 1e30));
     }
     top_ = 0;
-    stack_[top_++] = {0, 0, 0, 0.0f};
+    stack_[top_++] = {0, 0, 0.0f};
   }
 
   /// One node expanded or one leaf tested (after dropping any entries beyond the best hit);
@@ -441,7 +444,7 @@ class PointBvh::Cast {
       if (e.count > 0) {
         testLeaf(e);
       } else {
-        expand(tree_->wide_[e.begin]);
+        expand(tree_->wide_[e.index]);
       }
       return true;
     }
@@ -475,9 +478,8 @@ class PointBvh::Cast {
 
  private:
   struct Entry {
-    std::uint32_t begin;  ///< leaf: first point; else the wide node
-    std::uint32_t count;  ///< > 0: a leaf's points; 0: the wide node `begin`
-    std::uint32_t group;  ///< leaf: its first PointGroup
+    std::uint32_t index;  ///< a leaf's first point group, or the wide node
+    std::uint32_t count;  ///< > 0: a leaf's points; 0: the wide node `index`
     float t;              ///< no later than the exact entry into its box
   };
 
@@ -485,8 +487,8 @@ class PointBvh::Cast {
   // the current best, in floats, against the radius grown by the same margin; only the
   // points within it (a few per ray) take the exact test.
   void testLeaf(const Entry& e) {
+    const PointGroup* groups = tree_->groups_.data() + e.index;
 #if defined(__SSE2__)
-    const PointGroup* groups = tree_->groups_.data() + e.group;
     const __m128 ox = _mm_set1_ps(float(origin_.x())), oy = _mm_set1_ps(float(origin_.y())),
                  oz = _mm_set1_ps(float(origin_.z()));
     const __m128 dx = _mm_set1_ps(float(dir_.x())), dy = _mm_set1_ps(float(dir_.y())),
@@ -512,7 +514,10 @@ class PointBvh::Cast {
       }
     }
 #else
-    for (std::uint32_t i = e.begin; i < e.begin + e.count; ++i) testPoint(tree_->points_[i]);
+    for (std::uint32_t i = 0; i < e.count; ++i) {
+      const PointGroup& g = groups[i / 4];
+      testPoint(Vec3f(g.x[i % 4], g.y[i % 4], g.z[i % 4]));
+    }
 #endif
   }
 
@@ -526,14 +531,20 @@ class PointBvh::Cast {
     const int base = top_;
     for (; mask != 0; mask &= mask - 1) {
       const int lane = __builtin_ctz(unsigned(mask));
-      const Entry x{n.begin[lane], n.count[lane], n.group[lane], t[lane]};
+      const Entry x{n.index[lane], n.count[lane], t[lane]};
       // Fetch what the child will read when it is taken (most of a cast's time was
-      // waiting for these): a leaf's point groups, or the wide node.
-      const char* memory = x.count > 0 ? reinterpret_cast<const char*>(&tree_->groups_[x.group])
-                                       : reinterpret_cast<const char*>(&tree_->wide_[x.begin]);
-      __builtin_prefetch(memory);
-      __builtin_prefetch(memory + 64);
-      __builtin_prefetch(memory + 128);
+      // waiting for these): a leaf's point groups (up to 192 bytes), or the wide node (two
+      // cache lines).
+      if (x.count > 0) {
+        const auto* memory = reinterpret_cast<const char*>(&tree_->groups_[x.index]);
+        __builtin_prefetch(memory);
+        __builtin_prefetch(memory + 64);
+        __builtin_prefetch(memory + 128);
+      } else {
+        const auto* memory = reinterpret_cast<const char*>(&tree_->wide_[x.index]);
+        __builtin_prefetch(memory);
+        __builtin_prefetch(memory + 64);
+      }
       int j = top_++;
       for (; j > base && stack_[j - 1].t < x.t; --j) stack_[j] = stack_[j - 1];
       stack_[j] = x;

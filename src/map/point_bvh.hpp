@@ -119,15 +119,16 @@ class PointBvh {
   };
 
   /// Four child boxes per node, axis by axis (lane i = child i); an unused lane holds a box
-  /// no ray meets. Child i is a leaf (points begin .. begin + count) when count > 0, else
-  /// the wide node `begin`.
-  struct alignas(16) WideNode {
+  /// no ray meets. Child i is a leaf of `count` points, kept as the point groups from
+  /// `index` on, when count > 0, else the wide node `index`. Two cache lines exactly (a
+  /// ray cast mostly waits for these).
+  struct alignas(64) WideNode {
     float lo[3][4];
     float hi[3][4];
-    std::uint32_t begin[4];
+    std::uint32_t index[4];
     std::uint32_t count[4];
-    std::uint32_t group[4];  ///< leaf: its first PointGroup
   };
+  static_assert(sizeof(WideNode) == 128);
 
   std::uint32_t buildNode(const std::vector<std::uint64_t>& codes, std::uint32_t lo,
                           std::uint32_t hi);
