@@ -253,8 +253,7 @@ TEST(PointIndex, BatchedCastsMatchSingleCastsExactly) {
     const detail::PointBvh tree(cloud.points);
     const KdTreeMap map(cloud);
     for (std::size_t count : {1u, 5u, 8u, 37u, 300u}) {
-      std::vector<detail::PointBvh::Ray> rays;
-      std::vector<SphereCast> casts;
+      std::vector<SphereCast> rays;
       const Vec3 shared_origin = randomPoint(rng, 4);
       for (std::size_t i = 0; i < count; ++i) {
         const Vec3 o = i % 2 == 0 ? shared_origin : randomPoint(rng, 6);
@@ -262,19 +261,17 @@ TEST(PointIndex, BatchedCastsMatchSingleCastsExactly) {
         if (i % 17 == 5) max_t = -1;
         if (i % 29 == 7) max_t = std::numeric_limits<double>::quiet_NaN();
         rays.push_back({o, randomDirection(rng), max_t});
-        casts.push_back({rays.back().origin, rays.back().dir, max_t});
       }
       const double r = 0.25;
       std::vector<std::optional<detail::PointBvh::Contact>> got(count);
       tree.firstContacts(rays.data(), count, r, got.data());
       std::vector<std::optional<RayContact>> got_map(count);
-      map.castSpheres(casts, r, 0.01, got_map);
+      map.castSpheres(rays, r, 0.01, got_map);
       int hits = 0;
       for (std::size_t i = 0; i < count; ++i) {
         const auto want = tree.firstContact(rays[i].origin, rays[i].dir, rays[i].max_t, r);
         ASSERT_EQ(got[i].has_value(), want.has_value()) << "n=" << n << " i=" << i;
-        const auto want_map =
-            map.castSphere(casts[i].origin, casts[i].dir, casts[i].max_t, r, 0.01);
+        const auto want_map = map.castSphere(rays[i].origin, rays[i].dir, rays[i].max_t, r, 0.01);
         ASSERT_EQ(got_map[i].has_value(), want_map.has_value()) << "n=" << n << " i=" << i;
         if (want) {
           ++hits;

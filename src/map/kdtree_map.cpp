@@ -68,16 +68,12 @@ std::optional<RayContact> KdTreeMap::castSphere(const Vec3& origin, const Vec3& 
 
 void KdTreeMap::castSpheres(std::span<const SphereCast> casts, double radius, double tolerance,
                             std::span<std::optional<RayContact>> out) const {
+  // The index's contacts carry its float copy of the point: converted batch by batch.
   constexpr std::size_t kBatch = 128;
-  std::array<detail::PointBvh::Ray, kBatch> rays;
   std::array<std::optional<detail::PointBvh::Contact>, kBatch> contacts;
   for (std::size_t first = 0; first < casts.size(); first += kBatch) {
     const std::size_t n = std::min(kBatch, casts.size() - first);
-    for (std::size_t i = 0; i < n; ++i) {
-      const SphereCast& c = casts[first + i];
-      rays[i] = {c.origin, c.dir, c.max_t};
-    }
-    index_->tree.firstContacts(rays.data(), n, radius + tolerance, contacts.data());
+    index_->tree.firstContacts(casts.data() + first, n, radius + tolerance, contacts.data());
     for (std::size_t i = 0; i < n; ++i) {
       const auto& c = contacts[i];
       out[first + i] =

@@ -15,6 +15,7 @@
 // side by side), testing four boxes at once with SIMD floats: half the node visits, a
 // quarter of the box tests.
 
+#include "skelgraph/distance_map.hpp"
 #include "skelgraph/types.hpp"
 
 #include <cstdint>
@@ -91,12 +92,9 @@ class PointBvh {
   std::optional<Contact> firstContact(const Vec3& origin, const Vec3& dir, double max_t,
                                       double radius) const;
 
-  /// A ray for firstContacts: origin + t * dir (dir of unit length), t in [0, max_t].
-  struct Ray {
-    Vec3 origin;
-    Vec3 dir;
-    double max_t;
-  };
+  /// A ray for firstContacts: origin + t * dir (dir of unit length), t in [0, max_t]; the
+  /// map interface's batch ray, so a backend hands its batch on as it is.
+  using Ray = SphereCast;
   /// out[i] = firstContact(rays[i], radius) for each of `count` rays, the same answers
   /// bit for bit, faster: a few casts take turns one tree node at a time, so that while one
   /// waits for memory the others work (a cast alone mostly waits).
