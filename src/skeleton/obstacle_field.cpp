@@ -94,15 +94,21 @@ std::pair<double, HitTarget> ObstacleField::planeContact(const Vec3& origin, con
   return best;
 }
 
-std::optional<std::pair<RayContact, HitTarget>> ObstacleField::firstContact(
-    const Vec3& origin, const Vec3& dir, double max_t, double radius, double tolerance) const {
-  const auto [plane_t, plane] = planeContact(origin, dir, max_t, radius, tolerance);
-  const auto contact = map_.castSphere(origin, dir, std::min(max_t, plane_t), radius, tolerance);
+std::optional<std::pair<RayContact, HitTarget>> ObstacleField::nearerContact(
+    const Vec3& origin, const Vec3& dir, double plane_t, HitTarget plane,
+    const std::optional<RayContact>& contact) const {
   if (contact && contact->t <= plane_t) return std::pair{*contact, HitTarget::Map};
   if (plane == HitTarget::None) return std::nullopt;
   const Vec3 p = origin + plane_t * dir;
   const double z = plane == HitTarget::Ceiling ? bounds_.max.z() : bounds_.min.z();
   return std::pair{RayContact{plane_t, Vec3(p.x(), p.y(), z)}, plane};
+}
+
+std::optional<std::pair<RayContact, HitTarget>> ObstacleField::firstContact(
+    const Vec3& origin, const Vec3& dir, double max_t, double radius, double tolerance) const {
+  const auto [plane_t, plane] = planeContact(origin, dir, max_t, radius, tolerance);
+  const auto contact = map_.castSphere(origin, dir, std::min(max_t, plane_t), radius, tolerance);
+  return nearerContact(origin, dir, plane_t, plane, contact);
 }
 
 std::optional<RayContact> ObstacleField::castSphere(const Vec3& origin, const Vec3& dir,
@@ -125,27 +131,23 @@ void ObstacleField::classifyLattice(const Lattice& lattice, double radius,
   }
 }
 
-ObstacleHit ObstacleField::rayHit(const Vec3& origin, const Vec3& dir, double max_length,
-                                  double plane_t, HitTarget plane,
-                                  const std::optional<RayContact>& contact) const {
-  if (contact && contact->t <= plane_t) {
-    const Vec3 p = origin + contact->t * dir;
-    return {classify(p, Probe{(p - contact->obstacle).norm(), HitTarget::Map, contact->obstacle}),
-            contact->t};
-  }
-  if (plane == HitTarget::None) return {HitTarget::None, max_length};
-  return {plane, plane_t};
+ObstacleHit ObstacleField::hitOf(
+    const Vec3& origin, const Vec3& dir, double max_length,
+    const std::optional<std::pair<RayContact, HitTarget>>& contact) const {
+  if (!contact) return {HitTarget::None, max_length};
+  const auto& [at, target] = *contact;
+  if (target != HitTarget::Map) return {target, at.t};
+  const Vec3 p = origin + at.t * dir;
+  return {classify(p, Probe{(p - at.obstacle).norm(), HitTarget::Map, at.obstacle}), at.t};
 }
 
 ObstacleHit ObstacleField::castRay(const Vec3& origin, const Vec3& dir, double max_length) const {
-  const auto [plane_t, plane] = planeContact(origin, dir, max_length, margin_, tolerance_);
-  const auto contact =
-      map_.castSphere(origin, dir, std::min(max_length, plane_t), margin_, tolerance_);
-  return rayHit(origin, dir, max_length, plane_t, plane, contact);
+  return hitOf(origin, dir, max_length, firstContact(origin, dir, max_length, margin_, tolerance_));
 }
 
 void ObstacleField::castRays(const Vec3& origin, const Vec3* dirs, std::size_t count,
                              double max_length, ObstacleHit* out) const {
+  // firstContact and castRay ray by ray, with the map's casts made as one batch.
   constexpr std::size_t kBatch = 128;
   std::array<SphereCast, kBatch> casts;
   std::array<std::pair<double, HitTarget>, kBatch> planes;
@@ -160,8 +162,10 @@ void ObstacleField::castRays(const Vec3& origin, const Vec3* dirs, std::size_t c
     map_.castSpheres(std::span(casts.data(), n), margin_, tolerance_,
                      std::span(contacts.data(), n));
     for (std::size_t i = 0; i < n; ++i) {
-      out[first + i] = rayHit(origin, dirs[first + i], max_length, planes[i].first,
-                              planes[i].second, contacts[i]);
+      const Vec3& dir = dirs[first + i];
+      out[first + i] =
+          hitOf(origin, dir, max_length,
+                nearerContact(origin, dir, planes[i].first, planes[i].second, contacts[i]));
     }
   }
 }

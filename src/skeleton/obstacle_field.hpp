@@ -65,10 +65,14 @@ class ObstacleField final : public DistanceMap {
   /// (+inf if never), and which plane.
   std::pair<double, HitTarget> planeContact(const Vec3& origin, const Vec3& dir, double max_t,
                                             double radius, double tolerance) const;
-  /// castRay's answer from the planes' contact (planeContact) and the map's (cast up to
-  /// the planes' contact or max_length).
-  ObstacleHit rayHit(const Vec3& origin, const Vec3& dir, double max_length, double plane_t,
-                     HitTarget plane, const std::optional<RayContact>& contact) const;
+  /// The nearer of the planes' contact (planeContact) and the map's (cast up to the planes'
+  /// contact), with what was hit: the map or a plane (Floor/Ceiling).
+  std::optional<std::pair<RayContact, HitTarget>> nearerContact(
+      const Vec3& origin, const Vec3& dir, double plane_t, HitTarget plane,
+      const std::optional<RayContact>& contact) const;
+  /// castRay's answer from a contact of firstContact's (none: no hit within max_length).
+  ObstacleHit hitOf(const Vec3& origin, const Vec3& dir, double max_length,
+                    const std::optional<std::pair<RayContact, HitTarget>>& contact) const;
   /// castSphere's contact, with what was hit: the map or a plane (Floor/Ceiling).
   std::optional<std::pair<RayContact, HitTarget>> firstContact(const Vec3& origin, const Vec3& dir,
                                                                double max_t, double radius,
