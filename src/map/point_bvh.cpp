@@ -269,9 +269,7 @@ double PointBvh::nearestWithin(const Vec3& p, double cap) const {
       // The leaf's points from its groups (the same floats as points_, in the same order).
       const PointGroup* groups = groups_.data() + e.index;
       for (std::uint32_t i = 0; i < e.count; ++i) {
-        const PointGroup& g = groups[i / 4];
-        const Vec3f q_i(g.x[i % 4], g.y[i % 4], g.z[i % 4]);
-        const double d2 = (q_i.cast<double>() - p).squaredNorm();
+        const double d2 = (groupedPoint(groups, i).cast<double>() - p).squaredNorm();
         if (d2 < best2) {
           best2 = d2;
           found = true;
@@ -514,10 +512,7 @@ class PointBvh::Cast {
       }
     }
 #else
-    for (std::uint32_t i = 0; i < e.count; ++i) {
-      const PointGroup& g = groups[i / 4];
-      testPoint(Vec3f(g.x[i % 4], g.y[i % 4], g.z[i % 4]));
-    }
+    for (std::uint32_t i = 0; i < e.count; ++i) testPoint(groupedPoint(groups, i));
 #endif
   }
 
@@ -565,19 +560,17 @@ class PointBvh::Cast {
 std::optional<PointBvh::Contact> PointBvh::firstContact(const Vec3& origin, const Vec3& dir,
                                                         double max_t, double radius) const {
   if (nodes_.empty() || !(max_t >= 0)) return std::nullopt;
+  Cast cast;
+  cast.start(*this, origin, dir, max_t, radius);
   const Node& root = nodes_[0];
-  if (root.count > 0) {
-    Cast cast;
-    cast.start(*this, origin, dir, max_t, radius);  // for testPoint: no steps without a wide tree
+  if (root.count > 0) {  // one leaf, no wide tree to step through: its points alone
     if (rayBoxEntry(root.lo, root.hi, radius, origin, slabFactors(dir), max_t) <= max_t) {
       for (std::uint32_t i = root.begin; i < root.begin + root.count; ++i)
         cast.testPoint(points_[i]);
     }
-    return cast.result();
-  }
-  Cast cast;
-  cast.start(*this, origin, dir, max_t, radius);
-  while (cast.step()) {
+  } else {
+    while (cast.step()) {
+    }
   }
   return cast.result();
 }
@@ -590,7 +583,8 @@ void PointBvh::firstContacts(const Ray* rays, std::size_t count, double radius,
     return;
   }
   // Casts in flight, each taking one step in turn; a finished one hands its slot to the
-  // next ray. Four keep a few fetches from memory under way at once.
+  // next ray. Eight keep several fetches from memory under way at once (of 1, 2, 4, 8, 12
+  // and 16 measured on the 60 m maze, 8 was fastest).
   constexpr std::size_t kInFlight = 8;
   std::array<Cast, kInFlight> casts;
   std::array<std::size_t, kInFlight> ray_of{};

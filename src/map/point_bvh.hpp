@@ -54,6 +54,11 @@ class PointBvh {
     float y[4];
     float z[4];
   };
+  /// Point i of a leaf whose groups start at `groups`.
+  static Vec3f groupedPoint(const PointGroup* groups, std::uint32_t i) {
+    const PointGroup& g = groups[i / 4];
+    return {g.x[i % 4], g.y[i % 4], g.z[i % 4]};
+  }
   /// Like forEachLeaf, also passing the leaf's ceil(count / 4) point groups (in the same
   /// order as its points), or null where the tree keeps none (a single-leaf tree).
   template <class F>
