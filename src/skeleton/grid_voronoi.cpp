@@ -156,19 +156,24 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
     std::vector<std::uint64_t> seen_at;  ///< first seen, per meeting
     PairIndex index;
   };
-  // Keeps m for its pair where it is less in (steps, first seen) than what the pair has.
-  const auto keep = [](Found& found, const Meeting& m, std::uint64_t key, std::size_t& last) {
-    const auto [index, added] =
-        found.index.findOrAdd(m.a, m.b, std::uint32_t(found.meetings.size()));
-    last = index;
-    if (added) {
-      found.meetings.push_back(m);
-      found.seen_at.push_back(key);
-    } else if (m.steps < found.meetings[index].steps ||
-               (m.steps == found.meetings[index].steps && key < found.seen_at[index])) {
+  // Meeting `index` of a part becomes m where m is less in (steps, first seen).
+  const auto keep_less = [](Found& found, std::size_t index, const Meeting& m, std::uint64_t key) {
+    if (m.steps < found.meetings[index].steps ||
+        (m.steps == found.meetings[index].steps && key < found.seen_at[index])) {
       found.meetings[index] = m;
       found.seen_at[index] = key;
     }
+  };
+  // The pair's place among a part's meetings, m added there if the pair had none (second:
+  // true).
+  const auto place = [](Found& found, const Meeting& m, std::uint64_t key) {
+    const auto [index, added] =
+        found.index.findOrAdd(m.a, m.b, std::uint32_t(found.meetings.size()));
+    if (added) {
+      found.meetings.push_back(m);
+      found.seen_at.push_back(key);
+    }
+    return std::pair<std::size_t, bool>(index, added);
   };
   const auto scan = [&](std::size_t begin, std::size_t end, Found& found) {
     std::uint32_t last_a = kNone, last_b = kNone;
@@ -187,15 +192,15 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
       if (m.a != last_a || m.b != last_b) {
         last_a = m.a;
         last_b = m.b;
-        keep(found, m, first_seen(step_here, step_there, k), last);
+        const std::uint64_t key = first_seen(step_here, step_there, k);
+        const auto [index, added] = place(found, m, key);
+        last = index;
+        if (!added) keep_less(found, index, m, key);
         return;
       }
+      // Most meetings of a pair take more steps: decided before their key is computed.
       if (m.steps > found.meetings[last].steps) return;
-      const std::uint64_t key = first_seen(step_here, step_there, k);
-      if (m.steps < found.meetings[last].steps || key < found.seen_at[last]) {
-        found.meetings[last] = m;
-        found.seen_at[last] = key;
-      }
+      keep_less(found, last, m, first_seen(step_here, step_there, k));
     };
     std::size_t cell = begin;
 #if defined(__SSE2__)
@@ -256,9 +261,11 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
     if (e) std::rethrow_exception(e);
   Found& all = found[0];
   for (std::size_t part = 1; part < parts; ++part) {
-    std::size_t ignored = 0;
-    for (std::size_t i = 0; i < found[part].meetings.size(); ++i)
-      keep(all, found[part].meetings[i], found[part].seen_at[i], ignored);
+    for (std::size_t i = 0; i < found[part].meetings.size(); ++i) {
+      const Meeting& m = found[part].meetings[i];
+      const std::uint64_t key = found[part].seen_at[i];
+      if (const auto [index, added] = place(all, m, key); !added) keep_less(all, index, m, key);
+    }
   }
   meetings_ = std::move(all.meetings);
   std::sort(meetings_.begin(), meetings_.end(), [](const Meeting& x, const Meeting& y) {
