@@ -291,17 +291,27 @@ TEST(PointIndex, BatchedCastsMatchSingleCastsExactly) {
 // The default castSpheres (one castSphere per ray) for a map that only answers nearest().
 TEST(PointIndex, DefaultBatchedCastsAreSingleCasts) {
   std::mt19937 rng(12);
-  const PointCloud cloud = randomCloud(rng, 300);
+  const PointCloud cloud = randomCloud(rng, 2000);
   const BruteForceMap brute(cloud);
   std::vector<SphereCast> casts;
-  for (int i = 0; i < 20; ++i) casts.push_back({randomPoint(rng, 6), randomDirection(rng), 3.0});
+  for (int i = 0; i < 40; ++i) casts.push_back({randomPoint(rng, 6), randomDirection(rng), 3.0});
   std::vector<std::optional<RayContact>> got(casts.size());
   brute.castSpheres(casts, 0.2, 0.01, got);
+  int hits = 0, misses = 0;
   for (std::size_t i = 0; i < casts.size(); ++i) {
     const auto want = brute.castSphere(casts[i].origin, casts[i].dir, 3.0, 0.2, 0.01);
-    ASSERT_EQ(got[i].has_value(), want.has_value());
-    if (want) EXPECT_EQ(got[i]->t, want->t);
+    ASSERT_EQ(got[i].has_value(), want.has_value()) << "ray " << i;
+    if (want) {
+      ++hits;
+      EXPECT_EQ(got[i]->t, want->t) << "ray " << i;
+      EXPECT_EQ(got[i]->obstacle, want->obstacle) << "ray " << i;
+    } else {
+      ++misses;
+    }
   }
+  // Both kinds occur, so an answer put in another ray's place would show.
+  EXPECT_GT(hits, 5);
+  EXPECT_GT(misses, 0);
 }
 
 TEST(PointIndex, SegmentClearAgreesWithBruteForce) {
