@@ -3,7 +3,8 @@
 # the page's own HTML, CSS and JS (viewer/view.*). Run as a script:
 #   cmake -DTHREE_DIR=... -DVIEWER_DIR=... -DOUT=... -P embed_assets.cmake
 # Each file becomes an array of string literals of at most 60000 bytes (compilers need only
-# support 65536), every byte written as a \x escape, so any content is safe.
+# support 65536), every byte written as a \x escape, so any content is safe, each with its
+# length spelled out.
 
 foreach(var THREE_DIR VIEWER_DIR OUT)
   if(NOT DEFINED ${var})
@@ -52,8 +53,12 @@ function(embed_file name file outv)
   endif()
   while(pos LESS hex_len)
     string(SUBSTRING "${hex}" ${pos} ${chunk_hex} piece)
+    string(LENGTH "${piece}" piece_hex_len)
+    math(EXPR piece_len "${piece_hex_len} / 2")
     string(REGEX REPLACE "(..)" "\\\\x\\1" piece "${piece}")
-    string(APPEND text "\"${piece}\",\n")
+    # The length given, so the compiler need not count the bytes at compile time (clang's
+    # constexpr step limit stops std::char_traits::length on a 60000-byte literal).
+    string(APPEND text "std::string_view{\"${piece}\", ${piece_len}},\n")
     math(EXPR pos "${pos} + ${chunk_hex}")
   endwhile()
   string(APPEND text "};\n")
