@@ -85,7 +85,7 @@ void KdTreeMap::castSpheres(std::span<const SphereCast> casts, double radius, do
 void KdTreeMap::classifyLattice(const Lattice& lattice, double radius,
                                 std::vector<std::uint8_t>& free) const {
   // Splatting, one index leaf at a time: the lattice points within `radius` of the leaf's
-  // box are each tested against the leaf's points (up to 16, nearby) until one is within
+  // box are each tested against the leaf's points (up to 32, nearby) until one is within
   // `radius`, and a lattice point already blocked is skipped. Exact, linear in the points,
   // where querying every lattice point costs a tree search each; per leaf, not per point,
   // because the points of a wall are far denser than the lattice (0.1 m against 0.25 m).

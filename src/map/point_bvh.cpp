@@ -528,13 +528,12 @@ class PointBvh::Cast {
       const int lane = __builtin_ctz(unsigned(mask));
       const Entry x{n.index[lane], n.count[lane], t[lane]};
       // Fetch what the child will read when it is taken (most of a cast's time was
-      // waiting for these): a leaf's point groups (up to 192 bytes), or the wide node (two
+      // waiting for these): a leaf's point groups (up to 384 bytes), or the wide node (two
       // cache lines).
       if (x.count > 0) {
         const auto* memory = reinterpret_cast<const char*>(&tree_->groups_[x.index]);
-        __builtin_prefetch(memory);
-        __builtin_prefetch(memory + 64);
-        __builtin_prefetch(memory + 128);
+        const std::size_t bytes = std::size_t((x.count + 3) / 4) * sizeof(PointGroup);
+        for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(memory + b);
       } else {
         const auto* memory = reinterpret_cast<const char*>(&tree_->wide_[x.index]);
         __builtin_prefetch(memory);

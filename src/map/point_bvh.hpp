@@ -113,7 +113,11 @@ class PointBvh {
 
  private:
   class Cast;  ///< one ray's cast, step by step (point_bvh.cpp)
-  static constexpr std::uint32_t kLeafSize = 16;
+  /// 32: a ray's cost is mostly the leaves and nodes near its hit, where the boxes of a
+  /// wall's leaves overlap the sphere's path (a cast's last 0.5 m costs 90 % of the whole).
+  /// Against 16 on the 60 m maze: single casts 6 % (64: 12 %) faster, a node's rays 4 %,
+  /// the expansion 1-3 %; 64 builds the index 15 % slower.
+  static constexpr std::uint32_t kLeafSize = 32;
   struct Node {
     float lo[3];
     float hi[3];
