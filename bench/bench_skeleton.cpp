@@ -2,13 +2,16 @@
 // building the point index, one distance query, one ray cast (our exact sphere cast against
 // sphere tracing with nearest-point queries on the same index), classifying an occupancy
 // lattice (splatting against per-run queries), the rays of one node, the convex hull on the
-// unit sphere, the polyhedron and frontiers of one node, and the whole expansion.
+// unit sphere, the polyhedron and frontiers of one node, the re-seeding's occupancy grid, the
+// grid Voronoi partition of cycle closing, and the whole expansion.
 //
 //   cmake -S . -B build-bench -G Ninja -DCMAKE_BUILD_TYPE=Release -DSKELGRAPH_BUILD_BENCH=ON
 //   cmake --build build-bench --target skelgraph_bench_skeleton
 //   build-bench/bench/skelgraph_bench_skeleton
 
+#include "map/occupancy_grid.hpp"
 #include "skeleton/directions.hpp"
+#include "skeleton/grid_voronoi.hpp"
 #include "skeleton/node_rays.hpp"
 #include "skeleton/node_shape.hpp"
 #include "skeleton/obstacle_field.hpp"
@@ -183,6 +186,46 @@ void BM_NodeShapeAndFrontiers(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_NodeShapeAndFrontiers)->Unit(benchmark::kMicrosecond);
+
+// The re-seeding's occupancy grid: the lattice splat (which cells are free) and the open-move
+// masks, over the maze's bounds at the margin, with the floor and ceiling planes.
+void BM_OccupancyGrid(benchmark::State& state) {
+  const Maze& m = maze();
+  const skelgraph::detail::ObstacleField field(m.map, m.scene.bounds, m.params);
+  const double margin = m.params.search_margin;
+  std::size_t free = 0;
+  for (auto _ : state) {
+    const skelgraph::plan::OccupancyGrid grid(field, field.bounds(), margin, margin,
+                                              std::size_t(1) << 31);
+    free = grid.freeCount();
+  }
+  state.counters["free_cells"] = double(free);
+}
+BENCHMARK(BM_OccupancyGrid)->Unit(benchmark::kMillisecond);
+
+// Grid cycle closing's Voronoi partition of that grid among the vertices of the maze's graph
+// (built once): the breadth-first search and the meeting scan, one thread.
+void BM_GridVoronoi(benchmark::State& state) {
+  const Maze& m = maze();
+  const skelgraph::detail::ObstacleField field(m.map, m.scene.bounds, m.params);
+  const double margin = m.params.search_margin;
+  const skelgraph::plan::OccupancyGrid grid(field, field.bounds(), margin, margin,
+                                            std::size_t(1) << 31);
+  const auto built = skelgraph::buildSkeleton(m.map, m.scene.bounds, m.start, m.params);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> sources;
+  for (std::uint32_t v = 0; v < built.graph.vertices.size(); ++v) {
+    if (const auto cell = grid.cellOf(built.graph.vertices[v].position))
+      sources.emplace_back(std::uint32_t(*cell), v);
+  }
+  std::size_t meetings = 0;
+  for (auto _ : state) {
+    const skelgraph::detail::GridVoronoi voronoi(grid, sources);
+    meetings = voronoi.meetings().size();
+  }
+  state.counters["free_cells"] = double(grid.freeCount());
+  state.counters["meetings"] = double(meetings);
+}
+BENCHMARK(BM_GridVoronoi)->Unit(benchmark::kMillisecond);
 
 void BM_Expansion(benchmark::State& state) {
   const Maze& m = maze();
