@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 
 PACKAGES=(build-essential cmake ninja-build pkg-config
   libeigen3-dev libnanoflann-dev libqhull-dev libpcl-dev
-  libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libgtest-dev libgmock-dev
+  libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev
   python3-dev python3-pybind11 pybind11-dev python3-numpy python3-pytest python3-networkx
   python3-matplotlib
   liboctomap-dev clang libclang-rt-14-dev
@@ -37,7 +37,10 @@ fi
 
 BUILD_DIR="${SKELGRAPH_BUILD_DIR:-build}"
 BUILD_TYPE="${SKELGRAPH_BUILD_TYPE:-Release}"
+# The benchmarks (bench/, Google Benchmark) are built too, so that the test command keeps
+# them compiling and BENCHMARK.md's numbers can be re-run from this build.
 if [ ! -f "$BUILD_DIR/build.ninja" ]; then
-  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BUILD_TYPE" ${SKELGRAPH_CMAKE_ARGS:-} >/dev/null
+  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BUILD_TYPE" -DSKELGRAPH_BUILD_BENCH=ON \
+    ${SKELGRAPH_CMAKE_ARGS:-} >/dev/null
 fi
 cmake --build "$BUILD_DIR" -j "${SKELGRAPH_JOBS:-2}"
