@@ -127,9 +127,23 @@ void OccupancyGrid::computeOpenMoves() {
   constexpr std::uint32_t kFullBlock = (std::uint32_t(1) << 27) - 1;
   constexpr std::uint32_t kAllMoves = (std::uint32_t(1) << 26) - 1;
   const std::size_t nx = dims_[0], ny = dims_[1], nz = dims_[2];
-  // The masks in a plain array, so the test of all 26 below vectorises.
-  std::array<std::uint32_t, 26> required{};
-  for (std::size_t k = 0; k < moves_.size(); ++k) required[k] = moves_[k].required;
+  // A move is open when all its required cells of the block are free, and "all" splits over
+  // the block's three 9-bit thirds (its dz = -1, 0, +1 layers): per third, a table of the
+  // moves whose required cells in that third are free, for each of the 512 patterns. A
+  // cell's moves are then the AND of three lookups (6 KB of tables, in L1) instead of 26
+  // tests.
+  std::array<std::array<std::uint32_t, 512>, 3> open_in_third{};
+  for (std::size_t third = 0; third < 3; ++third) {
+    for (std::uint32_t pattern = 0; pattern < 512; ++pattern) {
+      const std::uint32_t cells = pattern << (9 * third);
+      std::uint32_t open = 0;
+      for (std::size_t k = 0; k < moves_.size(); ++k) {
+        const std::uint32_t need = moves_[k].required & (0x1ffu << (9 * third));
+        open |= std::uint32_t((cells & need) == need) << k;
+      }
+      open_in_third[third][pattern] = open;
+    }
+  }
   // Rows outside the grid read from a row of occupied cells, so the column below needs no
   // test per row.
   const std::vector<std::uint8_t> outside(nx, 0);
@@ -159,11 +173,9 @@ void OccupancyGrid::computeOpenMoves() {
         if (block == kFullBlock) {
           open_[row_start + x] = kAllMoves;  // deep in free space: every move (most cells)
         } else if (free_[row_start + x] != 0) {
-          std::uint32_t open = 0;
-          for (std::size_t k = 0; k < required.size(); ++k) {
-            open |= std::uint32_t((block & required[k]) == required[k]) << k;
-          }
-          open_[row_start + x] = open;
+          open_[row_start + x] = open_in_third[0][block & 0x1ffu] &
+                                 open_in_third[1][(block >> 9) & 0x1ffu] &
+                                 open_in_third[2][block >> 18];
         }
         block = (block >> 1) & ~(kColumn << 2);
       }
