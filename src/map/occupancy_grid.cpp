@@ -124,8 +124,7 @@ void OccupancyGrid::computeOccupancy(const DistanceMap& map) {
 void OccupancyGrid::computeOpenMoves() {
   open_.assign(free_.size(), 0);
   constexpr std::uint32_t kColumn = 0b001001001001001001001001001u;  // dx = -1 of each row
-  constexpr std::uint32_t kFullBlock = (std::uint32_t(1) << 27) - 1;
-  constexpr std::uint32_t kAllMoves = (std::uint32_t(1) << 26) - 1;
+  constexpr std::uint32_t kCentre = blockBit(0, 0, 0);               // the cell itself
   const std::size_t nx = dims_[0], ny = dims_[1], nz = dims_[2];
   // A move is open when all its required cells of the block are free, and "all" splits over
   // the block's three 9-bit thirds (its dz = -1, 0, +1 layers): per third, a table of the
@@ -170,9 +169,7 @@ void OccupancyGrid::computeOpenMoves() {
       const std::size_t row_start = index(0, y, z);
       for (std::size_t x = 0; x < nx; ++x) {
         block |= column(x + 1) << 2;
-        if (block == kFullBlock) {
-          open_[row_start + x] = kAllMoves;  // deep in free space: every move (most cells)
-        } else if (free_[row_start + x] != 0) {
+        if ((block & kCentre) != 0) {  // a free cell (an occupied one has no moves)
           open_[row_start + x] = open_in_third[0][block & 0x1ffu] &
                                  open_in_third[1][(block >> 9) & 0x1ffu] &
                                  open_in_third[2][block >> 18];
