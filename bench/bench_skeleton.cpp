@@ -187,18 +187,21 @@ void BM_NodeShapeAndFrontiers(benchmark::State& state) {
 }
 BENCHMARK(BM_NodeShapeAndFrontiers)->Unit(benchmark::kMicrosecond);
 
-// The re-seeding's occupancy grid: the lattice splat (which cells are free) and the open-move
-// masks, over the maze's bounds at the margin, with the floor and ceiling planes.
+// The re-seeding's occupancy grid as the builder makes it: the lattice splat (which cells are
+// free) and the open-move masks, over the maze's bounds at the margin, with the floor and
+// ceiling planes.
+skelgraph::plan::OccupancyGrid reseedGrid(const skelgraph::detail::ObstacleField& field,
+                                          const skelgraph::SkeletonParams& params) {
+  const double margin = params.search_margin;
+  return skelgraph::plan::OccupancyGrid(field, field.bounds(), margin, margin,
+                                        std::size_t(1) << 31);
+}
+
 void BM_OccupancyGrid(benchmark::State& state) {
   const Maze& m = maze();
   const skelgraph::detail::ObstacleField field(m.map, m.scene.bounds, m.params);
-  const double margin = m.params.search_margin;
   std::size_t free = 0;
-  for (auto _ : state) {
-    const skelgraph::plan::OccupancyGrid grid(field, field.bounds(), margin, margin,
-                                              std::size_t(1) << 31);
-    free = grid.freeCount();
-  }
+  for (auto _ : state) free = reseedGrid(field, m.params).freeCount();
   state.counters["free_cells"] = double(free);
 }
 BENCHMARK(BM_OccupancyGrid)->Unit(benchmark::kMillisecond);
@@ -208,9 +211,7 @@ BENCHMARK(BM_OccupancyGrid)->Unit(benchmark::kMillisecond);
 void BM_GridVoronoi(benchmark::State& state) {
   const Maze& m = maze();
   const skelgraph::detail::ObstacleField field(m.map, m.scene.bounds, m.params);
-  const double margin = m.params.search_margin;
-  const skelgraph::plan::OccupancyGrid grid(field, field.bounds(), margin, margin,
-                                            std::size_t(1) << 31);
+  const skelgraph::plan::OccupancyGrid grid = reseedGrid(field, m.params);
   const auto built = skelgraph::buildSkeleton(m.map, m.scene.bounds, m.start, m.params);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> sources;
   for (std::uint32_t v = 0; v < built.graph.vertices.size(); ++v) {
