@@ -24,6 +24,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+
 #include <memory>
 #include <random>
 #include <vector>
@@ -224,9 +226,29 @@ void BM_GridVoronoi(benchmark::State& state) {
     meetings = voronoi.meetings().size();
   }
   state.counters["free_cells"] = double(grid.freeCount());
+  state.counters["cells"] = double(grid.cellCount());
   state.counters["meetings"] = double(meetings);
 }
 BENCHMARK(BM_GridVoronoi)->Unit(benchmark::kMillisecond);
+
+// Re-seeding's flood fill of that grid from the cells of the maze graph's vertices (the
+// scanline fill, one thread).
+void BM_ReachableFrom(benchmark::State& state) {
+  const Maze& m = maze();
+  const skelgraph::detail::ObstacleField field(m.map, m.scene.bounds, m.params);
+  const skelgraph::plan::OccupancyGrid grid = reseedGrid(field, m.params);
+  const auto built = skelgraph::buildSkeleton(m.map, m.scene.bounds, m.start, m.params);
+  std::vector<std::size_t> seeds;
+  for (const auto& v : built.graph.vertices)
+    if (const auto cell = grid.cellOf(v.position)) seeds.push_back(*cell);
+  std::size_t reached = 0;
+  for (auto _ : state) {
+    const auto flags = grid.reachableFrom(seeds);
+    reached = std::size_t(std::count(flags.begin(), flags.end(), std::uint8_t{1}));
+  }
+  state.counters["reached"] = double(reached);
+}
+BENCHMARK(BM_ReachableFrom)->Unit(benchmark::kMillisecond);
 
 void BM_Expansion(benchmark::State& state) {
   const Maze& m = maze();

@@ -122,5 +122,19 @@ TEST(OccupancyGrid, FaceStepsReachTheSameCellsAsAllSteps) {
   EXPECT_GT(seeds, 5u);
 }
 
+// The free flags as bits, word by word, on the cave (whose cell count is not a multiple of
+// 64, so the last word is partial) and past the end of its cells.
+TEST(OccupancyGrid, FreeBitsAreTheFreeFlags) {
+  const OccupancyGrid& grid = caveGrids().all;
+  const std::vector<std::uint64_t> bits = grid.freeBits();
+  ASSERT_EQ(bits.size(), (grid.cellCount() + 63) / 64);
+  ASSERT_NE(grid.cellCount() % 64, 0u);
+  for (std::size_t cell = 0; cell < 64 * bits.size(); ++cell) {
+    const bool bit = (bits[cell / 64] >> (cell % 64)) & 1u;
+    ASSERT_EQ(bit, cell < grid.cellCount() && grid.isFree(cell)) << "cell " << cell;
+  }
+  EXPECT_GT(grid.freeCount(), 0u);
+}
+
 }  // namespace
 }  // namespace skelgraph

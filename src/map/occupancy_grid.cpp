@@ -9,6 +9,10 @@
 #include <stdexcept>
 #include <string>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace skelgraph::plan {
 
 double OccupancyGrid::cellsFor(const Aabb& bounds, double resolution) {
@@ -180,6 +184,74 @@ void OccupancyGrid::computeOpenMoves() {
   }
 }
 
+std::vector<std::uint64_t> OccupancyGrid::freeBits() const {
+  std::vector<std::uint64_t> bits((free_.size() + 63) / 64, 0);
+  std::size_t c = 0;
+#if defined(__SSE2__)
+  // 16 flags at a time: a byte compare and its mask.
+  const __m128i zero = _mm_setzero_si128();
+  for (; c + 64 <= free_.size(); c += 64) {
+    std::uint64_t word = 0;
+    for (std::size_t j = 0; j < 4; ++j) {
+      const __m128i v =
+          _mm_loadu_si128(reinterpret_cast<const __m128i*>(free_.data() + c + 16 * j));
+      const auto occupied = std::uint32_t(_mm_movemask_epi8(_mm_cmpeq_epi8(v, zero)));
+      word |= std::uint64_t(~occupied & 0xffffu) << (16 * j);
+    }
+    bits[c >> 6] = word;
+  }
+#endif
+  for (; c < free_.size(); ++c) bits[c >> 6] |= std::uint64_t(free_[c] != 0) << (c & 63);
+  return bits;
+}
+
+namespace {
+
+// The free cells not reached yet, one bit each, for the scanline fill: runs are found and
+// taken 64 cells at a time (bit scans), where a byte per cell took a test and a branch each.
+class RunBits {
+ public:
+  explicit RunBits(std::vector<std::uint64_t> free) : bits_(std::move(free)) {}
+  bool test(std::size_t c) const { return (bits_[c >> 6] >> (c & 63)) & 1u; }
+  /// The first cell in [p, limit) whose bit is `value`, else limit.
+  std::size_t first(std::size_t p, std::size_t limit, bool value) const {
+    if (p >= limit) return limit;
+    std::size_t w = p >> 6;
+    std::uint64_t x = (value ? bits_[w] : ~bits_[w]) & (~std::uint64_t(0) << (p & 63));
+    while (x == 0) {
+      if (64 * ++w >= limit) return limit;
+      x = value ? bits_[w] : ~bits_[w];
+    }
+    return std::min(limit, 64 * w + std::size_t(std::countr_zero(x)));
+  }
+  /// The first cell of the run of set bits ending at p (set), not before floor.
+  std::size_t runStart(std::size_t p, std::size_t floor) const {
+    std::size_t w = p >> 6;
+    std::uint64_t x = ~bits_[w] & ((std::uint64_t(1) << (p & 63)) - 1);  // clear bits below p
+    while (x == 0) {
+      if (64 * w <= floor) return floor;
+      x = ~bits_[--w];
+    }
+    return std::max(floor, 64 * w + 64 - std::size_t(std::countl_zero(x)));
+  }
+  /// Clears the bits of [lo, hi).
+  void clear(std::size_t lo, std::size_t hi) {
+    for (std::size_t c = lo; c < hi;) {
+      const std::size_t w = c >> 6, end = std::min(hi, 64 * w + 64);
+      const std::size_t n = end - c;
+      const std::uint64_t mask = (n == 64 ? ~std::uint64_t(0) : ((std::uint64_t(1) << n) - 1))
+                                 << (c & 63);
+      bits_[w] &= ~mask;
+      c = end;
+    }
+  }
+
+ private:
+  std::vector<std::uint64_t> bits_;
+};
+
+}  // namespace
+
 // Each stack entry is a free cell not yet reached; it is widened to the whole free run along
 // x around it, the run is marked, and each free run of the four rows beside it (y +- 1,
 // z +- 1) that overlaps it and is not yet reached gets one entry. Face steps along x stay
@@ -188,26 +260,26 @@ std::vector<std::uint8_t> OccupancyGrid::reachableFrom(
     const std::vector<std::size_t>& seeds) const {
   std::vector<std::uint8_t> reached(free_.size(), 0);
   const std::size_t nx = dims_[0], ny = dims_[1], nz = dims_[2];
+  RunBits waiting(freeBits());  // free and not reached
   std::vector<std::size_t> stack;
   for (const std::size_t s : seeds)
-    if (s < free_.size() && free_[s] != 0 && reached[s] == 0) stack.push_back(s);
+    if (s < free_.size() && waiting.test(s)) stack.push_back(s);
   while (!stack.empty()) {
     const std::size_t cell = stack.back();
     stack.pop_back();
-    if (reached[cell] != 0) continue;
+    if (!waiting.test(cell)) continue;
     const std::size_t row = cell - cell % nx;
-    std::size_t lo = cell, hi = cell + 1;  // the run [lo, hi)
-    while (lo > row && free_[lo - 1] != 0) --lo;
-    while (hi < row + nx && free_[hi] != 0) ++hi;
+    const std::size_t lo = waiting.runStart(cell, row);
+    const std::size_t hi = waiting.first(cell, row + nx, false);  // the run [lo, hi)
+    waiting.clear(lo, hi);
     std::fill(reached.begin() + std::ptrdiff_t(lo), reached.begin() + std::ptrdiff_t(hi), 1);
     const std::size_t y = (cell / nx) % ny, z = cell / (nx * ny);
     const auto scan_row = [&](std::size_t other_row) {
-      const std::size_t a = other_row + (lo - row), b = other_row + (hi - row);
-      for (std::size_t c = a; c < b; ++c) {
-        // One entry per free, unreached run: at its first cell within [a, b).
-        if (free_[c] != 0 && reached[c] == 0 &&
-            (c == a || free_[c - 1] == 0 || reached[c - 1] != 0))
-          stack.push_back(c);
+      const std::size_t b = other_row + (hi - row);
+      // One entry per free, unreached run: at its first cell within [a, b).
+      for (std::size_t c = waiting.first(other_row + (lo - row), b, true); c < b;
+           c = waiting.first(waiting.first(c, b, false), b, true)) {
+        stack.push_back(c);
       }
     };
     if (y > 0) scan_row(row - nx);

@@ -48,6 +48,8 @@ class OccupancyGrid {
   static constexpr std::size_t kOwnBytesPerCell = 5;
 
   bool isFree(std::size_t cell) const { return free_[cell] != 0; }
+  /// The free flags as bits, 64 cells to a word in cell order (bit c % 64 of word c / 64).
+  std::vector<std::uint64_t> freeBits() const;
   /// The cell containing p; nullopt outside the grid.
   std::optional<std::size_t> cellOf(const Vec3& p) const;
   Vec3 center(std::size_t cell) const;
