@@ -105,7 +105,8 @@ TEST(PointIndex, DistanceUpToIsTheDistanceBelowTheCapAndTheCapBeyond) {
           const Vec3 outer = outermostPoint(cloud, axis, side);
           for (const double gap : {1e-7, 1e-3, 0.2}) {
             const Vec3 p = outer + side * gap * Vec3::Unit(axis);
-            EXPECT_EQ(map.distanceUpTo(p, 10.0), map.distance(p)) << "axis " << axis;
+            EXPECT_EQ(map.distanceUpTo(p, 10.0), map.nearest(p).distance) << "axis " << axis;
+            EXPECT_EQ(map.distance(p), map.nearest(p).distance) << "axis " << axis;
           }
         }
       }
@@ -113,8 +114,11 @@ TEST(PointIndex, DistanceUpToIsTheDistanceBelowTheCapAndTheCapBeyond) {
       for (int i = 0; i < 400; ++i) {
         const Vec3 p = randomPoint(rng, 9) + offset.cast<double>();
         const double cap = std::uniform_real_distribution<double>(0.1, 4)(rng);
-        const double exact = map.distance(p);
+        // nearest() searches the binary tree in doubles; distance() and distanceUpTo() the
+        // wide tree with float boxes: the same value.
+        const double exact = map.nearest(p).distance;
         EXPECT_NEAR(exact, brute.distance(p), 1e-9);
+        EXPECT_EQ(map.distance(p), exact) << "n=" << n;
         const double got = map.distanceUpTo(p, cap);
         if (exact < cap) {
           EXPECT_EQ(got, exact) << "n=" << n;  // the same value, not only a close one

@@ -18,6 +18,8 @@ class KdTreeMap final : public DistanceMap {
   KdTreeMap& operator=(KdTreeMap&&) noexcept;
 
   NearestObstacle nearest(const Vec3& p) const override;
+  /// The same distance as nearest(), by the faster search of distanceUpTo.
+  double distance(const Vec3& p) const override;
   double distanceUpTo(const Vec3& p, double cap) const override;
   /// Exact, in one tree traversal.
   std::optional<RayContact> castSphere(const Vec3& origin, const Vec3& dir, double max_t,

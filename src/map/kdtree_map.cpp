@@ -52,6 +52,13 @@ NearestObstacle KdTreeMap::nearest(const Vec3& p) const {
   return out;
 }
 
+double KdTreeMap::distance(const Vec3& p) const {
+  // No point to report, so no ties between equally near points to break as nearest() does:
+  // the wide tree's search (4 children a node, float boxes) finds the same least distance.
+  // The skeleton asks this for every vertex's clearance, where nearest() took 3 % of a build.
+  return distanceUpTo(p, std::numeric_limits<double>::infinity());
+}
+
 double KdTreeMap::distanceUpTo(const Vec3& p, double cap) const {
   if (index_->tree.empty()) return cap;
   return index_->tree.nearestWithin(p, cap);
