@@ -52,6 +52,12 @@ TEST(SkeletonScenes, Maze60mIsConnectedCollisionFreeAndReachesEveryCorridor) {
   // The maze has loops: the graph must close cycles too.
   ASSERT_GT(b.scene.loops, 0u);
   EXPECT_GE(cyclomaticNumber(b.result.graph), long(b.scene.loops) / 3);
+  // One re-seeded pocket lies behind corners no segment from the graph sees past: it is
+  // joined along a grid path (and the graph is one piece, checked above).
+  double grid_bridges = -1;
+  for (const auto& [name, value] : b.result.graph.meta.stats)
+    if (name == "grid_bridges_added") grid_bridges = value;
+  EXPECT_GE(grid_bridges, 1.0);
 }
 
 TEST(SkeletonScenes, MazeWithoutScannedFloorUsesTheArtificialFloor) {

@@ -766,6 +766,7 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
     if (!route) return;  // cannot be made clear: give up on bridging
     addRoute(from, *route, to);
     ++stats_.bridges_added;
+    ++stats_.grid_bridges_added;
     if (graph_.connectedComponents(&component) <= 1) return;
     main = component[nodes_[0].vertex];
     add_sources_and_targets();  // the joined piece's cells search on from here

@@ -30,9 +30,10 @@ struct BuildStats {
   std::size_t loops_refused_redundant = 0;
   std::size_t loops_refused_blocked = 0;
   std::size_t edges_removed_final_check = 0;
-  std::size_t reseeds_tried = 0;  ///< uncovered lattice points expanded as new roots
-  std::size_t reseeds_grown = 0;  ///< of which became nodes
-  std::size_t bridges_added = 0;  ///< segments joining a re-seeded piece to the graph
+  std::size_t reseeds_tried = 0;       ///< uncovered lattice points expanded as new roots
+  std::size_t reseeds_grown = 0;       ///< of which became nodes
+  std::size_t bridges_added = 0;       ///< segments joining a re-seeded piece to the graph
+  std::size_t grid_bridges_added = 0;  ///< of which along grid paths (no one segment could)
   std::size_t grid_cycles_added =
       0;  ///< grid paths closing cycles no segment closes (loop_stretch)
   std::size_t isolated_vertices_dropped = 0;  ///< vertices left without any connection
@@ -61,6 +62,7 @@ struct BuildStats {
             {"reseeds_tried", double(reseeds_tried)},
             {"reseeds_grown", double(reseeds_grown)},
             {"bridges_added", double(bridges_added)},
+            {"grid_bridges_added", double(grid_bridges_added)},
             {"grid_cycles_added", double(grid_cycles_added)},
             {"isolated_vertices_dropped", double(isolated_vertices_dropped)}};
   }
