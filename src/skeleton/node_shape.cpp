@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <numbers>
 #include <stdexcept>
 
@@ -40,8 +39,9 @@ void dropOutliers(std::vector<std::uint32_t>& group, const NodeRays& rays) {
 }
 
 // Connected pieces (sharing an edge) of the facets flagged in `selected`, each ascending.
-std::vector<std::vector<std::uint32_t>> connectedPieces(
-    const std::vector<bool>& selected, const std::vector<std::vector<std::uint32_t>>& nbrs) {
+template <class Neighbours>
+std::vector<std::vector<std::uint32_t>> connectedPieces(const std::vector<bool>& selected,
+                                                        const Neighbours& nbrs) {
   std::vector<std::vector<std::uint32_t>> pieces;
   std::vector<bool> seen(selected.size(), false);
   for (std::uint32_t f = 0; f < selected.size(); ++f) {
@@ -63,10 +63,10 @@ std::vector<std::vector<std::uint32_t>> connectedPieces(
 }
 
 // The facets across each facet's three edges, sorted, when they are three distinct others for
-// every facet (a closed hull); empty otherwise.
-std::vector<std::vector<std::uint32_t>> threeNeighbours(
-    const std::vector<std::array<std::uint32_t, 3>>& across) {
-  std::vector<std::vector<std::uint32_t>> nbrs(across.size());
+// every facet (a closed hull); empty otherwise. Triples in one array, where a list per facet
+// took an allocation each (132 facets a node on the 60 m maze).
+FacetTriples threeNeighbours(const std::vector<std::array<std::uint32_t, 3>>& across) {
+  FacetTriples nbrs(across.size());
   for (std::size_t f = 0; f < across.size(); ++f) {
     auto a = across[f];
     std::sort(a.begin(), a.end());
@@ -74,23 +74,25 @@ std::vector<std::vector<std::uint32_t>> threeNeighbours(
         a[2] == f) {
       return {};
     }
-    nbrs[f].assign(a.begin(), a.end());
+    nbrs[f] = a;
   }
   return nbrs;
 }
 
 }  // namespace
 
-std::vector<std::vector<std::uint32_t>> facetNeighbours(
-    const std::vector<std::array<std::uint32_t, 3>>& facets) {
+FacetLists facetNeighbours(const std::vector<std::array<std::uint32_t, 3>>& facets) {
   return facetNeighbours(facets, facetsAcrossEdges(facets));
 }
 
-std::vector<std::vector<std::uint32_t>> facetNeighbours(
-    const std::vector<std::array<std::uint32_t, 3>>& facets,
-    const std::vector<std::array<std::uint32_t, 3>>& across) {
+FacetLists facetNeighbours(const std::vector<std::array<std::uint32_t, 3>>& facets,
+                           const std::vector<std::array<std::uint32_t, 3>>& across) {
   // Where every facet has three distinct facets across its edges (a closed hull), those.
-  if (auto closed = threeNeighbours(across); !closed.empty() || facets.empty()) return closed;
+  if (const auto closed = threeNeighbours(across); !closed.empty() || facets.empty()) {
+    FacetLists lists;
+    for (const auto& t : closed) lists.emplace_back(t.begin(), t.end());
+    return lists;
+  }
   // Every edge as (low vertex, high vertex, facet), sorted: the facets of one edge are then
   // adjacent (a flat sort; a map of edges cost a fifth of the node shape's time).
   std::vector<std::array<std::uint32_t, 3>> edges;
@@ -153,16 +155,21 @@ std::vector<BorderGroup> groupBorderVertices(
   return groups;
 }
 
-std::vector<std::vector<std::uint32_t>> splitFrontierPiece(
-    const std::vector<std::uint32_t>& piece, const std::vector<Vec3>& normals,
-    const std::vector<std::vector<std::uint32_t>>& facet_neighbours, const SkeletonParams& params) {
+template <class Neighbours>
+std::vector<std::vector<std::uint32_t>> splitFrontierPiece(const std::vector<std::uint32_t>& piece,
+                                                           const std::vector<Vec3>& normals,
+                                                           const Neighbours& facet_neighbours,
+                                                           const SkeletonParams& params) {
   const auto max_facets = std::size_t(params.max_facets_grouped);
   std::vector<std::vector<std::uint32_t>> out;
-  std::map<std::uint32_t, bool> in_piece;  // facet -> still unassigned
-  for (auto f : piece) in_piece[f] = true;
+  // Per facet: outside the piece, in it and not yet in a frontier, or in one. A table over
+  // the hull's facets, where a map of the piece's facets took an allocation per facet.
+  enum : std::uint8_t { kOutside, kUnassigned, kAssigned };
+  std::vector<std::uint8_t> state(facet_neighbours.size(), kOutside);
+  for (auto f : piece) state[f] = kUnassigned;
   auto neighbours_in_piece = [&](std::uint32_t f) {
     std::size_t count = 0;
-    for (auto g : facet_neighbours[f]) count += in_piece.count(g);
+    for (auto g : facet_neighbours[f]) count += state[g] != kOutside;
     return count;
   };
 
@@ -185,16 +192,15 @@ std::vector<std::vector<std::uint32_t>> splitFrontierPiece(
   // A large piece: region growing on the running mean normal, at most max_facets each.
   const double max_angle = 180.0 / params.frontier_split_threshold;
   for (auto seed : piece) {
-    if (!in_piece[seed]) continue;
+    if (state[seed] != kUnassigned) continue;
     std::vector<std::uint32_t> frontier{seed};
-    in_piece[seed] = false;
+    state[seed] = kAssigned;
     Vec3 sum = normals[seed];
     for (std::size_t head = 0; head < frontier.size() && frontier.size() < max_facets; ++head) {
       for (auto g : facet_neighbours[frontier[head]]) {
-        auto it = in_piece.find(g);
-        if (it == in_piece.end() || !it->second) continue;
+        if (state[g] != kUnassigned) continue;
         if (angleDeg(normals[g], sum) > max_angle) continue;
-        it->second = false;
+        state[g] = kAssigned;
         frontier.push_back(g);
         sum += normals[g];
         if (frontier.size() >= max_facets) break;
@@ -206,8 +212,8 @@ std::vector<std::vector<std::uint32_t>> splitFrontierPiece(
   return out;
 }
 
-void placeFrontier(Frontier& frontier, const Polyhedron& poly,
-                   const std::vector<std::vector<std::uint32_t>>& facet_neighbours) {
+template <class Neighbours>
+void placeFrontier(Frontier& frontier, const Polyhedron& poly, const Neighbours& facet_neighbours) {
   auto centroid = [&](std::uint32_t f) {
     const auto& t = poly.facets[f];
     return Vec3((poly.vertices[t[0]] + poly.vertices[t[1]] + poly.vertices[t[2]]) / 3.0);
@@ -259,48 +265,25 @@ void placeFrontier(Frontier& frontier, const Polyhedron& poly,
   }
 }
 
-std::optional<NodeShape> buildNodeShape(const NodeRays& rays, const DirectionMesh& mesh,
-                                        const SkeletonParams& params,
-                                        const std::function<bool(const Vec3&)>& midpoint_clear) {
+template std::vector<std::vector<std::uint32_t>> splitFrontierPiece(
+    const std::vector<std::uint32_t>&, const std::vector<Vec3>&, const FacetLists&,
+    const SkeletonParams&);
+template std::vector<std::vector<std::uint32_t>> splitFrontierPiece(
+    const std::vector<std::uint32_t>&, const std::vector<Vec3>&, const FacetTriples&,
+    const SkeletonParams&);
+template void placeFrontier(Frontier&, const Polyhedron&, const FacetLists&);
+template void placeFrontier(Frontier&, const Polyhedron&, const FacetTriples&);
+
+namespace {
+
+// The frontiers of a node's polyhedron (its facets' groups, then the blind ones), given the
+// facets' adjacency.
+template <class Neighbours>
+void addFrontiers(NodeShape& shape, const NodeRays& rays, const std::vector<std::uint32_t>& kept,
+                  const std::vector<BorderGroup>& groups, const Neighbours& nbrs,
+                  const SkeletonParams& params) {
   const std::size_t n = rays.vertices.size();
-  const auto groups = groupBorderVertices(rays, mesh, midpoint_clear);
-
-  std::vector<bool> grouped(n, false), borders_white(n, false);
-  for (const auto& g : groups)
-    for (auto i : g.vertices) grouped[i] = true;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    if (rays.vertices[i].black) continue;
-    for (auto k : mesh.neighbours[i]) borders_white[k] = true;
-  }
-
-  // Polyhedron vertices: the black vertices, except those on the floor/ceiling planes that
-  // neither border a white region nor neighbour a grouped vertex.
-  std::vector<std::uint32_t> kept;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const RayVertex& v = rays.vertices[i];
-    if (!v.black) continue;
-    bool keep = !onPlane(v) || borders_white[i];
-    for (auto k : mesh.neighbours[i]) keep = keep || grouped[k];
-    if (keep) kept.push_back(i);
-  }
-  if (kept.size() < 4) return std::nullopt;
-
-  std::vector<Vec3> unit;
-  unit.reserve(kept.size());
-  for (auto i : kept) unit.push_back(mesh.directions[i]);  // projection on the unit sphere
-  NodeShape shape;
-  Polyhedron& poly = shape.polyhedron;
-  try {
-    poly.facets = sphereHull(unit);
-  } catch (const std::runtime_error&) {
-    return std::nullopt;
-  }
-  poly.center = rays.origin;
-  for (auto i : kept) poly.vertices.push_back(rays.vertices[i].position);
-  poly.finalize();
-
-  // From the adjacency finalize found for the inside test.
-  const auto nbrs = facetNeighbours(poly.facets, poly.across);
+  const Polyhedron& poly = shape.polyhedron;
   const std::size_t facet_count = poly.facets.size();
   auto ray_of = [&](std::uint32_t facet, int corner) {
     return kept[poly.facets[facet][std::size_t(corner)]];
@@ -360,6 +343,56 @@ std::optional<NodeShape> buildNodeShape(const NodeRays& rays, const DirectionMes
   std::stable_sort(
       shape.frontiers.begin(), shape.frontiers.end(),
       [](const Frontier& a, const Frontier& b) { return a.facets.size() > b.facets.size(); });
+}
+
+}  // namespace
+
+std::optional<NodeShape> buildNodeShape(const NodeRays& rays, const DirectionMesh& mesh,
+                                        const SkeletonParams& params,
+                                        const std::function<bool(const Vec3&)>& midpoint_clear) {
+  const std::size_t n = rays.vertices.size();
+  const auto groups = groupBorderVertices(rays, mesh, midpoint_clear);
+
+  std::vector<bool> grouped(n, false), borders_white(n, false);
+  for (const auto& g : groups)
+    for (auto i : g.vertices) grouped[i] = true;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (rays.vertices[i].black) continue;
+    for (auto k : mesh.neighbours[i]) borders_white[k] = true;
+  }
+
+  // Polyhedron vertices: the black vertices, except those on the floor/ceiling planes that
+  // neither border a white region nor neighbour a grouped vertex.
+  std::vector<std::uint32_t> kept;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const RayVertex& v = rays.vertices[i];
+    if (!v.black) continue;
+    bool keep = !onPlane(v) || borders_white[i];
+    for (auto k : mesh.neighbours[i]) keep = keep || grouped[k];
+    if (keep) kept.push_back(i);
+  }
+  if (kept.size() < 4) return std::nullopt;
+
+  std::vector<Vec3> unit;
+  unit.reserve(kept.size());
+  for (auto i : kept) unit.push_back(mesh.directions[i]);  // projection on the unit sphere
+  NodeShape shape;
+  Polyhedron& poly = shape.polyhedron;
+  try {
+    poly.facets = sphereHull(unit);
+  } catch (const std::runtime_error&) {
+    return std::nullopt;
+  }
+  poly.center = rays.origin;
+  for (auto i : kept) poly.vertices.push_back(rays.vertices[i].position);
+  poly.finalize();
+
+  // From the adjacency finalize found for the inside test.
+  if (auto closed = threeNeighbours(poly.across); !closed.empty()) {
+    addFrontiers(shape, rays, kept, groups, closed, params);
+  } else {
+    addFrontiers(shape, rays, kept, groups, facetNeighbours(poly.facets, poly.across), params);
+  }
   return shape;
 }
 

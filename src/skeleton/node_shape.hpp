@@ -44,23 +44,30 @@ std::vector<BorderGroup> groupBorderVertices(
     const NodeRays& rays, const DirectionMesh& mesh,
     const std::function<bool(const Vec3&)>& midpoint_clear);
 
+/// The facets next to each facet across an edge: lists for any mesh, or sorted triples for a
+/// closed hull (three each, no allocation per facet). The two functions below take either
+/// (instantiated for these two).
+using FacetLists = std::vector<std::vector<std::uint32_t>>;
+using FacetTriples = std::vector<std::array<std::uint32_t, 3>>;
+
 /// Splits a connected piece of frontier facets into frontiers (size and normal-angle rules).
-std::vector<std::vector<std::uint32_t>> splitFrontierPiece(
-    const std::vector<std::uint32_t>& piece, const std::vector<Vec3>& normals,
-    const std::vector<std::vector<std::uint32_t>>& facet_neighbours, const SkeletonParams& params);
+template <class Neighbours>
+std::vector<std::vector<std::uint32_t>> splitFrontierPiece(const std::vector<std::uint32_t>& piece,
+                                                           const std::vector<Vec3>& normals,
+                                                           const Neighbours& facet_neighbours,
+                                                           const SkeletonParams& params);
 
 /// Normal, centre and projection facet of a set of facets of `polyhedron`.
+template <class Neighbours>
 void placeFrontier(Frontier& frontier, const Polyhedron& polyhedron,
-                   const std::vector<std::vector<std::uint32_t>>& facet_neighbours);
+                   const Neighbours& facet_neighbours);
 
 /// Edge-adjacency of the facets of a closed triangle mesh.
-std::vector<std::vector<std::uint32_t>> facetNeighbours(
-    const std::vector<std::array<std::uint32_t, 3>>& facets);
+FacetLists facetNeighbours(const std::vector<std::array<std::uint32_t, 3>>& facets);
 /// The same, given the facets across each edge (facetsAcrossEdges(facets), as
 /// Polyhedron::finalize keeps them), so that a closed hull's adjacency is not found again.
-std::vector<std::vector<std::uint32_t>> facetNeighbours(
-    const std::vector<std::array<std::uint32_t, 3>>& facets,
-    const std::vector<std::array<std::uint32_t, 3>>& across);
+FacetLists facetNeighbours(const std::vector<std::array<std::uint32_t, 3>>& facets,
+                           const std::vector<std::array<std::uint32_t, 3>>& across);
 
 /// Builds the node's star-shaped polyhedron and its frontiers; nullopt if too few vertices
 /// remain for a hull.

@@ -149,7 +149,12 @@ bool Polyhedron::contains(const Vec3& p) const {
 PolyhedronStore::PolyhedronStore(double cell_size, const std::optional<Aabb>& region)
     : cell_size_(cell_size),
       triangle_cells_(cell_size, region),
-      polyhedron_cells_(cell_size, region) {}
+      polyhedron_cells_(cell_size, region) {
+  // Room for the triangles of a mid-sized build (the 60 m maze has 38 k): growing from
+  // empty copied them five times over, a quarter of adding polyhedra. Only the pages a
+  // build writes are ever touched, so a small build costs no more memory.
+  triangles_.reserve(std::size_t(1) << 16);
+}
 
 std::array<int, 3> PolyhedronStore::cellOf(const Vec3& p) const {
   return {int(std::floor(p.x() / cell_size_)), int(std::floor(p.y() / cell_size_)),
