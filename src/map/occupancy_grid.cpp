@@ -276,7 +276,8 @@ std::vector<std::uint8_t> OccupancyGrid::reachableFrom(
     const std::size_t y = (cell / nx) % ny, z = cell / (nx * ny);
     const auto scan_row = [&](std::size_t other_row) {
       const std::size_t b = other_row + (hi - row);
-      // One entry per free, unreached run: at its first cell within [a, b).
+      // One entry per free, unreached run of the other row that overlaps the run: at its
+      // first cell in the overlap.
       for (std::size_t c = waiting.first(other_row + (lo - row), b, true); c < b;
            c = waiting.first(waiting.first(c, b, false), b, true)) {
         stack.push_back(c);
