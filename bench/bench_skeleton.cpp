@@ -208,25 +208,39 @@ void BM_OccupancyGrid(benchmark::State& state) {
 }
 BENCHMARK(BM_OccupancyGrid)->Unit(benchmark::kMillisecond);
 
-// Grid cycle closing's Voronoi partition of that grid among the vertices of the maze's graph
-// (built once): the breadth-first search and the meeting scan, one thread.
-void BM_GridVoronoi(benchmark::State& state) {
-  const Maze& m = maze();
-  const skelgraph::detail::ObstacleField field(m.map, m.scene.bounds, m.params);
-  const skelgraph::plan::OccupancyGrid grid = reseedGrid(field, m.params);
-  const auto built = skelgraph::buildSkeleton(m.map, m.scene.bounds, m.start, m.params);
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> sources;
-  for (std::uint32_t v = 0; v < built.graph.vertices.size(); ++v) {
-    if (const auto cell = grid.cellOf(built.graph.vertices[v].position))
-      sources.emplace_back(std::uint32_t(*cell), v);
+// The re-seeding's grid of the maze and the cell of each vertex of the maze's graph (built
+// once), for the passes over that grid that start from the vertices.
+struct MazeGrid {
+  skelgraph::detail::ObstacleField field{maze().map, maze().scene.bounds, maze().params};
+  skelgraph::plan::OccupancyGrid grid = reseedGrid(field, maze().params);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> vertex_cells;  ///< (cell, vertex)
+
+  MazeGrid() {
+    const Maze& m = maze();
+    const auto built = skelgraph::buildSkeleton(m.map, m.scene.bounds, m.start, m.params);
+    for (std::uint32_t v = 0; v < built.graph.vertices.size(); ++v) {
+      if (const auto cell = grid.cellOf(built.graph.vertices[v].position))
+        vertex_cells.emplace_back(std::uint32_t(*cell), v);
+    }
   }
+};
+
+const MazeGrid& mazeGrid() {
+  static const MazeGrid grid;
+  return grid;
+}
+
+// Grid cycle closing's Voronoi partition of that grid among the vertices of the maze's graph:
+// the breadth-first search and the meeting scan, one thread.
+void BM_GridVoronoi(benchmark::State& state) {
+  const MazeGrid& g = mazeGrid();
   std::size_t meetings = 0;
   for (auto _ : state) {
-    const skelgraph::detail::GridVoronoi voronoi(grid, sources);
+    const skelgraph::detail::GridVoronoi voronoi(g.grid, g.vertex_cells);
     meetings = voronoi.meetings().size();
   }
-  state.counters["free_cells"] = double(grid.freeCount());
-  state.counters["cells"] = double(grid.cellCount());
+  state.counters["free_cells"] = double(g.grid.freeCount());
+  state.counters["cells"] = double(g.grid.cellCount());
   state.counters["meetings"] = double(meetings);
 }
 BENCHMARK(BM_GridVoronoi)->Unit(benchmark::kMillisecond);
@@ -234,16 +248,12 @@ BENCHMARK(BM_GridVoronoi)->Unit(benchmark::kMillisecond);
 // Re-seeding's flood fill of that grid from the cells of the maze graph's vertices (the
 // scanline fill, one thread).
 void BM_ReachableFrom(benchmark::State& state) {
-  const Maze& m = maze();
-  const skelgraph::detail::ObstacleField field(m.map, m.scene.bounds, m.params);
-  const skelgraph::plan::OccupancyGrid grid = reseedGrid(field, m.params);
-  const auto built = skelgraph::buildSkeleton(m.map, m.scene.bounds, m.start, m.params);
+  const MazeGrid& g = mazeGrid();
   std::vector<std::size_t> seeds;
-  for (const auto& v : built.graph.vertices)
-    if (const auto cell = grid.cellOf(v.position)) seeds.push_back(*cell);
+  for (const auto& [cell, vertex] : g.vertex_cells) seeds.push_back(cell);
   std::size_t reached = 0;
   for (auto _ : state) {
-    const auto flags = grid.reachableFrom(seeds);
+    const auto flags = g.grid.reachableFrom(seeds);
     reached = std::size_t(std::count(flags.begin(), flags.end(), std::uint8_t{1}));
   }
   state.counters["reached"] = double(reached);
