@@ -79,20 +79,8 @@ FacetTriples threeNeighbours(const std::vector<std::array<std::uint32_t, 3>>& ac
   return nbrs;
 }
 
-}  // namespace
-
-FacetLists facetNeighbours(const std::vector<std::array<std::uint32_t, 3>>& facets) {
-  return facetNeighbours(facets, facetsAcrossEdges(facets));
-}
-
-FacetLists facetNeighbours(const std::vector<std::array<std::uint32_t, 3>>& facets,
-                           const std::vector<std::array<std::uint32_t, 3>>& across) {
-  // Where every facet has three distinct facets across its edges (a closed hull), those.
-  if (const auto closed = threeNeighbours(across); !closed.empty() || facets.empty()) {
-    FacetLists lists;
-    for (const auto& t : closed) lists.emplace_back(t.begin(), t.end());
-    return lists;
-  }
+// Any mesh: the facets sharing an edge with each facet, sorted.
+FacetLists neighboursBySharedEdges(const std::vector<std::array<std::uint32_t, 3>>& facets) {
   // Every edge as (low vertex, high vertex, facet), sorted: the facets of one edge are then
   // adjacent (a flat sort; a map of edges cost a fifth of the node shape's time).
   std::vector<std::array<std::uint32_t, 3>> edges;
@@ -115,6 +103,23 @@ FacetLists facetNeighbours(const std::vector<std::array<std::uint32_t, 3>>& face
   }
   for (auto& n : nbrs) std::sort(n.begin(), n.end());
   return nbrs;
+}
+
+}  // namespace
+
+FacetLists facetNeighbours(const std::vector<std::array<std::uint32_t, 3>>& facets) {
+  return facetNeighbours(facets, facetsAcrossEdges(facets));
+}
+
+FacetLists facetNeighbours(const std::vector<std::array<std::uint32_t, 3>>& facets,
+                           const std::vector<std::array<std::uint32_t, 3>>& across) {
+  // Where every facet has three distinct facets across its edges (a closed hull), those.
+  if (const auto closed = threeNeighbours(across); !closed.empty() || facets.empty()) {
+    FacetLists lists;
+    for (const auto& t : closed) lists.emplace_back(t.begin(), t.end());
+    return lists;
+  }
+  return neighboursBySharedEdges(facets);
 }
 
 std::vector<BorderGroup> groupBorderVertices(
@@ -391,7 +396,7 @@ std::optional<NodeShape> buildNodeShape(const NodeRays& rays, const DirectionMes
   if (auto closed = threeNeighbours(poly.across); !closed.empty()) {
     addFrontiers(shape, rays, kept, groups, closed, params);
   } else {
-    addFrontiers(shape, rays, kept, groups, facetNeighbours(poly.facets, poly.across), params);
+    addFrontiers(shape, rays, kept, groups, neighboursBySharedEdges(poly.facets), params);
   }
   return shape;
 }
