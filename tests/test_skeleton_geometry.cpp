@@ -381,9 +381,14 @@ TEST(Polyhedron, OverlappingConesUseTheFirstFacetCrossed) {
   poly.center = Vec3(0, 0, -3);  // below every vertex
   poly.finalize();
   EXPECT_FALSE(poly.cones_tile);
+  // No ball about a centre outside the facets is inside (the one the facet planes leave
+  // free reached below this polyhedron, where no facet is).
+  EXPECT_EQ(poly.inner_radius, 0.0);
   std::mt19937_64 rng(13);
-  for (int trial = 0; trial < 500; ++trial) {
-    const Vec3 p(uniform(rng, -2, 2), uniform(rng, -2, 2), uniform(rng, -2, 2));
+  for (int trial = 0; trial < 1000; ++trial) {
+    // Half about the vertices, half about the centre.
+    const Vec3 about = trial % 2 == 0 ? Vec3::Zero() : poly.center;
+    const Vec3 p = about + Vec3(uniform(rng, -2, 2), uniform(rng, -2, 2), uniform(rng, -2, 2));
     const Vec3 dir = (p - poly.center).normalized();
     std::optional<double> first;
     for (const auto& t : poly.facets) {
@@ -410,10 +415,20 @@ TEST_P(PolyhedronStoreTest, RayAndNearQueriesMatchBruteForce) {
   std::vector<Polyhedron> polys = {starPolyhedron(mesh, Vec3(0, 0, 0)),
                                    starPolyhedron(mesh, Vec3(5, 1, 0)),
                                    starPolyhedron(mesh, Vec3(-3, 4, 1))};
+  // A polyhedron whose centre lies below every vertex, outside the vertices' box: what it
+  // holds between the centre and its facets is outside that box too.
+  polys.push_back(starPolyhedron(mesh, Vec3(2, -2, 0)));
+  polys.back().center = Vec3(2, -2, -2.5);
+  polys.back().finalize();
+  ASSERT_FALSE(polys.back().cones_tile);
   for (const auto& p : polys) store.add(p);
   std::mt19937_64 rng(5);
-  for (int trial = 0; trial < 500; ++trial) {
-    const Vec3 o(uniform(rng, -6, 9), uniform(rng, -4, 8), uniform(rng, -3, 3));
+  int inside_last = 0;
+  for (int trial = 0; trial < 1000; ++trial) {
+    const Vec3 o = trial % 2 == 0
+                       ? Vec3(uniform(rng, -6, 9), uniform(rng, -4, 8), uniform(rng, -3, 3))
+                       : Vec3(uniform(rng, 1.9, 2.1), uniform(rng, -2.1, -1.9),
+                              uniform(rng, -2.5, -1));  // above that centre, below its vertices
     const Vec3 d = Vec3(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1)).normalized();
     double best = 1e9;
     std::uint32_t best_id = 0;
@@ -443,7 +458,9 @@ TEST_P(PolyhedronStoreTest, RayAndNearQueriesMatchBruteForce) {
       }
     }
     EXPECT_EQ(store.near(o, 0.3), expected) << trial;
+    inside_last += polys.back().contains(o) && o.z() < -2.0;
   }
+  EXPECT_GT(inside_last, 50);  // the test reaches the points outside the vertices' box
 }
 
 // Neighbours by definition: facets sharing two corners (an edge), ascending.

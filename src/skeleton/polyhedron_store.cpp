@@ -35,6 +35,8 @@ void Polyhedron::finalize() {
   }
   cones_tile =
       !facets.empty() && (positive == int(facets.size()) || negative == int(facets.size()));
+  // Cones that do not tile leave the centre outside the facets: no ball about it is inside.
+  if (!cones_tile) inner_radius = 0;
   across = facetsAcrossEdges(facets);
 }
 
@@ -178,6 +180,12 @@ std::uint32_t PolyhedronStore::add(Polyhedron polyhedron) {
       for (int y = c0[1]; y <= c1[1]; ++y)
         for (int z = c0[2]; z <= c1[2]; ++z) triangle_cells_.append(x, y, z, tri);
   }
+  // Registered for near() wherever contains() can say inside: the hull of the vertices and
+  // the centre (a point inside lies between the centre and a facet). When the facets' cones
+  // do not tile (all vertices to one side of the centre) the centre lies outside the
+  // vertices' box, and near() missed points there.
+  lo = lo.cwiseMin(polyhedron.center);
+  hi = hi.cwiseMax(polyhedron.center);
   const auto c0 = cellOf(lo), c1 = cellOf(hi);
   for (int x = c0[0]; x <= c1[0]; ++x)
     for (int y = c0[1]; y <= c1[1]; ++y)

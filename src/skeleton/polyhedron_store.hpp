@@ -21,7 +21,7 @@ struct Polyhedron {
   std::vector<Vec3> vertices;
   std::vector<std::array<std::uint32_t, 3>> facets;
   std::vector<Vec3> normals;  ///< outward unit normal per facet
-  double inner_radius = 0;    ///< ball about center that is surely inside
+  double inner_radius = 0;    ///< ball about center that is surely inside (0 unless cones_tile)
   double outer_radius = 0;    ///< ball about center that surely contains it
   /// Per facet and edge e (corners e, e + 1): the facet across it, or kNoFacet.
   std::vector<std::array<std::uint32_t, 3>> across;
