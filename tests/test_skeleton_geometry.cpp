@@ -1,5 +1,6 @@
 // Unit tests of the skeleton's geometric pieces against brute-force references.
 
+#include "skeleton/cell_table.hpp"
 #include "skeleton/directions.hpp"
 #include "skeleton/geometry.hpp"
 #include "skeleton/node_shape.hpp"
@@ -398,6 +399,28 @@ TEST(Polyhedron, OverlappingConesUseTheFirstFacetCrossed) {
     }
     EXPECT_EQ(poly.contains(p), first && (p - poly.center).norm() < *first) << trial;
   }
+}
+
+// Cell lists in chains of chunks: every id comes back, in the order appended, in flat and
+// hashed cells alike, and across chunk boundaries (15 ids a chunk).
+TEST(CellTable, ListsHoldEveryIdInAppendOrder) {
+  CellTable table(1.0, Aabb{Vec3(0, 0, 0), Vec3(4, 4, 4)});
+  const std::vector<std::array<int, 3>> cells = {{1, 1, 1}, {3, 0, 2}, {-5, 2, 9}, {40, 40, 40}};
+  std::map<std::array<int, 3>, std::vector<std::uint32_t>> expected;
+  std::mt19937_64 rng(3);
+  for (std::uint32_t id = 0; id < 200; ++id) {
+    const auto& c = cells[rng() % cells.size()];
+    table.append(c[0], c[1], c[2], id);
+    expected[c].push_back(id);
+  }
+  for (const auto& [c, ids] : expected) {
+    const auto found = table.find(c[0], c[1], c[2]);
+    ASSERT_TRUE(found.has_value());
+    EXPECT_EQ(std::vector<std::uint32_t>(found->begin(), found->end()), ids);
+    EXPECT_GT(ids.size(), 15u);  // each list spans several chunks
+  }
+  EXPECT_FALSE(table.find(2, 2, 2).has_value());
+  EXPECT_FALSE(table.find(-1, -1, -1).has_value());
 }
 
 class PolyhedronStoreTest : public ::testing::TestWithParam<std::optional<Aabb>> {};

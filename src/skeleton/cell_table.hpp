@@ -3,12 +3,18 @@
 // a box known in advance (where all the polyhedra of a build lie) in a flat array, any
 // other cell in a hash map. A ray walks ~10 cells, and the flat lookup is an index where a
 // hash lookup cost a fifth of a ray's polyhedron test.
+//
+// Each cell's ids sit in a chain of 64-byte chunks taken from one pool, in the order they
+// were appended: a polyhedron registers each triangle in every cell its box meets, and a
+// vector per cell spent its time growing (a reallocation and a copy at every doubling).
 
 #include "skelgraph/types.hpp"
 
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <iterator>
 #include <optional>
 #include <unordered_map>
 #include <vector>
@@ -16,8 +22,61 @@
 namespace skelgraph::detail {
 
 class CellTable {
+  static constexpr std::uint32_t kNoChunk = 0xffffffffu;
+  static constexpr std::uint32_t kChunkIds = 15;
+  struct Chunk {
+    std::array<std::uint32_t, kChunkIds> ids;
+    std::uint32_t next = kNoChunk;
+  };
+  struct List {
+    std::uint32_t head = kNoChunk, tail = kNoChunk;
+    std::uint32_t tail_count = 0;  ///< ids in the tail chunk; the others are full
+  };
+
  public:
-  using Ids = std::vector<std::uint32_t>;
+  /// The ids of one cell, in the order they were appended; valid until the next append.
+  class Ids {
+   public:
+    class iterator {
+     public:
+      using iterator_category = std::forward_iterator_tag;
+      using value_type = std::uint32_t;
+      using difference_type = std::ptrdiff_t;
+      using pointer = const std::uint32_t*;
+      using reference = std::uint32_t;
+
+      iterator() = default;
+      iterator(const Chunk* chunks, std::uint32_t chunk, std::uint32_t tail, std::uint32_t count)
+          : chunks_(chunks), chunk_(chunk), tail_(tail), count_(count) {}
+      std::uint32_t operator*() const { return chunks_[chunk_].ids[slot_]; }
+      iterator& operator++() {
+        if (++slot_ == (chunk_ == tail_ ? count_ : kChunkIds)) {
+          chunk_ = chunk_ == tail_ ? kNoChunk : chunks_[chunk_].next;
+          slot_ = 0;
+        }
+        return *this;
+      }
+      iterator operator++(int) {
+        iterator before = *this;
+        ++*this;
+        return before;
+      }
+      bool operator==(const iterator& other) const {
+        return chunk_ == other.chunk_ && slot_ == other.slot_;
+      }
+
+     private:
+      const Chunk* chunks_ = nullptr;
+      std::uint32_t chunk_ = kNoChunk, tail_ = kNoChunk, count_ = 0, slot_ = 0;
+    };
+    Ids(const Chunk* chunks, const List& list) : chunks_(chunks), list_(list) {}
+    iterator begin() const { return {chunks_, list_.head, list_.tail, list_.tail_count}; }
+    iterator end() const { return {chunks_, kNoChunk, list_.tail, list_.tail_count}; }
+
+   private:
+    const Chunk* chunks_;
+    List list_;
+  };
 
   /// Cells of `cell_size`; those meeting `dense_region` are kept flat unless that needs more
   /// than `max_dense_cells` cells (a huge map), in which case all cells are hashed.
@@ -38,23 +97,45 @@ class CellTable {
     }
   }
 
+  /// Room for `ids` appends without the pool growing (a hint).
+  void reserve(std::size_t ids) { chunks_.reserve(ids / kChunkIds + 1); }
+
   void append(int x, int y, int z, std::uint32_t id) {
     if (const auto i = denseIndex(x, y, z)) {
-      dense_[*i].push_back(id);
+      append(dense_[*i], id);
     } else {
-      hashed_[key(x, y, z)].push_back(id);
+      append(hashed_[key(x, y, z)], id);
     }
   }
 
-  /// The ids of a cell; null when it has none.
-  const Ids* find(int x, int y, int z) const {
-    if (const auto i = denseIndex(x, y, z)) return dense_[*i].empty() ? nullptr : &dense_[*i];
-    if (hashed_.empty()) return nullptr;
+  /// The ids of a cell; nullopt when it has none.
+  std::optional<Ids> find(int x, int y, int z) const {
+    if (const auto i = denseIndex(x, y, z)) {
+      if (dense_[*i].head == kNoChunk) return std::nullopt;
+      return Ids(chunks_.data(), dense_[*i]);
+    }
+    if (hashed_.empty()) return std::nullopt;
     const auto it = hashed_.find(key(x, y, z));
-    return it == hashed_.end() ? nullptr : &it->second;
+    if (it == hashed_.end()) return std::nullopt;
+    return Ids(chunks_.data(), it->second);
   }
 
  private:
+  void append(List& list, std::uint32_t id) {
+    if (list.head == kNoChunk || list.tail_count == kChunkIds) {
+      const auto fresh = std::uint32_t(chunks_.size());
+      chunks_.emplace_back();
+      if (list.head == kNoChunk) {
+        list.head = fresh;
+      } else {
+        chunks_[list.tail].next = fresh;
+      }
+      list.tail = fresh;
+      list.tail_count = 0;
+    }
+    chunks_[list.tail].ids[list.tail_count++] = id;
+  }
+
   std::optional<std::size_t> denseIndex(int x, int y, int z) const {
     const long dx = long(x) - lo_[0], dy = long(y) - lo_[1], dz = long(z) - lo_[2];
     if (dx < 0 || dy < 0 || dz < 0 || std::size_t(dx) >= dims_[0] || std::size_t(dy) >= dims_[1] ||
@@ -72,8 +153,9 @@ class CellTable {
 
   std::array<int, 3> lo_{};
   std::array<std::size_t, 3> dims_{};
-  std::vector<Ids> dense_;
-  std::unordered_map<std::int64_t, Ids> hashed_;
+  std::vector<Chunk> chunks_;
+  std::vector<List> dense_;
+  std::unordered_map<std::int64_t, List> hashed_;
 };
 
 }  // namespace skelgraph::detail

@@ -156,6 +156,7 @@ PolyhedronStore::PolyhedronStore(double cell_size, const std::optional<Aabb>& re
   // empty copied them five times over, a quarter of adding polyhedra. Only the pages a
   // build writes are ever touched, so a small build costs no more memory.
   triangles_.reserve(std::size_t(1) << 16);
+  triangle_cells_.reserve(std::size_t(1) << 18);  // ~3.4 cells a triangle on the maze
 }
 
 std::array<int, 3> PolyhedronStore::cellOf(const Vec3& p) const {
@@ -223,7 +224,7 @@ std::optional<PolyhedronRayHit> PolyhedronStore::castRay(const Vec3& origin, con
   }
   double t_enter = 0;
   while (t_enter <= best_t) {
-    if (const CellTable::Ids* ids = triangle_cells_.find(cell[0], cell[1], cell[2])) {
+    if (const auto ids = triangle_cells_.find(cell[0], cell[1], cell[2])) {
       for (std::uint32_t tri : *ids) {
         if (scratch.visit_stamp[tri] == stamp) continue;
         scratch.visit_stamp[tri] = stamp;
@@ -250,7 +251,7 @@ std::optional<PolyhedronRayHit> PolyhedronStore::castRay(const Vec3& origin, con
 
 bool PolyhedronStore::near(const Vec3& p, double margin) const {
   const auto home = cellOf(p);
-  if (const CellTable::Ids* ids = polyhedron_cells_.find(home[0], home[1], home[2])) {
+  if (const auto ids = polyhedron_cells_.find(home[0], home[1], home[2])) {
     for (std::uint32_t id : *ids) {
       if (polyhedra_[id].contains(p)) return true;
     }
@@ -260,7 +261,7 @@ bool PolyhedronStore::near(const Vec3& p, double margin) const {
   for (int x = c0[0]; x <= c1[0]; ++x)
     for (int y = c0[1]; y <= c1[1]; ++y)
       for (int z = c0[2]; z <= c1[2]; ++z) {
-        const CellTable::Ids* ids = triangle_cells_.find(x, y, z);
+        const auto ids = triangle_cells_.find(x, y, z);
         if (!ids) continue;
         for (std::uint32_t tri : *ids) {
           const Triangle& t = triangles_[tri];
