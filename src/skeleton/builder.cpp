@@ -38,10 +38,12 @@ Vec3 facetCentroid(const Polyhedron& poly, std::uint32_t f) {
 static_assert(BuildOptions::kReseedBytesPerCell >=
               plan::OccupancyGrid::kOwnBytesPerCell + 5 * 4 + 1);
 
-// Cell size of the polyhedron grid: a quarter of a ray keeps both the cells a ray crosses and
-// the triangles per cell few (tried: an eighth, a sixth, a third, a half, all slower).
+// Cell size of the polyhedron grid: a fifth of a ray keeps both the cells a ray crosses and
+// the triangles per cell few. With the chunked cell lists a fifth and a sixth beat a quarter
+// (the store's share of a maze60 build 13.9 -> 13.1 %, 6 alternating perf runs); an eighth
+// spends more on registering triangles than the rays save. The graph does not depend on it.
 double polyhedronCellSize(const SkeletonParams& params) {
-  return std::max(0.5, params.max_ray_length / 4.0);
+  return std::max(0.5, params.max_ray_length / 5.0);
 }
 
 }  // namespace
