@@ -12,13 +12,23 @@ each and the median of the per-round ratios B/A: the drift then hits both alike.
   python3 bench/compare_builds.py bench OLD/bench/skelgraph_bench_skeleton \\
       NEW/bench/skelgraph_bench_skeleton --filter BM_Expansion/1/real_time --runs 10
 
+  # where the time goes: perf's sample shares per function, A and B alternately
+  python3 bench/compare_builds.py perf OLD/bench/skelgraph_bench_skeleton \\
+      NEW/bench/skelgraph_bench_skeleton --runs 6 --symbols 'GridVoronoi::GridVoronoi$' 'castRay$'
+
 `scenes` also says whether A and B built the same graph (vertices and edges equal), which
 is how every speed step in BENCHMARK.md was checked to leave the graphs alone.
+
+`perf` is for steps of a few percent, which the VM's drift hides in any timing: within one
+run the drift slows every function alike, so a function's share of the samples moves only
+with its own cost (compare a share against one of a function the step does not touch).
+It needs Linux `perf`, and reports each symbol pattern's mean share and its spread.
 """
 
 import argparse
 import json
 import os
+import re
 import shlex
 import statistics
 import subprocess
@@ -124,6 +134,47 @@ def compare_bench(args):
     return 0
 
 
+def perf_shares(binary, args):
+    """Per symbol pattern: the share (percent) of one perf run's samples it matches."""
+    with tempfile.TemporaryDirectory(prefix="skelgraph-perf-") as work:
+        data = os.path.join(work, "perf.data")
+        cmd = ["perf", "record", "-q", "-F", "2000", "-o", data, binary,
+               f"--benchmark_filter={args.filter}", f"--benchmark_min_time={args.min_time}"]
+        done = subprocess.run(cmd, capture_output=True, text=True)
+        if done.returncode != 0:
+            sys.exit(f"compare_builds: {' '.join(cmd[:3])} failed: {done.stderr.strip()[-300:]}")
+        report = subprocess.run(["perf", "report", "-i", data, "--no-children", "--sort", "symbol",
+                                 "--stdio"], capture_output=True, text=True).stdout
+    rows = []
+    for line in report.splitlines():
+        m = re.match(r"\s+([0-9.]+)%\s+\[[.k]\]\s+(\S+)", line)
+        if m:
+            rows.append((float(m.group(1)), m.group(2)))
+    return [sum(share for share, name in rows if re.search(pattern, name))
+            for pattern in args.symbols]
+
+
+def compare_perf(args):
+    shares = {"a": [], "b": []}
+    for i, order in alternate(args.runs):
+        for side in order:
+            shares[side].append(perf_shares(getattr(args, side), args))
+        print(f"round {i + 1} done", file=sys.stderr)
+    spread = statistics.stdev if args.runs > 1 else (lambda values: 0.0)
+    print(f"A = {args.a}, B = {args.b}; {args.filter}, {args.runs} alternating perf runs; "
+          "mean share of the samples (standard deviation)")
+    print()
+    print("| symbols | A % | B % | B/A |")
+    print("|---|---|---|---|")
+    for k, pattern in enumerate(args.symbols):
+        a = [run[k] for run in shares["a"]]
+        b = [run[k] for run in shares["b"]]
+        ratio = f"{statistics.mean(b) / statistics.mean(a):.3f}" if statistics.mean(a) > 0 else "-"
+        print(f"| `{pattern}` | {statistics.mean(a):.2f} ({spread(a):.2f}) | "
+              f"{statistics.mean(b):.2f} ({spread(b):.2f}) | {ratio} |")
+    return 0
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="mode", required=True)
@@ -141,11 +192,20 @@ def main():
     g.add_argument("--filter", required=True, help="a --benchmark_filter matching one benchmark")
     g.add_argument("--runs", type=int, default=8)
     g.add_argument("--min-time", default="0.3", help="--benchmark_min_time per run, seconds")
+    f = sub.add_parser("perf", help="two Google Benchmark binaries: perf sample shares")
+    f.add_argument("a")
+    f.add_argument("b")
+    f.add_argument("--symbols", nargs="+", required=True,
+                   help="regular expressions over symbol names, one share each")
+    f.add_argument("--filter", default="BM_Expansion/1/real_time")
+    f.add_argument("--runs", type=int, default=6)
+    f.add_argument("--min-time", default="3", help="--benchmark_min_time per run, seconds")
     args = ap.parse_args()
     if args.runs < 1:
         sys.exit("compare_builds: --runs must be at least 1")
+    modes = {"scenes": compare_scenes, "bench": compare_bench, "perf": compare_perf}
     try:
-        return compare_scenes(args) if args.mode == "scenes" else compare_bench(args)
+        return modes[args.mode](args)
     except RuntimeError as e:
         sys.exit(f"compare_builds: {e}")
 
