@@ -30,6 +30,7 @@ import json
 import os
 import re
 import shlex
+import shutil
 import statistics
 import subprocess
 import sys
@@ -145,16 +146,22 @@ def perf_shares(binary, args):
             sys.exit(f"compare_builds: {' '.join(cmd[:3])} failed: {done.stderr.strip()[-300:]}")
         report = subprocess.run(["perf", "report", "-i", data, "--no-children", "--sort", "symbol",
                                  "--stdio"], capture_output=True, text=True).stdout
+    return shares_in_report(report, args.symbols)
+
+
+def shares_in_report(report, patterns):
+    """Per pattern: the summed share of the `perf report --sort symbol` rows it matches."""
     rows = []
     for line in report.splitlines():
         m = re.match(r"\s+([0-9.]+)%\s+\[[.k]\]\s+(\S+)", line)
         if m:
             rows.append((float(m.group(1)), m.group(2)))
-    return [sum(share for share, name in rows if re.search(pattern, name))
-            for pattern in args.symbols]
+    return [sum(share for share, name in rows if re.search(pattern, name)) for pattern in patterns]
 
 
 def compare_perf(args):
+    if shutil.which("perf") is None:
+        sys.exit("compare_builds: perf mode needs Linux perf (Debian: apt install linux-perf)")
     shares = {"a": [], "b": []}
     for i, order in alternate(args.runs):
         for side in order:

@@ -1,5 +1,7 @@
 """bench/compare_builds.py: the A/B comparison used for every speed step in BENCHMARK.md."""
 
+import importlib.util
+import os
 import stat
 import subprocess
 import sys
@@ -67,3 +69,33 @@ def test_unknown_scene_is_an_error():
     result = run_compare("scenes", cli_path(), cli_path(), "--scenes", "atlantis")
     assert result.returncode != 0
     assert "unknown scene atlantis" in result.stderr
+
+
+def load_script():
+    spec = importlib.util.spec_from_file_location("compare_builds", SCRIPT)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_perf_shares_sum_the_matching_symbols():
+    report = """# Samples: 2K of event 'cpu-clock:pppH'
+#
+    19.49%  [.] skelgraph::detail::PointBvh::firstContacts   -      -
+    18.43%  [.] skelgraph::detail::GridVoronoi::GridVoronoi   -      -
+     0.45%  [.] skelgraph::detail::GridVoronoi::GridVoronoi(skelgraph::plan::OccupancyGrid const&)
+     8.03%  [.] skelgraph::detail::PolyhedronStore::castRay   -      -
+     2.66%  [.] skelgraph::detail::PolyhedronStore::add   -      -
+     0.41%  [k] exc_page_fault   -      -
+"""
+    shares = load_script().shares_in_report(
+        report, [r"GridVoronoi::GridVoronoi$", "PolyhedronStore", "page_fault", "absent"])
+    assert shares == [18.43, 8.03 + 2.66, 0.41, 0]
+
+
+def test_perf_mode_without_perf_says_so(tmp_path):
+    env = dict(os.environ, PATH=str(tmp_path))  # no perf on this PATH
+    result = subprocess.run([sys.executable, str(SCRIPT), "perf", "a", "b", "--symbols", "x"],
+                            capture_output=True, text=True, env=env)
+    assert result.returncode != 0
+    assert "needs Linux perf" in result.stderr
