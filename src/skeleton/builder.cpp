@@ -677,30 +677,28 @@ std::vector<Vec3> SkeletonBuilder::gridChain(const GridVoronoi& voronoi,
 // goes on (one pass over the grid, not one per piece).
 void SkeletonBuilder::bridgeAlongGridPaths() {
   const plan::OccupancyGrid& grid = freeGrid();
-  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   std::vector<std::uint32_t> component;
   if (graph_.connectedComponents(&component) <= 1) return;
   std::uint32_t main = component[nodes_[0].vertex];
   // Visited cells, as bits: the search reads these for every neighbour (a cache-resident
-  // 70 KB on the 60 m maze). How a cell was reached is kept beside the queue, not per cell:
-  // `parent_place[i]` is the place in the queue of the cell that reached queue[i] (i itself
-  // for a source), written in queue order where a byte per cell was written all over the
-  // grid (that store was the search's costliest instruction).
+  // 70 KB on the 60 m maze). Each visited cell keeps the move that reached it (kSource for
+  // a source) in a byte, 0.6 MB where parent indices took 2.3 MB; the bytes of unvisited
+  // cells are never read, so they are left uninitialised.
+  constexpr std::uint8_t kSource = 0xff;
+  const auto reached_by = std::make_unique_for_overwrite<std::uint8_t[]>(grid.cellCount());
   const auto& dims = grid.dims();
   const auto nx = std::ptrdiff_t(dims[0]), nxy = std::ptrdiff_t(dims[0] * dims[1]);
   plan::CellBits visited(grid.cellCount(), std::size_t(nxy + nx + 64));
-  std::vector<std::uint32_t> queue, parent_place;
-  queue.reserve(grid.freeCount());
-  parent_place.reserve(grid.freeCount());
-  const auto visit = [&](std::uint32_t c, std::size_t parent) {
+  const auto visit = [&](std::uint32_t c, std::uint8_t move) {
+    reached_by[c] = move;
     visited.testAndSet(c);
-    parent_place.push_back(std::uint32_t(parent));
-    queue.push_back(c);
   };
   // Free cell -> a vertex of another piece (the first one, as the map's emplace kept), and
   // the cells that have one: the flag is what the search reads for every cell it visits.
   std::map<std::uint32_t, std::uint32_t> target_at;
   plan::CellBits is_target(grid.cellCount(), std::size_t(nxy + nx + 64));
+  std::vector<std::uint32_t> queue;
   const auto add_sources_and_targets = [&] {
     for (const auto& [cell, v] : target_at) is_target.clear(cell);
     target_at.clear();
@@ -711,7 +709,8 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
       if (component[v] != main) {
         if (!visited.test(c) && target_at.emplace(c, v).second) is_target.testAndSet(c);
       } else if (!visited.test(c)) {
-        visit(c, queue.size());
+        visit(c, kSource);
+        queue.push_back(c);
       }
     }
   };
@@ -719,7 +718,7 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
   std::size_t head = 0;
   const std::uint32_t* open = grid.openMovesData();
   for (;;) {
-    std::size_t found = kNone;  // its place in the queue
+    std::uint32_t found = kNone;
     for (; head < queue.size() && found == kNone; ++head) {
       const std::uint32_t cell = queue[head];
       const auto c = std::ptrdiff_t(cell);
@@ -737,17 +736,19 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
            fresh != 0; fresh &= fresh - 1) {
         const auto move = std::countr_zero(fresh);
         const auto next = std::uint32_t(c + grid.moveOffset(std::size_t(move)));
-        visit(next, head);
-        if (found == kNone && is_target.test(std::ptrdiff_t(next))) found = queue.size() - 1;
+        visit(next, std::uint8_t(move));
+        queue.push_back(next);
+        if (found == kNone && is_target.test(std::ptrdiff_t(next))) found = next;
       }
     }
     if (found == kNone) return;
     // Cells from the piece's vertex back to a source cell (a vertex of the main component).
-    const std::uint32_t from = target_at.at(queue[found]);
+    const std::uint32_t from = target_at.at(found);
     std::vector<Vec3> cells{graph_.vertices[from].position};
-    for (std::size_t place = found; parent_place[place] != place;) {
-      place = parent_place[place];
-      cells.push_back(grid.center(queue[place]));
+    std::uint32_t cell = found;
+    while (reached_by[cell] != kSource) {
+      cell = std::uint32_t(std::ptrdiff_t(cell) - grid.moveOffset(reached_by[cell]));
+      cells.push_back(grid.center(cell));
     }
     // The nearest main-component vertex in clear view of the source cell (nearest first, so
     // that usually one segment test decides).
