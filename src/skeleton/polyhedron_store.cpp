@@ -156,7 +156,7 @@ PolyhedronStore::PolyhedronStore(double cell_size, const std::optional<Aabb>& re
   // empty copied them five times over, a quarter of adding polyhedra. Only the pages a
   // build writes are ever touched, so a small build costs no more memory.
   triangles_.reserve(std::size_t(1) << 16);
-  triangle_cells_.reserve(std::size_t(1) << 18);  // ~3.4 cells a triangle on the maze
+  triangle_cells_.reserve(std::size_t(1) << 18);  // those triangles in ~4 cells each
 }
 
 std::array<int, 3> PolyhedronStore::cellOf(const Vec3& p) const {
