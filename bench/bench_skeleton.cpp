@@ -1,7 +1,8 @@
 // Micro-benchmarks of the skeleton's hot pieces on the generated 60 m maze (project issue 5):
 // building the point index, one distance query, one ray cast (our exact sphere cast against
 // sphere tracing with nearest-point queries on the same index), classifying an occupancy
-// lattice (splatting against per-run queries), the rays of one node, the convex hull on the
+// lattice (splatting against per-run queries), the rays of one node (against the map, and
+// against a populated polyhedron store), the convex hull on the
 // unit sphere, the polyhedron and frontiers of one node, the re-seeding's occupancy grid, the
 // grid Voronoi partition of cycle closing, and the whole expansion.
 //
@@ -146,6 +147,52 @@ void BM_NodeRays(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_NodeRays)->Unit(benchmark::kMicrosecond);
+
+// The polyhedron rays of one node against a populated store: every polyhedron of the maze's
+// graph in a store laid out as a build lays it out, and a vertex's 100 directions (each
+// vertex in turn) to the full ray length. BM_NodeRays above has no polyhedra; this is the
+// other half of a node's rays.
+struct MazePolyhedra {
+  skelgraph::detail::PolyhedronStore store;
+  std::vector<Vec3> origins;
+  skelgraph::detail::DirectionMesh mesh;
+
+  MazePolyhedra()
+      : store(skelgraph::detail::PolyhedronStore::cellSizeFor(maze().params.max_ray_length),
+              skelgraph::Aabb{
+                  maze().scene.bounds.min - Vec3::Constant(maze().params.max_ray_length + 1),
+                  maze().scene.bounds.max + Vec3::Constant(maze().params.max_ray_length + 1)}),
+        mesh(skelgraph::detail::makeDirectionMesh(maze().params.sampling_density)) {
+    const Maze& m = maze();
+    skelgraph::BuildOptions options;
+    options.keep_polyhedra = true;
+    const auto built = skelgraph::buildSkeleton(m.map, m.scene.bounds, m.start, m.params, options);
+    for (const auto& p : built.polyhedra) {
+      skelgraph::detail::Polyhedron poly;
+      poly.center = p.center;
+      poly.vertices = p.vertices;
+      poly.facets = p.facets;
+      poly.finalize();
+      store.add(std::move(poly));
+    }
+    for (const auto& v : built.graph.vertices) origins.push_back(v.position);
+  }
+};
+
+void BM_PolyhedronRays(benchmark::State& state) {
+  static const MazePolyhedra s;
+  skelgraph::detail::PolyhedronStore::RayScratch scratch;
+  const double length = maze().params.max_ray_length;
+  std::size_t i = 0, hits = 0;
+  for (auto _ : state) {
+    const Vec3& origin = s.origins[i++ % s.origins.size()];
+    for (const Vec3& dir : s.mesh.directions)
+      hits += s.store.castRay(origin, dir, length, scratch) ? 1 : 0;
+  }
+  state.counters["polyhedra"] = double(s.store.size());
+  state.counters["hits_per_node"] = double(hits) / double(std::max<std::size_t>(1, i));
+}
+BENCHMARK(BM_PolyhedronRays)->Unit(benchmark::kMicrosecond);
 
 // A node's hull: the directions of its black rays (here 80 of 100) on the unit sphere.
 std::vector<Vec3> nodeHullDirections() {

@@ -38,14 +38,6 @@ Vec3 facetCentroid(const Polyhedron& poly, std::uint32_t f) {
 static_assert(BuildOptions::kReseedBytesPerCell >=
               plan::OccupancyGrid::kOwnBytesPerCell + 5 * 4 + 1);
 
-// Cell size of the polyhedron grid: a fifth of a ray keeps both the cells a ray crosses and
-// the triangles per cell few. With the chunked cell lists a fifth and a sixth beat a quarter
-// (the store's share of a maze60 build 13.9 -> 13.1 %, 6 alternating perf runs); an eighth
-// spends more on registering triangles than the rays save. The graph does not depend on it.
-double polyhedronCellSize(const SkeletonParams& params) {
-  return std::max(0.5, params.max_ray_length / 5.0);
-}
-
 }  // namespace
 
 SkeletonBuilder::SkeletonBuilder(const DistanceMap& map, const Aabb& bounds,
@@ -54,7 +46,7 @@ SkeletonBuilder::SkeletonBuilder(const DistanceMap& map, const Aabb& bounds,
       options_(options),
       field_(map, bounds, params_),
       // Polyhedra are made of node rays, which start inside the bounds.
-      polyhedra_(polyhedronCellSize(params_),
+      polyhedra_(PolyhedronStore::cellSizeFor(params_.max_ray_length),
                  Aabb{bounds.min - Vec3::Constant(params_.max_ray_length + 1),
                       bounds.max + Vec3::Constant(params_.max_ray_length + 1)}),
       mesh_(makeDirectionMesh(params_.sampling_density)),

@@ -8,6 +8,7 @@
 #include "skeleton/cell_table.hpp"
 #include "skelgraph/types.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -59,6 +60,13 @@ class PolyhedronStore {
   /// Polyhedra indexed by cells of `cell_size`; cells meeting `region` (where the
   /// polyhedra are expected) are looked up fastest, but any polyhedron may be added.
   explicit PolyhedronStore(double cell_size, const std::optional<Aabb>& region = std::nullopt);
+
+  /// The cell size a build uses, a fifth of the ray length (at least 0.5 m): it keeps both
+  /// the cells a ray crosses and the triangles per cell few. With chunked cell lists a fifth
+  /// and a sixth beat a quarter (the store's share of a maze60 build 13.9 -> 13.1 %, 6
+  /// alternating perf runs); an eighth spends more on registering triangles than the rays
+  /// save. No answer of the store depends on it.
+  static double cellSizeFor(double max_ray_length) { return std::max(0.5, max_ray_length / 5.0); }
 
   /// Adds a polyhedron; its id is the number of polyhedra added before it.
   std::uint32_t add(Polyhedron polyhedron);
