@@ -2,9 +2,9 @@
 // building the point index, one distance query, one ray cast (our exact sphere cast against
 // sphere tracing with nearest-point queries on the same index), classifying an occupancy
 // lattice (splatting against per-run queries), the rays of one node (against the map, and
-// against a populated polyhedron store), the convex hull on the
-// unit sphere, the polyhedron and frontiers of one node, the re-seeding's occupancy grid, the
-// grid Voronoi partition of cycle closing, and the whole expansion.
+// against a populated polyhedron store), the convex hull on the unit sphere, the polyhedron
+// and frontiers of one node, the re-seeding's occupancy grid, the grid Voronoi partition of
+// cycle closing, and the whole expansion.
 //
 //   cmake -S . -B build-bench -G Ninja -DCMAKE_BUILD_TYPE=Release -DSKELGRAPH_BUILD_BENCH=ON
 //   cmake --build build-bench --target skelgraph_bench_skeleton
