@@ -158,10 +158,8 @@ struct MazePolyhedra {
   skelgraph::detail::DirectionMesh mesh;
 
   MazePolyhedra()
-      : store(skelgraph::detail::PolyhedronStore::cellSizeFor(maze().params.max_ray_length),
-              skelgraph::Aabb{
-                  maze().scene.bounds.min - Vec3::Constant(maze().params.max_ray_length + 1),
-                  maze().scene.bounds.max + Vec3::Constant(maze().params.max_ray_length + 1)}),
+      : store(skelgraph::detail::PolyhedronStore::forBuild(maze().scene.bounds,
+                                                           maze().params.max_ray_length)),
         mesh(skelgraph::detail::makeDirectionMesh(maze().params.sampling_density)) {
     const Maze& m = maze();
     skelgraph::BuildOptions options;

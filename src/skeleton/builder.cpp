@@ -45,10 +45,7 @@ SkeletonBuilder::SkeletonBuilder(const DistanceMap& map, const Aabb& bounds,
     : params_(params),
       options_(options),
       field_(map, bounds, params_),
-      // Polyhedra are made of node rays, which start inside the bounds.
-      polyhedra_(PolyhedronStore::cellSizeFor(params_.max_ray_length),
-                 Aabb{bounds.min - Vec3::Constant(params_.max_ray_length + 1),
-                      bounds.max + Vec3::Constant(params_.max_ray_length + 1)}),
+      polyhedra_(PolyhedronStore::forBuild(bounds, params_.max_ray_length)),
       mesh_(makeDirectionMesh(params_.sampling_density)),
       pool_(options.threads),
       ray_scratch_(std::size_t(pool_.size())) {}

@@ -61,12 +61,18 @@ class PolyhedronStore {
   /// polyhedra are expected) are looked up fastest, but any polyhedron may be added.
   explicit PolyhedronStore(double cell_size, const std::optional<Aabb>& region = std::nullopt);
 
-  /// The cell size a build uses, a fifth of the ray length (at least 0.5 m): it keeps both
-  /// the cells a ray crosses and the triangles per cell few. With chunked cell lists a fifth
-  /// and a sixth beat a quarter (the store's share of a maze60 build 13.9 -> 13.1 %, 6
-  /// alternating perf runs); an eighth spends more on registering triangles than the rays
-  /// save. No answer of the store depends on it.
-  static double cellSizeFor(double max_ray_length) { return std::max(0.5, max_ray_length / 5.0); }
+  /// The store a build uses for polyhedra of node rays from inside `bounds`. Its cells are a
+  /// fifth of the ray length (at least 0.5 m): that keeps both the cells a ray crosses and
+  /// the triangles per cell few. With chunked cell lists a fifth and a sixth beat a quarter
+  /// (the store's share of a maze60 build 13.9 -> 13.1 %, 6 alternating perf runs); an eighth
+  /// spends more on registering triangles than the rays save. No answer of the store depends
+  /// on the cell size. The flat cells cover the bounds grown by a ray and a metre, where the
+  /// polyhedra lie (their rays start inside the bounds).
+  static PolyhedronStore forBuild(const Aabb& bounds, double max_ray_length) {
+    const Vec3 reach = Vec3::Constant(max_ray_length + 1);
+    return PolyhedronStore(std::max(0.5, max_ray_length / 5.0),
+                           Aabb{bounds.min - reach, bounds.max + reach});
+  }
 
   /// Adds a polyhedron; its id is the number of polyhedra added before it.
   std::uint32_t add(Polyhedron polyhedron);
