@@ -108,13 +108,9 @@ FacetLists neighboursBySharedEdges(const std::vector<std::array<std::uint32_t, 3
 }  // namespace
 
 FacetLists facetNeighbours(const std::vector<std::array<std::uint32_t, 3>>& facets) {
-  return facetNeighbours(facets, facetsAcrossEdges(facets));
-}
-
-FacetLists facetNeighbours(const std::vector<std::array<std::uint32_t, 3>>& facets,
-                           const std::vector<std::array<std::uint32_t, 3>>& across) {
   // Where every facet has three distinct facets across its edges (a closed hull), those.
-  if (const auto closed = threeNeighbours(across); !closed.empty() || facets.empty()) {
+  if (const auto closed = threeNeighbours(facetsAcrossEdges(facets));
+      !closed.empty() || facets.empty()) {
     FacetLists lists;
     for (const auto& t : closed) lists.emplace_back(t.begin(), t.end());
     return lists;

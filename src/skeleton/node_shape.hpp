@@ -62,12 +62,9 @@ template <class Neighbours>
 void placeFrontier(Frontier& frontier, const Polyhedron& polyhedron,
                    const Neighbours& facet_neighbours);
 
-/// Edge-adjacency of the facets of a closed triangle mesh.
+/// Edge-adjacency of the facets of a triangle mesh, by the two ways buildNodeShape takes it
+/// (triples across the edges of a closed hull, else shared edges), as lists.
 FacetLists facetNeighbours(const std::vector<std::array<std::uint32_t, 3>>& facets);
-/// The same, given the facets across each edge (facetsAcrossEdges(facets), as
-/// Polyhedron::finalize keeps them), so that a closed hull's adjacency is not found again.
-FacetLists facetNeighbours(const std::vector<std::array<std::uint32_t, 3>>& facets,
-                           const std::vector<std::array<std::uint32_t, 3>>& across);
 
 /// Builds the node's star-shaped polyhedron and its frontiers; nullopt if too few vertices
 /// remain for a hull.
