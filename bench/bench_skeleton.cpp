@@ -148,6 +148,18 @@ void BM_NodeRays(benchmark::State& state) {
 }
 BENCHMARK(BM_NodeRays)->Unit(benchmark::kMicrosecond);
 
+// The maze's skeleton, built once with its polyhedra, for the fixtures that start from the
+// graph (keep_polyhedra changes nothing in the graph).
+const skelgraph::BuildResult& mazeBuild() {
+  static const skelgraph::BuildResult built = [] {
+    const Maze& m = maze();
+    skelgraph::BuildOptions options;
+    options.keep_polyhedra = true;
+    return skelgraph::buildSkeleton(m.map, m.scene.bounds, m.start, m.params, options);
+  }();
+  return built;
+}
+
 // The polyhedron rays of one node against a populated store: every polyhedron of the maze's
 // graph in a store laid out as a build lays it out, and a vertex's 100 directions (each
 // vertex in turn) to the full ray length. BM_NodeRays above has no polyhedra; this is the
@@ -161,10 +173,7 @@ struct MazePolyhedra {
       : store(skelgraph::detail::PolyhedronStore::forBuild(maze().scene.bounds,
                                                            maze().params.max_ray_length)),
         mesh(skelgraph::detail::makeDirectionMesh(maze().params.sampling_density)) {
-    const Maze& m = maze();
-    skelgraph::BuildOptions options;
-    options.keep_polyhedra = true;
-    const auto built = skelgraph::buildSkeleton(m.map, m.scene.bounds, m.start, m.params, options);
+    const skelgraph::BuildResult& built = mazeBuild();
     for (const auto& p : built.polyhedra) {
       skelgraph::detail::Polyhedron poly;
       poly.center = p.center;
@@ -261,8 +270,7 @@ struct MazeGrid {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> vertex_cells;  ///< (cell, vertex)
 
   MazeGrid() {
-    const Maze& m = maze();
-    const auto built = skelgraph::buildSkeleton(m.map, m.scene.bounds, m.start, m.params);
+    const skelgraph::BuildResult& built = mazeBuild();
     for (std::uint32_t v = 0; v < built.graph.vertices.size(); ++v) {
       if (const auto cell = grid.cellOf(built.graph.vertices[v].position))
         vertex_cells.emplace_back(std::uint32_t(*cell), v);
