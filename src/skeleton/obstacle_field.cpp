@@ -33,7 +33,7 @@ double ObstacleField::distance(const Vec3& p) const {
   // The planes bound the answer: a map distance beyond the nearest plane is never taken, so
   // the map may stop searching there (min(distance, cap) by contract, the same result).
   const double planes = withPlanes(p, HUGE_VAL);
-  return withPlanes(p, map_.distanceUpTo(p, std::max(0.0, planes)));
+  return std::min(map_.distanceUpTo(p, std::max(0.0, planes)), planes);
 }
 
 double ObstacleField::distanceUpTo(const Vec3& p, double cap) const {
