@@ -207,8 +207,10 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
     if (forward_count == 13) {
       const __m128i zero = _mm_setzero_si128();
       for (const std::size_t simd_end = std::min(end, bulk_end); cell + 4 <= simd_end; cell += 4) {
-        const __m128i here = _mm_loadu_si128(reinterpret_cast<const __m128i*>(label + cell));
         const __m128i moves = _mm_loadu_si128(reinterpret_cast<const __m128i*>(open + cell));
+        // Four cells without open moves (obstacles, the planes' layers) meet nothing.
+        if (_mm_movemask_epi8(_mm_cmpeq_epi32(moves, zero)) == 0xffff) continue;
+        const __m128i here = _mm_loadu_si128(reinterpret_cast<const __m128i*>(label + cell));
         // Per lane, the open forward moves to another label (a closed move, as into a wall,
         // counts as equal).
         __m128i differing = zero;
