@@ -185,6 +185,53 @@ TEST(PointIndex, FirstContactMatchesBruteForce) {
     }
 }
 
+// A node's rays may stop their obstacle cast short (at a polyhedron crossing): the short cast
+// must report the full cast's contact, the same t and the same point, whenever that contact
+// is no farther, and nothing when it is farther. Points on a grid in two walls, like a
+// scanned maze, and rays along the grid from between grid points (binary fractions, so the
+// symmetry is exact): then several points are touched at exactly the same t, and the point
+// reported is the first of them the cast tests.
+TEST(PointIndex, ShortCastFindsTheFullCastsContact) {
+  PointCloud cloud;
+  for (int j = -16; j <= 16; ++j)
+    for (int k = -8; k <= 8; ++k) {
+      cloud.points.emplace_back(2.0f, 0.125f * float(j), 0.125f * float(k));
+      cloud.points.emplace_back(0.125f * float(j), 1.5f, 0.125f * float(k));
+    }
+  const detail::PointBvh tree(cloud.points);
+  // The contact t of one point, as the cast computes it (infinite if the ray passes wide).
+  const auto contact = [](const Vec3f& q, const Vec3& o, const Vec3& d, double r) {
+    const Vec3 w = q.cast<double>() - o;
+    const double c = w.squaredNorm() - r * r, b = w.dot(d);
+    if (c <= 0) return 0.0;
+    if (b <= 0 || b * b - c < 0) return std::numeric_limits<double>::infinity();
+    return b - std::sqrt(b * b - c);
+  };
+  std::mt19937 rng(9);
+  int ties = 0, shortened = 0;
+  for (int i = 0; i < 600; ++i) {
+    const Vec3 o(0.0625 * double(int(rng() % 9)), 0.0625 * double(int(rng() % 9)) - 0.25,
+                 0.0625 * double(int(rng() % 9)) - 0.25);
+    const Vec3 d = i % 3 == 0 ? Vec3::Unit(int(rng() % 2)) : randomDirection(rng);
+    const double r = i % 2 == 0 ? 0.25 : 0.3;
+    const auto full = tree.firstContact(o, d, 5.0, r);
+    if (!full) continue;
+    int touched = 0;
+    for (const Vec3f& q : cloud.points) touched += contact(q, o, d, r) == full->t ? 1 : 0;
+    ties += touched > 1 ? 1 : 0;
+    for (const double bound : {full->t, full->t * (1 + 1e-9) + 1e-9, 0.5 * (full->t + 5.0)}) {
+      const auto cut = tree.firstContact(o, d, bound, r);
+      ASSERT_TRUE(cut.has_value()) << i;
+      EXPECT_EQ(cut->t, full->t) << i;
+      EXPECT_EQ(cut->point, full->point) << i;
+      ++shortened;
+    }
+    if (full->t > 0) EXPECT_FALSE(tree.firstContact(o, d, 0.999 * full->t, r).has_value()) << i;
+  }
+  EXPECT_GT(ties, 20);
+  EXPECT_GT(shortened, 600);
+}
+
 // Rays grazing the cloud's outermost point along an axis, a hair inside the radius: that
 // point lies on the faces of every box holding it, so a box test that rounds the wrong way
 // by any amount loses the contact.

@@ -486,6 +486,51 @@ TEST_P(PolyhedronStoreTest, RayAndNearQueriesMatchBruteForce) {
   EXPECT_GT(inside_last, 50);  // the test reaches the points outside the vertices' box
 }
 
+// A ray walked in stages (a first look near the origin, then as far as the obstacle ray
+// allows) gives castRay's answer for the final reach, bit for bit, and a crossing the first
+// stage calls settled is castRay's answer for every reach from its length up.
+TEST_P(PolyhedronStoreTest, StagedWalkGivesCastRaysAnswer) {
+  const DirectionMesh mesh = makeDirectionMesh(60);
+  PolyhedronStore store(1.0, GetParam());
+  for (const Vec3& c : {Vec3(0, 0, 0), Vec3(5, 1, 0), Vec3(-3, 4, 1), Vec3(1.5, 2.5, 0.5)})
+    store.add(starPolyhedron(mesh, c));
+  PolyhedronStore::RayScratch scratch;
+  std::mt19937_64 rng(11);
+  int settled = 0, unsettled = 0, hits = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const Vec3 o(uniform(rng, -6, 9), uniform(rng, -4, 8), uniform(rng, -3, 3));
+    const Vec3 d = Vec3(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1)).normalized();
+    const double first = uniform(rng, 0, 3), last = uniform(rng, first, 6);
+    PolyhedronStore::RayWalk walk = store.startRay(o, d, 6.0, scratch);
+    store.walkTo(walk, first, scratch);
+    if (const auto early = walk.settled()) {
+      ++settled;
+      for (const double reach : {early->length, 0.5 * (early->length + 6.0), 6.0}) {
+        const auto want = store.castRay(o, d, reach);
+        ASSERT_TRUE(want.has_value()) << trial;
+        EXPECT_EQ(want->length, early->length) << trial;
+        EXPECT_EQ(want->polyhedron, early->polyhedron) << trial;
+      }
+    } else {
+      ++unsettled;
+    }
+    store.walkTo(walk, last, scratch);
+    for (const double reach : {last, 0.5 * last}) {
+      const auto want = store.castRay(o, d, reach);
+      const auto got = walk.hitWithin(reach);
+      ASSERT_EQ(got.has_value(), want.has_value()) << trial;
+      if (got) {
+        ++hits;
+        EXPECT_EQ(got->length, want->length) << trial;
+        EXPECT_EQ(got->polyhedron, want->polyhedron) << trial;
+      }
+    }
+  }
+  EXPECT_GT(settled, 40);
+  EXPECT_GT(unsettled, 100);
+  EXPECT_GT(hits, 200);
+}
+
 // Neighbours by definition: facets sharing two corners (an edge), ascending.
 std::vector<std::vector<std::uint32_t>> neighboursByPairs(
     const std::vector<std::array<std::uint32_t, 3>>& facets) {

@@ -79,7 +79,9 @@ class DistanceMap {
   /// ray before t is at least `radius` from every obstacle and that the point at t is within
   /// radius + tolerance of `obstacle`. The default sphere-traces with nearest() and stops
   /// where the distance falls below radius + tolerance (tolerance > 0 bounds its number of
-  /// steps); exact backends return the first point at radius + tolerance.
+  /// steps); exact backends return the first point at radius + tolerance. Both find the same
+  /// contact with a smaller max_t when it is no farther, which a node's rays use to stop
+  /// casts short (a backend that does not still gives a valid graph, maybe another one).
   virtual std::optional<RayContact> castSphere(const Vec3& origin, const Vec3& dir, double max_t,
                                                double radius, double tolerance) const;
 

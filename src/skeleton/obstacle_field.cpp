@@ -149,7 +149,7 @@ ObstacleHit ObstacleField::castRay(const Vec3& origin, const Vec3& dir, double m
 }
 
 void ObstacleField::castRays(const Vec3& origin, const Vec3* dirs, std::size_t count,
-                             double max_length, ObstacleHit* out) const {
+                             const double* max_lengths, ObstacleHit* out) const {
   // firstContact and castRay ray by ray, with the map's casts made as one batch.
   constexpr std::size_t kBatch = 128;
   std::array<SphereCast, kBatch> casts;
@@ -159,6 +159,7 @@ void ObstacleField::castRays(const Vec3& origin, const Vec3* dirs, std::size_t c
     const std::size_t n = std::min(kBatch, count - first);
     for (std::size_t i = 0; i < n; ++i) {
       const Vec3& dir = dirs[first + i];
+      const double max_length = max_lengths[first + i];
       planes[i] = planeContact(origin, dir, max_length, margin_, tolerance_);
       casts[i] = {origin, dir, std::min(max_length, planes[i].first)};
     }
@@ -167,7 +168,7 @@ void ObstacleField::castRays(const Vec3& origin, const Vec3* dirs, std::size_t c
     for (std::size_t i = 0; i < n; ++i) {
       const Vec3& dir = dirs[first + i];
       out[first + i] =
-          hitOf(origin, dir, max_length,
+          hitOf(origin, dir, max_lengths[first + i],
                 nearerContact(origin, dir, planes[i].first, planes[i].second, contacts[i]));
     }
   }

@@ -39,9 +39,11 @@ class ObstacleField final : public DistanceMap {
   /// obstacle (a hit) or `max_length` travelled (no hit). A hit on the artificial planes, or
   /// (with detect_scanned_floor) on a horizontal scanned surface, reports Floor/Ceiling.
   ObstacleHit castRay(const Vec3& origin, const Vec3& dir, double max_length) const;
-  /// castRay for each of `count` directions from one origin (out[i] for dirs[i]), the same
-  /// answers; the map casts them as one batch.
-  void castRays(const Vec3& origin, const Vec3* dirs, std::size_t count, double max_length,
+  /// castRay for each of `count` directions from one origin (out[i] for dirs[i] and
+  /// max_lengths[i]), the same answers; the map casts them as one batch. A ray cast short
+  /// gets the full-length cast's hit whenever that hit is no farther; otherwise no hit, or
+  /// (a sphere-traced map, whose last step is cut to the length) a hit at its length itself.
+  void castRays(const Vec3& origin, const Vec3* dirs, std::size_t count, const double* max_lengths,
                 ObstacleHit* out) const;
 
   /// At least search_margin (plus 1 mm, segmentClear's tolerance) from every obstacle.

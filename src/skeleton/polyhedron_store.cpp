@@ -199,54 +199,76 @@ std::optional<PolyhedronRayHit> PolyhedronStore::castRay(const Vec3& origin, con
                                                          double max_length,
                                                          RayScratch& scratch) const {
   if (triangles_.empty()) return std::nullopt;
+  RayWalk walk = startRay(origin, dir, max_length, scratch);
+  walkTo(walk, max_length, scratch);
+  return walk.hitWithin(max_length);
+}
+
+PolyhedronStore::RayWalk PolyhedronStore::startRay(const Vec3& origin, const Vec3& dir,
+                                                   double max_length, RayScratch& scratch) const {
+  RayWalk w;
+  w.origin_ = origin;
+  w.dir_ = dir;
+  w.max_length_ = max_length;
+  w.t_enter_ = 0;
+  w.best_.reset();
+  w.stamp_ = 0;
+  w.walked_out_ = triangles_.empty();
+  if (w.walked_out_) return w;
   if (scratch.visit_stamp.size() < triangles_.size())
     scratch.visit_stamp.resize(triangles_.size(), 0);
-  const std::uint32_t stamp = ++scratch.stamp;
-  std::optional<PolyhedronRayHit> best;
-  double best_t = max_length;
+  w.stamp_ = ++scratch.stamp;
   // 3D DDA (Amanatides & Woo) over the cells the ray passes.
-  std::array<int, 3> cell = cellOf(origin);
-  std::array<int, 3> step{};
-  Vec3 t_max, t_delta;
+  w.cell_ = cellOf(origin);
   for (int k = 0; k < 3; ++k) {
+    const auto a = std::size_t(k);
     if (dir[k] > 0) {
-      step[size_t(k)] = 1;
-      t_max[k] = ((cell[size_t(k)] + 1) * cell_size_ - origin[k]) / dir[k];
-      t_delta[k] = cell_size_ / dir[k];
+      w.step_[a] = 1;
+      w.t_max_[k] = ((w.cell_[a] + 1) * cell_size_ - origin[k]) / dir[k];
+      w.t_delta_[k] = cell_size_ / dir[k];
     } else if (dir[k] < 0) {
-      step[size_t(k)] = -1;
-      t_max[k] = (cell[size_t(k)] * cell_size_ - origin[k]) / dir[k];
-      t_delta[k] = -cell_size_ / dir[k];
+      w.step_[a] = -1;
+      w.t_max_[k] = (w.cell_[a] * cell_size_ - origin[k]) / dir[k];
+      w.t_delta_[k] = -cell_size_ / dir[k];
     } else {
-      step[size_t(k)] = 0;
-      t_max[k] = t_delta[k] = std::numeric_limits<double>::infinity();
+      w.step_[a] = 0;
+      w.t_max_[k] = w.t_delta_[k] = std::numeric_limits<double>::infinity();
     }
   }
-  double t_enter = 0;
-  while (t_enter <= best_t) {
-    if (const auto ids = triangle_cells_.find(cell[0], cell[1], cell[2])) {
+  return w;
+}
+
+void PolyhedronStore::walkTo(RayWalk& w, double reach, RayScratch& scratch) const {
+  // Triangles are tested against the best crossing so far (at first the walk's whole
+  // length), not against `reach`: a crossing found beyond this stage's reach stays the
+  // least of the triangles tested, for a later stage to use.
+  double best_t = w.best_ ? w.best_->length : w.max_length_;
+  while (!w.walked_out_ && w.t_enter_ <= std::min(best_t, reach)) {
+    if (const auto ids = triangle_cells_.find(w.cell_[0], w.cell_[1], w.cell_[2])) {
       for (std::uint32_t tri : *ids) {
-        if (scratch.visit_stamp[tri] == stamp) continue;
-        scratch.visit_stamp[tri] = stamp;
+        if (scratch.visit_stamp[tri] == w.stamp_) continue;
+        scratch.visit_stamp[tri] = w.stamp_;
         const Triangle& t = triangles_[tri];
-        if (auto hit = rayTriangle(origin, dir, t.a, t.b, t.c, best_t)) {
+        if (auto hit = rayTriangle(w.origin_, w.dir_, t.a, t.b, t.c, best_t)) {
           // Ties go to the older polyhedron, so results never depend on cell order.
-          if (!best || *hit < best_t || (*hit == best_t && t.polyhedron < best->polyhedron)) {
+          if (!w.best_ || *hit < best_t || (*hit == best_t && t.polyhedron < w.best_->polyhedron)) {
             best_t = *hit;
-            best = PolyhedronRayHit{*hit, t.polyhedron};
+            w.best_ = PolyhedronRayHit{*hit, t.polyhedron};
           }
         }
       }
     }
     int axis = 0;
-    if (t_max[1] < t_max[axis]) axis = 1;
-    if (t_max[2] < t_max[axis]) axis = 2;
-    t_enter = t_max[axis];
-    if (t_enter > max_length) break;
-    cell[size_t(axis)] += step[size_t(axis)];
-    t_max[axis] += t_delta[axis];
+    if (w.t_max_[1] < w.t_max_[axis]) axis = 1;
+    if (w.t_max_[2] < w.t_max_[axis]) axis = 2;
+    w.t_enter_ = w.t_max_[axis];
+    if (w.t_enter_ > w.max_length_) {
+      w.walked_out_ = true;
+      break;
+    }
+    w.cell_[std::size_t(axis)] += w.step_[std::size_t(axis)];
+    w.t_max_[axis] += w.t_delta_[axis];
   }
-  return best;
 }
 
 bool PolyhedronStore::near(const Vec3& p, double margin) const {

@@ -94,6 +94,50 @@ class PolyhedronStore {
   std::optional<PolyhedronRayHit> castRay(const Vec3& origin, const Vec3& dir, double max_length,
                                           RayScratch& scratch) const;
 
+  /// A ray cast in stages, for a caller that learns how far it needs the ray only after a
+  /// first look (a node's rays: a crossing found near the origin bounds the obstacle ray,
+  /// whose hit then bounds this one). The cells are walked in the same order as castRay
+  /// walks them, and the answer is a least (length, polyhedron) over the triangles met, so
+  /// hitWithin(reach) after walkTo(reach) is castRay(origin, dir, reach)'s answer, however
+  /// the walk was split.
+  class RayWalk {
+   public:
+    /// castRay(origin, dir, reach) for reach up to the walk's max_length, once walkTo has
+    /// walked at least to min(reach, the crossing found).
+    std::optional<PolyhedronRayHit> hitWithin(double reach) const {
+      if (!best_ || best_->length > reach) return std::nullopt;
+      return best_;
+    }
+
+    /// The crossing found, if no cell left to walk could hold a nearer one (it lies before
+    /// the next cell's entry): then it is the answer for every reach from its length up.
+    std::optional<PolyhedronRayHit> settled() const {
+      if (!best_ || (!walked_out_ && !(best_->length < t_enter_))) return std::nullopt;
+      return best_;
+    }
+
+   private:
+    friend class PolyhedronStore;
+    // No member initialisers: a node keeps a batch of walks that startRay fills.
+    Vec3 origin_, dir_, t_max_, t_delta_;
+    std::array<int, 3> cell_, step_;
+    double max_length_, t_enter_;
+    std::optional<PolyhedronRayHit> best_;
+    std::uint32_t stamp_;
+    bool walked_out_;  ///< the next cell lies beyond max_length
+  };
+  /// A walk of the ray from origin along dir (unit), up to max_length at most; nothing
+  /// walked yet. The scratch must be the one given to walkTo.
+  RayWalk startRay(const Vec3& origin, const Vec3& dir, double max_length,
+                   RayScratch& scratch) const;
+  /// Walks on through the cells the ray enters up to `reach` (or its crossing, if nearer).
+  void walkTo(RayWalk& walk, double reach, RayScratch& scratch) const;
+
+  double cellSize() const { return cell_size_; }
+
+  /// The scratch castRay uses without one given (single-threaded callers only).
+  RayScratch& ownScratch() const { return scratch_; }
+
   /// True if p is inside some polyhedron or closer than `margin` to a polyhedron surface.
   bool near(const Vec3& p, double margin) const;
 
