@@ -688,6 +688,9 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
   std::map<std::uint32_t, std::uint32_t> target_at;
   plan::CellBits is_target(grid.cellCount(), std::size_t(nxy + nx + 64));
   std::vector<std::uint32_t> queue;
+  // The search passes nearly every free cell (maze60: 351.6 k of 351.7 k before it meets the
+  // one piece it can reach): room for all at once, not a copy at every doubling.
+  queue.reserve(grid.freeCount());
   const auto add_sources_and_targets = [&] {
     for (const auto& [cell, v] : target_at) is_target.clear(cell);
     target_at.clear();
