@@ -418,6 +418,19 @@ TEST(CellTable, ListsHoldEveryIdInAppendOrder) {
     ASSERT_TRUE(found.has_value());
     EXPECT_EQ(std::vector<std::uint32_t>(found->begin(), found->end()), ids);
     EXPECT_GT(ids.size(), 15u);  // each list spans several chunks
+    std::vector<std::uint32_t> walked;
+    found->forEach([&](std::uint32_t id) { walked.push_back(id); });
+    EXPECT_EQ(walked, ids);
+    // any() stops at the first id that holds, after trying those before it in order.
+    for (const std::size_t stop : {std::size_t(0), std::size_t(15), ids.size() - 1}) {
+      std::vector<std::uint32_t> tried;
+      EXPECT_TRUE(found->any([&](std::uint32_t id) {
+        tried.push_back(id);
+        return id == ids[stop];
+      }));
+      EXPECT_EQ(tried, std::vector<std::uint32_t>(ids.begin(), ids.begin() + long(stop) + 1));
+    }
+    EXPECT_FALSE(found->any([](std::uint32_t) { return false; }));
   }
   EXPECT_FALSE(table.find(2, 2, 2).has_value());
   EXPECT_FALSE(table.find(-1, -1, -1).has_value());

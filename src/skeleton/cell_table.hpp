@@ -72,6 +72,26 @@ class CellTable {
     Ids(const Chunk* chunks, const List& list) : chunks_(chunks), list_(list) {}
     iterator begin() const { return {chunks_, list_.head, list_.tail, list_.tail_count}; }
     iterator end() const { return {chunks_, kNoChunk, list_.tail, list_.tail_count}; }
+    /// f(id) for each id in order, a chunk at a time: no test per id for the chunk's end (a
+    /// ray's walk spent a fifth of its time in the iterator's).
+    template <class F>
+    void forEach(F&& f) const {
+      for (std::uint32_t c = list_.head;; c = chunks_[c].next) {
+        const std::uint32_t n = c == list_.tail ? list_.tail_count : kChunkIds;
+        for (std::uint32_t i = 0; i < n; ++i) f(chunks_[c].ids[i]);
+        if (c == list_.tail) return;
+      }
+    }
+    /// Whether pred(id) holds for some id, tried in order (the same walk as forEach).
+    template <class Pred>
+    bool any(Pred&& pred) const {
+      for (std::uint32_t c = list_.head;; c = chunks_[c].next) {
+        const std::uint32_t n = c == list_.tail ? list_.tail_count : kChunkIds;
+        for (std::uint32_t i = 0; i < n; ++i)
+          if (pred(chunks_[c].ids[i])) return true;
+        if (c == list_.tail) return false;
+      }
+    }
 
    private:
     const Chunk* chunks_;

@@ -245,8 +245,8 @@ void PolyhedronStore::walkTo(RayWalk& w, double reach, RayScratch& scratch) cons
   double best_t = w.best_ ? w.best_->length : w.max_length_;
   while (!w.walked_out_ && w.t_enter_ <= std::min(best_t, reach)) {
     if (const auto ids = triangle_cells_.find(w.cell_[0], w.cell_[1], w.cell_[2])) {
-      for (std::uint32_t tri : *ids) {
-        if (scratch.visit_stamp[tri] == w.stamp_) continue;
+      ids->forEach([&](std::uint32_t tri) {
+        if (scratch.visit_stamp[tri] == w.stamp_) return;
         scratch.visit_stamp[tri] = w.stamp_;
         const Triangle& t = triangles_[tri];
         if (auto hit = rayTriangle(w.origin_, w.dir_, t.a, t.b, t.c, best_t)) {
@@ -256,7 +256,7 @@ void PolyhedronStore::walkTo(RayWalk& w, double reach, RayScratch& scratch) cons
             w.best_ = PolyhedronRayHit{*hit, t.polyhedron};
           }
         }
-      }
+      });
     }
     int axis = 0;
     if (w.t_max_[1] < w.t_max_[axis]) axis = 1;
@@ -274,9 +274,7 @@ void PolyhedronStore::walkTo(RayWalk& w, double reach, RayScratch& scratch) cons
 bool PolyhedronStore::near(const Vec3& p, double margin) const {
   const auto home = cellOf(p);
   if (const auto ids = polyhedron_cells_.find(home[0], home[1], home[2])) {
-    for (std::uint32_t id : *ids) {
-      if (polyhedra_[id].contains(p)) return true;
-    }
+    if (ids->any([&](std::uint32_t id) { return polyhedra_[id].contains(p); })) return true;
   }
   const auto c0 = cellOf(p - Vec3::Constant(margin)), c1 = cellOf(p + Vec3::Constant(margin));
   const double margin_sq = margin * margin;
@@ -284,12 +282,11 @@ bool PolyhedronStore::near(const Vec3& p, double margin) const {
     for (int y = c0[1]; y <= c1[1]; ++y)
       for (int z = c0[2]; z <= c1[2]; ++z) {
         const auto ids = triangle_cells_.find(x, y, z);
-        if (!ids) continue;
-        for (std::uint32_t tri : *ids) {
-          const Triangle& t = triangles_[tri];
-          if ((closestPointOnTriangle(p, t.a, t.b, t.c) - p).squaredNorm() < margin_sq) {
-            return true;
-          }
+        if (ids && ids->any([&](std::uint32_t tri) {
+              const Triangle& t = triangles_[tri];
+              return (closestPointOnTriangle(p, t.a, t.b, t.c) - p).squaredNorm() < margin_sq;
+            })) {
+          return true;
         }
       }
   return false;
