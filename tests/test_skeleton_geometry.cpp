@@ -6,6 +6,7 @@
 #include "skeleton/node_shape.hpp"
 #include "skeleton/polyhedron_store.hpp"
 #include "skeleton/sphere_hull.hpp"
+#include "skeleton/subset_hull.hpp"
 
 #include <gtest/gtest.h>
 
@@ -60,6 +61,16 @@ TEST(Directions, MeshIsAClosedTriangulation) {
     EXPECT_GE(nb.size(), 3u);
     EXPECT_LE(nb.size(), 9u);
   }
+  // The triangle across each edge holds the edge reversed.
+  ASSERT_EQ(mesh.across.size(), mesh.triangles.size());
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
+    for (std::size_t e = 0; e < 3; ++e) {
+      const auto& g = mesh.triangles[mesh.across[f][e]];
+      const std::uint32_t from = mesh.triangles[f][(e + 1) % 3], to = mesh.triangles[f][e];
+      EXPECT_TRUE((g[0] == from && g[1] == to) || (g[1] == from && g[2] == to) ||
+                  (g[2] == from && g[0] == to))
+          << f << " " << e;
+    }
 }
 
 TEST(SphereHull, RejectsTooFewPoints) {
@@ -269,6 +280,60 @@ TEST(SphereHull, ValidationRejectsBrokenHulls) {
   HullTriangles out_of_range = good;
   out_of_range[0][0] = std::uint32_t(dirs.size());
   EXPECT_FALSE(isClosedConvexHull(dirs, out_of_range, 1e-9));
+}
+
+// The hull of a subset of the mesh's directions by deleting the others from the mesh's hull
+// is the hull built anew, triangle for triangle in the same order: on random subsets and
+// on caps (a node beside a wall or above a floor keeps the rays of one side), with up to
+// 40 % of the directions deleted (more than that, the build makes the hull anew).
+TEST(SubsetHull, IsTheHullBuiltAnew) {
+  std::mt19937_64 rng(17);
+  int compared = 0, given_up = 0;
+  for (int lattice : {50, 100, 200}) {
+    const DirectionMesh mesh = makeDirectionMesh(lattice);
+    for (int trial = 0; trial < 80; ++trial) {
+      const double drop = uniform(rng, 0.0, 0.25);
+      const Vec3 axis = randomUnitPoints(rng, 1)[0];
+      const double cap = uniform(rng, -1.0, -0.3);
+      std::vector<std::uint32_t> kept;
+      for (std::uint32_t i = 0; i < mesh.directions.size(); ++i) {
+        const bool keep =
+            trial % 2 == 0 ? uniform(rng, 0, 1) >= drop : mesh.directions[i].dot(axis) > cap;
+        if (keep) kept.push_back(i);
+      }
+      if (kept.size() < 4 ||
+          10 * (mesh.directions.size() - kept.size()) > 4 * mesh.directions.size())
+        continue;
+      std::vector<Vec3> points;
+      for (const auto i : kept) points.push_back(mesh.directions[i]);
+      const auto fast = subsetHull(mesh, kept, points);
+      if (!fast) {
+        ++given_up;
+        continue;
+      }
+      ++compared;
+      EXPECT_EQ(*fast, sphereHull(points)) << lattice << " " << trial;
+    }
+  }
+  EXPECT_GT(compared, 150);
+  EXPECT_LE(given_up, compared / 20);  // giving up is for the rare close call
+}
+
+TEST(SubsetHull, RefusesWhatItCannotUse) {
+  const DirectionMesh mesh = makeDirectionMesh(50);
+  const auto points_of = [&](const std::vector<std::uint32_t>& kept) {
+    std::vector<Vec3> points;
+    for (const auto i : kept) points.push_back(mesh.directions[i]);
+    return points;
+  };
+  const std::vector<std::uint32_t> three = {0, 1, 2}, unsorted = {5, 3, 8, 9, 12, 20};
+  EXPECT_FALSE(subsetHull(mesh, three, points_of(three)).has_value());
+  EXPECT_FALSE(subsetHull(mesh, unsorted, points_of(unsorted)).has_value());
+  std::vector<std::uint32_t> all(50);
+  for (std::uint32_t i = 0; i < 50; ++i) all[i] = i;
+  const auto full = subsetHull(mesh, all, mesh.directions);
+  ASSERT_TRUE(full.has_value());  // nothing deleted: the mesh's own hull
+  EXPECT_EQ(*full, mesh.triangles);
 }
 
 TEST(Geometry, RayTriangleMatchesBruteForceMarching) {

@@ -19,6 +19,8 @@ struct DirectionMesh {
       triangles;  ///< outward (counter-clockwise seen from outside)
   std::vector<std::vector<std::uint32_t>>
       neighbours;  ///< mesh neighbours of each direction, ascending
+  /// Per triangle, the triangle across edge v[i] -> v[i + 1] (the mesh is closed).
+  std::vector<std::array<std::uint32_t, 3>> across;
 };
 
 /// Directions plus their hull mesh. Throws std::runtime_error if the hull fails.

@@ -2,6 +2,7 @@
 
 #include "skeleton/geometry.hpp"
 #include "skeleton/sphere_hull.hpp"
+#include "skeleton/subset_hull.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -379,8 +380,15 @@ std::optional<NodeShape> buildNodeShape(const NodeRays& rays, const DirectionMes
   for (auto i : kept) unit.push_back(mesh.directions[i]);  // projection on the unit sphere
   NodeShape shape;
   Polyhedron& poly = shape.polyhedron;
+  // The hull from the mesh's own, by deleting the directions not kept (subset_hull.hpp),
+  // where those are few: past half of them the kept ones may lie within a hemisphere, whose
+  // hull the deletion gives up on (mine_ramp_crop: most of such nodes), and building anew
+  // costs less anyway.
+  std::optional<HullTriangles> from_mesh;
+  if (10 * (mesh.directions.size() - kept.size()) <= 4 * mesh.directions.size())
+    from_mesh = subsetHull(mesh, kept, unit);
   try {
-    poly.facets = sphereHull(unit);
+    poly.facets = from_mesh ? std::move(*from_mesh) : sphereHull(unit);
   } catch (const std::runtime_error&) {
     return std::nullopt;
   }
