@@ -130,21 +130,29 @@ void KdTreeMap::classifyLattice(const Lattice& lattice, double radius,
       }
       return false;
     };
+    std::uint32_t last_blocking = 0;
     const auto blocked = [&](const Vec3& c) {
 #if defined(__SSE2__)
       if (groups) {
         const __m128 cx = _mm_set1_ps(float(c.x())), cy = _mm_set1_ps(float(c.y())),
                      cz = _mm_set1_ps(float(c.z()));
         const __m128 in2 = _mm_set1_ps(inner2), out2 = _mm_set1_ps(outer2);
-        for (std::uint32_t k = 0; k < count; k += 4) {
-          const auto& g = groups[k / 4];
+        // The groups from the one that blocked the last point on: the next lattice point of
+        // the row is mostly blocked by it too (a blocking test took 3.5 groups from the
+        // first; whichever group blocks, the answer is the same).
+        const std::uint32_t group_count = (count + 3) / 4;
+        for (std::uint32_t step = 0, q = last_blocking; step < group_count;
+             ++step, q = q + 1 == group_count ? 0 : q + 1) {
+          const std::uint32_t k = 4 * q;
+          const auto& g = groups[q];
           const __m128 dx = _mm_sub_ps(_mm_load_ps(g.x), cx), dy = _mm_sub_ps(_mm_load_ps(g.y), cy),
                        dz = _mm_sub_ps(_mm_load_ps(g.z), cz);
           const __m128 d2 =
               _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
-          if (_mm_movemask_ps(_mm_cmplt_ps(d2, in2)) != 0) return true;
-          if (_mm_movemask_ps(_mm_cmplt_ps(d2, out2)) != 0 &&
-              blocked_exact(c, k, std::min(count, k + 4))) {
+          if (_mm_movemask_ps(_mm_cmplt_ps(d2, in2)) != 0 ||
+              (_mm_movemask_ps(_mm_cmplt_ps(d2, out2)) != 0 &&
+               blocked_exact(c, k, std::min(count, k + 4)))) {
+            last_blocking = q;
             return true;
           }
         }
