@@ -1,11 +1,14 @@
 // The grid's precomputed move masks against the definition of a step, and the claim the
 // skeleton's searches rely on: face steps reach the same cells as 26-connected steps.
 
+#include "map/cell_bits.hpp"
 #include "map/occupancy_grid.hpp"
 #include "skelgraph/kdtree_map.hpp"
 #include "skelgraph/scenes.hpp"
 
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include <algorithm>
 #include <cstdlib>
@@ -134,6 +137,30 @@ TEST(OccupancyGrid, FreeBitsAreTheFreeFlags) {
     ASSERT_EQ(bit, cell < grid.cellCount() && grid.isFree(cell)) << "cell " << cell;
   }
   EXPECT_GT(grid.freeCount(), 0u);
+}
+
+// The flags against a plain vector of bools: single cells, triples (threeAt) and
+// testAndSet, at word boundaries and in the padding on both sides.
+TEST(CellBits, MatchPlainFlags) {
+  constexpr std::size_t kCells = 1000, kPad = 70;
+  plan::CellBits bits(kCells, kPad);
+  std::vector<bool> plain(kCells + 2 * kPad, false);  // index cell + kPad
+  std::mt19937 rng(4);
+  for (int i = 0; i < 300; ++i) {
+    const std::size_t cell = rng() % kCells;
+    EXPECT_EQ(bits.testAndSet(cell), plain[cell + kPad]);
+    plain[cell + kPad] = true;
+  }
+  for (std::ptrdiff_t cell = -std::ptrdiff_t(kPad) + 1; cell < std::ptrdiff_t(kCells + kPad) - 1;
+       ++cell) {
+    const std::size_t p = std::size_t(cell + std::ptrdiff_t(kPad));
+    EXPECT_EQ(bits.test(cell), bool(plain[p])) << cell;
+    const std::uint32_t three = std::uint32_t(plain[p - 1]) | std::uint32_t(plain[p]) << 1 |
+                                std::uint32_t(plain[p + 1]) << 2;
+    EXPECT_EQ(bits.threeAt(cell), three) << cell;
+  }
+  bits.clear(63);
+  EXPECT_FALSE(bits.test(63));
 }
 
 }  // namespace

@@ -28,7 +28,10 @@ class CellBits {
     const std::size_t p = cell + pad_;
     words_[p >> 6] &= ~(std::uint64_t(1) << (p & 63));
   }
-  bool test(std::ptrdiff_t cell) const { return ((threeAt(cell) >> 1) & 1u) != 0; }
+  bool test(std::ptrdiff_t cell) const {
+    const std::size_t p = std::size_t(std::ptrdiff_t(pad_) + cell);
+    return ((words_[p >> 6] >> (p & 63)) & 1u) != 0;
+  }
   /// Bits of cells first - 1, first, first + 1 (bit 0 first - 1). `first` may be any cell
   /// index displaced by at most the padding.
   std::uint32_t threeAt(std::ptrdiff_t first) const {
