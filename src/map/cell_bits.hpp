@@ -37,7 +37,9 @@ class CellBits {
   std::uint32_t threeAt(std::ptrdiff_t first) const {
     const std::size_t p = std::size_t(std::ptrdiff_t(pad_) + first - 1);
     const std::size_t w = p >> 6, s = p & 63;
-    // (next << 1) << (63 - s): the next word's low bits above the first word's, no branch.
+    // Within one word but for 2 of 64 places (a branch taken that rarely is predicted).
+    if (s <= 61) return std::uint32_t((words_[w] >> s) & 7);
+    // (next << 1) << (63 - s): the next word's low bits above the first word's.
     const std::uint64_t bits = (words_[w] >> s) | ((words_[w + 1] << 1) << (63 - s));
     return std::uint32_t(bits & 7);
   }
