@@ -420,6 +420,45 @@ TEST(Polyhedron, InsideTestMatchesRadialReference) {
 
 // The walk of contains() finds, for every direction, the facet the ray from the centre
 // crosses (so the linear fallback is the exception).
+// crossing() against the least rayTriangle over every facet: random directions, and the
+// hard ones, straight at a corner (six facets meet) or at the middle of an edge; and a
+// polyhedron whose cones do not tile, where it tries every facet.
+TEST(Polyhedron, CrossingIsTheLeastOverAllFacets) {
+  const DirectionMesh mesh = makeDirectionMesh(100);
+  const Vec3 centre(1, 2, 3);
+  Polyhedron off_centre = starPolyhedron(mesh, centre);
+  off_centre.center = centre + Vec3(0, 0, -2.5);
+  off_centre.finalize();
+  ASSERT_FALSE(off_centre.cones_tile);
+  std::mt19937_64 rng(21);
+  for (const Polyhedron& poly : {starPolyhedron(mesh, centre), off_centre}) {
+    std::vector<Vec3> dirs;
+    for (int i = 0; i < 500; ++i)
+      dirs.push_back(
+          Vec3(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1)).normalized());
+    for (const auto& t : poly.facets) {
+      dirs.push_back((poly.vertices[t[0]] - poly.center).normalized());
+      dirs.push_back(
+          (0.5 * (poly.vertices[t[0]] + poly.vertices[t[1]]) - poly.center).normalized());
+    }
+    int crossed = 0;
+    for (const Vec3& d : dirs) {
+      std::optional<double> want;
+      for (const auto& t : poly.facets)
+        if (const auto s = rayTriangle(poly.center, d, poly.vertices[t[0]], poly.vertices[t[1]],
+                                       poly.vertices[t[2]], poly.outer_radius + 1))
+          want = want ? std::min(*want, *s) : *s;
+      const auto got = poly.crossing(d);
+      ASSERT_EQ(got.has_value(), want.has_value());
+      if (got) {
+        EXPECT_EQ(*got, *want);
+        ++crossed;
+      }
+    }
+    EXPECT_GT(crossed, 300);
+  }
+}
+
 TEST(Polyhedron, FacetWalkFindsTheCrossedFacet) {
   const DirectionMesh mesh = makeDirectionMesh(100);
   const Vec3 centre(-1, 0.5, 2);

@@ -114,15 +114,8 @@ std::optional<std::pair<SkeletonBuilder::Growth, Vec3>> SkeletonBuilder::verifyW
   // maze, before re-seeding, 45 of 400 cells stayed unreached with it first, 61 with it last.
   bool has_open = false;
   if (g.open_direction.squaredNorm() > 0.5) {
-    double nearest = HUGE_VAL;
-    for (const auto& t : poly.facets) {
-      if (auto s = rayTriangle(poly.center, g.open_direction, poly.vertices[t[0]],
-                               poly.vertices[t[1]], poly.vertices[t[2]], poly.outer_radius + 1)) {
-        nearest = std::min(nearest, *s);
-      }
-    }
-    if (std::isfinite(nearest)) {
-      tries.insert(tries.begin(), {poly.center + nearest * g.open_direction, g.open_direction});
+    if (const auto nearest = poly.crossing(g.open_direction)) {
+      tries.insert(tries.begin(), {poly.center + *nearest * g.open_direction, g.open_direction});
       has_open = true;
     }
   }

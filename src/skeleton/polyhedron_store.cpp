@@ -123,6 +123,51 @@ std::uint32_t Polyhedron::facetToward(const Vec3& dir) const {
   return kNoFacet;
 }
 
+std::optional<double> Polyhedron::crossing(const Vec3& dir) const {
+  std::optional<double> best;
+  const auto consider = [&](std::uint32_t f) {
+    const auto& t = facets[f];
+    if (const auto s = rayTriangle(center, dir, vertices[t[0]], vertices[t[1]], vertices[t[2]],
+                                   outer_radius + 1)) {
+      best = best ? std::min(*best, *s) : *s;
+    }
+  };
+  if (const std::uint32_t found = cones_tile ? facetToward(dir) : kNoFacet; found != kNoFacet) {
+    // The facets around each corner of `found`: across the edge into the corner, again and
+    // again, until the walk is back at `found` (a closed mesh).
+    std::array<std::uint32_t, 48> ring;
+    std::size_t size = 0;
+    bool closed = true;
+    for (std::size_t c = 0; c < 3 && closed; ++c) {
+      const std::uint32_t corner = facets[found][c];
+      std::uint32_t f = found, at = std::uint32_t(c);
+      do {
+        if (size == ring.size()) {
+          closed = false;
+          break;
+        }
+        ring[size++] = f;
+        f = across[f][(at + 2) % 3];  // across the edge from the corner before into it
+        if (f == kNoFacet) {
+          closed = false;
+          break;
+        }
+        at = 0;
+        while (at < 3 && facets[f][at] != corner) ++at;
+        if (at == 3) closed = false;
+      } while (closed && f != found);
+    }
+    if (closed) {
+      std::sort(ring.begin(), ring.begin() + std::ptrdiff_t(size));
+      for (std::size_t k = 0; k < size; ++k)
+        if (k == 0 || ring[k] != ring[k - 1]) consider(ring[k]);
+      return best;
+    }
+  }
+  for (std::uint32_t f = 0; f < facets.size(); ++f) consider(f);
+  return best;
+}
+
 bool Polyhedron::contains(const Vec3& p) const {
   const Vec3 u = p - center;
   const double dist = u.norm();

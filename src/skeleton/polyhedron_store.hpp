@@ -42,6 +42,12 @@ struct Polyhedron {
   /// edge that separates the current facet from it; kNoFacet if the walk fails (open mesh,
   /// a direction on an edge that rounding bounces between two facets).
   std::uint32_t facetToward(const Vec3& dir) const;
+  /// The least distance along unit `dir` from center at which a facet is crossed (the
+  /// facets' rayTriangle, up to outer_radius + 1); nullopt if none is. Where the cones tile
+  /// only the facets sharing a corner with the one facetToward finds are tried: a facet that
+  /// can be crossed holds dir in its cone, or on its rim within rounding, so it is that
+  /// facet or touches it where dir passes. Elsewhere every facet.
+  std::optional<double> crossing(const Vec3& dir) const;
 };
 
 /// Per facet and edge e (corners e, e + 1) the facet across it: by a table of directed edges
