@@ -73,7 +73,9 @@ int textWidth(std::string_view text, int scale) {
   return int(text.size()) * 6 * scale - scale;
 }
 
-int textHeight(int scale) { return 7 * scale; }
+int textHeight(int scale) {
+  return 7 * scale;
+}
 
 void drawText(Image& image, int x, int y, std::string_view text, int scale, Rgb colour) {
   for (std::size_t i = 0; i < text.size(); ++i) {

@@ -1,6 +1,7 @@
 #pragma once
-// A 5 x 7 pixel font (with 2 rows below the baseline for g, j, p, q, y) (digits, lower-case letters, a little punctuation) for the labels of
-// `skelgraph render`. Characters it lacks are drawn as blanks.
+// A 5 x 7 pixel font (with 2 rows below the baseline for g, j, p, q, y) (digits, lower-case
+// letters, a little punctuation) for the labels of `skelgraph render`. Characters it lacks are
+// drawn as blanks.
 
 #include "render_image.hpp"
 

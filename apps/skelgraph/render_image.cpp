@@ -64,7 +64,9 @@ std::array<double, 2> Projection::toImage(const Vec3& p) const {
   return {(p.x() - u0) * scale, (v0 - v) * scale};
 }
 
-double Projection::depth(const Vec3& p) const { return view == View::Top ? p.z() : -p.y(); }
+double Projection::depth(const Vec3& p) const {
+  return view == View::Top ? p.z() : -p.y();
+}
 
 // ---------------------------------------------------------------- drawing helpers
 
@@ -95,7 +97,9 @@ Rgb pointColour(double t, double strength) {
   return lerp(palette::background, heightRamp(t), 0.12 + 0.58 * strength);
 }
 
-double clamp01(double x) { return std::clamp(x, 0.0, 1.0); }
+double clamp01(double x) {
+  return std::clamp(x, 0.0, 1.0);
+}
 
 double segmentDistance(const P2& p, const P2& a, const P2& b) {
   const double dx = b[0] - a[0], dy = b[1] - a[1];
@@ -146,9 +150,8 @@ void drawPolyline(Image& img, const std::vector<P2>& pts, double width, Rgb c) {
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const P2& a = pts[i];
     const P2& b = pts[i + 1 < pts.size() ? i + 1 : i];
-    const PixelBox sb =
-        boxAround(img, std::min(a[0], b[0]) - h - 1, std::min(a[1], b[1]) - h - 1,
-                  std::max(a[0], b[0]) + h + 1, std::max(a[1], b[1]) + h + 1);
+    const PixelBox sb = boxAround(img, std::min(a[0], b[0]) - h - 1, std::min(a[1], b[1]) - h - 1,
+                                  std::max(a[0], b[0]) + h + 1, std::max(a[1], b[1]) + h + 1);
     for (int y = sb.y0; y <= sb.y1; ++y)
       for (int x = sb.x0; x <= sb.x1; ++x) {
         const double cov = clamp01(h + 0.5 - segmentDistance({x + 0.5, y + 0.5}, a, b));
@@ -178,8 +181,7 @@ void fillSquare(Image& img, const P2& c, double h, Rgb colour) {
   };
   for (int y = box.y0; y <= box.y1; ++y)
     for (int x = box.x0; x <= box.x1; ++x)
-      img.blend(x, y, colour,
-                overlap(c[0] - h, c[0] + h, x) * overlap(c[1] - h, c[1] + h, y));
+      img.blend(x, y, colour, overlap(c[0] - h, c[0] + h, x) * overlap(c[1] - h, c[1] + h, y));
 }
 
 void fillRect(Image& img, int x0, int y0, int x1, int y1, Rgb c) {
@@ -334,7 +336,7 @@ RenderOutput renderScene(const RenderScene& scene, const RenderOptions& options)
   // Sizes scale with the picture, not with the map.
   const double unit = std::max(1.0, W / 1000.0);
   const double edge_w = std::max(2.0, 1.6 * unit);  // 2 px: a full-colour core
-  const double node_h = 3.2 * unit;  // half side of a node's square
+  const double node_h = 3.2 * unit;                 // half side of a node's square
   const double gate_r = 3.0 * unit;
   const double rim = std::max(1.0, 0.8 * unit);
   const double path_w = 4.5 * unit;
@@ -426,14 +428,12 @@ RenderOutput renderScene(const RenderScene& scene, const RenderOptions& options)
     label("gate");
   }
   if (room(2 * sw + 2 * ts + textWidth("edge", ts))) {
-    drawLine(img, {double(x), cy + 0.5}, {double(x + 2 * sw), cy + 0.5}, 1.6 * ts,
-             palette::edge);
+    drawLine(img, {double(x), cy + 0.5}, {double(x + 2 * sw), cy + 0.5}, 1.6 * ts, palette::edge);
     x += 2 * sw + 2 * ts;
     label("edge");
   }
   if (!scene.path.empty() && room(2 * sw + 2 * ts + textWidth("path", ts))) {
-    drawLine(img, {double(x), cy + 0.5}, {double(x + 2 * sw), cy + 0.5}, 2.2 * ts,
-             palette::path);
+    drawLine(img, {double(x), cy + 0.5}, {double(x + 2 * sw), cy + 0.5}, 2.2 * ts, palette::path);
     x += 2 * sw + 2 * ts;
     label("path");
   }

@@ -21,11 +21,11 @@ struct Rgb {
 /// The picture's colours (tests look for them).
 namespace palette {
 inline constexpr Rgb background{255, 255, 255};
-inline constexpr Rgb edge{71, 85, 105};     ///< slate
-inline constexpr Rgb node{29, 78, 216};     ///< blue, filled squares
-inline constexpr Rgb gate{234, 88, 12};     ///< orange, filled circles
-inline constexpr Rgb path{219, 39, 119};    ///< magenta, thick line over a white halo
-inline constexpr Rgb outline{17, 24, 39};   ///< rim of vertices, scale bar, text
+inline constexpr Rgb edge{71, 85, 105};    ///< slate
+inline constexpr Rgb node{29, 78, 216};    ///< blue, filled squares
+inline constexpr Rgb gate{234, 88, 12};    ///< orange, filled circles
+inline constexpr Rgb path{219, 39, 119};   ///< magenta, thick line over a white halo
+inline constexpr Rgb outline{17, 24, 39};  ///< rim of vertices, scale bar, text
 }  // namespace palette
 
 /// An 8-bit RGB image, rows top to bottom.

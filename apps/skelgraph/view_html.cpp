@@ -27,17 +27,28 @@ std::string joined(const std::string_view (&parts)[N]) {
   return s;
 }
 
-double mm(double v) { return std::round(v * 1000.0) / 1000.0; }
+double mm(double v) {
+  return std::round(v * 1000.0) / 1000.0;
+}
 
 std::string htmlEscape(std::string_view text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -94,7 +105,8 @@ Json quantized(const std::vector<Vec3>& pts) {
   return j;
 }
 
-std::string fillTemplate(const std::string& page, const std::map<std::string, std::string>& values) {
+std::string fillTemplate(const std::string& page,
+                         const std::map<std::string, std::string>& values) {
   std::string out;
   out.reserve(page.size() + 4096);
   std::size_t pos = 0;

@@ -15,11 +15,11 @@
 namespace skelgraph::view {
 
 struct ViewInput {
-  const SkeletonGraph* graph = nullptr;                ///< required
-  const PointCloud* cloud = nullptr;                   ///< may be null or empty
-  std::vector<Vec3> path;                              ///< waypoints; empty: no path layer
+  const SkeletonGraph* graph = nullptr;                    ///< required
+  const PointCloud* cloud = nullptr;                       ///< may be null or empty
+  std::vector<Vec3> path;                                  ///< waypoints; empty: no path layer
   const std::vector<NodePolyhedron>* polyhedra = nullptr;  ///< null: no polyhedra layer
-  bool show_polyhedra = true;     ///< polyhedra layer on when the page opens
+  bool show_polyhedra = true;       ///< polyhedra layer on when the page opens
   std::size_t max_points = 200000;  ///< map points kept (a deterministic random subset)
   std::string title = "skelgraph view";
   std::string map_label;  ///< shown under the title (default: the graph's meta.map)

@@ -86,11 +86,14 @@ std::vector<ParamField> buildFields() {
       SKELGRAPH_PARAM(detect_scanned_floor, "", kBool,
                       "Treat hits on scanned floors and ceilings like the artificial planes."),
       SKELGRAPH_PARAM(open_plane_hit_fraction, "", closed(0, 1),
-                      "A floor/ceiling hit after this fraction of max_ray_length of horizontal travel counts as white (ours; 0 = the paper's rule)."),
-      SKELGRAPH_PARAM(reseed_spacing, "m", closed(0, 100),
-                      "Lattice spacing of re-seeding uncovered free space after growth stops (ours; 0 = off)."),
+                      "A floor/ceiling hit after this fraction of max_ray_length of horizontal "
+                      "travel counts as white (ours; 0 = the paper's rule)."),
+      SKELGRAPH_PARAM(
+          reseed_spacing, "m", closed(0, 100),
+          "Lattice spacing of re-seeding uncovered free space after growth stops (ours; 0 = off)."),
       SKELGRAPH_PARAM(loop_stretch, "", closed(0, 100),
-                      "Join neighbouring vertices whose graph path is longer than this times their grid path (ours; 0 = off)."),
+                      "Join neighbouring vertices whose graph path is longer than this times their "
+                      "grid path (ours; 0 = off)."),
       SKELGRAPH_PARAM(max_nodes, "", closed(1, 10'000'000),
                       "Stop after this many nodes (the graph is marked incomplete)."),
       SKELGRAPH_PARAM(time_limit_s, "s", closed(0, 1e6),
