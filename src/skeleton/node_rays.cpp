@@ -76,15 +76,16 @@ NodeRays castNodeRays(const ObstacleField& field, const PolyhedronStore& polyhed
     PolyhedronStore::RayScratch& scratch =
         workers.scratch ? (*workers.scratch)[std::size_t(slot)] : polyhedra.ownScratch();
     // Each ray's polyhedron walk starts with the cells within one cell size of the origin
-    // (of 0.5, 1, 1.5, 2 and 4.5 m on maze60, 1 m was best). A crossing found there for
-    // certain (no cell left could hold a nearer one) ends the ray a margin before it unless
-    // an obstacle comes first, so the obstacle ray need not go farther: a fifth of a maze's
-    // rays end at a polyhedron, on average 1.9 m before the wall, and a cast spends its time
-    // near its hit (such a ray's cast takes 8 steps where the full one took 18). Then the
-    // obstacle rays go as one batch (the map casts several at a time), and each polyhedron
-    // walk goes on to a margin past its obstacle hit. The answers are castOneRay's: a cast
-    // stopped short finds the same hit when the full one's is no farther, and a walk in
-    // stages takes the same cells and triangles as one walk.
+    // (0.9 m in the maze preset; of first looks from 0 to 4.5 m on maze60, about 1 m was
+    // best). A crossing found there for certain (no cell left could hold a nearer one) ends
+    // the ray a margin before it unless an obstacle comes first, so the obstacle ray need
+    // not go farther: a fifth of a maze's rays end at a polyhedron, on average 1.9 m before
+    // the wall, and a cast spends its time near its hit (such a ray's cast takes 8 steps
+    // where the full one took 18). Then the obstacle rays go as one batch (the map casts
+    // several at a time), and each polyhedron walk goes on to a margin past its obstacle
+    // hit. The answers are castOneRay's: a cast stopped short finds the same hit when the
+    // full one's is no farther, and a walk in stages takes the same cells and triangles as
+    // one walk.
     constexpr std::size_t kBatch = 128;
     std::array<PolyhedronStore::RayWalk, kBatch> walks;
     std::array<double, kBatch> reach;

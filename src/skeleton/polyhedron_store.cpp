@@ -258,6 +258,8 @@ PolyhedronStore::RayWalk PolyhedronStore::startRay(const Vec3& origin, const Vec
   w.t_enter_ = 0;
   w.best_.reset();
   w.stamp_ = 0;
+  w.cell_ = w.step_ = {0, 0, 0};
+  w.t_max_ = w.t_delta_ = Vec3::Zero();
   w.walked_out_ = triangles_.empty();
   if (w.walked_out_) return w;
   if (scratch.visit_stamp.size() < triangles_.size())
