@@ -381,9 +381,9 @@ std::optional<NodeShape> buildNodeShape(const NodeRays& rays, const DirectionMes
   NodeShape shape;
   Polyhedron& poly = shape.polyhedron;
   // The hull from the mesh's own, by deleting the directions not kept (subset_hull.hpp),
-  // where those are few: past half of them the kept ones may lie within a hemisphere, whose
-  // hull the deletion gives up on (mine_ramp_crop: most of such nodes), and building anew
-  // costs less anyway.
+  // where at most 40 % are deleted. Beyond, the kept ones may lie within a hemisphere,
+  // whose hull the deletion gives up on (mine_ramp_crop: most of its nodes past half), and
+  // building the hull anew costs less anyway.
   std::optional<HullTriangles> from_mesh;
   if (10 * (mesh.directions.size() - kept.size()) <= 4 * mesh.directions.size())
     from_mesh = subsetHull(mesh, kept, unit);
