@@ -520,11 +520,10 @@ TEST(CellTable, ListsHoldEveryIdInAppendOrder) {
   for (const auto& [c, ids] : expected) {
     const auto found = table.find(c[0], c[1], c[2]);
     ASSERT_TRUE(found.has_value());
-    EXPECT_EQ(std::vector<std::uint32_t>(found->begin(), found->end()), ids);
-    EXPECT_GT(ids.size(), 15u);  // each list spans several chunks
     std::vector<std::uint32_t> walked;
     found->forEach([&](std::uint32_t id) { walked.push_back(id); });
     EXPECT_EQ(walked, ids);
+    EXPECT_GT(ids.size(), 15u);  // each list spans several chunks
     // any() stops at the first id that holds, after trying those before it in order.
     for (const std::size_t stop : {std::size_t(0), std::size_t(15), ids.size() - 1}) {
       std::vector<std::uint32_t> tried;

@@ -14,7 +14,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <iterator>
 #include <optional>
 #include <unordered_map>
 #include <vector>
@@ -35,54 +34,12 @@ class CellTable {
 
  public:
   /// The ids of one cell, in the order they were appended; valid until the next append.
+  /// Walked a chunk at a time, with no test per id for the chunk's end (a ray's walk spent a
+  /// fifth of its time in an iterator that tested it).
   class Ids {
    public:
-    class iterator {
-     public:
-      using iterator_category = std::forward_iterator_tag;
-      using value_type = std::uint32_t;
-      using difference_type = std::ptrdiff_t;
-      using pointer = const std::uint32_t*;
-      using reference = std::uint32_t;
-
-      iterator() = default;
-      iterator(const Chunk* chunks, std::uint32_t chunk, std::uint32_t tail, std::uint32_t count)
-          : chunks_(chunks), chunk_(chunk), tail_(tail), count_(count) {}
-      std::uint32_t operator*() const { return chunks_[chunk_].ids[slot_]; }
-      iterator& operator++() {
-        if (++slot_ == (chunk_ == tail_ ? count_ : kChunkIds)) {
-          chunk_ = chunk_ == tail_ ? kNoChunk : chunks_[chunk_].next;
-          slot_ = 0;
-        }
-        return *this;
-      }
-      iterator operator++(int) {
-        iterator before = *this;
-        ++*this;
-        return before;
-      }
-      bool operator==(const iterator& other) const {
-        return chunk_ == other.chunk_ && slot_ == other.slot_;
-      }
-
-     private:
-      const Chunk* chunks_ = nullptr;
-      std::uint32_t chunk_ = kNoChunk, tail_ = kNoChunk, count_ = 0, slot_ = 0;
-    };
     Ids(const Chunk* chunks, const List& list) : chunks_(chunks), list_(list) {}
-    iterator begin() const { return {chunks_, list_.head, list_.tail, list_.tail_count}; }
-    iterator end() const { return {chunks_, kNoChunk, list_.tail, list_.tail_count}; }
-    /// f(id) for each id in order, a chunk at a time: no test per id for the chunk's end (a
-    /// ray's walk spent a fifth of its time in the iterator's).
-    template <class F>
-    void forEach(F&& f) const {
-      for (std::uint32_t c = list_.head;; c = chunks_[c].next) {
-        const std::uint32_t n = c == list_.tail ? list_.tail_count : kChunkIds;
-        for (std::uint32_t i = 0; i < n; ++i) f(chunks_[c].ids[i]);
-        if (c == list_.tail) return;
-      }
-    }
-    /// Whether pred(id) holds for some id, tried in order (the same walk as forEach).
+    /// Whether pred(id) holds for some id, tried in order; stops at the first that does.
     template <class Pred>
     bool any(Pred&& pred) const {
       for (std::uint32_t c = list_.head;; c = chunks_[c].next) {
@@ -91,6 +48,14 @@ class CellTable {
           if (pred(chunks_[c].ids[i])) return true;
         if (c == list_.tail) return false;
       }
+    }
+    /// f(id) for each id in order.
+    template <class F>
+    void forEach(F&& f) const {
+      any([&](std::uint32_t id) {
+        f(id);
+        return false;
+      });
     }
 
    private:
