@@ -1,13 +1,12 @@
 #include "skeleton/directions.hpp"
 
+#include "skeleton/polyhedron_store.hpp"
 #include "skeleton/sphere_hull.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <numbers>
 #include <stdexcept>
-#include <utility>
 
 namespace skelgraph::detail {
 
@@ -40,18 +39,10 @@ DirectionMesh makeDirectionMesh(int count) {
     std::sort(n.begin(), n.end());
     n.erase(std::unique(n.begin(), n.end()), n.end());
   }
-  // Each directed edge's triangle, then each triangle's neighbour across the reverse edge.
-  std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> edge_owner;
-  for (std::uint32_t f = 0; f < mesh.triangles.size(); ++f)
-    for (std::uint32_t e = 0; e < 3; ++e)
-      edge_owner[{mesh.triangles[f][e], mesh.triangles[f][(e + 1) % 3]}] = f;
-  mesh.across.resize(mesh.triangles.size());
-  for (std::uint32_t f = 0; f < mesh.triangles.size(); ++f)
-    for (std::uint32_t e = 0; e < 3; ++e) {
-      const auto it = edge_owner.find({mesh.triangles[f][(e + 1) % 3], mesh.triangles[f][e]});
-      if (it == edge_owner.end()) throw std::runtime_error("direction mesh is not closed");
-      mesh.across[f][e] = it->second;
-    }
+  mesh.across = facetsAcrossEdges(mesh.triangles);
+  for (const auto& across : mesh.across)
+    for (const std::uint32_t f : across)
+      if (f == Polyhedron::kNoFacet) throw std::runtime_error("direction mesh is not closed");
   return mesh;
 }
 
