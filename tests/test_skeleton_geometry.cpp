@@ -174,6 +174,26 @@ std::vector<Vec3> randomUnitPoints(std::mt19937_64& rng, std::size_t count) {
   return points;
 }
 
+// The canonical order against its definition: each triangle rotated to start at its least
+// index, then the triples sorted; with small indices (sorted by packed keys) and with
+// indices past 21 bits (sorted as triples).
+TEST(SphereHull, CanonicalOrderIsRotatedThenSorted) {
+  std::mt19937_64 rng(23);
+  for (const std::uint32_t range : {200u, 1u << 22}) {
+    HullTriangles triangles;
+    for (int i = 0; i < 300; ++i) {
+      const auto a = std::uint32_t(rng() % range);
+      triangles.push_back({a, std::uint32_t((a + 1 + rng() % 7) % range),
+                           std::uint32_t((a + 9 + rng() % 7) % range)});
+    }
+    HullTriangles want = triangles;
+    for (auto& t : want) std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+    std::sort(want.begin(), want.end());
+    canonicalOrder(triangles);
+    EXPECT_EQ(triangles, want) << range;
+  }
+}
+
 TEST(SphereHull, FastHullMatchesQhullOnFibonacciSubsets) {
   std::mt19937_64 rng(11);
   int cases = 0, compared = 0;

@@ -28,8 +28,6 @@ namespace {
 // this (four nearly co-circular points) leaves the face in place, which may split the nearly flat
 // quad along the other diagonal than the exact hull: a dent of at most ~1e-12.
 constexpr double kVisibleAbove = 1e-12;
-// What validation lets points stick out of face planes: such dents, with a wide margin.
-constexpr double kHullTolerance = 1e-9;
 constexpr double kUnitSlack = 1e-6;       // | |p|^2 - 1 | up to this counts as on the sphere
 constexpr double kMinStartHeight = 1e-6;  // 4th start point at least this far off the first 3
 constexpr double kMinDoubleArea = 1e-12;  // |(b - a) x (c - a)| of a usable triangle

@@ -29,16 +29,29 @@ FILE* silentStream() {
   return sink.get();
 }
 
-// Rotates each triangle to start at its smallest index (keeping its orientation) and sorts them,
-// so both hull codes give the same list for the same triangle set.
+}  // namespace
+
 void canonicalOrder(HullTriangles& triangles) {
+  std::uint32_t largest = 0;
   for (auto& t : triangles) {
     std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+    largest = std::max({largest, t[1], t[2]});
   }
-  std::sort(triangles.begin(), triangles.end());
+  if (largest >= (1u << 21)) {
+    std::sort(triangles.begin(), triangles.end());
+    return;
+  }
+  // One 64-bit key per triangle (21 bits an index) sorts as the triples do, and faster.
+  thread_local std::vector<std::uint64_t> keys;
+  keys.clear();
+  for (const auto& t : triangles)
+    keys.push_back(std::uint64_t(t[0]) << 42 | std::uint64_t(t[1]) << 21 | t[2]);
+  std::sort(keys.begin(), keys.end());
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    triangles[i] = {std::uint32_t(keys[i] >> 42), std::uint32_t(keys[i] >> 21 & 0x1fffff),
+                    std::uint32_t(keys[i] & 0x1fffff)};
+  }
 }
-
-}  // namespace
 
 HullTriangles sphereHull(const std::vector<Vec3>& points) {
   if (points.size() < 4) throw std::runtime_error("convex hull needs at least 4 points");

@@ -17,6 +17,16 @@ namespace skelgraph::detail {
 
 using HullTriangles = std::vector<std::array<std::uint32_t, 3>>;
 
+/// What the validation of both fast hull codes (incremental_hull.cpp, subset_hull.cpp) lets
+/// points stick out of face planes: the dents of nearly co-circular points (~1e-12), with a
+/// wide margin.
+inline constexpr double kHullTolerance = 1e-9;
+
+/// Rotates each triangle to start at its smallest index (keeping its orientation) and sorts
+/// them: sphereHull's canonical order, so every hull code gives the same list for the same
+/// triangle set.
+void canonicalOrder(HullTriangles& triangles);
+
 /// Triangles of the convex hull of `points` (indices into points), oriented so that
 /// (b - a) x (c - a) points away from the hull's interior, in a canonical order (each triangle
 /// rotated to start at its smallest index, triangles sorted), so the result does not depend on

@@ -13,8 +13,6 @@ constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 // split the other way. Far above rounding (~1e-15 on the unit sphere), far below the
 // spacing of any mesh (100 directions: neighbours ~0.35 apart).
 constexpr double kTooClose = 1e-9;
-// The validation's slack, as for the hull built anew.
-constexpr double kHullTolerance = 1e-9;
 
 struct Face {
   std::array<std::uint32_t, 3> v;     ///< counter-clockwise seen from outside
@@ -43,7 +41,6 @@ struct Scratch {
   std::vector<std::uint32_t> face_of;  ///< per vertex: an alive face holding it
   std::vector<Boundary> hole;
   std::vector<std::uint32_t> id;  ///< per direction: its index in `kept`
-  std::vector<std::uint64_t> keys;
 };
 
 class Deletion {
@@ -193,23 +190,14 @@ std::optional<HullTriangles> subsetHull(const DirectionMesh& mesh,
   for (std::uint32_t v = 0; v < n; ++v) {
     if (s.id[v] == kNone && !deletion.remove(v)) return std::nullopt;
   }
-  // sphereHull's canonical order: each triangle from its least index, then sorted; by one
-  // 64-bit key per triangle (21 bits an index), which sorts the same as the triples.
-  s.keys.clear();
+  HullTriangles triangles;
+  triangles.reserve(2 * kept.size() - 4);
   for (std::size_t f = 0; f < s.faces.size(); ++f) {
     if (!s.alive[f]) continue;
     const auto& v = s.faces[f].v;
-    std::array<std::uint64_t, 3> t{s.id[v[0]], s.id[v[1]], s.id[v[2]]};
-    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
-    s.keys.push_back(t[0] << 42 | t[1] << 21 | t[2]);
+    triangles.push_back({s.id[v[0]], s.id[v[1]], s.id[v[2]]});
   }
-  std::sort(s.keys.begin(), s.keys.end());
-  HullTriangles triangles(s.keys.size());
-  for (std::size_t i = 0; i < s.keys.size(); ++i) {
-    const std::uint64_t key = s.keys[i];
-    triangles[i] = {std::uint32_t(key >> 42), std::uint32_t(key >> 21 & 0x1fffff),
-                    std::uint32_t(key & 0x1fffff)};
-  }
+  canonicalOrder(triangles);
   if (!isClosedConvexHull(points, triangles, kHullTolerance)) return std::nullopt;
   return triangles;
 }
