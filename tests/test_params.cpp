@@ -68,6 +68,7 @@ TEST(ParamTable, ListsEveryFieldInDeclarationOrder) {
                                              "open_plane_hit_fraction",
                                              "reseed_spacing",
                                              "loop_stretch",
+                                             "inside_fraction",
                                              "max_nodes",
                                              "time_limit_s"};
   const auto& table = paramTable();
@@ -109,7 +110,8 @@ TEST(ParamTable, ParamValuesFollowTheTable) {
   EXPECT_EQ(std::get<double>(values[0].second), 0.2);
   EXPECT_EQ(std::get<int>(values[2].second), 100);
   EXPECT_EQ(std::get<bool>(values[12].second), false);
-  EXPECT_EQ(std::get<int>(values[19].second), 7);
+  EXPECT_EQ(std::get<double>(values[19].second), 0.7);  // inside_fraction
+  EXPECT_EQ(std::get<int>(values[20].second), 7);
 
   const auto texts = paramValuesJson(p);
   ASSERT_EQ(texts.size(), values.size());

@@ -1,7 +1,9 @@
 // End to end on the real scans in SKELGRAPH_SHARED_MAPS (never copied into the repository):
-// each one builds with `skelgraph build MAP --preset P` and nothing else, and `skelgraph
-// eval` finds every vertex and edge valid, one component holding the graph, and most free
-// space covered. Skipped where the maps are absent.
+// each one builds with `skelgraph build MAP --preset P` and nothing else, one preset per
+// map family, and `skelgraph eval --inside` (coverage and queries drawn from the space the
+// scan encloses) finds every vertex and edge valid, the vertices inside the structure, the
+// graph in one piece, and most of the enclosed free space covered and joined. Floors sit a
+// little under what was measured (BENCHMARK.md); skipped where the maps are absent.
 
 #include "shell_test_utils.hpp"
 
@@ -24,7 +26,9 @@ namespace {
 struct RealMap {
   const char* file;
   const char* preset;
-  double min_coverage;  ///< fraction of sampled free points that see a vertex
+  double min_coverage;  ///< fraction of sampled enclosed free points that see a vertex
+  double min_success;   ///< fraction of random queries between them that the graph answers
+  int max_vertices;     ///< sparse: no pile-up of vertices (open scans once had thousands)
   bool slow;            ///< over 10 s on one core: runs only with SKELGRAPH_SLOW_TESTS=1
 };
 
@@ -62,12 +66,12 @@ TEST_P(RealMapTest, BuildsAValidConnectedGraphWithThePresetAlone) {
   const auto built = nlohmann::json::parse(readFile(graph));
   const std::string backend = built["meta"]["backend"];
   EXPECT_TRUE(backend == "kdtree" || backend == "grid") << backend;
-  // A coarse eval keeps the test to seconds; validity is checked on every vertex and edge.
+  // A small eval keeps the test to seconds; validity is checked on every vertex and edge.
   const fs::path report = dir_ / "eval.json";
   // In a subshell: runShell sends the subshell's own output to the log.
   ASSERT_EQ(
       runShell("(" + cli + " eval " + shellQuote(graph.string()) + " --map " +
-                   shellQuote(map.string()) + " --queries 5 --samples 300 --grid 0.4 --json > " +
+                   shellQuote(map.string()) + " --inside --queries 30 --samples 500 --json > " +
                    shellQuote(report.string()) + ")",
                log),
       0)
@@ -76,21 +80,28 @@ TEST_P(RealMapTest, BuildsAValidConnectedGraphWithThePresetAlone) {
   EXPECT_EQ(r["validity"]["valid_vertex_fraction"], 1.0);
   EXPECT_EQ(r["validity"]["valid_edge_fraction"], 1.0);
   const auto& counts = r["counts"];
+  const int vertices = counts["nodes"].get<int>() + counts["gates"].get<int>();
   EXPECT_GE(counts["nodes"].get<int>(), 10);
-  EXPECT_EQ(counts["components"], 1);
+  EXPECT_LE(vertices, GetParam().max_vertices);
+  EXPECT_GE(counts["largest_component"].get<double>(), 0.95 * vertices) << counts.dump();
+  EXPECT_LE(r["free_space"]["outside_vertex_fraction"].get<double>(), 0.01)
+      << r["free_space"].dump();
   EXPECT_GE(r["coverage"]["fraction"].get<double>(), GetParam().min_coverage);
+  EXPECT_GE(r["queries"]["success_rate"].get<double>(), GetParam().min_success)
+      << r["queries"].dump();
 }
 
-// Presets as a user would pick them; coverage floors a little under what was measured.
+// One preset per family: buildings machine_hall, halls multi_floor_hall, caves and mines
+// cave.
 INSTANTIATE_TEST_SUITE_P(
     SharedMaps, RealMapTest,
-    ::testing::Values(RealMap{"geb079.pcd", "indoor_corridor", 0.9, false},
-                      RealMap{"geb079.bt", "indoor_corridor", 0.6, false},
-                      RealMap{"fr_078_tidyup.bt", "indoor_corridor", 0.9, false},
-                      RealMap{"hku_hall.pcd", "multi_floor_hall", 0.75, false},
-                      RealMap{"mine_ramp_crop.pcd", "cave", 0.9, true},
-                      RealMap{"willow_office.stl", "indoor_corridor", 0.6, true},
-                      RealMap{"espeleo_cave.ply", "cave", 0.7, true}),
+    ::testing::Values(RealMap{"geb079.pcd", "machine_hall", 0.96, 0.93, 400, false},
+                      RealMap{"geb079.bt", "machine_hall", 0.94, 0.85, 250, false},
+                      RealMap{"fr_078_tidyup.bt", "machine_hall", 0.96, 0.93, 150, false},
+                      RealMap{"hku_hall.pcd", "multi_floor_hall", 0.96, 0.93, 1200, false},
+                      RealMap{"mine_ramp_crop.pcd", "cave", 0.96, 0.93, 1500, false},
+                      RealMap{"willow_office.stl", "machine_hall", 0.96, 0.93, 1500, false},
+                      RealMap{"espeleo_cave.ply", "cave", 0.96, 0.93, 1000, false}),
     [](const ::testing::TestParamInfo<RealMap>& info) {
       std::string name = info.param.file;
       for (char& c : name)

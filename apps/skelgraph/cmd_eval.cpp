@@ -30,6 +30,7 @@ struct EvalArgs {
   double grid = 0;
   double clearance_weight = 0;
   bool json = false;
+  bool inside = false;
 };
 
 std::string format(const char* pattern, ...) __attribute__((format(printf, 1, 2)));
@@ -61,6 +62,11 @@ std::string reportText(const EvalReport& r, double max_segment) {
       "free component\n",
       r.margin, r.grid_resolution, r.grid_dims[0], r.grid_dims[1], r.grid_dims[2],
       r.grid_free_cells, r.component_cells);
+  s += format(
+      "inside: %zu free cells enclosed (%.0f%% of 26 directions meet an obstacle)%s; "
+      "%zu vertices outside (%s)\n",
+      r.grid_inside_cells, 100 * r.inside_fraction, r.inside ? ", the only ones sampled" : "",
+      r.vertices_outside, percent(r.outside_vertex_fraction).c_str());
   s += "validity: " + percent(r.valid_vertex_fraction) + " of vertices (" +
        std::to_string(r.invalid_vertices) + " below the margin), " +
        percent(r.valid_edge_fraction) + " of edges (" + std::to_string(r.invalid_edges) +
@@ -113,6 +119,8 @@ void runEval(const EvalArgs& args) {
   options.coverage_samples = args.samples;
   options.grid_resolution = args.grid;
   options.clearance_weight = args.clearance_weight;
+  options.inside = args.inside;
+  options.map_extent = boundingBox(loaded.cloud);
   options.memory_limit_bytes = args.map_options.memoryLimitBytes();
   const EvalReport report = evaluate(graph, map, options);
   if (args.json) {
@@ -148,6 +156,9 @@ void registerEvalCommand(CLI::App& app) {
                   "clearance weight of the graph planner (see plan)")
       ->check(nonNegativeNumber());
   cmd->add_flag("--json", args->json, "print the report as JSON");
+  cmd->add_flag("--inside", args->inside,
+                "draw coverage and query points only from the free space the map encloses "
+                "(the inside of an open scan)");
   // kdtree by default: validity is judged on exact distances to the map's points.
   args->map_options.addTo(*cmd, "kdtree", false);
   cmd->callback([args] { runEval(*args); });

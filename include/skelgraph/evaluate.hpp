@@ -30,6 +30,16 @@ struct EvalOptions {
   std::size_t max_offenders = 10;       ///< worst vertices/edges listed
   double clearance_weight = 0;          ///< passed to the GraphPlanner
   std::size_t max_grid_cells = 200'000'000;
+  /// Inside mode: coverage and queries draw their points only from the free space the map
+  /// encloses (the enclosed cells of the evaluation's grid, as the build's inside_fraction
+  /// defines them), so that an open scan's score is about its interior.
+  bool inside = false;
+  /// The fraction of the 26 directions that must meet an obstacle for a cell to be
+  /// enclosed. Unset: the graph's inside_fraction, or 0.7 where that is 0 or absent.
+  std::optional<double> inside_fraction;
+  /// The map's bounding box, where known: sides of the graph's bounds that cut into it
+  /// are closed for the enclosure test, as the build takes them (BuildOptions::map_extent).
+  std::optional<Aabb> map_extent;
   /// Memory cap (bytes) for the evaluation's grid and its search tables, and for the graph
   /// planner it runs: a grid beyond it throws MemoryLimitError before anything is allocated.
   std::size_t memory_limit_bytes = kDefaultMemoryLimitBytes;
@@ -67,6 +77,16 @@ struct EvalReport {
   std::array<std::size_t, 3> grid_dims{};
   std::size_t grid_free_cells = 0;
   std::size_t component_cells = 0;  ///< 0 when no vertex of the largest component is in a free cell
+
+  // --- the enclosed free space (always measured; inside mode samples only from it) ---
+  bool inside = false;                ///< inside mode: the free component is enclosed cells only
+  double inside_fraction = 0;         ///< the enclosure rule used
+  std::size_t grid_inside_cells = 0;  ///< enclosed free cells of the grid
+  /// Vertices with no enclosed cell in the 3 x 3 x 3 block of cells around them: graph
+  /// outside the structure (beyond an open scan's mouth, above a roof).
+  std::size_t vertices_outside = 0;
+  double outside_vertex_fraction = 0;
+  std::vector<std::uint32_t> outside_examples;  ///< up to max_offenders such vertex ids
 
   // --- coverage: free points with a clear segment of at most max_segment to a vertex ---
   // (free: uniform in the bounds, in the free component, and at least margin + 1 mm from

@@ -23,6 +23,11 @@ struct LoadOptions {
   /// Spacing (m) of the points sampled on mesh surfaces (OBJ, STL, PLY with faces).
   double resolution = 0.1;
   UnknownSpace unknown = UnknownSpace::Occupied;
+  /// m^3. With unknown space occupied, a pocket of unknown voxels that known voxels enclose
+  /// and that holds at most this volume is a gap between the sensor's rays (the rays passed
+  /// all around it), not unobserved space: it counts as free. Scattered through a scanned
+  /// corridor, such gaps made it impassable. 0: every unknown voxel is occupied.
+  double unknown_gap_volume = 0.125;
   /// Cap on the points a mesh or an OctoMap may expand to (12 bytes each).
   std::size_t memory_limit_bytes = kDefaultMemoryLimitBytes;
 };
@@ -42,6 +47,8 @@ struct LoadReport {
   std::size_t occupied_leaves = 0;
   std::size_t free_leaves = 0;
   std::size_t unknown_border_voxels = 0;
+  /// Unknown voxels next to free space left free as gaps (LoadOptions::unknown_gap_volume).
+  std::size_t unknown_gap_voxels = 0;
 };
 
 /// Loads any supported map as obstacle points, choosing the reader by extension and checking

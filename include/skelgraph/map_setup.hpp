@@ -14,15 +14,18 @@ namespace skelgraph {
 struct FloorCeiling {
   std::optional<double> floor;    ///< z of the lowest dense layer in the lower half (m)
   std::optional<double> ceiling;  ///< z of the highest dense layer in the upper half (m)
-  double z_low = 0;               ///< robust lowest z (0.1th percentile): stray points ignored
-  double z_high = 0;              ///< robust highest z (99.9th percentile)
+  /// Lowest z of a point that is not a stray (at least 3 points in the 1.5 m block of 0.5 m
+  /// cells around it).
+  double z_low = 0;
+  double z_high = 0;  ///< highest z of a point that is not a stray
 };
 
 /// Histogram of z in bins of `bin` m between the robust extremes. A bin is a "layer" when it
 /// holds at least 2.5 times the mean bin count and at least 25% of the fullest bin: floors
 /// and ceilings are planes, so their bins stand out; walls spread evenly over all heights.
-/// The floor is the lowest layer in the lower half, kept only if at most 5% of the points lie
-/// below it (the ceiling likewise from the top): a sloping mine's middle layers are neither.
+/// The floor is the lowest layer in the lower half, kept only if at most 0.5% of the points
+/// lie below it (the ceiling likewise from the top): a sloping mine's middle layers are
+/// neither, nor the flat part of a cave roof that rises at one end.
 /// A cave or a scan without a ceiling gives no layer there (nullopt). Precondition: not
 /// empty.
 FloorCeiling detectFloorCeiling(const PointCloud& cloud, double bin = 0.1);

@@ -58,6 +58,13 @@ struct SkeletonParams {
   /// whose graph path is longer than this many times the string-pulled grid path between
   /// them, and longer by at least max_ray_length, are joined along that path. 0 = off.
   double loop_stretch = 1.2;
+  /// Ours: growth and re-seeding stay in the free space the map encloses: cells of the
+  /// re-seeding grid from which at least this fraction of the 26 lattice directions (axes,
+  /// edge and corner diagonals) meet an obstacle (the map, the ceiling plane, an artificial
+  /// floor) before they leave the sides of the bounds. An open scan (a tunnel's open ends,
+  /// the gaps in a cave's walls) then gets a skeleton of its interior only, not of the empty
+  /// box around it. 0 = off: all free space in the bounds (a drone around a building).
+  double inside_fraction = 0.7;
 
   // --- limits ---
   int max_nodes = 100000;   ///< stop (graph marked incomplete) after this many nodes

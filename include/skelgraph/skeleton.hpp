@@ -53,6 +53,10 @@ struct BuildOptions {
   /// and 4-byte open-move mask, and the Voronoi partition's label, depth, queue place,
   /// parent's place and queue entries (4 bytes each) and visited bit.
   static constexpr std::size_t kReseedBytesPerCell = 26;
+  /// The map's bounding box, where known: the sides of the bounds that cut into it are a
+  /// crop, and the inside test (inside_fraction) takes them as closed. Unset: every side
+  /// is open (the bounds are the scan's own extent, beyond which it saw nothing).
+  std::optional<Aabb> map_extent;
 };
 
 inline constexpr int kMaxBuildThreads = 256;
@@ -62,16 +66,20 @@ struct BuildResult {
   std::vector<NodePolyhedron> polyhedra;
 };
 
-/// Builds the skeleton of the free space of `map` inside `bounds`, growing from `start`.
-/// Throws std::invalid_argument for invalid params/bounds, or a start outside the bounds or
-/// closer than search_margin to an obstacle.
-BuildResult buildSkeleton(const DistanceMap& map, const Aabb& bounds, const Vec3& start,
-                          const SkeletonParams& params, const BuildOptions& options = {});
+/// Builds the skeleton of the free space of `map` inside `bounds`, growing from `start`
+/// (nullopt: chosen as findStart() chooses, and meta.timings_s gets "start_search").
+/// Throws std::invalid_argument for invalid params/bounds, a start outside the bounds,
+/// closer than search_margin to an obstacle or (inside_fraction) outside the space the map
+/// encloses, or no start found.
+BuildResult buildSkeleton(const DistanceMap& map, const Aabb& bounds,
+                          const std::optional<Vec3>& start, const SkeletonParams& params,
+                          const BuildOptions& options = {});
 
 /// Picks a start automatically: the free point of largest clearance on a coarse lattice over
 /// the bounds (spacing max(0.5 m, 2 x resolution)) that is enclosed by the map (70% of 26
 /// rays hit something within max_ray_length: not outside a scanned cave or building)
-/// and, when floor checks are on, has a floor below it within max_ray_length. Returns
+/// and, when floor checks are on, has a floor below it within max_ray_length; with
+/// inside_fraction, also in the space the map encloses as the build defines it. Returns
 /// nullopt if no lattice point qualifies.
 std::optional<Vec3> findStart(const DistanceMap& map, const Aabb& bounds,
                               const SkeletonParams& params);

@@ -9,7 +9,11 @@
 //   bounded by exactly these voxels as seen from free space, so a distance query in free
 //   space sees the same nearest obstacle as if every unknown voxel were filled, and the
 //   unknown voxels far from free space (behind walls, outside the scanned box; all of them
-//   lie within one voxel of the known box by construction) never have to be stored.
+//   lie within one voxel of the known box by construction) never have to be stored;
+// - but a small pocket of unknown voxels that known ones enclose is a gap between the rays
+//   that carved the free space (LoadOptions::unknown_gap_volume), and stays free: found by
+//   a flood fill through the unknown voxels from each border voxel, stopped at the pocket
+//   size (a larger region, or one that leaves the known box, is unobserved space).
 
 #include "io/map_readers.hpp"
 
@@ -19,12 +23,15 @@
 #include <octomap/OcTreeStamped.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <fstream>
 #include <iostream>
 #include <iterator>
 #include <memory>
 #include <stdexcept>
+#include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 namespace skelgraph::io_detail {
@@ -39,6 +46,72 @@ std::uint64_t packKey(const Key& k) {
 Key unpackKey(std::uint64_t v) {
   return Key(octomap::key_type(v >> 32), octomap::key_type(v >> 16), octomap::key_type(v));
 }
+
+// Classifies unknown voxels into gaps (small enclosed pockets) and unobserved space.
+template <class Tree>
+class UnknownRegions {
+ public:
+  UnknownRegions(const Tree& tree, std::size_t max_gap_voxels)
+      : tree_(tree), max_gap_(max_gap_voxels) {
+    const unsigned depth = tree.getTreeDepth();
+    bool any = false;
+    for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+      const unsigned k = 1u << (depth - it.getDepth());
+      const Key key = it.getKey();
+      for (int a = 0; a < 3; ++a) {
+        const unsigned lo = key[a] & ~(k - 1), hi = lo + k - 1;
+        lo_[a] = any ? std::min(lo_[a], lo) : lo;
+        hi_[a] = any ? std::max(hi_[a], hi) : hi;
+      }
+      any = true;
+    }
+  }
+
+  /// Whether the unknown voxel `start` lies in a gap.
+  bool inGap(std::uint64_t start) {
+    if (max_gap_ == 0) return false;
+    if (const auto it = known_.find(start); it != known_.end()) return it->second;
+    std::vector<std::uint64_t> region{start}, stack{start};
+    std::unordered_set<std::uint64_t> in_region{start};
+    bool gap = true;
+    while (!stack.empty() && gap) {
+      const Key c = unpackKey(stack.back());
+      stack.pop_back();
+      for (int axis = 0; axis < 3 && gap; ++axis)
+        for (int step = -1; step <= 1 && gap; step += 2) {
+          const long v = long(c[axis]) + step;
+          // Beyond the known box the unknown goes on: not a pocket.
+          if (v < long(lo_[axis]) || v > long(hi_[axis])) {
+            gap = false;
+            break;
+          }
+          Key n = c;
+          n[axis] = octomap::key_type(v);
+          const std::uint64_t packed = packKey(n);
+          if (in_region.count(packed) != 0 || tree_.search(n) != nullptr) continue;
+          if (const auto it = known_.find(packed); it != known_.end()) {
+            gap = it->second;  // a region met from elsewhere: unobserved (gaps are whole)
+            break;
+          }
+          if (region.size() >= max_gap_) {
+            gap = false;
+            break;
+          }
+          in_region.insert(packed);
+          region.push_back(packed);
+          stack.push_back(packed);
+        }
+    }
+    for (const std::uint64_t v : region) known_[v] = gap;
+    return gap;
+  }
+
+ private:
+  const Tree& tree_;
+  std::size_t max_gap_;
+  std::array<unsigned, 3> lo_{}, hi_{};
+  std::unordered_map<std::uint64_t, bool> known_;
+};
 
 template <class Tree>
 PointCloud octreeObstacles(const Tree& tree, const LoadOptions& options, LoadReport& report) {
@@ -106,6 +179,13 @@ PointCloud octreeObstacles(const Tree& tree, const LoadOptions& options, LoadRep
   }
   std::sort(unknown.begin(), unknown.end());
   unknown.erase(std::unique(unknown.begin(), unknown.end()), unknown.end());
+  const double voxel = tree.getResolution();
+  UnknownRegions<Tree> regions(
+      tree, std::size_t(std::max(0.0, options.unknown_gap_volume) / (voxel * voxel * voxel)));
+  const auto gap_end = std::remove_if(unknown.begin(), unknown.end(),
+                                      [&](std::uint64_t v) { return regions.inGap(v); });
+  report.unknown_gap_voxels = std::size_t(unknown.end() - gap_end);
+  unknown.erase(gap_end, unknown.end());
   report.unknown_border_voxels = unknown.size();
   for (std::uint64_t packed : unknown) add(unpackKey(packed));
   report.points_read = report.occupied_leaves + report.free_leaves;

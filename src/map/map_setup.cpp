@@ -8,6 +8,7 @@
 #include <numeric>
 #include <stdexcept>
 #include <tuple>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -18,17 +19,58 @@ namespace {
 using detail::CloudAdaptor;
 using Tree = detail::CloudKdTree;
 
-// The low and high quantiles of the cloud's z (nth_element on one copy: the second
-// selection runs only on the part above the first).
-std::pair<double, double> zQuantiles(const PointCloud& cloud, double low, double high) {
-  std::vector<float> z(cloud.size());
-  for (std::size_t i = 0; i < cloud.size(); ++i) z[i] = cloud.points[i].z();
-  const auto lo = std::ptrdiff_t(low * double(z.size() - 1));
-  const auto hi = std::ptrdiff_t(high * double(z.size() - 1));
-  std::nth_element(z.begin(), z.begin() + lo, z.end());
-  const double z_low = z[std::size_t(lo)];
-  std::nth_element(z.begin() + lo, z.begin() + hi, z.end());
-  return {z_low, z[std::size_t(hi)]};
+// The lowest and highest z of the points that are not strays: a point counts when the
+// 3 x 3 x 3 block of kStrayVoxel cells around it holds at least kStrayNeighbours points. A
+// quantile cut off real structure that few points describe (a cave's deepest pocket, a roof
+// rising at one end); a reflection or a speck of dust has no neighbours.
+constexpr double kStrayVoxel = 0.5;
+constexpr std::size_t kStrayNeighbours = 3;
+
+std::pair<double, double> zExtremes(const PointCloud& cloud) {
+  const Aabb box = boundingBox(cloud);
+  const auto key = [](std::int64_t x, std::int64_t y, std::int64_t z) {
+    return (std::uint64_t(x & 0x1fffff) << 42) | (std::uint64_t(y & 0x1fffff) << 21) |
+           std::uint64_t(z & 0x1fffff);
+  };
+  struct Cell {
+    std::int64_t x, y, z;
+    std::uint32_t points = 0;
+    float low = 0, high = 0;
+  };
+  // Per cell its points and their z range; a point is a stray exactly when its cell's block
+  // holds too few, so the cells decide for all their points at once.
+  std::unordered_map<std::uint64_t, Cell> cells;
+  cells.reserve(cloud.size() / 8 + 16);
+  for (const Vec3f& p : cloud.points) {
+    const auto c = [&](int a) {
+      return std::int64_t(std::floor((double(p[a]) - box.min[a]) / kStrayVoxel));
+    };
+    Cell& cell = cells[key(c(0), c(1), c(2))];
+    if (cell.points++ == 0) {
+      cell.x = c(0);
+      cell.y = c(1);
+      cell.z = c(2);
+      cell.low = cell.high = p.z();
+    }
+    cell.low = std::min(cell.low, p.z());
+    cell.high = std::max(cell.high, p.z());
+  }
+  double low = HUGE_VAL, high = -HUGE_VAL;
+  for (const auto& [k, cell] : cells) {
+    if (cell.low >= low && cell.high <= high) continue;  // cannot move either extreme
+    std::size_t n = 0;
+    for (std::int64_t dz = -1; dz <= 1 && n < kStrayNeighbours; ++dz)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dx = -1; dx <= 1; ++dx) {
+          const auto it = cells.find(key(cell.x + dx, cell.y + dy, cell.z + dz));
+          if (it != cells.end()) n += it->second.points;
+        }
+    if (n < kStrayNeighbours) continue;
+    low = std::min(low, double(cell.low));
+    high = std::max(high, double(cell.high));
+  }
+  if (low > high) return {box.min.z(), box.max.z()};  // nothing but strays
+  return {low, high};
 }
 
 }  // namespace
@@ -36,7 +78,7 @@ std::pair<double, double> zQuantiles(const PointCloud& cloud, double low, double
 FloorCeiling detectFloorCeiling(const PointCloud& cloud, double bin) {
   if (cloud.empty()) throw std::invalid_argument("detectFloorCeiling: the cloud is empty");
   FloorCeiling out;
-  std::tie(out.z_low, out.z_high) = zQuantiles(cloud, 0.001, 0.999);
+  std::tie(out.z_low, out.z_high) = zExtremes(cloud);
   const auto bins = std::size_t(std::floor((out.z_high - out.z_low) / bin)) + 1;
   if (bins < 4) return out;  // flat: no room for a floor below a ceiling
   std::vector<std::size_t> count(bins, 0);
@@ -50,12 +92,17 @@ FloorCeiling detectFloorCeiling(const PointCloud& cloud, double bin) {
   const double threshold = std::max(2.5 * mean, 0.25 * fullest);
   const auto centre = [&](std::size_t b) { return out.z_low + (double(b) + 0.5) * bin; };
   // A floor has (nearly) nothing below it and a ceiling nothing above: a dense layer in
-  // the middle of a sloping mine or a mezzanine is neither.
+  // the middle of a sloping mine or a mezzanine is neither, nor the flat part of a cave's
+  // roof that rises at one end (its higher part, a few percent of the points, would be cut).
   const double total = double(cloud.size());
+  constexpr double kBeyondLayer = 0.005;
+  // The bin beside the layer is the layer's own spread (a noisy scan's floor is thicker
+  // than a bin), not something beyond it.
   double below = 0;
   for (std::size_t b = 0; b < bins / 2; ++b) {
     if (double(count[b]) >= threshold) {
-      if (below <= 0.05 * total) out.floor = centre(b);
+      const double spread = b > 0 ? double(count[b - 1]) : 0;
+      if (below - spread <= kBeyondLayer * total) out.floor = centre(b);
       break;
     }
     below += double(count[b]);
@@ -63,7 +110,8 @@ FloorCeiling detectFloorCeiling(const PointCloud& cloud, double bin) {
   double above = 0;
   for (std::size_t b = bins; b-- > bins / 2;) {
     if (double(count[b]) >= threshold) {
-      if (above <= 0.05 * total) out.ceiling = centre(b);
+      const double spread = b + 1 < bins ? double(count[b + 1]) : 0;
+      if (above - spread <= kBeyondLayer * total) out.ceiling = centre(b);
       break;
     }
     above += double(count[b]);

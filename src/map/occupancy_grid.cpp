@@ -258,9 +258,17 @@ class RunBits {
 // in the run, the others land in those rows: the same cells as the face-step flood fill.
 std::vector<std::uint8_t> OccupancyGrid::reachableFrom(
     const std::vector<std::size_t>& seeds) const {
+  return reachableWithin(seeds, freeBits());
+}
+
+std::vector<std::uint8_t> OccupancyGrid::reachableWithin(
+    const std::vector<std::size_t>& seeds, std::vector<std::uint64_t> passable) const {
+  if (passable.size() != (free_.size() + 63) / 64) {
+    throw std::invalid_argument("occupancy grid: passable bits do not match the grid's cells");
+  }
   std::vector<std::uint8_t> reached(free_.size(), 0);
   const std::size_t nx = dims_[0], ny = dims_[1], nz = dims_[2];
-  RunBits waiting(freeBits());  // free and not reached
+  RunBits waiting(std::move(passable));  // passable and not reached
   std::vector<std::size_t> stack;
   for (const std::size_t s : seeds)
     if (s < free_.size() && waiting.test(s)) stack.push_back(s);
@@ -289,6 +297,89 @@ std::vector<std::uint8_t> OccupancyGrid::reachableFrom(
     if (z + 1 < nz) scan_row(row + nx * ny);
   }
   return reached;
+}
+
+std::vector<std::uint8_t> OccupancyGrid::stepsToOccupied() const {
+  const std::size_t nx = dims_[0], ny = dims_[1], nz = dims_[2], nxy = nx * ny;
+  std::vector<std::uint8_t> d(free_.size());
+  for (std::size_t c = 0; c < d.size(); ++c) d[c] = free_[c] != 0 ? 255 : 0;
+  const auto relax = [&](std::uint8_t& here, std::uint8_t there) {
+    if (there < here) here = std::uint8_t(there + 1);
+  };
+  // Forward: from the lower neighbours along x, y and z; backward: from the upper ones.
+  for (std::size_t z = 0, c = 0; z < nz; ++z)
+    for (std::size_t y = 0; y < ny; ++y)
+      for (std::size_t x = 0; x < nx; ++x, ++c) {
+        std::uint8_t& here = d[c];
+        if (here == 0) continue;
+        if (x > 0) relax(here, d[c - 1]);
+        if (y > 0) relax(here, d[c - nx]);
+        if (z > 0) relax(here, d[c - nxy]);
+      }
+  for (std::size_t z = nz, c = d.size(); z-- > 0;)
+    for (std::size_t y = ny; y-- > 0;)
+      for (std::size_t x = nx; x-- > 0;) {
+        std::uint8_t& here = d[--c];
+        if (here == 0) continue;
+        if (x + 1 < nx) relax(here, d[c + 1]);
+        if (y + 1 < ny) relax(here, d[c + nx]);
+        if (z + 1 < nz) relax(here, d[c + nxy]);
+      }
+  return d;
+}
+
+std::vector<std::uint64_t> OccupancyGrid::largestComponent(
+    const std::vector<std::uint64_t>& passable) const {
+  if (passable.size() != (free_.size() + 63) / 64) {
+    throw std::invalid_argument("occupancy grid: passable bits do not match the grid's cells");
+  }
+  // Each component's cells by a search over face steps, marking the taken ones in `left`.
+  std::vector<std::uint64_t> left = passable;
+  std::vector<std::uint32_t> stack;
+  std::size_t best_size = 0, best_first = 0;
+  for (std::size_t w = 0; w < left.size(); ++w) {
+    while (left[w] != 0) {
+      const std::size_t first = 64 * w + std::size_t(std::countr_zero(left[w]));
+      left[w] &= left[w] - 1;
+      std::size_t size = 0;
+      stack.assign(1, std::uint32_t(first));
+      while (!stack.empty()) {
+        const std::uint32_t cell = stack.back();
+        stack.pop_back();
+        ++size;
+        forEachFaceNeighbour(cell, [&](std::size_t n) {
+          std::uint64_t& word = left[n >> 6];
+          const std::uint64_t bit = std::uint64_t(1) << (n & 63);
+          if ((word & bit) == 0) return;
+          word &= ~bit;
+          stack.push_back(std::uint32_t(n));
+        });
+      }
+      if (size > best_size) {
+        best_size = size;
+        best_first = first;
+      }
+    }
+  }
+  // The best one again, its cells taken from `passable` into the answer.
+  std::vector<std::uint64_t> out(passable.size(), 0);
+  if (best_size == 0) return out;
+  left = passable;
+  left[best_first >> 6] &= ~(std::uint64_t(1) << (best_first & 63));
+  out[best_first >> 6] |= std::uint64_t(1) << (best_first & 63);
+  stack.assign(1, std::uint32_t(best_first));
+  while (!stack.empty()) {
+    const std::uint32_t cell = stack.back();
+    stack.pop_back();
+    forEachFaceNeighbour(cell, [&](std::size_t n) {
+      const std::uint64_t bit = std::uint64_t(1) << (n & 63);
+      if ((left[n >> 6] & bit) == 0) return;
+      left[n >> 6] &= ~bit;
+      out[n >> 6] |= bit;
+      stack.push_back(std::uint32_t(n));
+    });
+  }
+  return out;
 }
 
 std::optional<std::size_t> OccupancyGrid::cellOf(const Vec3& p) const {

@@ -83,6 +83,18 @@ class OccupancyGrid {
   /// same cells) reaches. A scanline fill, run by run along x, several times faster than a
   /// breadth-first search over single cells.
   std::vector<std::uint8_t> reachableFrom(const std::vector<std::size_t>& seeds) const;
+  /// The same flood fill through the cells whose bit is set in `passable` (freeBits()'
+  /// layout; free cells only, such as the enclosed ones of enclosedCells()).
+  std::vector<std::uint8_t> reachableWithin(const std::vector<std::size_t>& seeds,
+                                            std::vector<std::uint64_t> passable) const;
+  /// Per cell, the face steps (city-block distance in cells) to the nearest cell that is
+  /// not free, capped at 255; 0 for a cell that is not free. The grid's edges are not
+  /// obstacles. Two raster passes.
+  std::vector<std::uint8_t> stepsToOccupied() const;
+  /// The largest set of `passable` cells (freeBits()' layout, free cells only) connected by
+  /// face steps, as bits in the same layout; of equally large ones the one holding the
+  /// lowest cell. Empty bits when no cell is passable.
+  std::vector<std::uint64_t> largestComponent(const std::vector<std::uint64_t>& passable) const;
 
   /// All cells' open-move masks in cell order (bit k: move k is a step) and the moves'
   /// linear offsets, for searches that test several moves at once. Move k = (dx, dy, dz) is

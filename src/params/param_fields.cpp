@@ -94,6 +94,10 @@ std::vector<ParamField> buildFields() {
       SKELGRAPH_PARAM(loop_stretch, "", closed(0, 100),
                       "Join neighbouring vertices whose graph path is longer than this times their "
                       "grid path (ours; 0 = off)."),
+      SKELGRAPH_PARAM(
+          inside_fraction, "", closed(0, 1),
+          "Grow only where at least this fraction of 26 directions meet an obstacle "
+          "before the sides of the bounds: the inside of an open scan (ours; 0 = off)."),
       SKELGRAPH_PARAM(max_nodes, "", closed(1, 10'000'000),
                       "Stop after this many nodes (the graph is marked incomplete)."),
       SKELGRAPH_PARAM(time_limit_s, "s", closed(0, 1e6),

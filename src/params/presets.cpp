@@ -74,6 +74,8 @@ SkeletonParams outdoor() {
   SkeletonParams p = maze();
   p.artificial_floor = false;
   p.max_height_diff = 1.5;
+  // Open ground has nothing around it: every free point in the bounds is usable.
+  p.inside_fraction = 0;
   return p;
 }
 

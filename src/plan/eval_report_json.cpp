@@ -58,7 +58,13 @@ std::string evalReportToJson(const EvalReport& r, int indent) {
   for (const Vec3& p : r.uncovered_examples) uncovered.push_back(pointJson(p));
   j["free_space"] = {{"grid_dims", r.grid_dims},
                      {"free_cells", r.grid_free_cells},
-                     {"component_cells", r.component_cells}};
+                     {"component_cells", r.component_cells},
+                     {"inside_mode", r.inside},
+                     {"inside_fraction", r.inside_fraction},
+                     {"inside_cells", r.grid_inside_cells},
+                     {"vertices_outside", r.vertices_outside},
+                     {"outside_vertex_fraction", number(r.outside_vertex_fraction)},
+                     {"outside_examples", r.outside_examples}};
   j["coverage"] = {{"fraction", number(r.coverage)},
                    {"samples", r.coverage_samples},
                    {"covered", r.covered_samples},

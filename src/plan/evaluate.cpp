@@ -6,6 +6,7 @@
 #include "skelgraph/planner.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -53,7 +54,8 @@ EvalReport evaluate(const SkeletonGraph& graph, const DistanceMap& map,
   }
   checkOptions(options);
 
-  plan::EvalContext context{&graph, &map, &options, 0, 0, {}, 0};
+  plan::EvalContext context{&graph, &map, &options, 0, 0, {}, 0, 0, false};
+  context.floor_plane = graphParam(graph, "artificial_floor").value_or(0) != 0;
   context.margin = options.margin.value_or(graphSearchMargin(graph));
   if (!(context.margin >= 0) || !std::isfinite(context.margin)) {
     throw std::invalid_argument("evaluate: margin must be >= 0");
@@ -61,6 +63,15 @@ EvalReport evaluate(const SkeletonGraph& graph, const DistanceMap& map,
   context.resolution = options.grid_resolution > 0 ? options.grid_resolution
                                                    : graphParam(graph, "resolution").value_or(0.2);
   if (!(context.resolution > 0)) context.resolution = 0.2;
+  // The rule the build used, else the default's: an unrestricted graph is still measured
+  // against the structure its map encloses.
+  constexpr double kDefaultInsideFraction = 0.7;
+  context.inside_fraction = options.inside_fraction.value_or(
+      graphParam(graph, "inside_fraction").value_or(0) > 0 ? *graphParam(graph, "inside_fraction")
+                                                           : kDefaultInsideFraction);
+  if (!(context.inside_fraction > 0 && context.inside_fraction <= 1)) {
+    throw std::invalid_argument("evaluate: inside_fraction must be in (0, 1]");
+  }
 
   EvalReport report;
   report.margin = context.margin;
@@ -89,6 +100,11 @@ EvalReport evaluate(const SkeletonGraph& graph, const DistanceMap& map,
   report.grid_dims = free_space.grid.dims();
   report.grid_free_cells = free_space.grid.freeCount();
   report.component_cells = free_space.cells.size();
+  report.inside = options.inside;
+  report.inside_fraction = context.inside_fraction;
+  for (const std::uint64_t word : free_space.inside)
+    report.grid_inside_cells += std::popcount(word);
+  plan::countVerticesOutside(context, free_space, report);
   report.timings_s.emplace_back("grid", seconds_since(t));
 
   t = Clock::now();

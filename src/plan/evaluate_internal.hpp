@@ -24,7 +24,13 @@ struct EvalContext {
   double resolution;
   std::vector<std::uint32_t> component_of;  ///< graph component of each vertex
   std::uint32_t largest_component;
+  double inside_fraction;  ///< the enclosure rule (EvalOptions::inside_fraction resolved)
+  bool floor_plane;        ///< the graph was built with an artificial floor
 };
+
+/// Whether p keeps `clearance` from the build's planes: the ceiling at the top of the
+/// bounds, and the floor at their bottom when `floor_plane`.
+bool planesClear(const Vec3& p, const Aabb& bounds, bool floor_plane, double clearance);
 
 /// Vertices and edges whose clearance is below the margin.
 void evaluateValidity(const EvalContext& context, EvalReport& report);
@@ -35,17 +41,24 @@ void evaluateValidity(const EvalContext& context, EvalReport& report);
 constexpr std::size_t kEvalBytesPerCell = OccupancyGrid::kOwnBytesPerCell + 1 + 4 + 4 * 4 + 2 * 8;
 
 /// The free grid cells 26-connected (as the grid planner moves) to the cells of the
-/// largest graph component's vertices.
+/// largest graph component's vertices, not within the margin of the build's planes; in
+/// inside mode, through the enclosed cells only.
 struct FreeComponent {
   OccupancyGrid grid;
-  std::vector<std::uint8_t> member;  ///< per grid cell
-  std::vector<std::size_t> cells;    ///< the member cells
+  std::vector<std::uint8_t> member;   ///< per grid cell
+  std::vector<std::size_t> cells;     ///< the member cells
+  std::vector<std::uint64_t> inside;  ///< enclosed free cells (enclosedCells' layout)
 };
+
 FreeComponent findFreeComponent(const EvalContext& context);
 
+/// Counts the vertices outside the enclosed space (EvalReport::vertices_outside).
+void countVerticesOutside(const EvalContext& context, const FreeComponent& free_space,
+                          EvalReport& report);
+
 /// Uniform random points of the bounds that lie in the free component's cells and keep the
-/// margin (plus kSegmentTolerance). Gives up (nullopt) after many misses, which only a sliver of
-/// free space causes.
+/// margin (plus kSegmentTolerance) from the map and the build's planes. Gives up (nullopt) after
+/// many misses, which only a sliver of free space causes.
 class FreePointSampler {
  public:
   FreePointSampler(const FreeComponent& free_space, const EvalContext& context, std::uint64_t seed);

@@ -34,6 +34,9 @@ void evaluateQueries(const EvalContext& context, const FreeComponent& free_space
   planner_options.memory_limit_bytes = options.memory_limit_bytes;
   GraphPlanner planner(*context.graph, *context.map, planner_options);
   GridAStar grid_search(free_space.grid);
+  // Inside mode: the baseline's paths stay in the enclosed space too (through a gap in a
+  // tunnel's wall and around the outside is not a way a robot in the tunnel has).
+  if (options.inside) grid_search.restrictTo(&free_space.member);
   // All queries run in the free component: landmarks there make the baseline's A* visit a
   // fraction of the cells, for the same (exact) shortest paths.
   if (options.queries > 0 && !free_space.cells.empty()) {

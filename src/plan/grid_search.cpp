@@ -66,6 +66,7 @@ void GridAStar::dijkstra(std::size_t source, std::vector<double>& dist) {
     if (top.f > dist[top.slot]) continue;
     const double g = top.f;
     grid_->forEachStep(top.slot, [&](std::size_t next, double step, const auto&) {
+      if (allowed_ != nullptr && (*allowed_)[next] == 0) return;
       const double d = g + step;
       if (d < dist[next]) {
         dist[next] = d;
@@ -171,6 +172,7 @@ bool GridAStar::run(std::size_t from, std::size_t to, double& length) {
     }
     grid_->forEachStep(
         cell, [&](std::size_t next, double step, const std::array<std::size_t, 3>& next_coords) {
+          if (allowed_ != nullptr && (*allowed_)[next] == 0) return;
           open(next, next_coords, g + step, top.slot);
         });
   }

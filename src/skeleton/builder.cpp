@@ -1,6 +1,7 @@
 #include "skeleton/builder.hpp"
 
 #include "map/cell_bits.hpp"
+#include "map/enclosure.hpp"
 #include "map/occupancy_grid.hpp"
 #include "skeleton/floor_check.hpp"
 #include "skeleton/geometry.hpp"
@@ -142,7 +143,7 @@ std::optional<SkeletonBuilder::LinkPlan> SkeletonBuilder::planLink(const NodeRec
   const Vec3 moved = growth.gate_origin + 2 * params_.search_margin * growth.direction;
   const std::pair<Vec3, bool> gates[] = {{growth.gate_origin, false}, {moved, true}};
   for (const auto& [gate, is_moved] : gates) {
-    if (!field_.bounds().contains(gate) || !pointClear(gate)) continue;
+    if (!field_.bounds().contains(gate) || !insideStructure(gate) || !pointClear(gate)) continue;
     if (params_.floor_check && !floorHeightBelow(field_, gate, params_.max_ray_length)) continue;
     if (!segmentClearOfObstacles(gate, child)) continue;
     if (segmentClearOfObstacles(parent.position, gate)) return LinkPlan{gate, false, is_moved};
@@ -167,6 +168,10 @@ bool SkeletonBuilder::expandNode(const Vec3& origin, const std::optional<Growth>
   }
   if (!field_.bounds().contains(origin)) {
     ++stats_.nodes_rejected_bounds;
+    return false;
+  }
+  if (!insideStructure(origin)) {
+    ++stats_.nodes_rejected_outside;
     return false;
   }
   double floor_z = std::nan("");
@@ -199,7 +204,10 @@ bool SkeletonBuilder::expandNode(const Vec3& origin, const std::optional<Growth>
   for (const auto& v : rays.vertices) radius += (v.position - centre).norm();
   radius /= double(rays.vertices.size());
   const bool has_white = rays.black_count < rays.vertices.size();
-  if (!has_white && radius < params_.min_node_radius) {
+  // A root (the start, a re-seed) is kept however small: it stands in free space that no
+  // polyhedron covers, and a small node there serves queries that no other vertex sees (the
+  // rule is for growth, where a small child adds little beside its parent).
+  if (!root && !has_white && radius < params_.min_node_radius) {
     ++stats_.nodes_rejected_small;
     return false;
   }
@@ -225,7 +233,8 @@ bool SkeletonBuilder::expandNode(const Vec3& origin, const std::optional<Growth>
   // not clear (an L-shaped region can put it next to a wall).
   Vec3 position = centre;
   bool kept_at_origin = false;
-  if (!field_.bounds().contains(centre) || !pointClear(centre) || polyhedra_.near(centre, 0.0)) {
+  if (!field_.bounds().contains(centre) || !insideStructure(centre) || !pointClear(centre) ||
+      polyhedra_.near(centre, 0.0)) {
     position = origin;
     kept_at_origin = true;
   }
@@ -361,7 +370,7 @@ void SkeletonBuilder::formCycles(std::uint32_t node_id, const NodeRays& rays,
         fr.gate >= 0 ? graph_.vertices[std::size_t(fr.gate)].position : fr.geometry.center;
     bool ok = true;
     if (fr.gate < 0) {
-      ok = field_.bounds().contains(end) && pointClear(end) &&
+      ok = field_.bounds().contains(end) && insideStructure(end) && pointClear(end) &&
            (!params_.floor_check || floorHeightBelow(field_, end, params_.max_ray_length));
     }
     ok = ok && segmentClearOfObstacles(node.position, end) &&
@@ -438,12 +447,19 @@ bool SkeletonBuilder::grow() {
 }
 
 // Candidates are free points connected to the graph through free space: a flood fill over
-// an occupancy grid with cells of one margin, from the cells of the nodes. Cells that small
-// cannot straddle a wall (two centres a diagonal apart cannot both be a margin from a
-// surface between them), so the empty space outside a scanned cave or building is never
-// seeded. Every k-th cell per axis (k = reseed_spacing / margin) with clearance of at least
-// 2 margins is a candidate; they are tried in order of decreasing clearance so new roots
-// start in the middle of rooms and corridors.
+// an occupancy grid with cells of one margin, from the cells of the nodes (with the inside
+// restriction, through the enclosed cells only). Cells that small cannot straddle a wall
+// (two centres a diagonal apart cannot both be a margin from a surface between them), so
+// the space behind a wall is never seeded. The grid is cut into blocks of k cells a side
+// (k = reseed_spacing / margin), and a block's candidate is its reached cell farthest from
+// the occupied cells that no polyhedron holds yet (the middle of whatever room or passage
+// the block holds, where a fixed lattice point missed rooms it did not fall into).
+//
+// Two passes. The first takes candidates with clearance of at least 2 margins, the middle
+// of rooms and corridors, in order of decreasing clearance. The second takes what is left
+// down to 1.25 margins, but only where no vertex is in clear view within max_ray_length:
+// the narrow pieces of free space that no vertex serves (an OctoMap's free space between
+// unknown voxels, a niche behind a door), not the crannies beside a vertex.
 bool SkeletonBuilder::reseedUncovered() {
   const double m = params_.search_margin;
   const plan::OccupancyGrid& grid = freeGrid();
@@ -451,41 +467,91 @@ bool SkeletonBuilder::reseedUncovered() {
   for (const NodeRecord& n : nodes_) {
     if (const auto c = grid.cellOf(n.position)) seeds.push_back(*c);
   }
-  const std::vector<std::uint8_t> reached = grid.reachableFrom(seeds);
-  // Clearance of 2 margins at a cell centre leaves a margin at the centres of its face
-  // neighbours (one margin away), so a face neighbour in the grid that is not free rules
-  // the cell out before any distance query.
-  const auto& dims = grid.dims();
-  const auto room_around = [&](std::size_t x, std::size_t y, std::size_t z) {
-    const std::size_t cell = grid.index(x, y, z);
-    return (x == 0 || grid.isFree(cell - 1)) && (x + 1 == dims[0] || grid.isFree(cell + 1)) &&
-           (y == 0 || grid.isFree(cell - dims[0])) &&
-           (y + 1 == dims[1] || grid.isFree(cell + dims[0])) &&
-           (z == 0 || grid.isFree(cell - dims[0] * dims[1])) &&
-           (z + 1 == dims[2] || grid.isFree(cell + dims[0] * dims[1]));
-  };
+  // Only through the enclosed cells, with the restriction on: what lies beyond an open
+  // scan's mouth is not seeded.
+  const std::vector<std::uint8_t> reached =
+      inside_.empty() ? grid.reachableFrom(seeds) : grid.reachableWithin(seeds, inside_);
+  // Face steps to the occupied cells: one step (a face neighbour is occupied) leaves less
+  // than a margin and a half at the centre, two about two margins.
+  const std::vector<std::uint8_t> depth = grid.stepsToOccupied();
   const auto stride = std::size_t(std::max(1.0, std::round(params_.reseed_spacing / m)));
+  if (!reseedPass(grid, reached, depth, stride, 2, 2 * m, false)) return false;
+  return reseedPass(grid, reached, depth, stride, 1, kNarrowReseedClearance * m, true);
+}
+
+bool SkeletonBuilder::reseedPass(const plan::OccupancyGrid& grid,
+                                 const std::vector<std::uint8_t>& reached,
+                                 const std::vector<std::uint8_t>& depth, std::size_t stride,
+                                 std::uint8_t min_depth, double min_clearance, bool only_unseen) {
+  const double m = params_.search_margin;
+  const auto& dims = grid.dims();
   std::vector<std::pair<double, Vec3>> candidates;
-  for (std::size_t z = stride / 2; z < dims[2]; z += stride) {
-    for (std::size_t y = stride / 2; y < dims[1]; y += stride) {
-      for (std::size_t x = stride / 2; x < dims[0]; x += stride) {
-        const std::size_t cell = grid.index(x, y, z);
-        if (!reached[cell] || !room_around(x, y, z)) continue;
-        const Vec3 p = grid.center(cell);
-        // Most candidates lie in the polyhedra already built, and the loop below skips
-        // those: the store only grows, so testing now first skips the same ones and spares
-        // their distance queries.
-        if (polyhedra_.near(p, 2 * m)) continue;
-        const double clearance = field_.distanceUpTo(p, params_.max_ray_length);
-        if (clearance >= 2 * m && clearance < params_.max_ray_length)
-          candidates.emplace_back(clearance, p);
+  std::vector<std::pair<std::uint8_t, std::uint32_t>> open;  // (depth, cell) of one block
+  for (std::size_t bz = 0; bz < dims[2]; bz += stride) {
+    for (std::size_t by = 0; by < dims[1]; by += stride) {
+      for (std::size_t bx = 0; bx < dims[0]; bx += stride) {
+        open.clear();
+        for (std::size_t z = bz; z < std::min(dims[2], bz + stride); ++z)
+          for (std::size_t y = by; y < std::min(dims[1], by + stride); ++y)
+            for (std::size_t x = bx; x < std::min(dims[0], bx + stride); ++x) {
+              const std::size_t cell = grid.index(x, y, z);
+              if (depth[cell] >= min_depth && reached[cell]) open.emplace_back(depth[cell], cell);
+            }
+        // Deepest first (ties: the lower cell). Most blocks lie in polyhedra already built,
+        // and the loop below skips those (the store only grows): a block split by walls
+        // (rooms seen through a door) still seeds the part no polyhedron reached. A few
+        // tries per block bound the cost.
+        const auto tries = std::min(open.size(), kReseedTriesPerBlock);
+        std::partial_sort(open.begin(), open.begin() + std::ptrdiff_t(tries), open.end(),
+                          [](const auto& a, const auto& b) {
+                            return a.first > b.first || (a.first == b.first && a.second < b.second);
+                          });
+        for (std::size_t k = 0; k < tries; ++k) {
+          const Vec3 p = grid.center(open[k].second);
+          if (polyhedra_.near(p, 2 * m)) continue;
+          const double clearance = field_.distanceUpTo(p, params_.max_ray_length);
+          if (clearance >= min_clearance && clearance < params_.max_ray_length)
+            candidates.emplace_back(clearance, p);
+          break;
+        }
       }
     }
   }
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const auto& a, const auto& b) { return a.first > b.first; });
+  // Vertices in buckets of max_ray_length, for "a vertex in clear view"; those added by the
+  // pass go in as they come.
+  const double reach = params_.max_ray_length;
+  const auto bucket_of = [&](const Vec3& p) {
+    return std::array<std::int64_t, 3>{std::int64_t(std::floor(p.x() / reach)),
+                                       std::int64_t(std::floor(p.y() / reach)),
+                                       std::int64_t(std::floor(p.z() / reach))};
+  };
+  std::map<std::array<std::int64_t, 3>, std::vector<std::uint32_t>> buckets;
+  std::size_t bucketed = 0;
+  const auto sees_a_vertex = [&](const Vec3& p) {
+    for (; bucketed < graph_.vertices.size(); ++bucketed)
+      buckets[bucket_of(graph_.vertices[bucketed].position)].push_back(std::uint32_t(bucketed));
+    std::vector<std::pair<double, std::uint32_t>> near;
+    const auto c = bucket_of(p);
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dz = -1; dz <= 1; ++dz) {
+          const auto it = buckets.find({c[0] + dx, c[1] + dy, c[2] + dz});
+          if (it == buckets.end()) continue;
+          for (const std::uint32_t v : it->second) {
+            const double d = (graph_.vertices[v].position - p).norm();
+            if (d <= reach) near.emplace_back(d, v);
+          }
+        }
+    std::sort(near.begin(), near.end());
+    for (const auto& [d, v] : near)
+      if (segmentClearOfObstacles(p, graph_.vertices[v].position)) return true;
+    return false;
+  };
   for (const auto& [c, p] : candidates) {
     if (polyhedra_.near(p, 2 * m)) continue;
+    if (only_unseen && sees_a_vertex(p)) continue;
     if (params_.floor_check && !floorHeightBelow(field_, p, params_.max_ray_length)) continue;
     ++stats_.reseeds_tried;
     if (!expandNode(p, std::nullopt)) continue;
@@ -564,6 +630,12 @@ void SkeletonBuilder::buildFreeGrid() {
                      options_.memory_limit_bytes, BuildOptions::kReseedBytesPerCell);
 }
 
+bool SkeletonBuilder::insideStructure(const Vec3& p) const {
+  if (inside_.empty()) return true;
+  const auto cell = free_grid_->cellOf(p);
+  return cell && plan::testCellBit(inside_, *cell);
+}
+
 void SkeletonBuilder::startFreeGrid() {
   if (pool_.size() < 2 || free_grid_ || free_grid_ready_.valid()) return;
   if (params_.reseed_spacing <= 0 && params_.loop_stretch <= 0) return;  // never needed
@@ -637,7 +709,7 @@ GridVoronoi SkeletonBuilder::gridVoronoi() {
     if (const auto cell = grid.cellOf(graph_.vertices[v].position))
       sources.emplace_back(std::uint32_t(*cell), v);
   }
-  return GridVoronoi(grid, sources, &pool_);
+  return GridVoronoi(grid, sources, &pool_, inside_.empty() ? nullptr : &inside_);
 }
 
 std::vector<Vec3> SkeletonBuilder::gridChain(const GridVoronoi& voronoi,
@@ -672,6 +744,12 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
   const auto& dims = grid.dims();
   const auto nx = std::ptrdiff_t(dims[0]), nxy = std::ptrdiff_t(dims[0] * dims[1]);
   plan::CellBits visited(grid.cellCount(), std::size_t(nxy + nx + 64));
+  // With the inside restriction, the free cells outside the enclosed space count as visited
+  // from the start: the search (and so every bridge) stays inside.
+  if (!inside_.empty()) {
+    for (std::size_t c = 0; c < grid.cellCount(); ++c)
+      if (grid.isFree(c) && !plan::testCellBit(inside_, c)) visited.testAndSet(c);
+  }
   const auto visit = [&](std::uint32_t c, std::uint8_t move) {
     reached_by[c] = move;
     visited.testAndSet(c);
@@ -845,9 +923,46 @@ void SkeletonBuilder::finish(BuildResult& result) {
   result.graph = std::move(graph_);
 }
 
-BuildResult SkeletonBuilder::run(const Vec3& start) {
+BuildResult SkeletonBuilder::run(std::optional<Vec3> start_given) {
   started_ = std::chrono::steady_clock::now();
   const double m = params_.search_margin;
+  double inside_s = -1;
+  if (params_.inside_fraction > 0) {
+    // Growth asks at every node whether it is inside, and the start search too: the grid
+    // comes first.
+    const auto t0 = std::chrono::steady_clock::now();
+    plan::EnclosureFaces faces{true, params_.artificial_floor, {}};
+    if (options_.map_extent)
+      faces.sides = plan::EnclosureFaces::cutSides(field_.bounds(), *options_.map_extent, m);
+    inside_ =
+        plan::enclosedCells(freeGrid(), plan::enclosureHitsFor(params_.inside_fraction), faces);
+    inside_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  double start_search_s = -1;
+  if (!start_given) {
+    const auto t0 = std::chrono::steady_clock::now();
+    // In the largest piece of the enclosed space: an OctoMap's free space, bounded by
+    // unknown voxels, falls into pieces, and a start in a small one would leave the rest
+    // without a graph.
+    std::vector<std::uint64_t> largest;
+    if (!inside_.empty()) largest = free_grid_->largestComponent(inside_);
+    start_given = findStartWhere(field_, field_.bounds(), params_, [&](const Vec3& p) {
+      if (largest.empty()) return true;
+      const auto cell = free_grid_->cellOf(p);
+      return cell && plan::testCellBit(largest, *cell);
+    });
+    start_search_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!start_given) {
+      std::ostringstream s;
+      s << "no free start point found: no point of the bounds has clearance above "
+           "search_margin "
+        << m << " m" << (params_.floor_check ? " with a floor below it" : "")
+        << (inside_.empty() ? "" : " inside the space the map encloses")
+        << "; give one with a start position";
+      throw std::invalid_argument(s.str());
+    }
+  }
+  const Vec3 start = *start_given;
   if (!field_.bounds().contains(start)) {
     throw std::invalid_argument("start " + formatPoint(start) + " is outside the bounds");
   }
@@ -857,8 +972,20 @@ BuildResult SkeletonBuilder::run(const Vec3& start) {
       << field_.distance(start) << " m is below search_margin " << m << " m";
     throw std::invalid_argument(s.str());
   }
+  if (!insideStructure(start)) {
+    std::ostringstream s;
+    s << "start " << formatPoint(start) << " is not inside the space the map encloses: fewer than "
+      << plan::enclosureHitsFor(params_.inside_fraction) << " of " << plan::kEnclosureDirections
+      << " directions meet an obstacle before the sides of the bounds (inside_fraction "
+      << params_.inside_fraction << "); give a start inside the scan, or inside_fraction=0 to "
+      << "grow in all free space";
+    throw std::invalid_argument(s.str());
+  }
   if (!expandNode(start, std::nullopt)) {
-    std::string why = stats_.nodes_rejected_floor       ? "no floor below it within max_ray_length"
+    std::string why = stats_.nodes_rejected_floor
+                          ? "no floor below it within max_ray_length (for free flight set "
+                            "floor_check=false; for a scan without ground, "
+                            "artificial_floor=true)"
                       : stats_.nodes_rejected_few_black ? "fewer than 4 rays hit anything"
                       : stats_.nodes_rejected_small
                           ? "it is enclosed and smaller than min_node_radius"
@@ -875,6 +1002,7 @@ BuildResult SkeletonBuilder::run(const Vec3& start) {
     phases.emplace_back(name, std::chrono::duration<double>(now - clock).count());
     clock = now;
   };
+  if (inside_s >= 0) phases.emplace_back("inside", inside_s);
   bool complete = grow();
   lap("growth");
   if (complete && params_.reseed_spacing > 0) {
@@ -904,10 +1032,14 @@ BuildResult SkeletonBuilder::run(const Vec3& start) {
   meta.params = paramValuesJson(params_);
   meta.stats = stats_.named();
   lap("finish");
+  // The start search is timed apart, as the pipeline always reported it.
   meta.timings_s.emplace_back(
       "expansion",
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count());
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count() -
+          std::max(0.0, start_search_s));
   for (auto& [name, seconds] : phases) meta.timings_s.emplace_back("expansion." + name, seconds);
+  if (start_search_s >= 0)
+    meta.timings_s.insert(meta.timings_s.begin(), {"start_search", start_search_s});
   return result;
 }
 
@@ -915,8 +1047,9 @@ BuildResult SkeletonBuilder::run(const Vec3& start) {
 
 namespace skelgraph {
 
-BuildResult buildSkeleton(const DistanceMap& map, const Aabb& bounds, const Vec3& start,
-                          const SkeletonParams& params, const BuildOptions& options) {
+BuildResult buildSkeleton(const DistanceMap& map, const Aabb& bounds,
+                          const std::optional<Vec3>& start, const SkeletonParams& params,
+                          const BuildOptions& options) {
   params.validate();
   if (!bounds.isValid()) throw std::invalid_argument("bounds are empty or inverted");
   if (options.threads < 1 || options.threads > kMaxBuildThreads) {

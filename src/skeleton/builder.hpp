@@ -29,7 +29,7 @@ class SkeletonBuilder {
   SkeletonBuilder(const DistanceMap& map, const Aabb& bounds, const SkeletonParams& params,
                   const BuildOptions& options);
 
-  BuildResult run(const Vec3& start);
+  BuildResult run(std::optional<Vec3> start);
 
  private:
   struct NodeRecord {
@@ -81,6 +81,18 @@ class SkeletonBuilder {
   bool grow();
   /// Ours: seeds growth in uncovered free space, then bridges the new pieces.
   bool reseedUncovered();
+  /// One pass of it: a candidate per block of `stride` cells (reached, at least `min_depth`
+  /// face steps from the occupied cells, clearance at least `min_clearance`), tried in order
+  /// of decreasing clearance; with `only_unseen`, only where no vertex is in clear view.
+  /// False if a limit stopped the growth.
+  bool reseedPass(const plan::OccupancyGrid& grid, const std::vector<std::uint8_t>& reached,
+                  const std::vector<std::uint8_t>& depth, std::size_t stride,
+                  std::uint8_t min_depth, double min_clearance, bool only_unseen);
+  /// The second pass's least clearance, in margins: a little more than the margin, so
+  /// that the root's first rays leave the wall.
+  static constexpr double kNarrowReseedClearance = 1.25;
+  /// Cells of a block tried for its candidate (the deepest that no polyhedron holds).
+  static constexpr std::size_t kReseedTriesPerBlock = 8;
   void bridgeComponents();
   /// Ours: the Voronoi partition of the free grid cells among the vertices, for the cycle
   /// closing.
@@ -98,6 +110,9 @@ class SkeletonBuilder {
   /// the map and the bounds, and growth does not read it.
   void startFreeGrid();
   void buildFreeGrid();
+  /// Whether p lies in an enclosed cell of the free grid (inside_fraction); true when the
+  /// restriction is off.
+  bool insideStructure(const Vec3& p) const;
   double minimumDetour() const;
   /// Graph distances from `source` up to `limit` into dist (touched: entries set).
   void graphDistancesWithin(std::uint32_t source, double limit, std::vector<double>& dist,
@@ -127,6 +142,9 @@ class SkeletonBuilder {
   /// Occupancy grid of one-margin cells, for re-seeding, grid bridging and the grid Voronoi.
   std::optional<plan::OccupancyGrid> free_grid_;
   std::future<void> free_grid_ready_;  ///< valid while a worker builds free_grid_
+  /// The enclosed cells of free_grid_ (plan::enclosedCells), in freeBits()' layout; empty
+  /// when inside_fraction is 0. Computed before growth, which it restricts.
+  std::vector<std::uint64_t> inside_;
   /// BuildOptions::threads; casts the rays of a node in parallel, builds free_grid_ aside.
   WorkerPool pool_;
   std::vector<PolyhedronStore::RayScratch> ray_scratch_;

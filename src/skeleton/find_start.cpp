@@ -1,3 +1,4 @@
+#include "map/enclosure.hpp"
 #include "skeleton/floor_check.hpp"
 #include "skeleton/obstacle_field.hpp"
 #include "skelgraph/skeleton.hpp"
@@ -50,8 +51,9 @@ bool enclosedByMap(const ObstacleField& field, const Vec3& p, double reach) {
 // bound from them (clearance is 1-Lipschitz: d(p) <= d(q) + |p - q|) and the bounding
 // planes, and are computed only when their bound could put them ahead of the best known
 // one. The order taken is exactly that of sorting all clearances (about 4x fewer queries).
-std::optional<Vec3> findStart(const DistanceMap& map, const Aabb& bounds,
-                              const SkeletonParams& params) {
+std::optional<Vec3> detail::findStartWhere(const DistanceMap& map, const Aabb& bounds,
+                                           const SkeletonParams& params,
+                                           const std::function<bool(const Vec3&)>& accept) {
   params.validate();
   const detail::ObstacleField field(map, bounds, params);
   const double spacing = std::max(0.5, 2 * params.resolution);
@@ -84,7 +86,10 @@ std::optional<Vec3> findStart(const DistanceMap& map, const Aabb& bounds,
     for (int iy = 0; iy < ny; iy += 2)
       for (int ix = 0; ix < nx; ix += 2) {
         const Vec3 p = point(ix, iy, iz);
-        if (plane_bound(p) > min_clearance) exact[index(ix, iy, iz)] = clearance(p);
+        // A point the extra test refuses is never taken: no query for it (the bounds of
+        // its neighbours use the others, still upper bounds).
+        if (plane_bound(p) > min_clearance && (!accept || accept(p)))
+          exact[index(ix, iy, iz)] = clearance(p);
       }
 
   struct Entry {
@@ -115,7 +120,7 @@ std::optional<Vec3> findStart(const DistanceMap& map, const Aabb& bounds,
             const double d = exact[index(jx, jy, iz)];
             if (!std::isnan(d)) bound = std::min(bound, d + (p - point(jx, jy, iz)).norm());
           }
-        if (bound > min_clearance) bounded.push({bound, i});
+        if (bound > min_clearance && (!accept || accept(p))) bounded.push({bound, i});
       }
 
   const auto coords = [&](std::size_t i) {
@@ -140,6 +145,23 @@ std::optional<Vec3> findStart(const DistanceMap& map, const Aabb& bounds,
     }
     if (detail::enclosedByMap(field, p, params.max_ray_length)) return p;
   }
+}
+
+std::optional<Vec3> findStart(const DistanceMap& map, const Aabb& bounds,
+                              const SkeletonParams& params) {
+  params.validate();
+  if (!(params.inside_fraction > 0)) return detail::findStartWhere(map, bounds, params, {});
+  // The build's own test of the enclosed space, on the grid the build makes.
+  const detail::ObstacleField field(map, bounds, params);
+  const plan::OccupancyGrid grid(field, bounds, params.search_margin, params.search_margin,
+                                 std::size_t(1) << 31);
+  // In the largest piece of it, as the build chooses.
+  const std::vector<std::uint64_t> inside = grid.largestComponent(plan::enclosedCells(
+      grid, plan::enclosureHitsFor(params.inside_fraction), {true, params.artificial_floor}));
+  return detail::findStartWhere(map, bounds, params, [&](const Vec3& p) {
+    const auto cell = grid.cellOf(p);
+    return cell && plan::testCellBit(inside, *cell);
+  });
 }
 
 }  // namespace skelgraph

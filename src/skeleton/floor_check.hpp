@@ -6,6 +6,7 @@
 
 #include "skeleton/obstacle_field.hpp"
 
+#include <functional>
 #include <optional>
 
 namespace skelgraph::detail {
@@ -15,6 +16,11 @@ namespace skelgraph::detail {
 /// least 70% of 26 rays (axes, edge and corner diagonals) hit something within `reach`, as
 /// they do in a corridor, a room or a tunnel. Used to pick starts and re-seeds.
 bool enclosedByMap(const ObstacleField& field, const Vec3& p, double reach);
+
+/// findStart() with an extra test every candidate must pass (empty: none).
+std::optional<Vec3> findStartWhere(const DistanceMap& map, const Aabb& bounds,
+                                   const SkeletonParams& params,
+                                   const std::function<bool(const Vec3&)>& accept);
 
 /// Height (m) of the floor surface below p, or nullopt if none within max_length.
 std::optional<double> floorHeightBelow(const ObstacleField& field, const Vec3& p,

@@ -57,12 +57,17 @@ class PairIndex {
 
 GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
                          const std::vector<std::pair<std::uint32_t, std::uint32_t>>& sources,
-                         WorkerPool* pool)
+                         WorkerPool* pool, const std::vector<std::uint64_t>* passable)
     : label_(grid.cellCount(), kNone),
       step_(std::make_unique_for_overwrite<Step[]>(grid.cellCount())) {
   const auto& dims = grid.dims();
   const auto nx = std::ptrdiff_t(dims[0]), nxy = std::ptrdiff_t(dims[0] * dims[1]);
   plan::CellBits visited(grid.cellCount(), std::size_t(nxy + nx + 64));
+  // Cells left out count as visited from the start: never labelled, never a meeting.
+  if (passable != nullptr) {
+    for (std::size_t c = 0; c < grid.cellCount(); ++c)
+      if (grid.isFree(c) && ((((*passable)[c >> 6] >> (c & 63)) & 1u) == 0)) visited.testAndSet(c);
+  }
   // Row (dy, dz) of the 3x3x3 block starts `row_offset` from the cell; its three cells are
   // the block bits 3 j .. 3 j + 2 with j = (dy + 1) + 3 (dz + 1), the moves' order.
   std::array<std::ptrdiff_t, 9> row_offset{};
@@ -132,11 +137,12 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
   // a difference between the labels of a cell and of its neighbour by a forward move (a
   // streaming comparison; the rare differences are then checked). The cells reached are
   // closed under open moves (the search took them all), so both cells of an open pair
-  // carry labels. What a pair keeps is the least (steps, first seen) over its meetings (no
-  // two meetings are first seen alike), so the order in which cells are compared does not
-  // matter: the cells go in linear passes over ranges of the grid (an open move never wraps
-  // past a row's end, as it leads to a cell that is free), four at a time, all forward
-  // moves at once; with workers, the ranges in parallel, their pairs merged in range order.
+  // carry labels, but for the cells `passable` leaves out, which meet nothing. What a pair keeps is
+  // the least (steps, first seen) over its meetings (no two meetings are first seen alike), so the
+  // order in which cells are compared does not matter: the cells go in linear passes over ranges of
+  // the grid (an open move never wraps past a row's end, as it leads to a cell that is free), four
+  // at a time, all forward moves at once; with workers, the ranges in parallel, their pairs merged
+  // in range order.
   const std::size_t cells = label_.size();
   const std::uint32_t* label = label_.data();
   const std::uint32_t forward = grid.forwardMoves();
@@ -182,6 +188,8 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
     const auto meet = [&](std::size_t cell, std::size_t k) {
       const std::size_t off = std::size_t(offset[k]);
       const std::uint32_t own = label[cell], other = label[cell + off];
+      // Beside a cell left out (passable): no meeting, and no record to read there.
+      if (own == kNone || other == kNone) return;
       const Step& step_here = step_[cell];
       const Step& step_there = step_[cell + off];
       const std::uint32_t steps = step_here.depth + step_there.depth + 1;

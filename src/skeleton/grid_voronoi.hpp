@@ -26,9 +26,10 @@ class GridVoronoi {
 
   /// `sources` are (cell, label) pairs; a cell's first pair wins, occupied cells are skipped.
   /// With a pool of workers the meetings are collected in parallel (the same meetings).
+  /// With `passable` (freeBits()' layout), only the free cells it holds are partitioned.
   GridVoronoi(const plan::OccupancyGrid& grid,
               const std::vector<std::pair<std::uint32_t, std::uint32_t>>& sources,
-              WorkerPool* pool = nullptr);
+              WorkerPool* pool = nullptr, const std::vector<std::uint64_t>* passable = nullptr);
 
   /// Two touching regions: labels a < b, the fewest steps of a grid path between their
   /// sources through the touching cells cell_a (region a) and cell_b (region b).

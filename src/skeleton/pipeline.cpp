@@ -31,21 +31,10 @@ BuildResult buildFromMap(const DistanceMap& map, const Aabb& map_extent,
                                      BuildOptions::kReseedBytesPerCell,
                                      options.build.memory_limit_bytes);
   }
-  std::optional<Vec3> start = options.start;
-  if (!start) start = findStart(map, bounds, params);
-  if (!start) {
-    std::ostringstream s;
-    s << "no free start point found: no point of the bounds has clearance above search_margin "
-      << params.search_margin << " m" << (params.floor_check ? " with a floor below it" : "")
-      << "; give one with a start position";
-    throw std::invalid_argument(s.str());
-  }
-  const double start_s = since(t0);
-
-  BuildResult result = buildSkeleton(map, bounds, *start, params, options.build);
-  auto& timings = result.graph.meta.timings_s;
-  timings.insert(timings.begin(), {"start_search", start_s});
-  timings.emplace_back("total", since(t0));
+  BuildOptions build = options.build;
+  if (!build.map_extent) build.map_extent = map_extent;
+  BuildResult result = buildSkeleton(map, bounds, options.start, params, build);
+  result.graph.meta.timings_s.emplace_back("total", since(t0));
   result.graph.meta.map = options.map_name;
   result.graph.meta.backend = options.backend;
   return result;

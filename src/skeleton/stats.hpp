@@ -17,6 +17,7 @@ struct BuildStats {
   std::size_t frontiers_open_direction_used = 0;  ///< our extra fallback (white-ray mean)
   std::size_t frontiers_consumed_by_loops = 0;
   std::size_t nodes_rejected_bounds = 0;
+  std::size_t nodes_rejected_outside = 0;  ///< outside the enclosed space (inside_fraction)
   std::size_t nodes_rejected_floor = 0;
   std::size_t nodes_rejected_few_black = 0;
   std::size_t nodes_rejected_small = 0;
@@ -46,6 +47,7 @@ struct BuildStats {
             {"frontiers_open_direction_used", double(frontiers_open_direction_used)},
             {"frontiers_consumed_by_loops", double(frontiers_consumed_by_loops)},
             {"nodes_rejected_bounds", double(nodes_rejected_bounds)},
+            {"nodes_rejected_outside", double(nodes_rejected_outside)},
             {"nodes_rejected_floor", double(nodes_rejected_floor)},
             {"nodes_rejected_few_black", double(nodes_rejected_few_black)},
             {"nodes_rejected_small", double(nodes_rejected_small)},

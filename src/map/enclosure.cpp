@@ -1,0 +1,227 @@
+#include "map/enclosure.hpp"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+
+namespace skelgraph::plan {
+
+namespace {
+
+using Words = std::vector<std::uint64_t>;
+
+// n (1..64) bits of `v` from bit `pos` on, in the low bits.
+std::uint64_t readBits(const Words& v, std::size_t pos, std::size_t n) {
+  const std::size_t w = pos >> 6, s = pos & 63;
+  std::uint64_t bits = v[w] >> s;
+  if (s != 0 && w + 1 < v.size()) bits |= v[w + 1] << (64 - s);
+  return n == 64 ? bits : bits & ((std::uint64_t(1) << n) - 1);
+}
+
+// ORs the low n (1..64) bits of `bits` into `v` from bit `pos` on.
+void orBits(Words& v, std::size_t pos, std::uint64_t bits, std::size_t n) {
+  if (n < 64) bits &= (std::uint64_t(1) << n) - 1;
+  const std::size_t w = pos >> 6, s = pos & 63;
+  v[w] |= bits << s;
+  if (s != 0 && s + n > 64) v[w + 1] |= bits >> (64 - s);
+}
+
+// The grid's cells row by row (a row: the nx cells of one y and z), each row padded to whole
+// words, so that a row shifted by one cell is a shift of its words.
+class RowBits {
+ public:
+  RowBits(std::size_t nx, std::size_t rows) : words_per_row_((nx + 63) / 64), nx_(nx) {
+    bits_.assign(rows * words_per_row_, 0);
+  }
+  std::uint64_t* row(std::size_t r) { return bits_.data() + r * words_per_row_; }
+  const std::uint64_t* row(std::size_t r) const { return bits_.data() + r * words_per_row_; }
+  std::size_t wordsPerRow() const { return words_per_row_; }
+  std::size_t nx() const { return nx_; }
+  /// The valid bits of word w of a row (the last word's padding is clear).
+  std::uint64_t validMask(std::size_t w) const {
+    const std::size_t used = std::min<std::size_t>(64, nx_ - 64 * w);
+    return used == 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << used) - 1;
+  }
+  Words& words() { return bits_; }
+  const Words& words() const { return bits_; }
+
+ private:
+  std::size_t words_per_row_;
+  std::size_t nx_;
+  Words bits_;
+};
+
+// out[x] = in[x + dx] for dx in {-1, 0, 1}; the cell beyond the row's end reads as `beyond`.
+void shiftRow(const std::uint64_t* in, std::uint64_t* out, std::size_t words, int dx, bool beyond,
+              const RowBits& layout) {
+  const std::size_t nx = layout.nx();
+  for (std::size_t w = 0; w < words; ++w) {
+    std::uint64_t v = in[w];
+    if (dx > 0) {
+      v = (v >> 1) | (w + 1 < words ? in[w + 1] << 63 : 0);
+    } else if (dx < 0) {
+      v = (v << 1) | (w > 0 ? in[w - 1] >> 63 : 0);
+    }
+    out[w] = v & layout.validMask(w);
+  }
+  if (beyond && dx > 0) out[(nx - 1) / 64] |= std::uint64_t(1) << ((nx - 1) % 64);
+  if (beyond && dx < 0) out[0] |= 1;
+}
+
+// Adds one bit per cell to a counter kept as five bit planes (26 directions fit in 5 bits).
+void addToCounter(std::array<Words, 5>& planes, const Words& bits) {
+  for (std::size_t i = 0; i < bits.size(); ++i) {
+    std::uint64_t carry = bits[i];
+    for (auto& plane : planes) {
+      if (carry == 0) break;
+      const std::uint64_t next = plane[i] & carry;
+      plane[i] ^= carry;
+      carry = next;
+    }
+  }
+}
+
+// Bits of the cells whose counter is at least k (0 <= k < 32).
+std::uint64_t atLeast(const std::array<Words, 5>& planes, std::size_t i, int k) {
+  std::uint64_t greater = 0, equal = ~std::uint64_t(0);
+  for (int b = 4; b >= 0; --b) {
+    const std::uint64_t c = planes[std::size_t(b)][i];
+    if ((k >> b) & 1) {
+      equal &= c;
+    } else {
+      greater |= equal & c;
+      equal &= ~c;
+    }
+  }
+  return greater | equal;
+}
+
+}  // namespace
+
+std::array<bool, 4> EnclosureFaces::cutSides(const Aabb& bounds, const Aabb& map_extent,
+                                             double tolerance) {
+  return {bounds.min.x() > map_extent.min.x() + tolerance,
+          bounds.max.x() < map_extent.max.x() - tolerance,
+          bounds.min.y() > map_extent.min.y() + tolerance,
+          bounds.max.y() < map_extent.max.y() - tolerance};
+}
+
+int enclosureHitsFor(double fraction) {
+  if (!(fraction > 0)) return 0;
+  return std::min(kEnclosureDirections,
+                  int(std::ceil(fraction * double(kEnclosureDirections) - 1e-9)));
+}
+
+std::vector<std::uint64_t> enclosedCells(const OccupancyGrid& grid, int min_hits,
+                                         EnclosureFaces faces) {
+  if (min_hits <= 0) return grid.freeBits();
+  const auto& dims = grid.dims();
+  const std::size_t nx = dims[0], ny = dims[1], nz = dims[2];
+  const std::size_t rows = ny * nz;
+  if (min_hits > kEnclosureDirections) return Words((grid.cellCount() + 63) / 64, 0);
+
+  // Free cells, and blocked ones (not free), row-aligned.
+  const Words free_cells = grid.freeBits();
+  RowBits free_rows(nx, rows), blocked(nx, rows);
+  const std::size_t wpr = free_rows.wordsPerRow();
+  for (std::size_t r = 0; r < rows; ++r) {
+    for (std::size_t w = 0; w < wpr; ++w) {
+      const std::size_t n = std::min<std::size_t>(64, nx - 64 * w);
+      const std::uint64_t f = readBits(free_cells, r * nx + 64 * w, n);
+      free_rows.row(r)[w] = f;
+      blocked.row(r)[w] = ~f & free_rows.validMask(w);
+    }
+  }
+
+  std::array<Words, 5> count;
+  for (auto& plane : count) plane.assign(free_rows.words().size(), 0);
+  RowBits hit(nx, rows);
+  std::vector<std::uint64_t> source(wpr), all(wpr);
+  for (std::size_t k = 0; k < wpr; ++k) all[k] = hit.validMask(k);
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0 && dz == 0) continue;
+        const bool x_side = dx > 0 ? faces.sides[1] : faces.sides[0];
+        const bool y_side = dy > 0 ? faces.sides[3] : faces.sides[2];
+        const bool z_side = dz > 0 ? faces.top : faces.bottom;
+        // hit(c) = blocked(c + d) or hit(c + d): the cells along d from c meet a blocked one
+        // (or d leaves through a blocking face). Rows in the order that finishes row
+        // (y + dy, z + dz) before row (y, z).
+        std::fill(hit.words().begin(), hit.words().end(), 0);
+        for (std::size_t iz = 0; iz < nz; ++iz) {
+          const std::size_t z = dz > 0 ? nz - 1 - iz : iz;
+          const std::ptrdiff_t sz = std::ptrdiff_t(z) + dz;
+          for (std::size_t iy = 0; iy < ny; ++iy) {
+            const std::size_t y = dy > 0 ? ny - 1 - iy : iy;
+            const std::ptrdiff_t sy = std::ptrdiff_t(y) + dy;
+            std::uint64_t* out = hit.row(y + ny * z);
+            const bool out_z = sz < 0 || sz >= std::ptrdiff_t(nz);
+            const bool out_y = sy < 0 || sy >= std::ptrdiff_t(ny);
+            if (out_z || out_y) {
+              // Out through the top, the bottom or a side (z first): blocked there or not.
+              if (out_z ? z_side : y_side) std::copy(all.begin(), all.end(), out);
+              continue;
+            }
+            const std::size_t from = std::size_t(sy) + ny * std::size_t(sz);
+            const std::uint64_t* b = blocked.row(from);
+            if (dy == 0 && dz == 0) {
+              // Along x within the row: before the last blocked cell (dx = +1), or after the
+              // first (dx = -1); everything, where the side it leaves through blocks.
+              if (x_side) {
+                std::copy(all.begin(), all.end(), out);
+                continue;
+              }
+              if (dx > 0) {
+                std::size_t w = wpr;
+                while (w > 0 && b[w - 1] == 0) --w;
+                if (w == 0) continue;
+                const std::size_t last =
+                    64 * (w - 1) + 63 - std::size_t(std::countl_zero(b[w - 1]));
+                for (std::size_t k = 0; k < wpr; ++k) {
+                  const std::size_t lo = 64 * k;
+                  if (lo + 64 <= last) {
+                    out[k] = ~std::uint64_t(0);
+                  } else if (lo < last) {
+                    out[k] = (std::uint64_t(1) << (last - lo)) - 1;
+                  }
+                  out[k] &= all[k];
+                }
+              } else {
+                std::size_t w = 0;
+                while (w < wpr && b[w] == 0) ++w;
+                if (w == wpr) continue;
+                const std::size_t first = 64 * w + std::size_t(std::countr_zero(b[w]));
+                for (std::size_t k = 0; k < wpr; ++k) {
+                  const std::size_t lo = 64 * k;
+                  if (lo > first) {
+                    out[k] = ~std::uint64_t(0);
+                  } else if (first < lo + 63) {
+                    out[k] = ~std::uint64_t(0) << (first - lo + 1);
+                  }
+                  out[k] &= all[k];
+                }
+              }
+              continue;
+            }
+            const std::uint64_t* h = hit.row(from);
+            for (std::size_t k = 0; k < wpr; ++k) source[k] = b[k] | h[k];
+            shiftRow(source.data(), out, wpr, dx, x_side, hit);
+          }
+        }
+        addToCounter(count, hit.words());
+      }
+
+  Words inside((grid.cellCount() + 63) / 64, 0);
+  for (std::size_t r = 0; r < rows; ++r) {
+    for (std::size_t w = 0; w < wpr; ++w) {
+      const std::size_t i = r * wpr + w;
+      const std::uint64_t bits = free_rows.words()[i] & atLeast(count, i, min_hits);
+      if (bits != 0) orBits(inside, r * nx + 64 * w, bits, std::min<std::size_t>(64, nx - 64 * w));
+    }
+  }
+  return inside;
+}
+
+}  // namespace skelgraph::plan

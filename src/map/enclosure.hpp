@@ -1,0 +1,52 @@
+#pragma once
+// The part of a grid's free space that a map encloses: the inside of a scanned tunnel,
+// cave or building, as opposed to the empty space around an open scan (beyond its open ends
+// and the gaps in its walls), which is free in the map but is not space the scan describes.
+
+#include "map/occupancy_grid.hpp"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace skelgraph::plan {
+
+/// Number of lattice directions the enclosure test casts along: the 6 axes, 12 edge and
+/// 8 corner diagonals.
+constexpr int kEnclosureDirections = 26;
+
+/// The least number of the 26 directions that must be blocked for a fraction `fraction`
+/// of them (rounded up; 0 for a fraction of 0).
+int enclosureHitsFor(double fraction);
+
+/// Which faces of the grid block a direction that leaves through them: the bounds' top is
+/// the skeleton's ceiling plane, its bottom a floor plane where artificial_floor is on. A
+/// grid over a map with those planes has them as occupied cells already; one over the bare
+/// map (the evaluation's) needs them said here. A side blocks where the bounds cut the map
+/// (the scan goes on beyond it: a crop), not where they enclose it (beyond the scan's own
+/// extent lies what it did not see).
+struct EnclosureFaces {
+  bool top = true;
+  bool bottom = false;
+  std::array<bool, 4> sides{};  ///< x min, x max, y min, y max
+
+  /// The sides that cut into `map_extent` (by more than `tolerance`): those of `bounds`
+  /// lying inside it.
+  static std::array<bool, 4> cutSides(const Aabb& bounds, const Aabb& map_extent, double tolerance);
+};
+
+/// The free cells of `grid` from which at least `min_hits` of the 26 lattice directions run
+/// into a cell that is not free before they leave the grid (or leave it through a blocking
+/// face), as bits in freeBits()' layout (bit c % 64 of word c / 64). Inside a tunnel only the
+/// directions along its axis run out; beside an open scan half of them or more leave through the
+/// sides and the open top or bottom. The distance along a direction does not matter: a hall is
+/// enclosed by walls far away. Linear in the cells (bit-parallel, 64 cells a word); deterministic.
+std::vector<std::uint64_t> enclosedCells(const OccupancyGrid& grid, int min_hits,
+                                         EnclosureFaces faces = {});
+
+/// Whether bit `cell` is set in bits of freeBits()' layout.
+inline bool testCellBit(const std::vector<std::uint64_t>& bits, std::size_t cell) {
+  return ((bits[cell >> 6] >> (cell & 63)) & 1u) != 0;
+}
+
+}  // namespace skelgraph::plan

@@ -1,0 +1,204 @@
+// The enclosed cells of a grid (the inside of an open scan) against their definition, cell
+// by cell, and the grid helpers the inside restriction uses (largest component, steps to
+// the occupied cells).
+
+#include "map/enclosure.hpp"
+#include "map/occupancy_grid.hpp"
+#include "skelgraph/kdtree_map.hpp"
+#include "skelgraph/scenes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <random>
+#include <vector>
+
+namespace skelgraph {
+namespace {
+
+using plan::EnclosureFaces;
+using plan::OccupancyGrid;
+
+// How many of the 26 directions from `cell` meet a cell that is not free, or leave the
+// grid through a blocking face, walking cell by cell.
+int blockedDirections(const OccupancyGrid& grid, std::size_t cell, const EnclosureFaces& faces) {
+  const auto& dims = grid.dims();
+  int hits = 0;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0 && dz == 0) continue;
+        const auto c = grid.coords(cell);
+        long p[3] = {long(c[0]), long(c[1]), long(c[2])};
+        const int d[3] = {dx, dy, dz};
+        for (;;) {
+          for (int a = 0; a < 3; ++a) p[a] += d[a];
+          // Leaving: z is looked at first, then y, then x (the order enclosedCells uses
+          // where a direction leaves through an edge).
+          if (p[2] < 0 || p[2] >= long(dims[2])) {
+            hits += (p[2] < 0 ? faces.bottom : faces.top) ? 1 : 0;
+            break;
+          }
+          if (p[1] < 0 || p[1] >= long(dims[1])) {
+            hits += faces.sides[p[1] < 0 ? 2 : 3] ? 1 : 0;
+            break;
+          }
+          if (p[0] < 0 || p[0] >= long(dims[0])) {
+            hits += faces.sides[p[0] < 0 ? 0 : 1] ? 1 : 0;
+            break;
+          }
+          if (!grid.isFree(grid.index(std::size_t(p[0]), std::size_t(p[1]), std::size_t(p[2])))) {
+            ++hits;
+            break;
+          }
+        }
+      }
+  return hits;
+}
+
+// Random boxes of points in a small box: free space of every shape, rows longer than a word.
+struct RandomGrid {
+  KdTreeMap map;
+  OccupancyGrid grid;
+  RandomGrid(const PointCloud& cloud, const Aabb& bounds)
+      : map(cloud), grid(map, bounds, 0.25, 0.2, 10'000'000) {}
+};
+
+PointCloud randomClutter(unsigned seed, const Aabb& bounds, int count) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  PointCloud cloud;
+  for (int i = 0; i < count; ++i) {
+    const Vec3 p = bounds.min + Vec3(u(rng), u(rng), u(rng)).cwiseProduct(bounds.extent());
+    cloud.points.push_back(p.cast<float>());
+  }
+  return cloud;
+}
+
+TEST(Enclosure, CountsMatchAWalkAlongEveryDirection) {
+  const Aabb bounds{{0, 0, 0}, {20.1, 4.3, 3.1}};  // 81 cells along x: two words and some
+  const RandomGrid g(randomClutter(7, bounds, 400), bounds);
+  const std::vector<EnclosureFaces> variants = {{true, false, {}},
+                                                {false, false, {}},
+                                                {true, true, {}},
+                                                {true, false, {true, false, false, true}},
+                                                {false, true, {false, true, true, false}}};
+  std::size_t checked = 0;
+  for (const EnclosureFaces& faces : variants) {
+    std::vector<int> count(g.grid.cellCount(), -1);
+    for (std::size_t c = 0; c < g.grid.cellCount(); ++c)
+      if (g.grid.isFree(c)) count[c] = blockedDirections(g.grid, c, faces);
+    for (const int k : {1, 8, 13, 19, 24, 26}) {
+      const auto inside = plan::enclosedCells(g.grid, k, faces);
+      for (std::size_t c = 0; c < g.grid.cellCount(); ++c) {
+        ASSERT_EQ(plan::testCellBit(inside, c), count[c] >= k)
+            << "cell " << c << " k " << k << " walk " << count[c];
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 100000u);
+}
+
+TEST(Enclosure, ZeroHitsIsEveryFreeCellAndTooManyIsNone) {
+  const Aabb bounds{{0, 0, 0}, {6, 4, 3}};
+  const RandomGrid g(randomClutter(3, bounds, 80), bounds);
+  EXPECT_EQ(plan::enclosedCells(g.grid, 0), g.grid.freeBits());
+  const auto none = plan::enclosedCells(g.grid, 27);
+  EXPECT_TRUE(std::all_of(none.begin(), none.end(), [](std::uint64_t w) { return w == 0; }));
+  EXPECT_EQ(plan::enclosureHitsFor(0), 0);
+  EXPECT_EQ(plan::enclosureHitsFor(0.7), 19);
+  EXPECT_EQ(plan::enclosureHitsFor(1), 26);
+}
+
+// A tunnel open at both ends, in a box four times its width: the tunnel is inside, the space
+// around it is not; with the box's sides closed (a crop) the space beside it is enclosed too.
+TEST(Enclosure, OpenTunnelIsInsideAndItsSurroundingsAreNot) {
+  PointCloud cloud;
+  for (double x = 2; x <= 18; x += 0.05)
+    for (double a = 0; a < 2 * M_PI; a += 0.05)
+      cloud.points.emplace_back(float(x), float(5 + 1.5 * std::cos(a)),
+                                float(5 + 1.5 * std::sin(a)));
+  const Aabb bounds{{0, 0, 0}, {20, 10, 10}};
+  const KdTreeMap map(cloud);
+  const OccupancyGrid grid(map, bounds, 0.2, 0.2, 10'000'000);
+  const auto inside = plan::enclosedCells(grid, plan::enclosureHitsFor(0.7), {false, false, {}});
+  const auto at = [&](double x, double y, double z) {
+    return plan::testCellBit(inside, *grid.cellOf(Vec3(x, y, z)));
+  };
+  EXPECT_TRUE(at(10, 5, 5));     // the axis
+  EXPECT_TRUE(at(3, 5.6, 4.5));  // near an open end, off the axis
+  EXPECT_FALSE(at(10, 5, 8.5));  // above the tunnel
+  EXPECT_FALSE(at(10, 1, 5));    // beside it
+  EXPECT_FALSE(at(19.5, 5, 5));  // beyond its mouth
+  const auto cropped = plan::enclosedCells(grid, plan::enclosureHitsFor(0.7),
+                                           {true, true, {true, true, true, true}});
+  EXPECT_TRUE(plan::testCellBit(cropped, *grid.cellOf(Vec3(10, 1, 5))));
+}
+
+TEST(Enclosure, CutSidesAreThoseInsideTheMap) {
+  const Aabb map{{0, 0, 0}, {10, 10, 3}};
+  EXPECT_EQ(EnclosureFaces::cutSides({{-0.2, -0.2, 0}, {10.2, 10.2, 3}}, map, 0.1),
+            (std::array<bool, 4>{false, false, false, false}));
+  EXPECT_EQ(EnclosureFaces::cutSides({{2, -0.2, 0}, {10.2, 8, 3}}, map, 0.1),
+            (std::array<bool, 4>{true, false, false, true}));
+}
+
+TEST(OccupancyGridHelpers, LargestComponentAndStepsMatchPlainSearches) {
+  const Scene scene = generateScene("cave");
+  const KdTreeMap map(scene.cloud);
+  const OccupancyGrid grid(map, scene.bounds, 0.3, 0.25, 10'000'000);
+  // Components by a plain flood over face neighbours.
+  std::vector<int> label(grid.cellCount(), -1);
+  std::vector<std::size_t> sizes;
+  for (std::size_t c = 0; c < grid.cellCount(); ++c) {
+    if (!grid.isFree(c) || label[c] >= 0) continue;
+    const int id = int(sizes.size());
+    std::vector<std::size_t> stack{c};
+    label[c] = id;
+    std::size_t n = 0;
+    while (!stack.empty()) {
+      const std::size_t x = stack.back();
+      stack.pop_back();
+      ++n;
+      grid.forEachFaceNeighbour(x, [&](std::size_t y) {
+        if (label[y] < 0) {
+          label[y] = id;
+          stack.push_back(y);
+        }
+      });
+    }
+    sizes.push_back(n);
+  }
+  ASSERT_GT(sizes.size(), 1u);  // the tunnels and the space around the rock
+  const int best = int(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
+  const auto largest = grid.largestComponent(grid.freeBits());
+  for (std::size_t c = 0; c < grid.cellCount(); ++c)
+    ASSERT_EQ(plan::testCellBit(largest, c), label[c] == best) << c;
+
+  const auto steps = grid.stepsToOccupied();
+  const auto& dims = grid.dims();
+  std::vector<std::size_t> occupied;
+  for (std::size_t o = 0; o < grid.cellCount(); ++o)
+    if (!grid.isFree(o)) occupied.push_back(o);
+  for (std::size_t c = 0; c < grid.cellCount(); c += 97) {
+    if (!grid.isFree(c)) {
+      ASSERT_EQ(steps[c], 0);
+      continue;
+    }
+    // The least city-block distance to a cell that is not free, by brute force.
+    const auto p = grid.coords(c);
+    long best_d = 255;
+    for (const std::size_t o : occupied) {
+      const auto q = grid.coords(o);
+      const long d = std::labs(long(p[0]) - long(q[0])) + std::labs(long(p[1]) - long(q[1])) +
+                     std::labs(long(p[2]) - long(q[2]));
+      best_d = std::min(best_d, d);
+    }
+    ASSERT_EQ(long(steps[c]), best_d) << "cell " << c << " of " << dims[0] << "x" << dims[1];
+  }
+}
+
+}  // namespace
+}  // namespace skelgraph
