@@ -28,6 +28,14 @@ class CellBits {
     const std::size_t p = cell + pad_;
     words_[p >> 6] &= ~(std::uint64_t(1) << (p & 63));
   }
+  /// Sets the cells first .. first + 63 whose bit is set in `bits` (bit i: cell first + i).
+  void setCells(std::size_t first, std::uint64_t bits) {
+    if (bits == 0) return;
+    const std::size_t p = first + pad_;
+    const std::size_t w = p >> 6, s = p & 63;
+    words_[w] |= bits << s;
+    if (s != 0) words_[w + 1] |= bits >> (64 - s);
+  }
   bool test(std::ptrdiff_t cell) const {
     const std::size_t p = std::size_t(std::ptrdiff_t(pad_) + cell);
     return ((words_[p >> 6] >> (p & 63)) & 1u) != 0;

@@ -252,26 +252,21 @@ class RunBits {
 
 }  // namespace
 
-// Each stack entry is a free cell not yet reached; it is widened to the whole free run along
-// x around it, the run is marked, and each free run of the four rows beside it (y +- 1,
-// z +- 1) that overlaps it and is not yet reached gets one entry. Face steps along x stay
-// in the run, the others land in those rows: the same cells as the face-step flood fill.
 std::vector<std::uint8_t> OccupancyGrid::reachableFrom(
     const std::vector<std::size_t>& seeds) const {
   return reachableWithin(seeds, freeBits());
 }
 
-std::vector<std::uint8_t> OccupancyGrid::reachableWithin(
-    const std::vector<std::size_t>& seeds, std::vector<std::uint64_t> passable) const {
-  if (passable.size() != (free_.size() + 63) / 64) {
-    throw std::invalid_argument("occupancy grid: passable bits do not match the grid's cells");
-  }
-  std::vector<std::uint8_t> reached(free_.size(), 0);
-  const std::size_t nx = dims_[0], ny = dims_[1], nz = dims_[2];
-  RunBits waiting(std::move(passable));  // passable and not reached
-  std::vector<std::size_t> stack;
-  for (const std::size_t s : seeds)
-    if (s < free_.size() && waiting.test(s)) stack.push_back(s);
+namespace {
+
+// The scanline fill of the cells `stack` holds: each entry is widened to the whole run of
+// waiting cells along x around it, the run is taken (on_run(lo, hi)), and each waiting run
+// of the four rows beside it (y +- 1, z +- 1) that overlaps it gets one entry. Face steps
+// along x stay in the run, the others land in those rows: the face-step flood fill's cells.
+template <class OnRun>
+void scanlineFill(RunBits& waiting, const std::array<std::size_t, 3>& dims,
+                  std::vector<std::size_t>& stack, OnRun&& on_run) {
+  const std::size_t nx = dims[0], ny = dims[1], nz = dims[2];
   while (!stack.empty()) {
     const std::size_t cell = stack.back();
     stack.pop_back();
@@ -280,12 +275,12 @@ std::vector<std::uint8_t> OccupancyGrid::reachableWithin(
     const std::size_t lo = waiting.runStart(cell, row);
     const std::size_t hi = waiting.first(cell, row + nx, false);  // the run [lo, hi)
     waiting.clear(lo, hi);
-    std::fill(reached.begin() + std::ptrdiff_t(lo), reached.begin() + std::ptrdiff_t(hi), 1);
+    on_run(lo, hi);
     const std::size_t y = (cell / nx) % ny, z = cell / (nx * ny);
     const auto scan_row = [&](std::size_t other_row) {
       const std::size_t b = other_row + (hi - row);
-      // One entry per free, unreached run of the other row that overlaps the run: at its
-      // first cell in the overlap.
+      // One entry per waiting run of the other row that overlaps the run: at its first
+      // cell in the overlap.
       for (std::size_t c = waiting.first(other_row + (lo - row), b, true); c < b;
            c = waiting.first(waiting.first(c, b, false), b, true)) {
         stack.push_back(c);
@@ -296,7 +291,55 @@ std::vector<std::uint8_t> OccupancyGrid::reachableWithin(
     if (z > 0) scan_row(row - nx * ny);
     if (z + 1 < nz) scan_row(row + nx * ny);
   }
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> OccupancyGrid::reachableWithin(
+    const std::vector<std::size_t>& seeds, std::vector<std::uint64_t> passable) const {
+  if (passable.size() != (free_.size() + 63) / 64) {
+    throw std::invalid_argument("occupancy grid: passable bits do not match the grid's cells");
+  }
+  std::vector<std::uint8_t> reached(free_.size(), 0);
+  RunBits waiting(std::move(passable));  // passable and not reached
+  std::vector<std::size_t> stack;
+  for (const std::size_t s : seeds)
+    if (s < free_.size() && waiting.test(s)) stack.push_back(s);
+  scanlineFill(waiting, dims_, stack, [&](std::size_t lo, std::size_t hi) {
+    std::fill(reached.begin() + std::ptrdiff_t(lo), reached.begin() + std::ptrdiff_t(hi), 1);
+  });
   return reached;
+}
+
+std::vector<std::uint64_t> OccupancyGrid::largestComponent(
+    const std::vector<std::uint64_t>& passable) const {
+  if (passable.size() != (free_.size() + 63) / 64) {
+    throw std::invalid_argument("occupancy grid: passable bits do not match the grid's cells");
+  }
+  const std::size_t cells = free_.size();
+  // Each component by one scanline fill from its lowest cell, counting its cells.
+  RunBits waiting(passable);
+  std::vector<std::size_t> stack;
+  std::size_t best_size = 0, best_first = 0;
+  for (std::size_t first = waiting.first(0, cells, true); first < cells;
+       first = waiting.first(first + 1, cells, true)) {
+    std::size_t size = 0;
+    stack.assign(1, first);
+    scanlineFill(waiting, dims_, stack, [&](std::size_t lo, std::size_t hi) { size += hi - lo; });
+    if (size > best_size) {
+      best_size = size;
+      best_first = first;
+    }
+  }
+  // The best one again, its runs set in the answer.
+  std::vector<std::uint64_t> out(passable.size(), 0);
+  if (best_size == 0) return out;
+  RunBits again(passable);
+  stack.assign(1, best_first);
+  scanlineFill(again, dims_, stack, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t c = lo; c < hi; ++c) out[c >> 6] |= std::uint64_t(1) << (c & 63);
+  });
+  return out;
 }
 
 std::vector<std::uint8_t> OccupancyGrid::stepsToOccupied() const {
@@ -326,60 +369,6 @@ std::vector<std::uint8_t> OccupancyGrid::stepsToOccupied() const {
         if (z + 1 < nz) relax(here, d[c + nxy]);
       }
   return d;
-}
-
-std::vector<std::uint64_t> OccupancyGrid::largestComponent(
-    const std::vector<std::uint64_t>& passable) const {
-  if (passable.size() != (free_.size() + 63) / 64) {
-    throw std::invalid_argument("occupancy grid: passable bits do not match the grid's cells");
-  }
-  // Each component's cells by a search over face steps, marking the taken ones in `left`.
-  std::vector<std::uint64_t> left = passable;
-  std::vector<std::uint32_t> stack;
-  std::size_t best_size = 0, best_first = 0;
-  for (std::size_t w = 0; w < left.size(); ++w) {
-    while (left[w] != 0) {
-      const std::size_t first = 64 * w + std::size_t(std::countr_zero(left[w]));
-      left[w] &= left[w] - 1;
-      std::size_t size = 0;
-      stack.assign(1, std::uint32_t(first));
-      while (!stack.empty()) {
-        const std::uint32_t cell = stack.back();
-        stack.pop_back();
-        ++size;
-        forEachFaceNeighbour(cell, [&](std::size_t n) {
-          std::uint64_t& word = left[n >> 6];
-          const std::uint64_t bit = std::uint64_t(1) << (n & 63);
-          if ((word & bit) == 0) return;
-          word &= ~bit;
-          stack.push_back(std::uint32_t(n));
-        });
-      }
-      if (size > best_size) {
-        best_size = size;
-        best_first = first;
-      }
-    }
-  }
-  // The best one again, its cells taken from `passable` into the answer.
-  std::vector<std::uint64_t> out(passable.size(), 0);
-  if (best_size == 0) return out;
-  left = passable;
-  left[best_first >> 6] &= ~(std::uint64_t(1) << (best_first & 63));
-  out[best_first >> 6] |= std::uint64_t(1) << (best_first & 63);
-  stack.assign(1, std::uint32_t(best_first));
-  while (!stack.empty()) {
-    const std::uint32_t cell = stack.back();
-    stack.pop_back();
-    forEachFaceNeighbour(cell, [&](std::size_t n) {
-      const std::uint64_t bit = std::uint64_t(1) << (n & 63);
-      if ((left[n >> 6] & bit) == 0) return;
-      left[n >> 6] &= ~bit;
-      out[n >> 6] |= bit;
-      stack.push_back(std::uint32_t(n));
-    });
-  }
-  return out;
 }
 
 std::optional<std::size_t> OccupancyGrid::cellOf(const Vec3& p) const {

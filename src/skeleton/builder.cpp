@@ -747,8 +747,8 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
   // With the inside restriction, the free cells outside the enclosed space count as visited
   // from the start: the search (and so every bridge) stays inside.
   if (!inside_.empty()) {
-    for (std::size_t c = 0; c < grid.cellCount(); ++c)
-      if (grid.isFree(c) && !plan::testCellBit(inside_, c)) visited.testAndSet(c);
+    const std::vector<std::uint64_t> free = grid.freeBits();
+    for (std::size_t w = 0; w < free.size(); ++w) visited.setCells(64 * w, free[w] & ~inside_[w]);
   }
   const auto visit = [&](std::uint32_t c, std::uint8_t move) {
     reached_by[c] = move;

@@ -65,8 +65,9 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
   plan::CellBits visited(grid.cellCount(), std::size_t(nxy + nx + 64));
   // Cells left out count as visited from the start: never labelled, never a meeting.
   if (passable != nullptr) {
-    for (std::size_t c = 0; c < grid.cellCount(); ++c)
-      if (grid.isFree(c) && ((((*passable)[c >> 6] >> (c & 63)) & 1u) == 0)) visited.testAndSet(c);
+    const std::vector<std::uint64_t> free = grid.freeBits();
+    for (std::size_t w = 0; w < free.size(); ++w)
+      visited.setCells(64 * w, free[w] & ~(*passable)[w]);
   }
   // Row (dy, dz) of the 3x3x3 block starts `row_offset` from the cell; its three cells are
   // the block bits 3 j .. 3 j + 2 with j = (dy + 1) + 3 (dz + 1), the moves' order.
