@@ -326,6 +326,41 @@ TEST_F(MapLoaderTest, OctomapOccupiedLeavesAndUnknownBorder) {
   EXPECT_THROW(skelgraph::loadMap(path("m.bt"), tight), skelgraph::MemoryLimitError);
 }
 
+// Unknown pockets inside observed free space: a small one is a gap between the sensor's
+// rays and stays free, a larger one (more than unknown_gap_volume) is unobserved space and
+// is bounded by obstacles as before.
+TEST_F(MapLoaderTest, OctomapSmallUnknownPocketsAreGapsLargeOnesObstacles) {
+  octomap::OcTree tree(0.1);
+  const auto in_hole = [](int i, int j, int k, int lo, int n) {
+    return i >= lo && i < lo + n && j >= 2 && j < 2 + n && k >= 2 && k < 2 + n;
+  };
+  // Free 20 x 10 x 10 voxels, but for a 2 x 2 x 2 hole at x 3..4 and a 6 x 6 x 6 one at
+  // x 10..15 (0.008 and 0.216 m^3).
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 10; ++j)
+      for (int k = 0; k < 10; ++k)
+        if (!in_hole(i, j, k, 3, 2) && !in_hole(i, j, k, 10, 6))
+          tree.updateNode(octomap::point3d(0.05f + 0.1f * i, 0.05f + 0.1f * j, 0.05f + 0.1f * k),
+                          false);
+  ASSERT_TRUE(tree.writeBinary(path("holes.bt")));
+  const auto count_in = [&](const PointCloud& cloud, int lo, int n) {
+    std::size_t c = 0;
+    for (const auto& [i, j, k] : voxelSet(cloud)) c += in_hole(i, j, k, lo, n) ? 1 : 0;
+    return c;
+  };
+  LoadReport report;
+  const PointCloud with_gaps = skelgraph::loadMap(path("holes.bt"), {}, &report);
+  EXPECT_EQ(count_in(with_gaps, 3, 2), 0u);                       // a gap: free
+  EXPECT_EQ(count_in(with_gaps, 10, 6), 6u * 6 * 6 - 4 * 4 * 4);  // its shell bounds it
+  EXPECT_EQ(report.unknown_gap_voxels, 8u);
+  LoadOptions no_gaps;
+  no_gaps.unknown_gap_volume = 0;
+  const PointCloud strict = skelgraph::loadMap(path("holes.bt"), no_gaps, &report);
+  EXPECT_EQ(count_in(strict, 3, 2), 8u);
+  EXPECT_EQ(report.unknown_gap_voxels, 0u);
+  EXPECT_EQ(strict.size(), with_gaps.size() + 8);
+}
+
 TEST_F(MapLoaderTest, OctomapColorTreeInOtFile) {
   octomap::ColorOcTree tree(0.2);
   tree.updateNode(octomap::point3d(0.1f, 0.1f, 0.1f), true);

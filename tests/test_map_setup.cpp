@@ -4,6 +4,8 @@
 #include "shell_test_utils.hpp"
 #include "skelgraph/io.hpp"
 #include "skelgraph/map_setup.hpp"
+#include "skelgraph/pipeline.hpp"
+#include "skelgraph/scenes.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -65,6 +67,62 @@ TEST(MapSetup, NoLayersInASlopingTunnel) {
   const auto layers = skelgraph::detectFloorCeiling(c);
   EXPECT_FALSE(layers.floor);
   EXPECT_FALSE(layers.ceiling);
+}
+
+// Few points, but not strays: a cave's deepest pocket and a roof rising at one end are
+// structure, and the automatic bounds keep them; a lone reflection is not.
+TEST(MapSetup, SparseStructureAtTheExtremesIsKeptStraysAreNot) {
+  PointCloud c;
+  // A flat-roofed chamber 20 x 10 m, floor at 0 and roof at 4, sampled every 0.1 m...
+  for (int i = 0; i <= 200; ++i)
+    for (int j = 0; j <= 100; ++j) {
+      c.points.emplace_back(0.1f * i, 0.1f * j, 0.0f);
+      if (i < 180) c.points.emplace_back(0.1f * i, 0.1f * j, 4.0f);
+    }
+  // ...whose roof rises to 6 m over its last 2 m (1.6 % of the points)...
+  for (int i = 180; i <= 200; ++i)
+    for (int j = 0; j <= 100; ++j)
+      c.points.emplace_back(0.1f * i, 0.1f * j, 4.0f + 0.1f * (i - 180));
+  // ...a pocket 1.5 m deep in its floor, a few sparse points...
+  for (int s = 0; s < 6; ++s) c.points.emplace_back(10.0f + 0.2f * s, 5.0f, -1.5f);
+  // ...and one reflection far below.
+  c.points.emplace_back(3.0f, 3.0f, -8.0f);
+  const auto layers = skelgraph::detectFloorCeiling(c);
+  EXPECT_NEAR(layers.z_low, -1.5, 1e-6);
+  EXPECT_NEAR(layers.z_high, 6.0, 1e-6);
+  EXPECT_FALSE(layers.ceiling);  // 1.6 % of the points lie above the flat part
+  const auto bounds = skelgraph::suggestBounds(c, layers, 0.2);
+  EXPECT_NEAR(bounds.max.z(), 6.2, 1e-6);
+  EXPECT_NEAR(bounds.min.z(), layers.floor ? *layers.floor - 0.2 : -1.7, 1e-6);
+}
+
+// A forest scanned with and without its ground: the ground check tells them apart, and a
+// ground robot's parameters get the artificial floor (said in one line) only without it.
+TEST(MapSetup, AForestWithoutGroundGetsAnArtificialFloor) {
+  skelgraph::SceneOptions options;
+  const auto with_ground = skelgraph::generateScene("forest", options);
+  options.with_floor = false;
+  const auto without = skelgraph::generateScene("forest", options);
+  EXPECT_GT(skelgraph::groundCoverage(with_ground.cloud), 0.8);
+  EXPECT_LT(skelgraph::groundCoverage(without.cloud), 0.15);
+
+  skelgraph::SkeletonParams params = skelgraph::preset("outdoor");
+  ASSERT_TRUE(params.floor_check && !params.artificial_floor);
+  EXPECT_FALSE(skelgraph::addFloorWhereNoGround(params, with_ground.cloud));
+  EXPECT_FALSE(params.artificial_floor);
+  const auto note = skelgraph::addFloorWhereNoGround(params, without.cloud);
+  ASSERT_TRUE(note);
+  EXPECT_TRUE(params.artificial_floor);
+  EXPECT_NE(note->find("floor_check=false"), std::string::npos) << *note;
+  // Free flight needs no floor: nothing changes.
+  skelgraph::SkeletonParams flying = skelgraph::preset("cave");
+  EXPECT_FALSE(skelgraph::addFloorWhereNoGround(flying, without.cloud));
+  // The pipeline applies it and passes the line on; the start then stands within a ray of
+  // the floor (the floor checks), not in the canopy.
+  const auto result = skelgraph::buildFromCloud(without.cloud, skelgraph::preset("outdoor"));
+  ASSERT_EQ(result.notes.size(), 1u);
+  EXPECT_LT(result.graph.meta.start.z() - without.bounds.min.z(),
+            skelgraph::preset("outdoor").max_ray_length);
 }
 
 TEST(MapSetup, DownsampleKeepsOnePointPerVoxelWithinTheDiagonal) {

@@ -64,6 +64,7 @@ void runBuild(const BuildArgs& args) {
   options.build.memory_limit_bytes = args.map_options.memoryLimitBytes();
 
   const LoadedMap map = loadMapForBuild(args.map, params, args.map_options);
+  if (const auto floor_note = addFloorWhereNoGround(params, map.cloud)) note(*floor_note);
   // Without --bounds: the map's box in x/y, floor to ceiling in z (height histogram).
   options.bounds = args.bounds.empty() ? map.suggested_bounds : parseBounds(args.bounds);
   detail("bounds " + formatVec3(options.bounds->min) + " .. " + formatVec3(options.bounds->max) +

@@ -35,6 +35,13 @@ FloorCeiling detectFloorCeiling(const PointCloud& cloud, double bin = 0.1);
 /// Points outside (strays under the floor, above the roof) still count as obstacles.
 Aabb suggestBounds(const PointCloud& cloud, const FloorCeiling& layers, double margin);
 
+/// The fraction of the cloud's 1 m x 1 m columns (those holding points) whose lowest points
+/// form a surface: at least half of the column's 16 cells of 0.25 m hold a point within
+/// 0.3 m of the column's lowest. A scan with ground has it nearly everywhere, slopes
+/// included (a sparse indoor scan with holes in its floor about half); a forest scanned
+/// without its ground (trunks and canopy) nearly nowhere. 0 for an empty cloud.
+double groundCoverage(const PointCloud& cloud);
+
 /// Median distance from a point to its nearest neighbour over a deterministic sample of at
 /// most `samples` points (every k-th): the spacing the map was sampled at. 0 for < 2 points.
 double estimateResolution(const PointCloud& cloud, std::size_t samples = 20000);

@@ -17,7 +17,15 @@ struct PipelineOptions {
   BuildOptions build;
 };
 
-/// Indexes the cloud (k-d tree), picks bounds and start if needed, builds the skeleton.
+/// A ground robot's parameters (floor checks on, no artificial floor) on a map without
+/// ground (groundCoverage below one fifth): the floor checks would find no floor anywhere, or
+/// only on the canopy, so the artificial floor at the bottom of the bounds is turned on.
+/// Returns the line that says so, nullopt when nothing changed.
+std::optional<std::string> addFloorWhereNoGround(SkeletonParams& params, const PointCloud& cloud);
+
+/// Indexes the cloud (k-d tree), picks bounds and start if needed, adds the artificial floor
+/// a map without ground needs (addFloorWhereNoGround, its line in BuildResult::notes),
+/// builds the skeleton.
 /// meta.timings_s gets "index", "start_search", "expansion" and "total" (seconds).
 /// Throws std::invalid_argument for an empty cloud, invalid params or bounds, or when no
 /// free start point exists.

@@ -64,6 +64,9 @@ inline constexpr int kMaxBuildThreads = 256;
 struct BuildResult {
   SkeletonGraph graph;  ///< meta holds counts, stats, timings (expansion), params, bounds, start
   std::vector<NodePolyhedron> polyhedra;
+  /// What the set-up decided on its own, a line each, for the front end to show (an
+  /// artificial floor under a map without ground).
+  std::vector<std::string> notes;
 };
 
 /// Builds the skeleton of the free space of `map` inside `bounds`, growing from `start`

@@ -570,6 +570,10 @@ may reach from its centre (default: the graph's max_ray_length).
           for (auto& [name, value] : timings)
             if (name == "total") value += *load_s;
         }
+        // What the set-up decided on its own (an artificial floor under a map without
+        // ground), as the CLI says it: a warning each.
+        for (const std::string& note : result.notes)
+          PyErr_WarnEx(PyExc_UserWarning, note.c_str(), 1);
         return makeGraph(std::move(result.graph), std::move(map));
       },
       py::arg("points"), py::arg("params") = py::none(), py::arg("bounds") = py::none(),
@@ -585,15 +589,18 @@ bounding box. start: (x, y, z) of the first node, default chosen automatically. 
 recorded in meta.map (default: the file path, or ""). threads: threads casting rays (the graph
 is the same for every count). memory_limit_mb: cap on the build's grids, as --memory-limit.
 The GIL is released while building; the
-points are kept in the Graph (graph.map) for planning.
+points are kept in the Graph (graph.map) for planning. What the set-up decides on its own (an
+artificial floor under a map without ground) comes as a UserWarning.
 Raises ValueError for invalid points, params, bounds or start (the library's messages).
 )doc");
 
   m.def(
       "evaluate",
       [](PyGraph& g, const py::object& points, std::optional<double> margin, std::size_t queries,
-         std::uint64_t seed, std::size_t samples, double grid, double clearance_weight) {
+         std::uint64_t seed, std::size_t samples, double grid, double clearance_weight,
+         bool inside) {
         EvalOptions options;
+        options.inside = inside;
         options.margin = margin;
         options.queries = queries;
         options.seed = seed;
@@ -602,6 +609,11 @@ Raises ValueError for invalid points, params, bounds or start (the library's mes
         options.clearance_weight = clearance_weight;
         std::shared_ptr<MapData> own;
         if (!points.is_none()) own = mapFromObject(points);
+        {
+          const std::lock_guard<std::mutex> lock(g.mutex);
+          const MapData* data = own ? own.get() : g.map.get();
+          if (data && !data->cloud.empty()) options.map_extent = boundingBox(data->cloud);
+        }
         EvalReport report;
         {
           py::gil_scoped_release release;
@@ -617,12 +629,13 @@ Raises ValueError for invalid points, params, bounds or start (the library's mes
       },
       py::arg("graph"), py::arg("points") = py::none(), py::arg("margin") = py::none(),
       py::arg("queries") = 100, py::arg("seed") = 1, py::kw_only(), py::arg("samples") = 2000,
-      py::arg("grid") = 0.0, py::arg("clearance_weight") = 0.0,
+      py::arg("grid") = 0.0, py::arg("clearance_weight") = 0.0, py::arg("inside") = false,
       R"doc(
 Quality report of a graph against its map (skelgraph::evaluate), as `skelgraph eval --json`:
 a dict with margin_m, grid_resolution_m, counts, validity, free_space, coverage, queries and
 timings_s (undefined fractions and medians are NaN). points: the map (an (N, 3) array or a map
-file); None uses graph.map. The GIL is released while evaluating.
+file); None uses graph.map. inside: draw coverage and query points only from the free space
+the map encloses, as `skelgraph eval --inside`. The GIL is released while evaluating.
 )doc");
 }
 

@@ -236,3 +236,13 @@ def test_threads_give_the_same_graph_and_limits_are_checked(maze_points, workdir
         skelgraph.build(maze_points, "maze", threads=0)
     with pytest.raises((ValueError, RuntimeError), match="memory limit"):
         skelgraph.build(maze_points, "maze", memory_limit_mb=0.01)
+
+
+def test_a_map_without_ground_gets_the_artificial_floor_with_a_warning(workdir):
+    path = workdir / "forest_without_ground.pcd"
+    run_cli("-q", "gen", "forest", "--no-floor", "--size", 12, "-o", path)
+    with pytest.warns(UserWarning, match="artificial_floor=true"):
+        graph = skelgraph.build(str(path), "outdoor")
+    assert graph.meta["params"]["artificial_floor"] is True
+    # near the ground: the floor checks keep it within max_ray_length of the artificial floor
+    assert graph.meta["start"][2] < graph.meta["params"]["max_ray_length"]

@@ -53,3 +53,13 @@ def test_errors(maze_graph_file, maze_points):
         skelgraph.evaluate(g)
     with pytest.raises(ValueError, match="map: expected an"):
         skelgraph.evaluate(g, maze_points[:, :2])
+
+
+def test_inside_mode_same_numbers_as_cli(maze_graph, maze_graph_file, maze_pcd):
+    r = skelgraph.evaluate(maze_graph, maze_pcd, queries=10, seed=2, inside=True)
+    cli = json.loads(run_cli("eval", maze_graph_file, "--map", maze_pcd, "--queries", 10,
+                             "--seed", 2, "--inside", "--json").stdout)
+    assert without_times(r) == without_times(cli)
+    assert r["free_space"]["inside_mode"] is True
+    assert r["free_space"]["vertices_outside"] == 0  # a walled maze is all inside
+    assert r["free_space"]["inside_cells"] > 0

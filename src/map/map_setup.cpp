@@ -128,6 +128,46 @@ Aabb suggestBounds(const PointCloud& cloud, const FloorCeiling& layers, double m
   return box;
 }
 
+double groundCoverage(const PointCloud& cloud) {
+  if (cloud.empty()) return 0;
+  constexpr double kColumn = 1.0, kSlab = 0.3, kFilled = 0.5, cell = 0.25;
+  const auto per_column = std::int64_t(std::ceil(kColumn / cell));
+  const Aabb box = boundingBox(cloud);
+  const auto index = [&](double v, double lo, double side) {
+    return std::int64_t(std::floor((v - lo) / side));
+  };
+  const auto key = [](std::int64_t x, std::int64_t y) {
+    return (std::uint64_t(x) << 32) | std::uint64_t(std::uint32_t(y));
+  };
+  std::unordered_map<std::uint64_t, float> lowest;  // per column
+  for (const Vec3f& p : cloud.points) {
+    const auto k = key(index(p.x(), box.min.x(), kColumn), index(p.y(), box.min.y(), kColumn));
+    const auto [it, added] = lowest.emplace(k, p.z());
+    if (!added) it->second = std::min(it->second, p.z());
+  }
+  // The cells of each column's bottom slab that hold a point.
+  std::unordered_map<std::uint64_t, std::vector<bool>> filled;
+  for (const Vec3f& p : cloud.points) {
+    const std::int64_t cx = index(p.x(), box.min.x(), kColumn);
+    const std::int64_t cy = index(p.y(), box.min.y(), kColumn);
+    const auto k = key(cx, cy);
+    if (p.z() > lowest[k] + kSlab) continue;
+    auto& cells = filled[k];
+    if (cells.empty()) cells.assign(std::size_t(per_column * per_column), false);
+    const std::int64_t sx = std::clamp<std::int64_t>(
+        index(p.x(), box.min.x() + double(cx) * kColumn, cell), 0, per_column - 1);
+    const std::int64_t sy = std::clamp<std::int64_t>(
+        index(p.y(), box.min.y() + double(cy) * kColumn, cell), 0, per_column - 1);
+    cells[std::size_t(sx + per_column * sy)] = true;
+  }
+  std::size_t ground = 0;
+  for (const auto& [k, cells] : filled) {
+    const auto n = std::size_t(std::count(cells.begin(), cells.end(), true));
+    if (double(n) >= kFilled * double(cells.size())) ++ground;
+  }
+  return double(ground) / double(lowest.size());
+}
+
 double estimateResolution(const PointCloud& cloud, std::size_t samples) {
   if (cloud.size() < 2) return 0;
   const CloudAdaptor adaptor{&cloud};

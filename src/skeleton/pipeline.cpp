@@ -2,6 +2,7 @@
 
 #include "map/occupancy_grid.hpp"
 #include "skelgraph/kdtree_map.hpp"
+#include "skelgraph/map_setup.hpp"
 
 #include <chrono>
 #include <sstream>
@@ -40,9 +41,23 @@ BuildResult buildFromMap(const DistanceMap& map, const Aabb& map_extent,
   return result;
 }
 
-BuildResult buildFromCloud(const PointCloud& cloud, const SkeletonParams& params,
+std::optional<std::string> addFloorWhereNoGround(SkeletonParams& params, const PointCloud& cloud) {
+  if (!params.floor_check || params.artificial_floor) return std::nullopt;
+  constexpr double kLeastGround = 0.2;
+  const double ground = groundCoverage(cloud);
+  if (ground >= kLeastGround) return std::nullopt;
+  params.artificial_floor = true;
+  std::ostringstream s;
+  s << "no ground under " << std::lround(100 * (1 - ground))
+    << " % of the map: the artificial floor at the bottom of the bounds stands in for it "
+       "(artificial_floor=true); set floor_check=false for free flight";
+  return s.str();
+}
+
+BuildResult buildFromCloud(const PointCloud& cloud, const SkeletonParams& given_params,
                            const PipelineOptions& options) {
-  params.validate();
+  given_params.validate();
+  SkeletonParams params = given_params;
   if (cloud.empty()) throw std::invalid_argument("the map has no points");
   const auto t0 = std::chrono::steady_clock::now();
   const Aabb extent = boundingBox(cloud);
@@ -54,7 +69,9 @@ BuildResult buildFromCloud(const PointCloud& cloud, const SkeletonParams& params
   const double index_s = since(t0);
   PipelineOptions with_backend = options;
   if (with_backend.backend.empty()) with_backend.backend = "kdtree";
+  const std::optional<std::string> floor_note = addFloorWhereNoGround(params, cloud);
   BuildResult result = buildFromMap(map, extent, params, with_backend);
+  if (floor_note) result.notes.push_back(*floor_note);
   auto& timings = result.graph.meta.timings_s;
   timings.insert(timings.begin(), {"index", index_s});
   timings.back().second += index_s;  // "total" includes the index
