@@ -118,6 +118,13 @@ struct EvalReport {
     double ratio = 0;
   };
   std::vector<QueryRatio> worst_queries;
+  /// The first failed queries (up to max_offenders, in query order), with why they failed.
+  struct FailedQuery {
+    Vec3 start = Vec3::Zero();
+    Vec3 goal = Vec3::Zero();
+    std::string reason;  ///< toString(PlanStatus)
+  };
+  std::vector<FailedQuery> failed_queries;
 
   /// Phase -> seconds (validity, grid, coverage, queries).
   std::vector<std::pair<std::string, double>> timings_s;

@@ -88,6 +88,13 @@ std::string evalReportToJson(const EvalReport& r, int indent) {
                      {"ratio", w.ratio}});
   }
   j["queries"]["worst"] = std::move(worst);
+  nlohmann::ordered_json failed = nlohmann::ordered_json::array();
+  for (const auto& f : r.failed_queries) {
+    failed.push_back({{"start", {f.start.x(), f.start.y(), f.start.z()}},
+                      {"goal", {f.goal.x(), f.goal.y(), f.goal.z()}},
+                      {"reason", f.reason}});
+  }
+  j["queries"]["failed"] = std::move(failed);
   nlohmann::ordered_json timings = nlohmann::ordered_json::object();
   for (const auto& [phase, seconds] : r.timings_s) timings[phase] = seconds;
   j["timings_s"] = std::move(timings);

@@ -91,6 +91,8 @@ void evaluateQueries(const EvalContext& context, const FreeComponent& free_space
           {pair.start, pair.goal, graph_result.length_m, pair.grid_length, ratios.back()});
     } else {
       ++failures[std::size_t(graph_result.reason)];
+      if (report.failed_queries.size() < options.max_offenders)
+        report.failed_queries.push_back({pair.start, pair.goal, toString(graph_result.reason)});
     }
   }
   for (std::size_t s = 0; s < failures.size(); ++s) {

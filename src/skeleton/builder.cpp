@@ -485,40 +485,6 @@ bool SkeletonBuilder::reseedPass(const plan::OccupancyGrid& grid,
                                  std::uint8_t min_depth, double min_clearance, bool only_unseen) {
   const double m = params_.search_margin;
   const auto& dims = grid.dims();
-  std::vector<std::pair<double, Vec3>> candidates;
-  std::vector<std::pair<std::uint8_t, std::uint32_t>> open;  // (depth, cell) of one block
-  for (std::size_t bz = 0; bz < dims[2]; bz += stride) {
-    for (std::size_t by = 0; by < dims[1]; by += stride) {
-      for (std::size_t bx = 0; bx < dims[0]; bx += stride) {
-        open.clear();
-        for (std::size_t z = bz; z < std::min(dims[2], bz + stride); ++z)
-          for (std::size_t y = by; y < std::min(dims[1], by + stride); ++y)
-            for (std::size_t x = bx; x < std::min(dims[0], bx + stride); ++x) {
-              const std::size_t cell = grid.index(x, y, z);
-              if (depth[cell] >= min_depth && reached[cell]) open.emplace_back(depth[cell], cell);
-            }
-        // Deepest first (ties: the lower cell). Most blocks lie in polyhedra already built,
-        // and the loop below skips those (the store only grows): a block split by walls
-        // (rooms seen through a door) still seeds the part no polyhedron reached. A few
-        // tries per block bound the cost.
-        const auto tries = std::min(open.size(), kReseedTriesPerBlock);
-        std::partial_sort(open.begin(), open.begin() + std::ptrdiff_t(tries), open.end(),
-                          [](const auto& a, const auto& b) {
-                            return a.first > b.first || (a.first == b.first && a.second < b.second);
-                          });
-        for (std::size_t k = 0; k < tries; ++k) {
-          const Vec3 p = grid.center(open[k].second);
-          if (polyhedra_.near(p, 2 * m)) continue;
-          const double clearance = field_.distanceUpTo(p, params_.max_ray_length);
-          if (clearance >= min_clearance && clearance < params_.max_ray_length)
-            candidates.emplace_back(clearance, p);
-          break;
-        }
-      }
-    }
-  }
-  std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const auto& a, const auto& b) { return a.first > b.first; });
   // Vertices in buckets of max_ray_length, for "a vertex in clear view"; those added by the
   // pass go in as they come.
   const double reach = params_.max_ray_length;
@@ -549,6 +515,43 @@ bool SkeletonBuilder::reseedPass(const plan::OccupancyGrid& grid,
       if (segmentClearOfObstacles(p, graph_.vertices[v].position)) return true;
     return false;
   };
+  std::vector<std::pair<double, Vec3>> candidates;
+  std::vector<std::pair<std::uint8_t, std::uint32_t>> open;  // (depth, cell) of one block
+  for (std::size_t bz = 0; bz < dims[2]; bz += stride) {
+    for (std::size_t by = 0; by < dims[1]; by += stride) {
+      for (std::size_t bx = 0; bx < dims[0]; bx += stride) {
+        open.clear();
+        for (std::size_t z = bz; z < std::min(dims[2], bz + stride); ++z)
+          for (std::size_t y = by; y < std::min(dims[1], by + stride); ++y)
+            for (std::size_t x = bx; x < std::min(dims[0], bx + stride); ++x) {
+              const std::size_t cell = grid.index(x, y, z);
+              if (depth[cell] >= min_depth && reached[cell]) open.emplace_back(depth[cell], cell);
+            }
+        // Deepest first (ties: the lower cell). Most blocks lie in polyhedra already built,
+        // and the loop below skips those (the store only grows): a block split by walls
+        // (rooms seen through a door) still seeds the part no polyhedron reached. A few
+        // tries per block bound the cost.
+        const auto tries = std::min(open.size(), kReseedTriesPerBlock);
+        std::partial_sort(open.begin(), open.begin() + std::ptrdiff_t(tries), open.end(),
+                          [](const auto& a, const auto& b) {
+                            return a.first > b.first || (a.first == b.first && a.second < b.second);
+                          });
+        for (std::size_t k = 0; k < tries; ++k) {
+          const Vec3 p = grid.center(open[k].second);
+          if (polyhedra_.near(p, 2 * m)) continue;
+          // The second pass looks on past the cells a vertex sees (a block split by walls
+          // into pieces one of which a vertex serves).
+          if (only_unseen && sees_a_vertex(p)) continue;
+          const double clearance = field_.distanceUpTo(p, params_.max_ray_length);
+          if (clearance >= min_clearance && clearance < params_.max_ray_length)
+            candidates.emplace_back(clearance, p);
+          break;
+        }
+      }
+    }
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
   for (const auto& [c, p] : candidates) {
     if (polyhedra_.near(p, 2 * m)) continue;
     if (only_unseen && sees_a_vertex(p)) continue;

@@ -90,7 +90,7 @@ class SkeletonBuilder {
                   std::uint8_t min_depth, double min_clearance, bool only_unseen);
   /// The second pass's least clearance, in margins: a little more than the margin, so
   /// that the root's first rays leave the wall.
-  static constexpr double kNarrowReseedClearance = 1.25;
+  static constexpr double kNarrowReseedClearance = 1.05;
   /// Cells of a block tried for its candidate (the deepest that no polyhedron holds).
   static constexpr std::size_t kReseedTriesPerBlock = 8;
   void bridgeComponents();
