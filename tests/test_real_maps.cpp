@@ -1,9 +1,9 @@
 // End to end on the real scans in SKELGRAPH_SHARED_MAPS (never copied into the repository):
 // each one builds with `skelgraph build MAP --preset P` and nothing else, one preset per
 // map family, and `skelgraph eval --inside` (coverage and queries drawn from the space the
-// scan encloses) finds every vertex and edge valid, the vertices inside the structure, the
-// graph in one piece, and most of the enclosed free space covered and joined. Floors sit a
-// little under what was measured (BENCHMARK.md); skipped where the maps are absent.
+// scan encloses) finds every vertex and edge valid, the vertices inside the structure, nearly
+// all of the graph in one piece, and most of the enclosed free space covered and joined. Floors sit
+// a little under what was measured (BENCHMARK.md); skipped where the maps are absent.
 
 #include "shell_test_utils.hpp"
 

@@ -143,6 +143,9 @@ LoadedMap loadMapForBuild(const std::string& path, const SkeletonParams& params,
 
 SkeletonParams graphParams(const SkeletonGraph& graph) {
   SkeletonParams params;
+  // A graph that does not record inside_fraction was built before the restriction existed:
+  // its polyhedra are rebuilt without it.
+  params.inside_fraction = 0;
   for (const auto& [name, text] : graph.meta.params) {
     try {
       applyOverride(params, name + "=" + text);

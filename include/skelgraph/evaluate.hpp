@@ -35,7 +35,9 @@ struct EvalOptions {
   /// defines them), so that an open scan's score is about its interior.
   bool inside = false;
   /// The fraction of the 26 directions that must meet an obstacle for a cell to be
-  /// enclosed. Unset: the graph's inside_fraction, or 0.7 where that is 0 or absent.
+  /// enclosed, in (0, 1] (else invalid_argument). Unset: the graph's inside_fraction, or the
+  /// default's (0.7) where that is 0 or absent. The rule is the build's, applied on the
+  /// evaluation's grid (cells of grid_resolution, where the build's are one margin).
   std::optional<double> inside_fraction;
   /// The map's bounding box, where known: sides of the graph's bounds that cut into it
   /// are closed for the enclosure test, as the build takes them (BuildOptions::map_extent).

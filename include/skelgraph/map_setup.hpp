@@ -24,8 +24,9 @@ struct FloorCeiling {
 /// holds at least 2.5 times the mean bin count and at least 25% of the fullest bin: floors
 /// and ceilings are planes, so their bins stand out; walls spread evenly over all heights.
 /// The floor is the lowest layer in the lower half, kept only if at most 0.5% of the points
-/// lie below it (the ceiling likewise from the top): a sloping mine's middle layers are
-/// neither, nor the flat part of a cave roof that rises at one end.
+/// lie below it, not counting the bin just below (the layer's own spread; the ceiling
+/// likewise from the top): a sloping mine's middle layers are neither, nor the flat part of
+/// a cave roof that rises at one end.
 /// A cave or a scan without a ceiling gives no layer there (nullopt). Precondition: not
 /// empty.
 FloorCeiling detectFloorCeiling(const PointCloud& cloud, double bin = 0.1);
@@ -37,9 +38,10 @@ Aabb suggestBounds(const PointCloud& cloud, const FloorCeiling& layers, double m
 
 /// The fraction of the cloud's 1 m x 1 m columns (those holding points) whose lowest points
 /// form a surface: at least half of the column's 16 cells of 0.25 m hold a point within
-/// 0.3 m of the column's lowest. A scan with ground has it nearly everywhere, slopes
-/// included (a sparse indoor scan with holes in its floor about half); a forest scanned
-/// without its ground (trunks and canopy) nearly nowhere. 0 for an empty cloud.
+/// 0.3 m of the column's bottom (its fourth lowest point: strays under a floor ignored). A scan
+/// with ground has it nearly everywhere, slopes included (a sparse indoor scan with holes in its
+/// floor about half); a forest scanned without its ground (trunks and canopy) nearly nowhere. 0 for
+/// an empty cloud.
 double groundCoverage(const PointCloud& cloud);
 
 /// Median distance from a point to its nearest neighbour over a deterministic sample of at

@@ -82,8 +82,11 @@ BuildResult buildSkeleton(const DistanceMap& map, const Aabb& bounds,
 /// the bounds (spacing max(0.5 m, 2 x resolution)) that is enclosed by the map (70% of 26
 /// rays hit something within max_ray_length: not outside a scanned cave or building)
 /// and, when floor checks are on, has a floor below it within max_ray_length; with
-/// inside_fraction, also in the space the map encloses as the build defines it. Returns
-/// nullopt if no lattice point qualifies.
+/// inside_fraction, also in the largest piece of the space the map encloses as the build
+/// defines it, every side of the bounds open (the build, knowing the map's extent, closes
+/// the sides that crop it). Returns nullopt if no lattice point qualifies; throws
+/// MemoryLimitError where the enclosure's grid of one-margin cells would exceed the default
+/// memory limit.
 std::optional<Vec3> findStart(const DistanceMap& map, const Aabb& bounds,
                               const SkeletonParams& params);
 

@@ -573,7 +573,7 @@ may reach from its centre (default: the graph's max_ray_length).
         // What the set-up decided on its own (an artificial floor under a map without
         // ground), as the CLI says it: a warning each.
         for (const std::string& note : result.notes)
-          PyErr_WarnEx(PyExc_UserWarning, note.c_str(), 1);
+          if (PyErr_WarnEx(PyExc_UserWarning, note.c_str(), 1) < 0) throw py::error_already_set();
         return makeGraph(std::move(result.graph), std::move(map));
       },
       py::arg("points"), py::arg("params") = py::none(), py::arg("bounds") = py::none(),

@@ -47,6 +47,13 @@ Key unpackKey(std::uint64_t v) {
   return Key(octomap::key_type(v >> 32), octomap::key_type(v >> 16), octomap::key_type(v));
 }
 
+// The most voxels of side `voxel` a gap of `volume` m^3 holds (a pocket of exactly that
+// volume included); capped far above any useful gap.
+std::size_t gapVoxels(double volume, double voxel) {
+  if (!(volume > 0) || !(voxel > 0)) return 0;
+  return std::size_t(std::min(1e9, std::floor(volume / (voxel * voxel * voxel) + 1e-9)));
+}
+
 // Classifies unknown voxels into gaps (small enclosed pockets) and unobserved space.
 template <class Tree>
 class UnknownRegions {
@@ -71,12 +78,13 @@ class UnknownRegions {
   bool inGap(std::uint64_t start) {
     if (max_gap_ == 0) return false;
     if (const auto it = known_.find(start); it != known_.end()) return it->second;
-    std::vector<std::uint64_t> region{start}, stack{start};
+    // Breadth first: a region too large to be a gap is left as a ball of classified voxels
+    // around its start, which the floods from the border voxels beside it meet at once.
+    std::vector<std::uint64_t> region{start};
     std::unordered_set<std::uint64_t> in_region{start};
     bool gap = true;
-    while (!stack.empty() && gap) {
-      const Key c = unpackKey(stack.back());
-      stack.pop_back();
+    for (std::size_t head = 0; head < region.size() && gap; ++head) {
+      const Key c = unpackKey(region[head]);
       for (int axis = 0; axis < 3 && gap; ++axis)
         for (int step = -1; step <= 1 && gap; step += 2) {
           const long v = long(c[axis]) + step;
@@ -99,7 +107,6 @@ class UnknownRegions {
           }
           in_region.insert(packed);
           region.push_back(packed);
-          stack.push_back(packed);
         }
     }
     for (const std::uint64_t v : region) known_[v] = gap;
@@ -180,8 +187,7 @@ PointCloud octreeObstacles(const Tree& tree, const LoadOptions& options, LoadRep
   std::sort(unknown.begin(), unknown.end());
   unknown.erase(std::unique(unknown.begin(), unknown.end()), unknown.end());
   const double voxel = tree.getResolution();
-  UnknownRegions<Tree> regions(
-      tree, std::size_t(std::max(0.0, options.unknown_gap_volume) / (voxel * voxel * voxel)));
+  UnknownRegions<Tree> regions(tree, gapVoxels(options.unknown_gap_volume, voxel));
   const auto gap_end = std::remove_if(unknown.begin(), unknown.end(),
                                       [&](std::uint64_t v) { return regions.inGap(v); });
   report.unknown_gap_voxels = std::size_t(unknown.end() - gap_end);

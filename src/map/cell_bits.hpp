@@ -36,6 +36,12 @@ class CellBits {
     words_[w] |= bits << s;
     if (s != 0) words_[w + 1] |= bits >> (64 - s);
   }
+  /// Sets the cells whose bit is set in `free` but not in `passable` (freeBits()' layout):
+  /// the free cells a search restricted to `passable` must take as already visited.
+  void setLeftOut(const std::vector<std::uint64_t>& free,
+                  const std::vector<std::uint64_t>& passable) {
+    for (std::size_t w = 0; w < free.size(); ++w) setCells(64 * w, free[w] & ~passable[w]);
+  }
   bool test(std::ptrdiff_t cell) const {
     const std::size_t p = std::size_t(std::ptrdiff_t(pad_) + cell);
     return ((words_[p >> 6] >> (p & 63)) & 1u) != 0;

@@ -107,6 +107,13 @@ std::array<bool, 4> EnclosureFaces::cutSides(const Aabb& bounds, const Aabb& map
           bounds.max.y() < map_extent.max.y() - tolerance};
 }
 
+EnclosureFaces EnclosureFaces::ofBuild(const Aabb& bounds, bool artificial_floor,
+                                       const std::optional<Aabb>& map_extent, double tolerance) {
+  EnclosureFaces faces{true, artificial_floor, {}};
+  if (map_extent) faces.sides = cutSides(bounds, *map_extent, tolerance);
+  return faces;
+}
+
 int enclosureHitsFor(double fraction) {
   if (!(fraction > 0)) return 0;
   return std::min(kEnclosureDirections,

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace skelgraph::plan {
@@ -33,6 +34,11 @@ struct EnclosureFaces {
   /// The sides that cut into `map_extent` (by more than `tolerance`): those of `bounds`
   /// lying inside it.
   static std::array<bool, 4> cutSides(const Aabb& bounds, const Aabb& map_extent, double tolerance);
+  /// The faces as the skeleton's build takes them: the top (its ceiling plane), the bottom
+  /// with an artificial floor, and the sides of `bounds` that crop `map_extent` by more than
+  /// `tolerance` (none where the extent is not known).
+  static EnclosureFaces ofBuild(const Aabb& bounds, bool artificial_floor,
+                                const std::optional<Aabb>& map_extent, double tolerance);
 };
 
 /// The free cells of `grid` from which at least `min_hits` of the 26 lattice directions run

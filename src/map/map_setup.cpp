@@ -3,6 +3,7 @@
 #include "map/cloud_kdtree.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
@@ -139,11 +140,26 @@ double groundCoverage(const PointCloud& cloud) {
   const auto key = [](std::int64_t x, std::int64_t y) {
     return (std::uint64_t(x) << 32) | std::uint64_t(std::uint32_t(y));
   };
-  std::unordered_map<std::uint64_t, float> lowest;  // per column
+  // Per column its kLowest lowest heights, the last of them taken as its bottom: a stray
+  // point or two under a floor does not lift the slab off it.
+  constexpr std::size_t kLowest = 4;
+  struct Lowest {
+    std::array<float, kLowest> z;
+    std::size_t count = 0;
+    float bottom() const { return z[count - 1]; }
+  };
+  std::unordered_map<std::uint64_t, Lowest> columns;
   for (const Vec3f& p : cloud.points) {
     const auto k = key(index(p.x(), box.min.x(), kColumn), index(p.y(), box.min.y(), kColumn));
-    const auto [it, added] = lowest.emplace(k, p.z());
-    if (!added) it->second = std::min(it->second, p.z());
+    Lowest& low = columns[k];
+    if (low.count < kLowest) {
+      low.z[low.count++] = p.z();
+    } else if (p.z() < low.z[kLowest - 1]) {
+      low.z[kLowest - 1] = p.z();
+    } else {
+      continue;
+    }
+    std::sort(low.z.begin(), low.z.begin() + std::ptrdiff_t(low.count));
   }
   // The cells of each column's bottom slab that hold a point.
   std::unordered_map<std::uint64_t, std::vector<bool>> filled;
@@ -151,7 +167,7 @@ double groundCoverage(const PointCloud& cloud) {
     const std::int64_t cx = index(p.x(), box.min.x(), kColumn);
     const std::int64_t cy = index(p.y(), box.min.y(), kColumn);
     const auto k = key(cx, cy);
-    if (p.z() > lowest[k] + kSlab) continue;
+    if (p.z() > columns[k].bottom() + kSlab) continue;
     auto& cells = filled[k];
     if (cells.empty()) cells.assign(std::size_t(per_column * per_column), false);
     const std::int64_t sx = std::clamp<std::int64_t>(
@@ -165,7 +181,7 @@ double groundCoverage(const PointCloud& cloud) {
     const auto n = std::size_t(std::count(cells.begin(), cells.end(), true));
     if (double(n) >= kFilled * double(cells.size())) ++ground;
   }
-  return double(ground) / double(lowest.size());
+  return double(ground) / double(columns.size());
 }
 
 double estimateResolution(const PointCloud& cloud, std::size_t samples) {

@@ -3,6 +3,7 @@
 #include "skelgraph/evaluate.hpp"
 
 #include "plan/evaluate_internal.hpp"
+#include "skelgraph/params.hpp"
 #include "skelgraph/planner.hpp"
 
 #include <algorithm>
@@ -65,10 +66,9 @@ EvalReport evaluate(const SkeletonGraph& graph, const DistanceMap& map,
   if (!(context.resolution > 0)) context.resolution = 0.2;
   // The rule the build used, else the default's: an unrestricted graph is still measured
   // against the structure its map encloses.
-  constexpr double kDefaultInsideFraction = 0.7;
-  context.inside_fraction = options.inside_fraction.value_or(
-      graphParam(graph, "inside_fraction").value_or(0) > 0 ? *graphParam(graph, "inside_fraction")
-                                                           : kDefaultInsideFraction);
+  const double recorded = graphParam(graph, "inside_fraction").value_or(0);
+  context.inside_fraction =
+      options.inside_fraction.value_or(recorded > 0 ? recorded : SkeletonParams{}.inside_fraction);
   if (!(context.inside_fraction > 0 && context.inside_fraction <= 1)) {
     throw std::invalid_argument("evaluate: inside_fraction must be in (0, 1]");
   }

@@ -23,11 +23,10 @@ FreeComponent findFreeComponent(const EvalContext& context) {
   // The bare map has no planes: the bounds' top is the build's ceiling, and its bottom a
   // floor where the graph was built with one.
   const bool floor_plane = context.floor_plane;
-  EnclosureFaces faces{true, floor_plane, {}};
-  if (context.options->map_extent)
-    faces.sides =
-        EnclosureFaces::cutSides(graph.meta.bounds, *context.options->map_extent, context.margin);
-  out.inside = enclosedCells(out.grid, enclosureHitsFor(context.inside_fraction), faces);
+  out.inside =
+      enclosedCells(out.grid, enclosureHitsFor(context.inside_fraction),
+                    EnclosureFaces::ofBuild(graph.meta.bounds, floor_plane,
+                                            context.options->map_extent, graphSearchMargin(graph)));
   std::vector<std::size_t> seeds;
   for (std::size_t v = 0; v < graph.vertices.size(); ++v) {
     if (context.component_of[v] != context.largest_component) continue;

@@ -43,7 +43,8 @@ static_assert(BuildOptions::kReseedBytesPerCell >=
 
 SkeletonBuilder::SkeletonBuilder(const DistanceMap& map, const Aabb& bounds,
                                  const SkeletonParams& params, const BuildOptions& options)
-    : params_(params),
+    : map_(map),
+      params_(params),
       options_(options),
       field_(map, bounds, params_),
       polyhedra_(PolyhedronStore::forBuild(bounds, params_.max_ray_length)),
@@ -749,10 +750,7 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
   plan::CellBits visited(grid.cellCount(), std::size_t(nxy + nx + 64));
   // With the inside restriction, the free cells outside the enclosed space count as visited
   // from the start: the search (and so every bridge) stays inside.
-  if (!inside_.empty()) {
-    const std::vector<std::uint64_t> free = grid.freeBits();
-    for (std::size_t w = 0; w < free.size(); ++w) visited.setCells(64 * w, free[w] & ~inside_[w]);
-  }
+  if (!inside_.empty()) visited.setLeftOut(grid.freeBits(), inside_);
   const auto visit = [&](std::uint32_t c, std::uint8_t move) {
     reached_by[c] = move;
     visited.testAndSet(c);
@@ -934,11 +932,10 @@ BuildResult SkeletonBuilder::run(std::optional<Vec3> start_given) {
     // Growth asks at every node whether it is inside, and the start search too: the grid
     // comes first.
     const auto t0 = std::chrono::steady_clock::now();
-    plan::EnclosureFaces faces{true, params_.artificial_floor, {}};
-    if (options_.map_extent)
-      faces.sides = plan::EnclosureFaces::cutSides(field_.bounds(), *options_.map_extent, m);
     inside_ =
-        plan::enclosedCells(freeGrid(), plan::enclosureHitsFor(params_.inside_fraction), faces);
+        plan::enclosedCells(freeGrid(), plan::enclosureHitsFor(params_.inside_fraction),
+                            plan::EnclosureFaces::ofBuild(field_.bounds(), params_.artificial_floor,
+                                                          options_.map_extent, m));
     inside_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   double start_search_s = -1;
@@ -949,7 +946,7 @@ BuildResult SkeletonBuilder::run(std::optional<Vec3> start_given) {
     // without a graph.
     std::vector<std::uint64_t> largest;
     if (!inside_.empty()) largest = free_grid_->largestComponent(inside_);
-    start_given = findStartWhere(field_, field_.bounds(), params_, [&](const Vec3& p) {
+    start_given = findStartWhere(map_, field_.bounds(), params_, [&](const Vec3& p) {
       if (largest.empty()) return true;
       const auto cell = free_grid_->cellOf(p);
       return cell && plan::testCellBit(largest, *cell);

@@ -127,6 +127,7 @@ class SkeletonBuilder {
   void trace(std::uint32_t fid, const Vec3* candidate, bool expanded,
              const std::vector<std::pair<std::string, double>>& before) const;
 
+  const DistanceMap& map_;
   SkeletonParams params_;
   BuildOptions options_;
   ObstacleField field_;

@@ -157,7 +157,8 @@ std::optional<Vec3> findStart(const DistanceMap& map, const Aabb& bounds,
                                  std::size_t(1) << 31);
   // In the largest piece of it, as the build chooses.
   const std::vector<std::uint64_t> inside = grid.largestComponent(plan::enclosedCells(
-      grid, plan::enclosureHitsFor(params.inside_fraction), {true, params.artificial_floor}));
+      grid, plan::enclosureHitsFor(params.inside_fraction),
+      plan::EnclosureFaces::ofBuild(bounds, params.artificial_floor, std::nullopt, 0)));
   return detail::findStartWhere(map, bounds, params, [&](const Vec3& p) {
     const auto cell = grid.cellOf(p);
     return cell && plan::testCellBit(inside, *cell);

@@ -64,11 +64,7 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
   const auto nx = std::ptrdiff_t(dims[0]), nxy = std::ptrdiff_t(dims[0] * dims[1]);
   plan::CellBits visited(grid.cellCount(), std::size_t(nxy + nx + 64));
   // Cells left out count as visited from the start: never labelled, never a meeting.
-  if (passable != nullptr) {
-    const std::vector<std::uint64_t> free = grid.freeBits();
-    for (std::size_t w = 0; w < free.size(); ++w)
-      visited.setCells(64 * w, free[w] & ~(*passable)[w]);
-  }
+  if (passable != nullptr) visited.setLeftOut(grid.freeBits(), *passable);
   // Row (dy, dz) of the 3x3x3 block starts `row_offset` from the cell; its three cells are
   // the block bits 3 j .. 3 j + 2 with j = (dy + 1) + 3 (dz + 1), the moves' order.
   std::array<std::ptrdiff_t, 9> row_offset{};

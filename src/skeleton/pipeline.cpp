@@ -25,9 +25,9 @@ BuildResult buildFromMap(const DistanceMap& map, const Aabb& map_extent,
     throw std::invalid_argument(
         "bounds are empty or inverted (a flat map needs explicit bounds with some height)");
   }
-  // The re-seeding grid is allocated at the end of the build: refuse it now rather than
-  // after the growth has run.
-  if (params.reseed_spacing > 0) {
+  // The grid of one-margin cells (the inside restriction's, the re-seeding's) is refused now
+  // rather than after the growth has run.
+  if (params.reseed_spacing > 0 || params.loop_stretch > 0 || params.inside_fraction > 0) {
     plan::OccupancyGrid::checkMemory("re-seeding grid", bounds, params.search_margin,
                                      BuildOptions::kReseedBytesPerCell,
                                      options.build.memory_limit_bytes);
