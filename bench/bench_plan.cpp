@@ -1,4 +1,4 @@
-// Planning queries on the generated 60 m maze (project issue 3): the graph planner with and
+// Planning queries on the generated 60 m maze: the graph planner with and
 // without shortcutting, the same without its precomputed structures (clearance field and
 // distance table), its set-up, and the grid A* baseline on the same map for reference.
 //

@@ -1,4 +1,4 @@
-// Micro-benchmarks of the skeleton's hot pieces on the generated 60 m maze (project issue 5):
+// Micro-benchmarks of the skeleton's hot pieces on the generated 60 m maze:
 // building the point index, one distance query, one ray cast (our exact sphere cast against
 // sphere tracing with nearest-point queries on the same index), classifying an occupancy
 // lattice (splatting against per-run queries), the rays of one node (against the map, and

@@ -1,5 +1,5 @@
 // The same input and parameters give a byte-identical graph: run after run, and whatever the
-// number of threads (project issue 7).
+// number of threads.
 
 #include "skelgraph/graph_io.hpp"
 #include "skelgraph/pipeline.hpp"
