@@ -78,5 +78,32 @@ INSTANTIATE_TEST_SUITE_P(Scenes, FindStartTest,
                            return info.param.scene + (info.param.artificial_floor ? "_floor" : "");
                          });
 
+// A start that cannot grow names the parameter that would let it.
+TEST(StartErrors, EachReasonNamesTheParameterThatHelps) {
+  // A single wall 8 m from the start, the bounds' planes farther: its rays (4.5 m) hit nothing.
+  PointCloud cloud;
+  for (double y = -5; y <= 5; y += 0.1)
+    for (double z = 0; z <= 3; z += 0.1) cloud.points.emplace_back(8.0f, float(y), float(z));
+  const KdTreeMap map(cloud);
+  SkeletonParams params = preset("cave");
+  params.inside_fraction = 0;
+  const Aabb bounds{Vec3(-2, -6, -10), Vec3(9, 6, 20)};  // planes far beyond the rays
+  const auto message = [&](const SkeletonParams& p) {
+    try {
+      buildSkeleton(map, bounds, Vec3(0, 0, 1.5), p);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message(params).find("raise max_ray_length"), std::string::npos) << message(params);
+  SkeletonParams walking = params;
+  walking.floor_check = true;
+  walking.artificial_floor = false;
+  const std::string no_floor = message(walking);
+  EXPECT_NE(no_floor.find("floor_check=false"), std::string::npos) << no_floor;
+  EXPECT_NE(no_floor.find("artificial_floor=true"), std::string::npos) << no_floor;
+}
+
 }  // namespace
 }  // namespace skelgraph

@@ -982,14 +982,16 @@ BuildResult SkeletonBuilder::run(std::optional<Vec3> start_given) {
     throw std::invalid_argument(s.str());
   }
   if (!expandNode(start, std::nullopt)) {
-    std::string why = stats_.nodes_rejected_floor
-                          ? "no floor below it within max_ray_length (for free flight set "
-                            "floor_check=false; for a scan without ground, "
-                            "artificial_floor=true)"
-                      : stats_.nodes_rejected_few_black ? "fewer than 4 rays hit anything"
-                      : stats_.nodes_rejected_small
-                          ? "it is enclosed and smaller than min_node_radius"
-                          : "its polyhedron could not be built";
+    // Each reason with the parameter that helps (a root is never refused as small or
+    // absorbed).
+    const std::string why =
+        stats_.nodes_rejected_floor
+            ? "no floor below it within max_ray_length (for free flight set floor_check=false; "
+              "for a scan without ground, artificial_floor=true)"
+        : stats_.nodes_rejected_few_black
+            ? "fewer than 4 of its rays hit anything within max_ray_length (raise "
+              "max_ray_length, or start nearer the map)"
+            : "its polyhedron could not be built (start elsewhere, or change sampling_density)";
     throw std::invalid_argument("the start node at " + formatPoint(start) +
                                 " could not be expanded: " + why);
   }
