@@ -1,7 +1,7 @@
 #pragma once
 // All parameters of the skeleton algorithm in one struct. Defaults are the paper's maze
-// parameter set (ALGORITHM.md, "Parameters used for the paper's scenes"). Every field is
-// described once, in the table returned by paramTable(): that table drives validation,
+// parameter set (docs/algorithm.md "Parameters used for the paper's scenes"). Every field
+// is described once, in the table returned by paramTable(): that table drives validation,
 // JSON/YAML loading, `--set key=value`, the CLI help and the README parameter table.
 
 #include <map>

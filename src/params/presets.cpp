@@ -1,5 +1,5 @@
-// The paper's parameter sets (ALGORITHM.md, "Parameters used for the paper's scenes") and two
-// variants of the maze set for other kinds of maps.
+// The paper's parameter sets (docs/algorithm.md "Parameters used for the paper's scenes")
+// and two variants of the maze set for other kinds of maps.
 
 #include "skelgraph/params.hpp"
 

@@ -157,7 +157,7 @@ std::optional<SkeletonBuilder::LinkPlan> SkeletonBuilder::planLink(const NodeRec
   return std::nullopt;
 }
 
-// Node expansion (paper Alg. 1 lines 9-19; ALGORITHM.md "Expanding one node").
+// Node expansion (paper Alg. 1 lines 9-19; docs/algorithm.md "Expanding one node").
 bool SkeletonBuilder::expandNode(const Vec3& origin, const std::optional<Growth>& growth) {
   const bool root = !growth;
   const double m = params_.search_margin;
@@ -320,7 +320,7 @@ std::optional<std::uint32_t> SkeletonBuilder::frontierAt(std::uint32_t polyhedro
   return std::nullopt;
 }
 
-// Cycle formation (paper Sec. IV-E; ALGORITHM.md "Cycle formation").
+// Cycle formation (paper Sec. IV-E; docs/algorithm.md "Cycle formation").
 void SkeletonBuilder::formCycles(std::uint32_t node_id, const NodeRays& rays,
                                  const std::optional<Growth>& growth) {
   struct Tally {

@@ -1,6 +1,7 @@
 #pragma once
-// Ray directions (ALGORITHM.md "Inputs and set-up"): a Fibonacci lattice on the unit sphere
-// and the fixed triangle mesh over it given by their convex hull (which rays are neighbours).
+// Ray directions (docs/algorithm.md "Inputs and set-up"): a Fibonacci lattice on the unit
+// sphere and the fixed triangle mesh over it given by their convex hull (which rays are
+// neighbours).
 
 #include "skelgraph/types.hpp"
 

@@ -1,6 +1,6 @@
 #pragma once
-// Floor checks for ground robots (ALGORITHM.md "Expanding one node", step 1): a point is
-// walkable-above when a ray straight down meets an obstacle within max_ray_length. Real
+// Floor checks for ground robots (docs/algorithm.md "Expanding one node", step 1): a point
+// is walkable-above when a ray straight down meets an obstacle within max_ray_length. Real
 // scans have holes in the floor, so where the ray under the point finds nothing, four rays
 // half a metre around it are tried before giving up.
 

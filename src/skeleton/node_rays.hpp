@@ -1,7 +1,7 @@
 #pragma once
-// Ray sampling of one node (paper Sec. IV-C, ALGORITHM.md "Expanding one node", step 2):
-// every sampled direction is cast against the obstacles and the polyhedra built so far;
-// a ray that hits nothing ends in a white vertex, one that hits gives a black vertex.
+// Ray sampling of one node (paper Sec. IV-C, docs/algorithm.md "Expanding one node",
+// step 2): every sampled direction is cast against the obstacles and the polyhedra built so
+// far; a ray that hits nothing ends in a white vertex, one that hits gives a black vertex.
 
 #include "skeleton/directions.hpp"
 #include "skeleton/obstacle_field.hpp"

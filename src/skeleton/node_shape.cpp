@@ -23,7 +23,7 @@ double angleDeg(const Vec3& a, const Vec3& b) {
 }
 
 // Drops the one farthest vertex if it is more than 30% above the group's mean distance, and
-// the one nearest if more than 30% below (ALGORITHM.md "Grouping").
+// the one nearest if more than 30% below (docs/algorithm.md "Grouping").
 void dropOutliers(std::vector<std::uint32_t>& group, const NodeRays& rays) {
   double mean = 0;
   for (auto i : group) mean += rays.vertices[i].length;

@@ -1,6 +1,6 @@
 #pragma once
 // Polyhedron construction and frontier identification (paper Sec. IV-D, Alg. 2;
-// ALGORITHM.md "Polyhedron and frontiers").
+// docs/algorithm.md "Polyhedron and frontiers").
 
 #include "skeleton/directions.hpp"
 #include "skeleton/node_rays.hpp"

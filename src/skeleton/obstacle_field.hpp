@@ -1,8 +1,8 @@
 #pragma once
 // The obstacles the algorithm sees: the map, plus the bounds turned into a ceiling plane at
-// z_max and (for maps without a scanned floor) a floor plane at z_min (ALGORITHM.md "Inputs
-// and set-up"). The planes are exact half-spaces rather than sampled points: cheaper, and a
-// ray knows exactly that it hit the artificial floor or ceiling.
+// z_max and (for maps without a scanned floor) a floor plane at z_min (docs/algorithm.md
+// "Inputs and set-up"). The planes are exact half-spaces rather than sampled points:
+// cheaper, and a ray knows exactly that it hit the artificial floor or ceiling.
 
 #include "skelgraph/distance_map.hpp"
 #include "skelgraph/params.hpp"

@@ -1,6 +1,6 @@
 #pragma once
-// Frontier verification (paper Sec. IV-B; ALGORITHM.md "Processing a frontier"): from a
-// point on a frontier, cast along a direction and decide where a new node would go.
+// Frontier verification (paper Sec. IV-B; docs/algorithm.md "Processing a frontier"): from
+// a point on a frontier, cast along a direction and decide where a new node would go.
 
 #include "skeleton/obstacle_field.hpp"
 #include "skeleton/polyhedron_store.hpp"
