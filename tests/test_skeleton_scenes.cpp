@@ -3,6 +3,7 @@
 #include "skeleton_checks.hpp"
 
 #include "map/occupancy_grid.hpp"
+#include "skelgraph/evaluate.hpp"
 #include "skelgraph/graph_io.hpp"
 #include "skelgraph/pipeline.hpp"
 #include "skelgraph/scenes.hpp"
@@ -40,6 +41,15 @@ void expectHealthy(const Built& b, double min_coverage) {
   const double coverage = probeCoverage(g, map, b.scene.probes, margin, 6.0, &missed);
   EXPECT_GE(coverage, min_coverage) << "missed " << missed.size() << " probes, first at "
                                     << (missed.empty() ? Vec3::Zero() : missed[0]).transpose();
+  // Every vertex in the space the scene encloses (the evaluation's inside mode), and the
+  // enclosed free space covered.
+  EvalOptions eval;
+  eval.inside = true;
+  eval.queries = 0;
+  eval.coverage_samples = 300;
+  const EvalReport report = evaluate(g, map, eval);
+  EXPECT_EQ(report.vertices_outside, 0u) << "of " << g.vertices.size();
+  EXPECT_GE(report.coverage, 0.97);
 }
 
 TEST(SkeletonScenes, Maze60mIsConnectedCollisionFreeAndReachesEveryCorridor) {

@@ -48,7 +48,8 @@ struct PlanResult {
 /// SkeletonParams default when the graph does not say.
 double graphSearchMargin(const SkeletonGraph& graph);
 
-/// A numeric parameter from the graph's meta by name; nullopt if absent or not a number.
+/// A numeric parameter from the graph's meta by name (a bool one as 1 or 0); nullopt if absent
+/// or not a number.
 std::optional<double> graphParam(const SkeletonGraph& graph, std::string_view name);
 
 struct GraphPlannerOptions {

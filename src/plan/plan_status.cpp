@@ -34,6 +34,9 @@ const char* toString(PlanStatus status) {
 std::optional<double> graphParam(const SkeletonGraph& graph, std::string_view name) {
   for (const auto& [key, text] : graph.meta.params) {
     if (key != name) continue;
+    // A bool parameter reads as 1 or 0.
+    if (text == "true") return 1.0;
+    if (text == "false") return 0.0;
     // from_chars ignores the locale, so "0.25" parses the same everywhere.
     double value = 0;
     const char* end = text.data() + text.size();
