@@ -56,6 +56,7 @@ void runInfo(const InfoArgs& args) {
                      {"occupied_leaves", r.occupied_leaves},
                      {"free_leaves", r.free_leaves},
                      {"unknown_border_voxels", r.unknown_border_voxels},
+                     {"unknown_gap_voxels", r.unknown_gap_voxels},
                      {"unknown", args.map_options.unknown}};
     }
     j["outliers_removed"] = map.outliers_removed;
@@ -79,10 +80,10 @@ void runInfo(const InfoArgs& args) {
   if (map.outliers_removed > 0) std::printf("outliers:   %zu removed\n", map.outliers_removed);
   if (r.format.rfind("octomap", 0) == 0)
     std::printf(
-        "octree:     %.3f m leaves, %zu occupied, %zu free, %zu unknown border voxels "
-        "(unknown = %s)\n",
+        "octree:     %.3f m leaves, %zu occupied, %zu free, %zu unknown border voxels, %zu "
+        "in gaps left free (unknown = %s)\n",
         r.octree_resolution, r.occupied_leaves, r.free_leaves, r.unknown_border_voxels,
-        args.map_options.unknown.c_str());
+        r.unknown_gap_voxels, args.map_options.unknown.c_str());
   std::printf("extent:     %s .. %s\n", formatVec3(extent.min).c_str(),
               formatVec3(extent.max).c_str());
   const Vec3 size = extent.extent();
