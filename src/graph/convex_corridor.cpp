@@ -7,6 +7,7 @@
 #include "skelgraph/convex_corridor.hpp"
 
 #include "skelgraph/graph_io.hpp"
+#include "skelgraph/params.hpp"
 
 #include "graph/number_text.hpp"
 #include "map/cloud_kdtree.hpp"
@@ -146,7 +147,7 @@ double defaultCorridorRadius(const SkeletonGraph& graph) {
       // not a number: fall through to the default
     }
   }
-  return 4.5;
+  return SkeletonParams{}.max_ray_length;  // the default's, as the build would have used
 }
 
 std::vector<ConvexCorridor> convexCorridors(const PointCloud& cloud, const SkeletonGraph& graph,

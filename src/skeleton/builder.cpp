@@ -438,7 +438,7 @@ bool SkeletonBuilder::grow() {
       expanded = expandNode(verified->second, verified->first);
     }
     if (options_.on_trace) trace(fid, verified ? &verified->second : nullptr, expanded, before);
-    if (options_.on_progress && ++processed % 32 == 0) {
+    if (options_.on_progress && ++processed % kProgressEveryFrontiers == 0) {
       const double elapsed =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
       options_.on_progress(BuildProgress{nodes_.size(), pending_.size(), elapsed});

@@ -93,6 +93,8 @@ class SkeletonBuilder {
   static constexpr double kNarrowReseedClearance = 1.05;
   /// Cells of a block tried for its candidate (the deepest that no polyhedron holds).
   static constexpr std::size_t kReseedTriesPerBlock = 8;
+  /// Frontiers processed between two progress reports (BuildOptions::on_progress).
+  static constexpr std::size_t kProgressEveryFrontiers = 32;
   void bridgeComponents();
   /// Ours: the Voronoi partition of the free grid cells among the vertices, for the cycle
   /// closing.

@@ -28,8 +28,11 @@ std::vector<Vec3> compassDirections() {
 namespace detail {
 
 bool enclosedByMap(const ObstacleField& field, const Vec3& p, double reach) {
+  // At most 30 % of the rays may miss (7 of 26), the share the inside restriction's default
+  // allows too.
+  constexpr double kAllowedMissFraction = 0.3;
   static const std::vector<Vec3> dirs = compassDirections();
-  const auto allowed_misses = std::size_t(0.3 * double(dirs.size()));
+  const auto allowed_misses = std::size_t(kAllowedMissFraction * double(dirs.size()));
   std::size_t misses = 0;
   for (const Vec3& dir : dirs) {
     if (field.castRay(p, dir, reach).target == HitTarget::None && ++misses > allowed_misses) {

@@ -24,6 +24,8 @@ double angleDeg(const Vec3& a, const Vec3& b) {
 
 // Drops the one farthest vertex if it is more than 30% above the group's mean distance, and
 // the one nearest if more than 30% below (docs/algorithm.md "Grouping").
+constexpr double kOutlierAboveMean = 1.3;
+constexpr double kOutlierBelowMean = 0.7;
 void dropOutliers(std::vector<std::uint32_t>& group, const NodeRays& rays) {
   double mean = 0;
   for (auto i : group) mean += rays.vertices[i].length;
@@ -34,8 +36,8 @@ void dropOutliers(std::vector<std::uint32_t>& group, const NodeRays& rays) {
   const auto nearest = *std::min_element(group.begin(), group.end(), by_length);
   const auto farthest = *std::max_element(group.begin(), group.end(), by_length);
   std::erase_if(group, [&](std::uint32_t i) {
-    return (i == farthest && rays.vertices[i].length > 1.3 * mean) ||
-           (i == nearest && rays.vertices[i].length < 0.7 * mean);
+    return (i == farthest && rays.vertices[i].length > kOutlierAboveMean * mean) ||
+           (i == nearest && rays.vertices[i].length < kOutlierBelowMean * mean);
   });
 }
 
