@@ -34,6 +34,33 @@ Vec3 facetCentroid(const Polyhedron& poly, std::uint32_t f) {
   return (poly.vertices[t[0]] + poly.vertices[t[1]] + poly.vertices[t[2]]) / 3.0;
 }
 
+// Vertex ids in cubic buckets of `side` m: every vertex within `side` of a point lies in the
+// 27 buckets around the point's own (visited in a fixed order, ids in the order added).
+class VertexBuckets {
+ public:
+  explicit VertexBuckets(double side) : side_(side) {}
+  void add(const Vec3& p, std::uint32_t id) { buckets_[key(p)].push_back(id); }
+  template <class Visit>
+  void forEachNear(const Vec3& p, Visit&& visit) const {
+    const auto c = key(p);
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dz = -1; dz <= 1; ++dz) {
+          const auto it = buckets_.find({c[0] + dx, c[1] + dy, c[2] + dz});
+          if (it == buckets_.end()) continue;
+          for (const std::uint32_t id : it->second) visit(id);
+        }
+  }
+
+ private:
+  std::array<std::int64_t, 3> key(const Vec3& p) const {
+    return {std::int64_t(std::floor(p.x() / side_)), std::int64_t(std::floor(p.y() / side_)),
+            std::int64_t(std::floor(p.z() / side_))};
+  }
+  double side_;
+  std::map<std::array<std::int64_t, 3>, std::vector<std::uint32_t>> buckets_;
+};
+
 // The grid Voronoi keeps per cell a label, a record of depth, queue place and parent's
 // place (three entries), a queue entry and a visited bit.
 static_assert(BuildOptions::kReseedBytesPerCell >=
@@ -489,28 +516,16 @@ bool SkeletonBuilder::reseedPass(const plan::OccupancyGrid& grid,
   // Vertices in buckets of max_ray_length, for "a vertex in clear view"; those added by the
   // pass go in as they come.
   const double reach = params_.max_ray_length;
-  const auto bucket_of = [&](const Vec3& p) {
-    return std::array<std::int64_t, 3>{std::int64_t(std::floor(p.x() / reach)),
-                                       std::int64_t(std::floor(p.y() / reach)),
-                                       std::int64_t(std::floor(p.z() / reach))};
-  };
-  std::map<std::array<std::int64_t, 3>, std::vector<std::uint32_t>> buckets;
+  VertexBuckets buckets(reach);
   std::size_t bucketed = 0;
   const auto sees_a_vertex = [&](const Vec3& p) {
     for (; bucketed < graph_.vertices.size(); ++bucketed)
-      buckets[bucket_of(graph_.vertices[bucketed].position)].push_back(std::uint32_t(bucketed));
+      buckets.add(graph_.vertices[bucketed].position, std::uint32_t(bucketed));
     std::vector<std::pair<double, std::uint32_t>> near;
-    const auto c = bucket_of(p);
-    for (std::int64_t dx = -1; dx <= 1; ++dx)
-      for (std::int64_t dy = -1; dy <= 1; ++dy)
-        for (std::int64_t dz = -1; dz <= 1; ++dz) {
-          const auto it = buckets.find({c[0] + dx, c[1] + dy, c[2] + dz});
-          if (it == buckets.end()) continue;
-          for (const std::uint32_t v : it->second) {
-            const double d = (graph_.vertices[v].position - p).norm();
-            if (d <= reach) near.emplace_back(d, v);
-          }
-        }
+    buckets.forEachNear(p, [&](std::uint32_t v) {
+      const double d = (graph_.vertices[v].position - p).norm();
+      if (d <= reach) near.emplace_back(d, v);
+    });
     std::sort(near.begin(), near.end());
     for (const auto& [d, v] : near)
       if (segmentClearOfObstacles(p, graph_.vertices[v].position)) return true;
@@ -576,29 +591,17 @@ void SkeletonBuilder::bridgeComponents() {
     // cells (linear in the vertices, where all pairs were quadratic), shortest first. Taking
     // each clear one that joins two pieces not yet joined (union-find) is the same as joining
     // the globally shortest clear pair again and again, in one pass.
-    const auto bucket_of = [&](const Vec3& p) {
-      return std::array<std::int64_t, 3>{std::int64_t(std::floor(p.x() / reach)),
-                                         std::int64_t(std::floor(p.y() / reach)),
-                                         std::int64_t(std::floor(p.z() / reach))};
-    };
-    std::map<std::array<std::int64_t, 3>, std::vector<std::uint32_t>> buckets;
+    VertexBuckets buckets(reach);
     for (std::uint32_t v = 0; v < component.size(); ++v)
-      buckets[bucket_of(graph_.vertices[v].position)].push_back(v);
+      buckets.add(graph_.vertices[v].position, v);
     std::vector<std::tuple<double, std::uint32_t, std::uint32_t>> pairs;
     for (std::uint32_t a = 0; a < component.size(); ++a) {
       const Vec3& pa = graph_.vertices[a].position;
-      const auto c = bucket_of(pa);
-      for (std::int64_t dx = -1; dx <= 1; ++dx)
-        for (std::int64_t dy = -1; dy <= 1; ++dy)
-          for (std::int64_t dz = -1; dz <= 1; ++dz) {
-            const auto it = buckets.find({c[0] + dx, c[1] + dy, c[2] + dz});
-            if (it == buckets.end()) continue;
-            for (const std::uint32_t z : it->second) {
-              if (z <= a || component[a] == component[z]) continue;
-              const double d = (graph_.vertices[z].position - pa).norm();
-              if (d <= reach) pairs.emplace_back(d, a, z);
-            }
-          }
+      buckets.forEachNear(pa, [&](std::uint32_t z) {
+        if (z <= a || component[a] == component[z]) return;
+        const double d = (graph_.vertices[z].position - pa).norm();
+        if (d <= reach) pairs.emplace_back(d, a, z);
+      });
     }
     std::sort(pairs.begin(), pairs.end());
     std::vector<std::uint32_t> root(pieces);
