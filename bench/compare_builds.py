@@ -76,14 +76,8 @@ def compare_scenes(args):
     ]
     different = 0
     with tempfile.TemporaryDirectory(prefix="skelgraph-compare-") as work:
-        for name in args.scenes:
-            if name not in run_scenes.GENERATED and name not in run_scenes.REAL:
-                sys.exit(f"compare_builds: unknown scene {name}")
-            prepared = run_scenes.prepare(args.a, name, work)
-            if prepared is None:
-                print(f"{name}: skipped (map not found)", file=sys.stderr)
-                continue
-            path, build_args = prepared
+        for name, path, build_args in run_scenes.prepared_scenes(args.a, args.scenes, work,
+                                                                  "compare_builds"):
             times = {side: {p: [] for p in PHASES} for side in ("a", "b")}
             graphs = {}
             for _, order in alternate(args.runs):

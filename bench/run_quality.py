@@ -89,14 +89,8 @@ def main():
         rule = "|---|---|---|---|"
     lines = [header, rule]
     with tempfile.TemporaryDirectory(prefix="skelgraph-quality-") as work:
-        for name in args.scenes:
-            if name not in run_scenes.GENERATED and name not in run_scenes.REAL:
-                sys.exit(f"run_quality: unknown scene {name}")
-            prepared = run_scenes.prepare(args.cli, name, work)
-            if prepared is None:
-                print(f"{name}: skipped (map not found)", file=sys.stderr)
-                continue
-            path, build_args = prepared
+        for name, path, build_args in run_scenes.prepared_scenes(args.cli, args.scenes, work,
+                                                                  "run_quality"):
             preset = build_args[build_args.index("--preset") + 1] if "--preset" in build_args else ""
             results = []
             for cli in ([args.baseline] if args.baseline else []) + [args.cli]:

@@ -71,6 +71,19 @@ def prepare(cli, name, workdir):
     return path, ["--preset", preset]
 
 
+def prepared_scenes(cli, names, workdir, tool):
+    """Yields (name, map path, build arguments) for each scene in turn; exits on an unknown
+    name (`tool` names the script in the message), skips a real map that is absent."""
+    for name in names:
+        if name not in GENERATED and name not in REAL:
+            sys.exit(f"{tool}: unknown scene {name}; known: {', '.join(list(GENERATED) + list(REAL))}")
+        prepared = prepare(cli, name, workdir)
+        if prepared is None:
+            print(f"{name}: skipped (map not found)", file=sys.stderr)
+            continue
+        yield (name, *prepared)
+
+
 def fmt(values, digits=3):
     if not values:
         return "-"
@@ -89,14 +102,7 @@ def main():
 
     rows = []
     with tempfile.TemporaryDirectory(prefix="skelgraph-bench-") as work:
-        for name in args.scenes:
-            if name not in GENERATED and name not in REAL:
-                sys.exit(f"run_scenes: unknown scene {name}; known: {', '.join(list(GENERATED) + list(REAL))}")
-            prepared = prepare(args.cli, name, work)
-            if prepared is None:
-                print(f"{name}: skipped (map not found)", file=sys.stderr)
-                continue
-            path, build_args = prepared
+        for name, path, build_args in prepared_scenes(args.cli, args.scenes, work, "run_scenes"):
             times = {p: [] for p in PHASES}
             rss, counts, failure = [], None, None
             for _ in range(args.runs):
