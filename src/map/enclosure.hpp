@@ -55,4 +55,11 @@ inline bool testCellBit(const std::vector<std::uint64_t>& bits, std::size_t cell
   return ((bits[cell >> 6] >> (cell & 63)) & 1u) != 0;
 }
 
+/// Whether the cell of `grid` holding p has its bit set in `bits` (false outside the grid).
+inline bool testPointBit(const OccupancyGrid& grid, const std::vector<std::uint64_t>& bits,
+                         const Vec3& p) {
+  const auto cell = grid.cellOf(p);
+  return cell && testCellBit(bits, *cell);
+}
+
 }  // namespace skelgraph::plan

@@ -35,9 +35,13 @@ FreeComponent findFreeComponent(const EvalContext& context) {
   // The build's planes are obstacles to it: cells within the margin of the ceiling (and of
   // an artificial floor) are free in the bare map, but no vertex can see into them.
   std::vector<std::uint64_t> passable = context.options->inside ? out.inside : out.grid.freeBits();
+  // The test depends on the height alone: whole layers of cells pass or fail it.
   const Aabb& bounds = graph.meta.bounds;
-  for (std::size_t cell = 0; cell < out.grid.cellCount(); ++cell) {
-    if (!planesClear(out.grid.center(cell), bounds, floor_plane, context.margin))
+  const auto& dims = out.grid.dims();
+  const std::size_t layer = dims[0] * dims[1];
+  for (std::size_t z = 0; z < dims[2]; ++z) {
+    if (planesClear(out.grid.center(z * layer), bounds, floor_plane, context.margin)) continue;
+    for (std::size_t cell = z * layer; cell < (z + 1) * layer; ++cell)
       passable[cell >> 6] &= ~(std::uint64_t(1) << (cell & 63));
   }
   out.member = out.grid.reachableWithin(seeds, std::move(passable));

@@ -485,7 +485,7 @@ bool SkeletonBuilder::grow() {
 //
 // Two passes. The first takes candidates with clearance of at least 2 margins, the middle
 // of rooms and corridors, in order of decreasing clearance. The second takes what is left
-// down to 1.25 margins, but only where no vertex is in clear view within max_ray_length:
+// down to 1.05 margins, but only where no vertex is in clear view within max_ray_length:
 // the narrow pieces of free space that no vertex serves (an OctoMap's free space between
 // unknown voxels, a niche behind a door), not the crannies beside a vertex.
 bool SkeletonBuilder::reseedUncovered() {
@@ -638,9 +638,7 @@ void SkeletonBuilder::buildFreeGrid() {
 }
 
 bool SkeletonBuilder::insideStructure(const Vec3& p) const {
-  if (inside_.empty()) return true;
-  const auto cell = free_grid_->cellOf(p);
-  return cell && plan::testCellBit(inside_, *cell);
+  return inside_.empty() || plan::testPointBit(*free_grid_, inside_, p);
 }
 
 void SkeletonBuilder::startFreeGrid() {
@@ -944,16 +942,9 @@ BuildResult SkeletonBuilder::run(std::optional<Vec3> start_given) {
   double start_search_s = -1;
   if (!start_given) {
     const auto t0 = std::chrono::steady_clock::now();
-    // In the largest piece of the enclosed space: an OctoMap's free space, bounded by
-    // unknown voxels, falls into pieces, and a start in a small one would leave the rest
-    // without a graph.
-    std::vector<std::uint64_t> largest;
-    if (!inside_.empty()) largest = free_grid_->largestComponent(inside_);
-    start_given = findStartWhere(map_, field_.bounds(), params_, [&](const Vec3& p) {
-      if (largest.empty()) return true;
-      const auto cell = free_grid_->cellOf(p);
-      return cell && plan::testCellBit(largest, *cell);
-    });
+    start_given = inside_.empty()
+                      ? findStartWhere(map_, field_.bounds(), params_, {})
+                      : findStartInside(map_, field_.bounds(), params_, *free_grid_, inside_);
     start_search_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!start_given) {
       std::ostringstream s;

@@ -150,6 +150,17 @@ std::optional<Vec3> detail::findStartWhere(const DistanceMap& map, const Aabb& b
   }
 }
 
+std::optional<Vec3> detail::findStartInside(const DistanceMap& map, const Aabb& bounds,
+                                            const SkeletonParams& params,
+                                            const plan::OccupancyGrid& grid,
+                                            const std::vector<std::uint64_t>& inside) {
+  // In the largest piece: an OctoMap's free space, bounded by unknown voxels, falls into
+  // pieces, and a start in a small one would leave the rest without a graph.
+  const std::vector<std::uint64_t> largest = grid.largestComponent(inside);
+  return findStartWhere(map, bounds, params,
+                        [&](const Vec3& p) { return plan::testPointBit(grid, largest, p); });
+}
+
 std::optional<Vec3> findStart(const DistanceMap& map, const Aabb& bounds,
                               const SkeletonParams& params) {
   params.validate();
@@ -158,14 +169,11 @@ std::optional<Vec3> findStart(const DistanceMap& map, const Aabb& bounds,
   const detail::ObstacleField field(map, bounds, params);
   const plan::OccupancyGrid grid(field, bounds, params.search_margin, params.search_margin,
                                  std::size_t(1) << 31);
-  // In the largest piece of it, as the build chooses.
-  const std::vector<std::uint64_t> inside = grid.largestComponent(plan::enclosedCells(
-      grid, plan::enclosureHitsFor(params.inside_fraction),
-      plan::EnclosureFaces::ofBuild(bounds, params.artificial_floor, std::nullopt, 0)));
-  return detail::findStartWhere(map, bounds, params, [&](const Vec3& p) {
-    const auto cell = grid.cellOf(p);
-    return cell && plan::testCellBit(inside, *cell);
-  });
+  return detail::findStartInside(
+      map, bounds, params, grid,
+      plan::enclosedCells(
+          grid, plan::enclosureHitsFor(params.inside_fraction),
+          plan::EnclosureFaces::ofBuild(bounds, params.artificial_floor, std::nullopt, 0)));
 }
 
 }  // namespace skelgraph

@@ -4,6 +4,7 @@
 // scans have holes in the floor, so where the ray under the point finds nothing, four rays
 // half a metre around it are tried before giving up.
 
+#include "map/occupancy_grid.hpp"
 #include "skeleton/obstacle_field.hpp"
 
 #include <functional>
@@ -21,6 +22,12 @@ bool enclosedByMap(const ObstacleField& field, const Vec3& p, double reach);
 std::optional<Vec3> findStartWhere(const DistanceMap& map, const Aabb& bounds,
                                    const SkeletonParams& params,
                                    const std::function<bool(const Vec3&)>& accept);
+
+/// findStartWhere() restricted to the largest piece of `inside`, the enclosed cells of `grid`
+/// (enclosedCells' layout): the start the build chooses with the inside restriction.
+std::optional<Vec3> findStartInside(const DistanceMap& map, const Aabb& bounds,
+                                    const SkeletonParams& params, const plan::OccupancyGrid& grid,
+                                    const std::vector<std::uint64_t>& inside);
 
 /// Height (m) of the floor surface below p, or nullopt if none within max_length.
 std::optional<double> floorHeightBelow(const ObstacleField& field, const Vec3& p,
