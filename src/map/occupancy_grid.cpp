@@ -252,8 +252,7 @@ class RunBits {
 
 }  // namespace
 
-std::vector<std::uint8_t> OccupancyGrid::reachableFrom(
-    const std::vector<std::size_t>& seeds) const {
+CellBytes OccupancyGrid::reachableFrom(const std::vector<std::size_t>& seeds) const {
   return reachableWithin(seeds, freeBits());
 }
 
@@ -295,12 +294,12 @@ void scanlineFill(RunBits& waiting, const std::array<std::size_t, 3>& dims,
 
 }  // namespace
 
-std::vector<std::uint8_t> OccupancyGrid::reachableWithin(
-    const std::vector<std::size_t>& seeds, std::vector<std::uint64_t> passable) const {
+CellBytes OccupancyGrid::reachableWithin(const std::vector<std::size_t>& seeds,
+                                         std::vector<std::uint64_t> passable) const {
   if (passable.size() != (free_.size() + 63) / 64) {
     throw std::invalid_argument("occupancy grid: passable bits do not match the grid's cells");
   }
-  std::vector<std::uint8_t> reached(free_.size(), 0);
+  CellBytes reached(free_.size(), 0);
   RunBits waiting(std::move(passable));  // passable and not reached
   std::vector<std::size_t> stack;
   for (const std::size_t s : seeds)
@@ -342,9 +341,9 @@ std::vector<std::uint64_t> OccupancyGrid::largestComponent(
   return out;
 }
 
-std::vector<std::uint8_t> OccupancyGrid::stepsToOccupied() const {
+CellBytes OccupancyGrid::stepsToOccupied() const {
   const std::size_t nx = dims_[0], ny = dims_[1], nz = dims_[2], nxy = nx * ny;
-  std::vector<std::uint8_t> d(free_.size());
+  CellBytes d(free_.size());
   for (std::size_t c = 0; c < d.size(); ++c) d[c] = free_[c] != 0 ? 255 : 0;
   const auto relax = [&](std::uint8_t& here, std::uint8_t there) {
     if (there < here) here = std::uint8_t(there + 1);

@@ -3,6 +3,7 @@
 // at least the margin. Shared by the grid planner, the evaluation's flood fill and the
 // skeleton's re-seeding (which free space is connected to the graph).
 
+#include "map/huge_page_allocator.hpp"
 #include "skelgraph/distance_map.hpp"
 #include "skelgraph/memory_limit.hpp"
 
@@ -15,6 +16,9 @@
 #include <vector>
 
 namespace skelgraph::plan {
+
+/// One byte per cell of a grid (flags, step counts), in huge pages where the system has them.
+using CellBytes = std::vector<std::uint8_t, detail::HugePageAllocator<std::uint8_t>>;
 
 class OccupancyGrid {
  public:
@@ -82,15 +86,15 @@ class OccupancyGrid {
   /// `seeds`: the cells a flood fill over forEachFaceNeighbour (or forEachNeighbour, the
   /// same cells) reaches. A scanline fill, run by run along x, several times faster than a
   /// breadth-first search over single cells.
-  std::vector<std::uint8_t> reachableFrom(const std::vector<std::size_t>& seeds) const;
+  CellBytes reachableFrom(const std::vector<std::size_t>& seeds) const;
   /// The same flood fill through the cells whose bit is set in `passable` (freeBits()'
   /// layout; free cells only, such as the enclosed ones of enclosedCells()).
-  std::vector<std::uint8_t> reachableWithin(const std::vector<std::size_t>& seeds,
-                                            std::vector<std::uint64_t> passable) const;
+  CellBytes reachableWithin(const std::vector<std::size_t>& seeds,
+                            std::vector<std::uint64_t> passable) const;
   /// Per cell, the face steps (city-block distance in cells) to the nearest cell that is
   /// not free, capped at 255; 0 for a cell that is not free. The grid's edges are not
   /// obstacles. Two raster passes.
-  std::vector<std::uint8_t> stepsToOccupied() const;
+  CellBytes stepsToOccupied() const;
   /// The largest set of `passable` cells (freeBits()' layout, free cells only) connected by
   /// face steps, as bits in the same layout; of equally large ones the one holding the
   /// lowest cell. Empty bits when no cell is passable.
@@ -129,7 +133,7 @@ class OccupancyGrid {
   // Bit k: moves_[k] from this cell is a step (to a free cell, between free cells). Computed
   // once for all cells, so that each search visits neighbours through a bit scan instead of
   // bounds and side checks per move: the skeleton runs four searches over the same grid.
-  std::vector<std::uint32_t> open_;
+  std::vector<std::uint32_t, detail::HugePageAllocator<std::uint32_t>> open_;
   std::size_t free_count_ = 0;
   std::array<Move, 26> moves_{};
   std::uint32_t face_moves_ = 0;     ///< the bits of the 6 face moves

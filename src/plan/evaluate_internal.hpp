@@ -45,7 +45,7 @@ constexpr std::size_t kEvalBytesPerCell = OccupancyGrid::kOwnBytesPerCell + 1 + 
 /// inside mode, through the enclosed cells only.
 struct FreeComponent {
   OccupancyGrid grid;
-  std::vector<std::uint8_t> member;   ///< per grid cell
+  CellBytes member;                   ///< per grid cell
   std::vector<std::size_t> cells;     ///< the member cells
   std::vector<std::uint64_t> inside;  ///< enclosed free cells (enclosedCells' layout)
 };

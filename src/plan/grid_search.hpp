@@ -31,7 +31,7 @@ class GridAStar {
   void addLandmarks(std::size_t seed, std::size_t count);
   /// Searches (landmarks included) step only onto cells whose byte is set in `cells` (one
   /// per grid cell; it must outlive the searches); null: every free cell.
-  void restrictTo(const std::vector<std::uint8_t>* cells) { allowed_ = cells; }
+  void restrictTo(const CellBytes* cells) { allowed_ = cells; }
   std::size_t landmarkCount() const { return landmarks_; }
 
   /// Shortest path between two free cells; false if there is none. The path (from first)
@@ -73,7 +73,7 @@ class GridAStar {
   double landmarkBound(std::size_t cell, std::size_t goal) const;
 
   const OccupancyGrid* grid_;
-  const std::vector<std::uint8_t>* allowed_ = nullptr;
+  const CellBytes* allowed_ = nullptr;
   std::size_t landmarks_ = 0;
   std::vector<float> landmark_distance_;  // cell-major: landmarks_ floats per cell
   double landmark_slack_ = 0;             // covers the floats' rounding

@@ -497,19 +497,18 @@ bool SkeletonBuilder::reseedUncovered() {
   }
   // Only through the enclosed cells, with the restriction on: what lies beyond an open
   // scan's mouth is not seeded.
-  const std::vector<std::uint8_t> reached =
+  const plan::CellBytes reached =
       inside_.empty() ? grid.reachableFrom(seeds) : grid.reachableWithin(seeds, inside_);
   // Face steps to the occupied cells: one step (a face neighbour is occupied) leaves less
   // than a margin and a half at the centre, two about two margins.
-  const std::vector<std::uint8_t> depth = grid.stepsToOccupied();
+  const plan::CellBytes depth = grid.stepsToOccupied();
   const auto stride = std::size_t(std::max(1.0, std::round(params_.reseed_spacing / m)));
   if (!reseedPass(grid, reached, depth, stride, 2, 2 * m, false)) return false;
   return reseedPass(grid, reached, depth, stride, 1, kNarrowReseedClearance * m, true);
 }
 
-bool SkeletonBuilder::reseedPass(const plan::OccupancyGrid& grid,
-                                 const std::vector<std::uint8_t>& reached,
-                                 const std::vector<std::uint8_t>& depth, std::size_t stride,
+bool SkeletonBuilder::reseedPass(const plan::OccupancyGrid& grid, const plan::CellBytes& reached,
+                                 const plan::CellBytes& depth, std::size_t stride,
                                  std::uint8_t min_depth, double min_clearance, bool only_unseen) {
   const double m = params_.search_margin;
   const auto& dims = grid.dims();

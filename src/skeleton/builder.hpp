@@ -85,9 +85,9 @@ class SkeletonBuilder {
   /// face steps from the occupied cells, clearance at least `min_clearance`), tried in order
   /// of decreasing clearance; with `only_unseen`, only where no vertex is in clear view.
   /// False if a limit stopped the growth.
-  bool reseedPass(const plan::OccupancyGrid& grid, const std::vector<std::uint8_t>& reached,
-                  const std::vector<std::uint8_t>& depth, std::size_t stride,
-                  std::uint8_t min_depth, double min_clearance, bool only_unseen);
+  bool reseedPass(const plan::OccupancyGrid& grid, const plan::CellBytes& reached,
+                  const plan::CellBytes& depth, std::size_t stride, std::uint8_t min_depth,
+                  double min_clearance, bool only_unseen);
   /// The second pass's least clearance, in margins: a little more than the margin, so
   /// that the root's first rays leave the wall.
   static constexpr double kNarrowReseedClearance = 1.05;

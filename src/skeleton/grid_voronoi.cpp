@@ -59,7 +59,7 @@ GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
                          const std::vector<std::pair<std::uint32_t, std::uint32_t>>& sources,
                          WorkerPool* pool, const std::vector<std::uint64_t>* passable)
     : label_(grid.cellCount(), kNone),
-      step_(std::make_unique_for_overwrite<Step[]>(grid.cellCount())) {
+      step_(HugePageAllocator<Step>().allocate(grid.cellCount()), StepsDeleter{grid.cellCount()}) {
   const auto& dims = grid.dims();
   const auto nx = std::ptrdiff_t(dims[0]), nxy = std::ptrdiff_t(dims[0] * dims[1]);
   plan::CellBits visited(grid.cellCount(), std::size_t(nxy + nx + 64));

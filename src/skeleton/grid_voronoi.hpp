@@ -10,6 +10,7 @@
 // meetings are collected afterwards in one linear pass over the cells and their 13 forward
 // neighbours, which streams through memory where the search jumps.
 
+#include "map/huge_page_allocator.hpp"
 #include "map/occupancy_grid.hpp"
 #include "skeleton/worker_pool.hpp"
 
@@ -61,8 +62,15 @@ class GridVoronoi {
     std::uint32_t order;         ///< its place in the search's queue
     std::uint32_t parent_order;  ///< the place of the cell that labelled it (a source: own)
   };
-  std::vector<std::uint32_t> label_;  ///< its own array: the meeting scan streams through it
-  std::unique_ptr<Step[]> step_;
+  /// Frees the records (allocated uninitialised, of the grid's size).
+  struct StepsDeleter {
+    std::size_t count = 0;
+    void operator()(Step* steps) const { HugePageAllocator<Step>().deallocate(steps, count); }
+  };
+  std::vector<std::uint32_t, HugePageAllocator<std::uint32_t>> label_;  ///< its own array: the
+                                                                        ///< meeting scan streams
+                                                                        ///< through it
+  std::unique_ptr<Step[], StepsDeleter> step_;
   std::vector<std::uint32_t> queue_;  ///< the cells in the order the search took them
   std::vector<Meeting> meetings_;
 };
