@@ -488,6 +488,10 @@ bool SkeletonBuilder::grow() {
 // down to 1.05 margins, but only where no vertex is in clear view within max_ray_length:
 // the narrow pieces of free space that no vertex serves (an OctoMap's free space between
 // unknown voxels, a niche behind a door), not the crannies beside a vertex.
+//
+// The first pass skips cells within 2 margins of a polyhedron; the second only those a
+// polyhedron holds: a cranny beside a polyhedron that no vertex sees (behind furniture, up
+// under a cluttered ceiling) is what it is for, and its own view test is the filter.
 bool SkeletonBuilder::reseedUncovered() {
   const double m = params_.search_margin;
   const plan::OccupancyGrid& grid = freeGrid();
@@ -512,6 +516,8 @@ bool SkeletonBuilder::reseedPass(const plan::OccupancyGrid& grid, const plan::Ce
                                  std::uint8_t min_depth, double min_clearance, bool only_unseen) {
   const double m = params_.search_margin;
   const auto& dims = grid.dims();
+  const double served = only_unseen ? 0.0 : 2 * m;  // distance to a polyhedron that serves
+  const std::size_t max_tries = only_unseen ? kNarrowReseedTriesPerBlock : kReseedTriesPerBlock;
   // Vertices in buckets of max_ray_length, for "a vertex in clear view"; those added by the
   // pass go in as they come.
   const double reach = params_.max_ray_length;
@@ -546,14 +552,14 @@ bool SkeletonBuilder::reseedPass(const plan::OccupancyGrid& grid, const plan::Ce
         // and the loop below skips those (the store only grows): a block split by walls
         // (rooms seen through a door) still seeds the part no polyhedron reached. A few
         // tries per block bound the cost.
-        const auto tries = std::min(open.size(), kReseedTriesPerBlock);
+        const auto tries = std::min(open.size(), max_tries);
         std::partial_sort(open.begin(), open.begin() + std::ptrdiff_t(tries), open.end(),
                           [](const auto& a, const auto& b) {
                             return a.first > b.first || (a.first == b.first && a.second < b.second);
                           });
         for (std::size_t k = 0; k < tries; ++k) {
           const Vec3 p = grid.center(open[k].second);
-          if (polyhedra_.near(p, 2 * m)) continue;
+          if (polyhedra_.near(p, served)) continue;
           // The second pass looks on past the cells a vertex sees (a block split by walls
           // into pieces one of which a vertex serves).
           if (only_unseen && sees_a_vertex(p)) continue;
@@ -568,7 +574,7 @@ bool SkeletonBuilder::reseedPass(const plan::OccupancyGrid& grid, const plan::Ce
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const auto& a, const auto& b) { return a.first > b.first; });
   for (const auto& [c, p] : candidates) {
-    if (polyhedra_.near(p, 2 * m)) continue;
+    if (polyhedra_.near(p, served)) continue;
     if (only_unseen && sees_a_vertex(p)) continue;
     if (params_.floor_check && !floorHeightBelow(field_, p, params_.max_ray_length)) continue;
     ++stats_.reseeds_tried;

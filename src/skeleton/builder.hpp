@@ -93,6 +93,9 @@ class SkeletonBuilder {
   static constexpr double kNarrowReseedClearance = 1.05;
   /// Cells of a block tried for its candidate (the deepest that no polyhedron holds).
   static constexpr std::size_t kReseedTriesPerBlock = 8;
+  /// The same in the second pass, whose cells are mostly one step from a wall (many ties
+  /// of depth) and whose test (no vertex in view) rejects most of them.
+  static constexpr std::size_t kNarrowReseedTriesPerBlock = 16;
   /// Frontiers processed between two progress reports (BuildOptions::on_progress).
   static constexpr std::size_t kProgressEveryFrontiers = 32;
   void bridgeComponents();
