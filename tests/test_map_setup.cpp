@@ -104,7 +104,11 @@ TEST(MapSetup, AForestWithoutGroundGetsAnArtificialFloor) {
   options.with_floor = false;
   const auto without = skelgraph::generateScene("forest", options);
   EXPECT_GT(skelgraph::groundCoverage(with_ground.cloud), 0.8);
-  EXPECT_LT(skelgraph::groundCoverage(without.cloud), 0.15);
+  // Under the canopy (whose underside looks like a surface in some columns).
+  const auto canopy = skelgraph::detectFloorCeiling(without.cloud).canopy;
+  ASSERT_TRUE(canopy);
+  EXPECT_GT(skelgraph::groundCoverage(with_ground.cloud, *canopy), 0.8);
+  EXPECT_LT(skelgraph::groundCoverage(without.cloud, *canopy), 0.15);
 
   skelgraph::SkeletonParams params = skelgraph::preset("outdoor");
   ASSERT_TRUE(params.floor_check && !params.artificial_floor);
@@ -123,6 +127,37 @@ TEST(MapSetup, AForestWithoutGroundGetsAnArtificialFloor) {
   ASSERT_EQ(result.notes.size(), 1u);
   EXPECT_LT(result.graph.meta.start.z() - without.bounds.min.z(),
             skelgraph::preset("outdoor").max_ray_length);
+}
+
+// The forest's crowns are a canopy (with and without its ground), found between the lowest
+// crown's underside (2.5 m) and the trunks' tops (8 m); the automatic bounds stop under it,
+// and so does the skeleton. Roofs and ceilings are surfaces, not foliage: no other scene has
+// a canopy, and a room's ceiling stays its ceiling.
+TEST(MapSetup, TheForestsCanopyCapsTheBoundsAndNoRoofIsOne) {
+  for (const bool with_floor : {true, false}) {
+    skelgraph::SceneOptions options;
+    options.with_floor = with_floor;
+    const auto forest = skelgraph::generateScene("forest", options);
+    const auto layers = skelgraph::detectFloorCeiling(forest.cloud);
+    ASSERT_TRUE(layers.canopy) << "with_floor " << with_floor;
+    EXPECT_GT(*layers.canopy, 2.5);
+    EXPECT_LT(*layers.canopy, 6.0);
+    const auto bounds = skelgraph::suggestBounds(forest.cloud, layers, 0.2);
+    EXPECT_NEAR(bounds.max.z(), *layers.canopy - 0.2, 1e-9);
+    skelgraph::PipelineOptions pipeline;
+    pipeline.bounds = bounds;
+    const auto result =
+        skelgraph::buildFromCloud(forest.cloud, skelgraph::preset("outdoor"), pipeline);
+    ASSERT_GT(result.graph.vertices.size(), 20u);
+    for (const auto& v : result.graph.vertices) ASSERT_LT(v.position.z(), *layers.canopy);
+  }
+  for (const auto& name : skelgraph::sceneNames()) {
+    if (name == "forest") continue;
+    const auto scene = skelgraph::generateScene(name, {});
+    EXPECT_FALSE(skelgraph::detectFloorCeiling(scene.cloud).canopy) << name;
+  }
+  const PointCloud r = room();
+  EXPECT_FALSE(skelgraph::canopyBase(r, 0, 3));
 }
 
 TEST(MapSetup, DownsampleKeepsOnePointPerVoxelWithinTheDiagonal) {

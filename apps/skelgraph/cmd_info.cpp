@@ -64,6 +64,7 @@ void runInfo(const InfoArgs& args) {
     j["resolution_m"] = resolution;
     j["floor_z"] = optionalJson(map.layers.floor);
     j["ceiling_z"] = optionalJson(map.layers.ceiling);
+    j["canopy_z"] = optionalJson(map.layers.canopy);
     j["suggested_bounds"] = {{"min", vec3Json(map.suggested_bounds.min)},
                              {"max", vec3Json(map.suggested_bounds.max)}};
     std::cout << j.dump(2) << "\n";
@@ -91,6 +92,9 @@ void runInfo(const InfoArgs& args) {
   std::printf("resolution: %.3f m (median nearest-neighbour spacing)\n", resolution);
   std::printf("floor:      %s\n", optionalText(map.layers.floor, "none found").c_str());
   std::printf("ceiling:    %s\n", optionalText(map.layers.ceiling, "none found").c_str());
+  if (map.layers.canopy)
+    std::printf("canopy:     %s (underside; the bounds stop below it)\n",
+                optionalText(map.layers.canopy, "").c_str());
   std::printf(
       "bounds:     %s (suggested: --bounds %s)\n",
       (formatVec3(map.suggested_bounds.min) + " .. " + formatVec3(map.suggested_bounds.max))

@@ -5,6 +5,7 @@
 
 #include "skelgraph/types.hpp"
 
+#include <cmath>
 #include <cstddef>
 #include <optional>
 
@@ -18,6 +19,8 @@ struct FloorCeiling {
   /// cells around it).
   double z_low = 0;
   double z_high = 0;  ///< highest z of a point that is not a stray
+  /// z of the underside of a canopy (canopyBase), found only where no ceiling is.
+  std::optional<double> canopy;
 };
 
 /// Histogram of z in bins of `bin` m between the robust extremes. A bin is a "layer" when it
@@ -31,8 +34,18 @@ struct FloorCeiling {
 /// empty.
 FloorCeiling detectFloorCeiling(const PointCloud& cloud, double bin = 0.1);
 
+/// The underside of a forest's canopy: the lowest height (m) where at least 30 % of the
+/// cloud's 1 m x 1 m columns hold foliage, above an open understorey (2 m of height, the
+/// ground's layer excluded, where at most 15 % of the columns hold points: trunks). Foliage is
+/// a volume of scattered returns, not a surface: the columns there hold points over at
+/// least 0.75 m of the 2 m above the height (median), which a cave's roof or a ceiling
+/// (one surface per column) never does. nullopt without one, and on a slope whose canopy
+/// follows the ground (no height is open beneath it everywhere).
+std::optional<double> canopyBase(const PointCloud& cloud, double z_low, double z_high);
+
 /// Bounds for building: the cloud's x/y box, and z from just below the floor (or the robust
-/// lowest z) to just above the ceiling (or the robust highest z); `margin` (m) on each side.
+/// lowest z) to just above the ceiling (or just below the canopy, or the robust highest z);
+/// `margin` (m) on each side.
 /// Points outside (strays under the floor, above the roof) still count as obstacles.
 Aabb suggestBounds(const PointCloud& cloud, const FloorCeiling& layers, double margin);
 
@@ -41,8 +54,9 @@ Aabb suggestBounds(const PointCloud& cloud, const FloorCeiling& layers, double m
 /// 0.3 m of the column's bottom (its fourth lowest point: strays under a floor ignored). A scan
 /// with ground has it nearly everywhere, slopes included (a sparse indoor scan with holes in its
 /// floor about half); a forest scanned without its ground (trunks and canopy) nearly nowhere. 0 for
-/// an empty cloud.
-double groundCoverage(const PointCloud& cloud);
+/// an empty cloud. Only the points below `below` count (under a canopy, whose underside can
+/// look like a surface).
+double groundCoverage(const PointCloud& cloud, double below = HUGE_VAL);
 
 /// Median distance from a point to its nearest neighbour over a deterministic sample of at
 /// most `samples` points (every k-th): the spacing the map was sampled at. 0 for < 2 points.

@@ -18,9 +18,9 @@ struct PipelineOptions {
 };
 
 /// A ground robot's parameters (floor checks on, no artificial floor) on a map without
-/// ground (groundCoverage below one fifth): the floor checks would find no floor anywhere, or
-/// only on the canopy, so the artificial floor at the bottom of the bounds is turned on.
-/// Returns the line that says so, nullopt when nothing changed.
+/// ground (groundCoverage below one fifth, under the canopy if there is one): the floor checks
+/// would find no floor anywhere, or only on the canopy, so the artificial floor at the bottom of
+/// the bounds is turned on. Returns the line that says so, nullopt when nothing changed.
 std::optional<std::string> addFloorWhereNoGround(SkeletonParams& params, const PointCloud& cloud);
 
 /// Indexes the cloud (k-d tree), picks bounds and start if needed, adds the artificial floor

@@ -117,6 +117,7 @@ FloorCeiling detectFloorCeiling(const PointCloud& cloud, double bin) {
     }
     above += double(count[b]);
   }
+  if (!out.ceiling) out.canopy = canopyBase(cloud, out.z_low, out.z_high);
   return out;
 }
 
@@ -126,10 +127,12 @@ Aabb suggestBounds(const PointCloud& cloud, const FloorCeiling& layers, double m
   box.max.z() = layers.ceiling.value_or(layers.z_high);
   box.min -= Vec3::Constant(margin);
   box.max += Vec3::Constant(margin);
+  // Under a canopy, not in it: its leaves are not space a robot plans through.
+  if (!layers.ceiling && layers.canopy) box.max.z() = *layers.canopy - margin;
   return box;
 }
 
-double groundCoverage(const PointCloud& cloud) {
+double groundCoverage(const PointCloud& cloud, double below) {
   if (cloud.empty()) return 0;
   constexpr double kColumn = 1.0, kSlab = 0.3, kFilled = 0.5, cell = 0.25;
   const auto per_column = std::int64_t(std::ceil(kColumn / cell));
@@ -150,6 +153,7 @@ double groundCoverage(const PointCloud& cloud) {
   };
   std::unordered_map<std::uint64_t, Lowest> columns;
   for (const Vec3f& p : cloud.points) {
+    if (p.z() >= below) continue;
     const auto k = key(index(p.x(), box.min.x(), kColumn), index(p.y(), box.min.y(), kColumn));
     Lowest& low = columns[k];
     if (low.count < kLowest) {
@@ -167,7 +171,7 @@ double groundCoverage(const PointCloud& cloud) {
     const std::int64_t cx = index(p.x(), box.min.x(), kColumn);
     const std::int64_t cy = index(p.y(), box.min.y(), kColumn);
     const auto k = key(cx, cy);
-    if (p.z() > columns[k].bottom() + kSlab) continue;
+    if (p.z() >= below || p.z() > columns[k].bottom() + kSlab) continue;
     auto& cells = filled[k];
     if (cells.empty()) cells.assign(std::size_t(per_column * per_column), false);
     const std::int64_t sx = std::clamp<std::int64_t>(

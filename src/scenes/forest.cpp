@@ -1,5 +1,6 @@
-// The forest: flat ground and bare vertical trunks at least 2 m apart, no canopy. Open space
-// with many small obstacles, for the outdoor preset.
+// The forest: flat ground, vertical trunks at least 2 m apart, and a crown of foliage on each
+// (scattered returns in an ellipsoid around the trunk's top, 2.5 m above the ground or
+// more). Open space under a canopy, with many small obstacles, for the outdoor preset.
 
 #include "scenes/scene_builders.hpp"
 #include "scenes/scene_rng.hpp"
@@ -18,9 +19,11 @@ constexpr double kProbeClearance = 1.0;  // m, from a probe to the nearest trunk
 constexpr std::size_t kProbes = 10;
 constexpr double kProbeZ = 1.2;
 constexpr double kBoundsTop = 3.0;
+constexpr double kFoliagePerM3 = 20;  // returns per cubic metre of crown, about a lidar's
 
 struct Trunk {
   double x, y, radius, height;
+  double crown_radius, crown_half_height;  // the crown's ellipsoid, centred on the top
 };
 
 double clearance(const std::vector<Trunk>& trunks, double x, double y) {
@@ -40,8 +43,14 @@ Scene buildForest(const SceneOptions& options) {
   std::vector<Trunk> trunks;
   for (std::size_t attempt = 0; trunks.size() < wanted && attempt < 50 * wanted + 100; ++attempt) {
     const double r = rng.uniform(0.15, 0.4);
-    const Trunk t{rng.uniform(-half + 0.5, half - 0.5), rng.uniform(-half + 0.5, half - 0.5), r,
-                  rng.uniform(4, 8)};
+    Trunk t{rng.uniform(-half + 0.5, half - 0.5),
+            rng.uniform(-half + 0.5, half - 0.5),
+            r,
+            rng.uniform(4, 8),
+            0,
+            0};
+    t.crown_radius = rng.uniform(1.5, 2.5);
+    t.crown_half_height = rng.uniform(1.0, 1.5);
     if (clearance(trunks, t.x, t.y) >= kGap + r) trunks.push_back(t);
   }
 
@@ -53,6 +62,17 @@ Scene buildForest(const SceneOptions& options) {
                         });
   for (const Trunk& t : trunks)
     sampleCylinder(Vec3(t.x, t.y, 0), t.radius, t.height, options.point_spacing, scene.cloud);
+  // Foliage: uniform in each crown's ellipsoid (rejection from its box).
+  for (const Trunk& t : trunks) {
+    const double volume = 4.0 / 3.0 * M_PI * t.crown_radius * t.crown_radius * t.crown_half_height;
+    for (auto n = std::size_t(std::lround(kFoliagePerM3 * volume)); n > 0;) {
+      const double u = rng.uniform(-1, 1), v = rng.uniform(-1, 1), w = rng.uniform(-1, 1);
+      if (u * u + v * v + w * w > 1) continue;
+      addPoint(scene.cloud, Vec3(t.x + u * t.crown_radius, t.y + v * t.crown_radius,
+                                 t.height + w * t.crown_half_height));
+      --n;
+    }
+  }
 
   // Probes (and the start, the first of them) at random places well away from the trunks.
   for (std::size_t attempt = 0; scene.probes.size() < kProbes && attempt < 10000; ++attempt) {

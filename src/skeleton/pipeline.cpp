@@ -44,8 +44,14 @@ BuildResult buildFromMap(const DistanceMap& map, const Aabb& map_extent,
 std::optional<std::string> addFloorWhereNoGround(SkeletonParams& params, const PointCloud& cloud) {
   if (!params.floor_check || params.artificial_floor) return std::nullopt;
   constexpr double kLeastGround = 0.2;
-  const double ground = groundCoverage(cloud);
-  if (ground >= kLeastGround) return std::nullopt;
+  double ground = groundCoverage(cloud);
+  if (ground >= kLeastGround) {
+    // A canopy's underside can pass for ground: then only what lies under it counts.
+    const std::optional<double> canopy = detectFloorCeiling(cloud).canopy;
+    if (!canopy) return std::nullopt;
+    ground = groundCoverage(cloud, *canopy);
+    if (ground >= kLeastGround) return std::nullopt;
+  }
   params.artificial_floor = true;
   std::ostringstream s;
   s << "no ground under " << std::lround(100 * (1 - ground))
