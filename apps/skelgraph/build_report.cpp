@@ -22,12 +22,6 @@ std::function<void(const BuildProgress&)> progressPrinter() {
   };
 }
 
-void addLoadTiming(GraphMeta& meta, double load_s) {
-  meta.timings_s.insert(meta.timings_s.begin(), {"load", load_s});
-  for (auto& [name, value] : meta.timings_s)
-    if (name == "total") value += load_s;
-}
-
 std::string statsJson(const SkeletonGraph& graph) {
   nlohmann::ordered_json j;
   const GraphCounts c = graph.counts();

@@ -14,9 +14,6 @@ namespace skelgraph::cli {
 /// A progress line on stderr (only when stderr is a terminal and not --quiet).
 std::function<void(const BuildProgress&)> progressPrinter();
 
-/// Puts "load" first in meta.timings_s and adds it to "total".
-void addLoadTiming(GraphMeta& meta, double load_s);
-
 /// {"counts": {...}, "timings_s": {...}} as JSON text.
 std::string statsJson(const SkeletonGraph& graph);
 

@@ -111,33 +111,34 @@ std::size_t MapOptions::memoryLimitBytes() const {
   return megabytesToBytes(memory_limit_mb);
 }
 
-LoadedMap loadMapForBuild(const std::string& path, const SkeletonParams& params,
-                          const MapOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
-  LoadOptions load;
-  // Samples no farther apart than half the margin: a ray cannot slip between them.
-  load.resolution = std::min(params.resolution, 0.5 * params.search_margin);
-  load.unknown = parseUnknownSpace(options.unknown);
-  load.memory_limit_bytes = options.memoryLimitBytes();
-  LoadedMap map;
-  map.cloud = loadMap(path, load, &map.report);
-  if (options.remove_outliers) {
-    const std::size_t before = map.cloud.size();
-    map.cloud = removeOutliers(map.cloud);
-    map.outliers_removed = before - map.cloud.size();
-  }
-  map.layers = detectFloorCeiling(map.cloud);
-  map.suggested_bounds = suggestBounds(map.cloud, map.layers, params.resolution);
-  map.load_s = secondsSince(t0);
-  std::string line = "loaded " + std::to_string(map.cloud.size()) + " points from " + path + " (" +
-                     map.report.format;
+MapSetupOptions MapOptions::setup() const {
+  MapSetupOptions setup;
+  setup.unknown = parseUnknownSpace(unknown);
+  setup.remove_outliers = remove_outliers;
+  setup.memory_limit_bytes = memoryLimitBytes();
+  return setup;
+}
+
+BackendKind MapOptions::backendKind() const {
+  return parseBackend(backend);
+}
+
+std::string loadLine(const PreparedMap& map) {
+  std::string line = "loaded " + std::to_string(map.cloud.size()) + " points from " + map.name +
+                     " (" + map.report.format;
   if (map.report.points_skipped > 0)
     line += ", " + std::to_string(map.report.points_skipped) + " non-finite skipped";
   if (map.report.triangles > 0)
     line += ", " + std::to_string(map.report.triangles) + " triangles sampled";
   if (map.outliers_removed > 0)
     line += ", " + std::to_string(map.outliers_removed) + " outliers removed";
-  detail(line + ")");
+  return line + ")";
+}
+
+PreparedMap loadMapForBuild(const std::string& path, const SkeletonParams& params,
+                            const MapOptions& options) {
+  PreparedMap map = prepareMap(path, params, options.setup());
+  detail(loadLine(map));
   return map;
 }
 
@@ -169,12 +170,18 @@ std::string backendLine(const DistanceBackend& backend) {
   return s.str();
 }
 
-DistanceBackend makeBackend(const LoadedMap& map, const Aabb& bounds, const SkeletonParams& params,
-                            const MapOptions& options) {
-  DistanceBackend backend = makeDistanceBackend(
-      map.cloud, bounds, params, parseBackend(options.backend), options.memoryLimitBytes());
+DistanceBackend makeBackend(const PreparedMap& map, const Aabb& bounds,
+                            const SkeletonParams& params, const MapOptions& options) {
+  DistanceBackend backend = makeDistanceBackend(map.cloud, bounds, params, options.backendKind(),
+                                                options.memoryLimitBytes());
   detail(backendLine(backend));
   return backend;
+}
+
+std::string errorMessage(const std::exception& error) {
+  std::string message = error.what();
+  if (dynamic_cast<const MemoryLimitError*>(&error) != nullptr) message += " (--memory-limit MB)";
+  return message;
 }
 
 namespace {

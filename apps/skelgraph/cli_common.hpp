@@ -5,6 +5,7 @@
 #include "skelgraph/graph.hpp"
 #include "skelgraph/io.hpp"
 #include "skelgraph/map_backend.hpp"
+#include "skelgraph/map_pipeline.hpp"
 #include "skelgraph/map_setup.hpp"
 #include "skelgraph/params.hpp"
 #include "skelgraph/types.hpp"
@@ -12,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <exception>
 #include <optional>
 #include <string>
 #include <vector>
@@ -53,33 +55,30 @@ struct MapOptions {
   /// --remove-outliers when `outliers` is set.
   void addTo(CLI::App& cmd, const std::string& default_backend, bool outliers);
   std::size_t memoryLimitBytes() const;
+  /// The library's options for reading and setting up the map.
+  MapSetupOptions setup() const;
+  BackendKind backendKind() const;
 };
 
-/// A map loaded and set up for building: its points (outliers removed when asked), what the
-/// loader found, its height layers and suggested bounds.
-struct LoadedMap {
-  PointCloud cloud;
-  LoadReport report;
-  FloorCeiling layers;
-  Aabb suggested_bounds;
-  std::size_t outliers_removed = 0;
-  double load_s = 0;
-};
-
-/// Loads `path` with loadMap (meshes sampled at min(resolution, search_margin / 2)),
-/// removes outliers if asked, detects floor and ceiling and suggests bounds.
-LoadedMap loadMapForBuild(const std::string& path, const SkeletonParams& params,
-                          const MapOptions& options);
+/// prepareMap() with these options (with --verbose, says what was loaded).
+PreparedMap loadMapForBuild(const std::string& path, const SkeletonParams& params,
+                            const MapOptions& options);
+/// "loaded N points from PATH (format, ...)", the line --verbose prints about a map.
+std::string loadLine(const PreparedMap& map);
 
 /// The parameters a graph was built with (meta.params over the defaults; unknown or
 /// malformed entries are ignored), for loading its map the same way.
 SkeletonParams graphParams(const SkeletonGraph& graph);
 
 /// Builds the distance backend over `bounds` (with --verbose, says which).
-DistanceBackend makeBackend(const LoadedMap& map, const Aabb& bounds, const SkeletonParams& params,
-                            const MapOptions& options);
+DistanceBackend makeBackend(const PreparedMap& map, const Aabb& bounds,
+                            const SkeletonParams& params, const MapOptions& options);
 /// "backend: grid (why; memory, seconds)", the one line build prints about it.
 std::string backendLine(const DistanceBackend& backend);
+
+/// The message of a library error as the CLI prints it: a MemoryLimitError also names the
+/// option that raises the limit.
+std::string errorMessage(const std::exception& error);
 
 /// CLI11 range checks with short messages ("must be > 0, got -1"; CLI11's own print the
 /// range up to the largest double in full).

@@ -6,8 +6,7 @@
 #include "skelgraph/convex_corridor.hpp"
 #include "skelgraph/graph_formats.hpp"
 #include "skelgraph/graph_io.hpp"
-#include "skelgraph/io.hpp"
-#include "skelgraph/pipeline.hpp"
+#include "skelgraph/map_pipeline.hpp"
 #include "skelgraph/polyhedron_mesh.hpp"
 
 #include <chrono>
@@ -55,49 +54,21 @@ void runBuild(const BuildArgs& args) {
   if (args.time_limit_option->count() > 0) params.time_limit_s = args.time_limit;
   params.validate();
 
-  PipelineOptions options;
+  MapBuildOptions options;
+  options.setup = args.map_options.setup();
+  options.backend = args.map_options.backendKind();
+  if (!args.bounds.empty()) options.bounds = parseBounds(args.bounds);
   if (!args.start.empty()) options.start = parseVec3(args.start, "--start");
-  options.map_name = args.map;
   options.build.on_progress = progressPrinter();
   options.build.threads = args.threads;
   options.build.keep_polyhedra = !args.outputs.polyhedra.empty();
-  options.build.memory_limit_bytes = args.map_options.memoryLimitBytes();
-
-  const LoadedMap map = loadMapForBuild(args.map, params, args.map_options);
-  if (const auto floor_note = addFloorWhereNoGround(params, map.cloud)) note(*floor_note);
-  // Without --bounds: the map's box in x/y, floor to ceiling in z (height histogram).
-  options.bounds = args.bounds.empty() ? map.suggested_bounds : parseBounds(args.bounds);
-  detail("bounds " + formatVec3(options.bounds->min) + " .. " + formatVec3(options.bounds->max) +
-         (map.layers.floor ? "" : " (no floor layer found)") +
-         (map.layers.ceiling ? "" : " (no ceiling layer found)"));
-  // The library would refuse this too, but without naming the file.
-  if (args.bounds.empty() && !options.bounds->isValid()) {
-    throw std::invalid_argument(args.map + ": the points span no volume (bounds " +
-                                formatVec3(options.bounds->min) + " to " +
-                                formatVec3(options.bounds->max) +
-                                "); give --bounds with some extent on every axis");
-  }
-  const DistanceBackend backend = makeBackend(map, *options.bounds, params, args.map_options);
-  options.backend = backend.name;
-
-  BuildResult result = [&] {
-    try {
-      return buildFromMap(*backend.map, boundingBox(map.cloud), params, options);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(args.map + ": " + e.what());  // the library cannot name it
-    }
-  }();
-  auto& timings = result.graph.meta.timings_s;
-  timings.insert(timings.begin(), {"index", backend.index_s});
-  timings.back().second += backend.index_s;
-  const double load_s = map.load_s;
-  addLoadTiming(result.graph.meta, load_s);
+  const MapBuildResult result = buildFromFile(args.map, params, options);
   std::vector<ConvexCorridor> corridors;
   if (!args.outputs.corridors.empty()) {
     CorridorOptions corridor_options;
     corridor_options.radius_m = args.outputs.corridor_radius;
     const auto t1 = std::chrono::steady_clock::now();
-    corridors = convexCorridors(map.cloud, result.graph, corridor_options);
+    corridors = convexCorridors(result.map.cloud, result.graph, corridor_options);
     detail("corridors: " + std::to_string(corridors.size()) + " in " +
            std::to_string(secondsSince(t1)) + " s");
   }
@@ -123,7 +94,14 @@ void runBuild(const BuildArgs& args) {
   }
   writeAllOrNone(outputs);
   // After the build: on an error the one stderr line is the error.
-  note(backendLine(backend));
+  detail(loadLine(result.map));
+  const FloorCeiling& layers = result.map.layers;
+  const Aabb& bounds = result.graph.meta.bounds;
+  detail("bounds " + formatVec3(bounds.min) + " .. " + formatVec3(bounds.max) +
+         (layers.floor ? "" : " (no floor layer found)") +
+         (layers.ceiling ? "" : " (no ceiling layer found)"));
+  for (const std::string& line : result.notes) note(line);
+  note(backendLine(result.backend));
   printSummary(result.graph, args.output);
   if (!args.outputs.polyhedra.empty()) {
     note("wrote " + args.outputs.polyhedra + " (" + std::to_string(result.polyhedra.size()) +

@@ -5,10 +5,9 @@
 
 #include "skelgraph/graph_io.hpp"
 #include "skelgraph/io.hpp"
-#include "skelgraph/pipeline.hpp"
+#include "skelgraph/map_pipeline.hpp"
 #include "skelgraph/scenes.hpp"
 
-#include <chrono>
 #include <filesystem>
 #include <memory>
 
@@ -23,22 +22,19 @@ struct DemoArgs {
 
 void runDemo(const DemoArgs& args) {
   std::filesystem::create_directories(args.out);
-  const auto t0 = std::chrono::steady_clock::now();
   SceneOptions options;
   options.seed = args.seed;
   const Scene scene = generateScene("maze", options);
-  const double gen_s = secondsSince(t0);
   const std::string map_path = args.out + "/maze.pcd";
   savePcd(scene.cloud, map_path);
   note("generated a 60 m maze (" + std::to_string(scene.cloud.size()) + " points) -> " + map_path);
 
-  PipelineOptions pipeline;
-  pipeline.bounds = scene.bounds;
-  pipeline.map_name = map_path;
-  pipeline.build.on_progress = progressPrinter();
-  pipeline.build.keep_polyhedra = true;  // for view.html
-  BuildResult result = buildFromCloud(scene.cloud, preset(scene.preset), pipeline);
-  addLoadTiming(result.graph.meta, gen_s);
+  // Built from the file just written, as `skelgraph build` builds it, in the scene's bounds.
+  MapBuildOptions build;
+  build.bounds = scene.bounds;
+  build.build.on_progress = progressPrinter();
+  build.build.keep_polyhedra = true;  // for view.html
+  const MapBuildResult result = buildFromFile(map_path, preset(scene.preset), build);
   const std::string graph_path = args.out + "/graph.json";
   saveGraph(result.graph, graph_path);
   printSummary(result.graph, graph_path);

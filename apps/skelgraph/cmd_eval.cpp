@@ -108,7 +108,7 @@ void runEval(const EvalArgs& args) {
   // A malformed graph throws here; main reports it and exits with 2.
   const SkeletonGraph graph = loadGraph(args.graph);
   const SkeletonParams params = graphParams(graph);
-  const LoadedMap loaded = loadMapForBuild(args.map, params, args.map_options);
+  const PreparedMap loaded = loadMapForBuild(args.map, params, args.map_options);
   const Aabb bounds = graph.meta.bounds.isValid() ? graph.meta.bounds : loaded.suggested_bounds;
   const DistanceBackend backend = makeBackend(loaded, bounds, params, args.map_options);
   const DistanceMap& map = *backend.map;

@@ -38,7 +38,7 @@ std::string optionalText(const std::optional<double>& v, const char* missing) {
 
 void runInfo(const InfoArgs& args) {
   const SkeletonParams params = args.params.resolve();
-  const LoadedMap map = loadMapForBuild(args.map, params, args.map_options);
+  const PreparedMap map = loadMapForBuild(args.map, params, args.map_options);
   const Aabb extent = boundingBox(map.cloud);
   const double resolution = estimateResolution(map.cloud);
   const LoadReport& r = map.report;

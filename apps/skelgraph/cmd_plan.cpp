@@ -141,7 +141,7 @@ void runPlan(const PlanArgs& args) {
   const std::vector<Query> queries = collectQueries(args);
   const SkeletonGraph graph = loadGraph(args.graph);
   const SkeletonParams params = graphParams(graph);
-  const LoadedMap loaded = loadMapForBuild(args.map, params, args.map_options);
+  const PreparedMap loaded = loadMapForBuild(args.map, params, args.map_options);
   const Aabb map_bounds = graph.meta.bounds.isValid() ? graph.meta.bounds : loaded.suggested_bounds;
   const DistanceBackend backend = makeBackend(loaded, map_bounds, params, args.map_options);
   const DistanceMap& map = *backend.map;
@@ -196,7 +196,7 @@ void registerPlanCommand(CLI::App& app) {
       "A query with no path is reported (\"found\": false, \"reason\") and does not fail.\n"
       "Example: skelgraph plan graph.json --map maze.pcd --from 1,1,1 --to 20,15,1");
   cmd->add_option("GRAPH", args->graph, "graph file (.json)")->required();
-  cmd->add_option("--map", args->map, "the map the graph was built from (.pcd or .ply)")
+  cmd->add_option("--map", args->map, "the map the graph was built from (any format build reads)")
       ->required();
   cmd->add_option("--from", args->from, "start x,y,z")->type_name("X,Y,Z");
   cmd->add_option("--to", args->to, "goal x,y,z")->type_name("X,Y,Z");

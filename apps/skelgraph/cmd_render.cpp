@@ -50,7 +50,7 @@ void registerRenderCommand(CLI::App& app) {
       "height, edges, nodes (squares) and gates (circles), the path, a scale bar, a legend.\n"
       "Example: skelgraph render graph.json --map maze.pcd --path path.json -o view.png");
   cmd->add_option("GRAPH", args->graph, "graph file (.json)")->required();
-  cmd->add_option("--map", args->map, "the map the graph was built from (.pcd or .ply)")
+  cmd->add_option("--map", args->map, "the map the graph was built from (any format build reads)")
       ->required();
   cmd->add_option("--path", args->path,
                   "output of skelgraph plan: paths[0].waypoints is drawn highlighted");

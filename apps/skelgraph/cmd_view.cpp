@@ -61,7 +61,7 @@ void registerViewCommand(CLI::App& app) {
       "view.html#view=top&show=polyhedra&hide=points opens with that view and those layers.\n"
       "Example: skelgraph view graph.json --map maze.pcd --path path.json -o view.html");
   cmd->add_option("GRAPH", args->graph, "graph file (.json)")->required();
-  cmd->add_option("--map", args->map, "the map the graph was built from (.pcd or .ply)")
+  cmd->add_option("--map", args->map, "the map the graph was built from (any format build reads)")
       ->required();
   cmd->add_option("--path", args->path,
                   "output of skelgraph plan: paths[0].waypoints is drawn highlighted");

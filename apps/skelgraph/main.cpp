@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
     std::cerr << "skelgraph: error: " << cli::parseErrorMessage(app, e) << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "skelgraph: error: " << e.what() << "\n";
+    std::cerr << "skelgraph: error: " << cli::errorMessage(e) << "\n";
     return 2;
   }
   return 0;

@@ -9,17 +9,18 @@
 
 namespace skelgraph {
 
-/// Default cap: 4 GiB. The CLI raises or lowers it with --memory-limit MB.
+/// Default cap: 4 GiB. Front ends let people raise or lower it (the CLI: --memory-limit MB).
 inline constexpr std::size_t kDefaultMemoryLimitBytes = std::size_t{4} << 30;
 
 /// Thrown when an allocation would exceed the memory limit. The message names what needed
-/// the memory, the needed and the allowed size, and the option that raises the limit.
+/// the memory, the needed and the allowed size, and what to change; a front end adds the name
+/// of its own setting for the limit (the CLI's --memory-limit, Python's memory_limit_mb).
 class MemoryLimitError : public std::runtime_error {
  public:
   MemoryLimitError(const std::string& what, std::size_t needed_bytes, std::size_t allowed_bytes)
       : std::runtime_error(what + " needs " + megabytes(needed_bytes) +
                            ", more than the memory limit of " + megabytes(allowed_bytes) +
-                           " (raise it with --memory-limit MB, or coarsen the resolution)"),
+                           ": raise the limit or coarsen the resolution"),
         needed_(needed_bytes),
         allowed_(allowed_bytes) {}
 

@@ -2,6 +2,8 @@
 // Pieces shared by the binding's translation units: conversions between numpy arrays and the
 // library's types, and the translation of file errors into OSError.
 
+#include "skelgraph/io.hpp"
+#include "skelgraph/map_pipeline.hpp"
 #include "skelgraph/params.hpp"
 #include "skelgraph/types.hpp"
 
@@ -45,11 +47,17 @@ bool asPath(const py::handle& value, std::string& out);
 
 /// Runs `load_or_save` (which reads or writes `path` through the library) and turns its
 /// std::runtime_error into FileNotFoundError when the file does not exist, else OSError,
-/// with the library's message.
+/// with the library's message (a MemoryLimitError stays what it is).
 void withFileErrors(const std::string& path, bool reading, const std::function<void()>& work);
 
-/// Loads a PCD/PLY map (skelgraph::loadPointCloud) with the GIL released; file errors as above.
-PointCloud loadMap(const std::string& path);
+/// Loads a map in any format the library reads (skelgraph::loadMap) with the GIL released;
+/// file errors as above.
+PointCloud loadMap(const std::string& path, const LoadOptions& options = {});
+
+/// How build() and load_map() read a map, from their keywords: unknown ("occupied" or
+/// "free"), remove_outliers, memory_limit_mb (> 0). Raises ValueError.
+MapSetupOptions setupOptions(const std::string& unknown, bool remove_outliers,
+                             double memory_limit_mb);
 
 /// The Params object held by Python (a thin wrapper so that the class can grow).
 struct PyParams {

@@ -149,6 +149,8 @@ bool asPath(const py::handle& value, std::string& out) {
 void withFileErrors(const std::string& path, bool reading, const std::function<void()>& work) {
   try {
     work();
+  } catch (const MemoryLimitError&) {
+    throw;  // not a file error: RuntimeError (module.cpp)
   } catch (const std::runtime_error& e) {
     std::error_code ec;
     const bool missing = reading && !std::filesystem::exists(path, ec);
@@ -157,13 +159,24 @@ void withFileErrors(const std::string& path, bool reading, const std::function<v
   }
 }
 
-PointCloud loadMap(const std::string& path) {
+PointCloud loadMap(const std::string& path, const LoadOptions& options) {
   PointCloud cloud;
   withFileErrors(path, true, [&] {
     py::gil_scoped_release release;
-    cloud = loadPointCloud(path);
+    cloud = skelgraph::loadMap(path, options);
   });
   return cloud;
+}
+
+MapSetupOptions setupOptions(const std::string& unknown, bool remove_outliers,
+                             double memory_limit_mb) {
+  if (!(memory_limit_mb > 0) || !std::isfinite(memory_limit_mb))
+    throw std::invalid_argument("memory_limit_mb must be > 0");
+  MapSetupOptions setup;
+  setup.unknown = parseUnknownSpace(unknown);
+  setup.remove_outliers = remove_outliers;
+  setup.memory_limit_bytes = megabytesToBytes(memory_limit_mb);
+  return setup;
 }
 
 SkeletonParams paramsFromObject(const py::handle& params) {

@@ -8,14 +8,13 @@
 #include "skelgraph/graph_formats.hpp"
 #include "skelgraph/graph_io.hpp"
 #include "skelgraph/kdtree_map.hpp"
+#include "skelgraph/map_pipeline.hpp"
 #include "skelgraph/memory_limit.hpp"
-#include "skelgraph/pipeline.hpp"
 #include "skelgraph/planner.hpp"
 
 #include <pybind11/stl.h>
 #include <nlohmann/json.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <memory>
 #include <mutex>
@@ -141,6 +140,7 @@ py::dict metaDict(const SkeletonGraph& graph) {
   const GraphMeta& meta = graph.meta;
   py::dict out;
   out["map"] = meta.map;
+  out["backend"] = meta.backend;
   py::dict bounds;
   bounds["min"] = listOf(meta.bounds.min);
   bounds["max"] = listOf(meta.bounds.max);
@@ -270,10 +270,6 @@ std::string reprOf(const PyGraph& g) {
   return out;
 }
 
-double secondsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 }  // namespace
 
 void bindGraph(py::module_& m) {
@@ -357,8 +353,8 @@ between nodes); KIND_NAMES[k] is the name used in the graph file.
           "(M,) float64 Euclidean edge lengths (m).")
       .def_property_readonly(
           "meta", [](const PyGraph& g) { return metaDict(g.graph); },
-          "The graph file's meta object as a new dict: map, bounds, start, params, counts, "
-          "timings_s, stats, complete, version.")
+          "The graph file's meta object as a new dict: map, backend, bounds, start, params, "
+          "counts, timings_s, stats, complete, version.")
       .def_property_readonly("num_vertices",
                              [](const PyGraph& g) { return g.graph.vertices.size(); })
       .def_property_readonly("num_edges", [](const PyGraph& g) { return g.graph.edges.size(); })
@@ -538,60 +534,68 @@ may reach from its centre (default: the graph's max_ray_length).
       "build",
       [](const py::object& points, const py::object& params, const py::object& bounds,
          const py::object& start, const std::optional<std::string>& map_name, int threads,
-         double memory_limit_mb) {
+         double memory_limit_mb, const std::string& backend, const std::string& unknown,
+         bool remove_outliers) {
         const SkeletonParams p = paramsFromObject(params);
-        PipelineOptions options;
+        MapBuildOptions options;
+        options.setup = setupOptions(unknown, remove_outliers, memory_limit_mb);
+        options.backend = parseBackend(backend);
         options.build.threads = threads;  // checked by the library
-        if (!(memory_limit_mb > 0) || !std::isfinite(memory_limit_mb))
-          throw std::invalid_argument("memory_limit_mb must be > 0");
-        options.build.memory_limit_bytes = megabytesToBytes(memory_limit_mb);
         if (!bounds.is_none()) options.bounds = boundsFromObject(bounds);
         if (!start.is_none()) options.start = vec3FromObject(start, "start");
-        auto map = std::make_shared<MapData>();
-        std::string path;
-        std::optional<double> load_s;
-        if (asPath(points, path)) {
-          const auto t0 = std::chrono::steady_clock::now();
-          map->cloud = loadMap(path);
-          load_s = secondsSince(t0);
-          options.map_name = path;
-        } else {
-          map->cloud = cloudFromArray(points, "points");
-        }
         if (map_name) options.map_name = *map_name;
-        BuildResult result;
+        // buildFromFile in its two steps, so that only the reading's errors become OSError.
+        PreparedMap prepared;
+        std::string path;
+        if (asPath(points, path)) {
+          withFileErrors(path, true, [&] {
+            py::gil_scoped_release release;
+            prepared = prepareMap(path, p, options.setup);
+          });
+        } else {
+          PointCloud cloud = cloudFromArray(points, "points");
+          py::gil_scoped_release release;
+          prepared = prepareMap(std::move(cloud), p, options.setup, map_name.value_or(""));
+        }
+        MapBuildResult result;
         {
           py::gil_scoped_release release;
-          result = buildFromCloud(map->cloud, p, options);
-        }
-        if (load_s) {  // as `skelgraph build` reports a load
-          auto& timings = result.graph.meta.timings_s;
-          timings.insert(timings.begin(), {"load", *load_s});
-          for (auto& [name, value] : timings)
-            if (name == "total") value += *load_s;
+          result = buildFromPrepared(std::move(prepared), p, options);
         }
         // What the set-up decided on its own (an artificial floor under a map without
         // ground), as the CLI says it: a warning each.
         for (const std::string& note : result.notes)
           if (PyErr_WarnEx(PyExc_UserWarning, note.c_str(), 1) < 0) throw py::error_already_set();
+        auto map = std::make_shared<MapData>();
+        map->cloud = std::move(result.map.cloud);
         return makeGraph(std::move(result.graph), std::move(map));
       },
       py::arg("points"), py::arg("params") = py::none(), py::arg("bounds") = py::none(),
       py::arg("start") = py::none(), py::kw_only(), py::arg("map_name") = py::none(),
       py::arg("threads") = 1, py::arg("memory_limit_mb") = double(kDefaultMemoryLimitBytes >> 20),
+      py::arg("backend") = "auto", py::arg("unknown") = "occupied",
+      py::arg("remove_outliers") = false,
       R"doc(
-Builds the skeleton graph of the free space of a map (skelgraph::buildFromCloud).
+Builds the skeleton graph of the free space of a map as `skelgraph build` does
+(skelgraph::buildFromFile / buildFromPoints): the same map and options give the same graph
+file (save(timings=False) and `skelgraph build --no-timings` are byte-identical).
 
-points: an (N, 3) array of obstacle points (float32 C-contiguous is read without conversion;
-other real dtypes are converted), or a .pcd/.ply file path. params: a Params, a preset name or
-None (defaults). bounds: ((xmin, ymin, zmin), (xmax, ymax, zmax)), default the points'
-bounding box. start: (x, y, z) of the first node, default chosen automatically. map_name:
-recorded in meta.map (default: the file path, or ""). threads: threads casting rays (the graph
-is the same for every count). memory_limit_mb: cap on the build's grids, as --memory-limit.
-The GIL is released while building; the
-points are kept in the Graph (graph.map) for planning. What the set-up decides on its own (an
-artificial floor under a map without ground) comes as a UserWarning.
-Raises ValueError for invalid points, params, bounds or start (the library's messages).
+points: a map file in any format `skelgraph build` reads (.pcd, .ply, .obj, .stl, .xyz/.txt,
+.bt/.ot), or an (N, 3) array of obstacle points (float32 C-contiguous is read without
+conversion; other real dtypes are converted), set up as a file holding them would be.
+params: a Params, a preset name or None (defaults). bounds: ((xmin, ymin, zmin), (xmax, ymax,
+zmax)), default the map's box in x/y and floor to ceiling in z (its height histogram). start:
+(x, y, z) of the first node, default chosen automatically. map_name: recorded in meta.map
+(default: the file path, or ""). threads: threads casting rays (the graph is the same for
+every count). memory_limit_mb: cap on loading, indexing and the build's grids, as
+--memory-limit. backend: "auto", "kdtree" or "grid", as --backend. unknown: what an OctoMap's
+unknown space counts as, "occupied" or "free", as --unknown. remove_outliers: drop isolated
+points first, as --remove-outliers.
+The GIL is released while loading and building; the points built on are kept in the Graph
+(graph.map) for planning. What the set-up decides on its own (an artificial floor under a map
+without ground) comes as a UserWarning.
+Raises ValueError for invalid points, params, bounds, start or options (the library's
+messages), OSError for a map file that cannot be read.
 )doc");
 
   m.def(

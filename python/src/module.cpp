@@ -10,7 +10,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <exception>
 #include <filesystem>
+#include <string>
 
 namespace skelgraph::python {
 namespace {
@@ -72,6 +74,14 @@ Errors raise ValueError (invalid arguments), OSError (files) or RuntimeError, wi
 library's messages (those `skelgraph` prints after "error:").
 )doc";
   m.attr("__version__") = SKELGRAPH_VERSION;
+  // The library's memory errors say what to change; Python's name for the limit is added.
+  py::register_exception_translator([](std::exception_ptr error) {
+    try {
+      if (error) std::rethrow_exception(error);
+    } catch (const skelgraph::MemoryLimitError& e) {
+      PyErr_SetString(PyExc_RuntimeError, (std::string(e.what()) + " (memory_limit_mb)").c_str());
+    }
+  });
   m.attr("NODE") = static_cast<int>(skelgraph::VertexKind::Node);
   m.attr("GATE") = static_cast<int>(skelgraph::VertexKind::Gate);
   m.attr("KIND_NAMES") = py::make_tuple(skelgraph::toString(skelgraph::VertexKind::Node),
@@ -79,11 +89,25 @@ library's messages (those `skelgraph` prints after "error:").
 
   m.def(
       "load_map",
-      [](const py::object& path) { return sp::cloudCopy(sp::loadMap(sp::pathArgument(path))); },
-      py::arg("path"),
-      "Loads a PCD (ascii, binary, binary_compressed) or PLY map as an (N, 3) float32 array "
-      "(NaN/inf points skipped). OSError (FileNotFoundError when missing) with the library's "
-      "message.");
+      [](const py::object& path, const py::object& params, const std::string& unknown,
+         double memory_limit_mb) {
+        const skelgraph::SkeletonParams p = sp::paramsFromObject(params);
+        p.validate();
+        const skelgraph::LoadOptions options =
+            skelgraph::loadOptionsFor(p, sp::setupOptions(unknown, false, memory_limit_mb));
+        return sp::cloudCopy(sp::loadMap(sp::pathArgument(path), options));
+      },
+      py::arg("path"), py::arg("params") = py::none(), py::kw_only(),
+      py::arg("unknown") = "occupied",
+      py::arg("memory_limit_mb") = double(skelgraph::kDefaultMemoryLimitBytes >> 20),
+      R"doc(
+Loads a map as an (N, 3) float32 array of obstacle points, read as build() and `skelgraph
+build` read it: any of their formats (.pcd, .ply, .obj, .stl, .xyz/.txt, .bt/.ot; NaN/inf
+points skipped), meshes sampled at the spacing of params (a Params, a preset name or None:
+min(resolution, search_margin / 2)), an OctoMap's unknown space "occupied" or "free"
+(unknown), memory_limit_mb capping what a mesh or an octree expands to. OSError
+(FileNotFoundError when missing) with the library's message.
+)doc");
 
   m.def(
       "save_map",

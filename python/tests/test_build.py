@@ -1,5 +1,6 @@
 """build(): structure of the result, equality with the CLI, input conversion, the GIL."""
 
+import json
 import threading
 import time
 
@@ -42,7 +43,9 @@ def test_graph_arrays(maze_graph):
 def test_meta(maze_graph, maze_pcd):
     meta = maze_graph.meta
     assert meta["map"] == str(maze_pcd)
-    assert meta["bounds"] == {"min": [-9.0, -9.0, 0.0], "max": [9.0, 9.0, 2.5]}
+    # the bounds `skelgraph build` takes: the map's box, floor to ceiling (as info suggests)
+    info = json.loads(run_cli("info", maze_pcd, "--preset", "maze", "--json").stdout)
+    assert meta["bounds"] == info["suggested_bounds"]
     assert meta["params"] == skelgraph.Params.preset("maze").to_dict()
     kinds = maze_graph.kinds
     assert meta["counts"] == {
@@ -51,7 +54,7 @@ def test_meta(maze_graph, maze_pcd):
         "edges": maze_graph.num_edges,
     }
     assert meta["complete"] is True
-    assert {"index", "start_search", "expansion", "total"} <= set(meta["timings_s"])
+    assert {"load", "index", "start_search", "expansion", "total"} <= set(meta["timings_s"])
     assert isinstance(meta["stats"], dict) and meta["stats"]
     meta["map"] = "changed"  # a new dict each time
     assert maze_graph.meta["map"] == str(maze_pcd)
@@ -65,14 +68,11 @@ def test_arrays_are_read_only(maze_graph):
 
 
 def test_same_graph_file_as_cli(workdir, maze_pcd, maze_graph_file):
+    # One library pipeline behind both: the CLI's bounds (floor to ceiling) and backend choice
+    # are build()'s too, so nothing needs pinning for the two to agree exactly.
     cli_file = workdir / "cli_graph.json"
     py = skelgraph.Graph.load(maze_graph_file)
-    # The CLI sets bounds from the height histogram and picks its backend; pinned here to
-    # what build() does (the cloud's box, the k-d tree) so that the two must agree exactly.
-    box = py.meta["bounds"]
-    bounds = ",".join(repr(float(v)) for v in list(box["min"]) + list(box["max"]))
-    run_cli("-q", "build", maze_pcd, "-o", cli_file, "--preset", "maze", "--no-timings",
-            "--backend", "kdtree", "--bounds", bounds)
+    run_cli("-q", "build", maze_pcd, "-o", cli_file, "--preset", "maze", "--no-timings")
     cli = skelgraph.Graph.load(cli_file)
     assert np.array_equal(cli.vertices, py.vertices)
     assert np.array_equal(cli.kinds, py.kinds)

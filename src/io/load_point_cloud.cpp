@@ -5,11 +5,11 @@
 #include "io/map_readers.hpp"
 #include "io/pcd_header.hpp"
 #include "io/ply_header.hpp"
+#include "io/quiet_pcl.hpp"
 #include "io/triangle_mesh.hpp"
 #include "skelgraph/io.hpp"
 
 #include <fcntl.h>
-#include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 #include <sys/mman.h>
@@ -147,11 +147,11 @@ PointCloud loadMeshFile(const std::string& path, const std::string& ext, const L
 UnknownSpace parseUnknownSpace(const std::string& text) {
   if (text == "occupied") return UnknownSpace::Occupied;
   if (text == "free") return UnknownSpace::Free;
-  throw std::invalid_argument("--unknown: expected 'occupied' or 'free', got '" + text + "'");
+  throw std::invalid_argument("unknown space must be occupied or free, got '" + text + "'");
 }
 
 PointCloud loadMap(const std::string& path, const LoadOptions& options, LoadReport* report) {
-  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  const QuietPcl quiet;
   LoadReport local;
   LoadReport& r = report ? *report : local;
   r = LoadReport{};
@@ -177,9 +177,7 @@ PointCloud loadMap(const std::string& path, const LoadOptions& options, LoadRepo
 }
 
 PointCloud loadPointCloud(const std::string& path, LoadReport* report) {
-  // The library never prints; PCL would write its own errors to stderr before we throw ours.
-  // (This is PCL's process-wide setting: it also quiets PCL for the rest of the program.)
-  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  const QuietPcl quiet;
   LoadReport local;
   LoadReport& r = report ? *report : local;
   r = LoadReport{};

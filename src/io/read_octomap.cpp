@@ -17,7 +17,6 @@
 
 #include "io/map_readers.hpp"
 
-#include <octomap/AbstractOcTree.h>
 #include <octomap/ColorOcTree.h>
 #include <octomap/OcTree.h>
 #include <octomap/OcTreeStamped.h>
@@ -26,9 +25,8 @@
 #include <array>
 #include <cstdint>
 #include <fstream>
-#include <iostream>
 #include <iterator>
-#include <memory>
+#include <sstream>
 #include <stdexcept>
 #include <unordered_map>
 #include <unordered_set>
@@ -220,9 +218,20 @@ void expectFirstLine(std::istream& in, const std::string& expected, const std::s
 // 16 levels. `header` is everything up to and including the "data" line.
 struct TreeHeader {
   std::string id;
-  std::string size;  ///< "0": an empty tree, no data follows
+  std::size_t size = 0;  ///< nodes; 0: an empty tree, no data follows
+  double resolution = 0;
   std::size_t data_offset = 0;
 };
+
+// The header's values are read as liboctomap reads them (a stream's >>).
+template <typename Value>
+Value headerValue(const std::string& text, const char* what) {
+  std::istringstream in(text);
+  Value value{};
+  if (!(in >> value))
+    throw std::runtime_error(std::string("corrupt OctoMap header (") + what + " '" + text + "')");
+  return value;
+}
 
 TreeHeader readTreeHeader(const std::string& bytes) {
   TreeHeader h;
@@ -234,8 +243,12 @@ TreeHeader readTreeHeader(const std::string& bytes) {
     pos = end + 1;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.rfind("id ", 0) == 0) h.id = line.substr(3);
-    if (line.rfind("size ", 0) == 0) h.size = line.substr(5);
+    if (line.rfind("size ", 0) == 0) h.size = headerValue<unsigned>(line.substr(5), "size");
+    if (line.rfind("res ", 0) == 0) h.resolution = headerValue<double>(line.substr(4), "res");
     if (line == "data") {
+      if (h.id.empty()) throw std::runtime_error("corrupt OctoMap header (no id)");
+      if (h.id == "1") h.id = "OcTree";  // the id of old files, as liboctomap renames it
+      if (!(h.resolution > 0)) throw std::runtime_error("corrupt OctoMap header (no positive res)");
       h.data_offset = pos;
       return h;
     }
@@ -273,29 +286,41 @@ void checkTreeData(const std::string& bytes, std::size_t offset, bool binary,
   }
 }
 
-void validateTree(std::istream& in, bool binary) {
+// Reads the header and checks the tree data that follows it (see checkTreeData).
+TreeHeader validateTree(std::istream& in, bool binary) {
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   in.clear();
-  in.seekg(0);
   const TreeHeader h = readTreeHeader(bytes);
   std::size_t node_bytes = 4;  // OcTree: a float log-odds value
   if (h.id == "ColorOcTree") node_bytes = 4 + 3;
   if (h.id == "OcTreeStamped") node_bytes = 4 + 4;
-  if (h.size != "0") checkTreeData(bytes, h.data_offset, binary, node_bytes);
+  if (h.size != 0) checkTreeData(bytes, h.data_offset, binary, node_bytes);
+  return h;
 }
 
-// liboctomap reports progress and errors on std::cerr; the library never prints, so the
-// stream is muted while a tree is read (our own exception says what went wrong).
-class MutedCerr {
- public:
-  MutedCerr() : saved_(std::cerr.rdbuf(nullptr)) {}
-  ~MutedCerr() { std::cerr.rdbuf(saved_); }
-  MutedCerr(const MutedCerr&) = delete;
-  MutedCerr& operator=(const MutedCerr&) = delete;
-
- private:
-  std::streambuf* saved_;
-};
+// The tree is read from its data with liboctomap's node readers, after our own header parse
+// and validation: its file readers (readBinary, AbstractOcTree::read) would parse the header
+// again and print to std::cerr about what they find, and the library never prints. On a new
+// tree and a good stream the node readers print nothing. The tree is made as liboctomap makes
+// it (the type's default resolution, then the file's).
+template <class Tree>
+PointCloud readTreeData(std::istream& in, const TreeHeader& h, bool binary,
+                        const LoadOptions& options, LoadReport& report) {
+  Tree tree(0.1);
+  tree.setResolution(h.resolution);
+  in.seekg(std::streamoff(h.data_offset));
+  if (!in) throw std::runtime_error("cannot read the OctoMap data");
+  if (h.size != 0) {
+    if (binary) {
+      tree.readBinaryData(in);
+    } else {
+      tree.readData(in);
+    }
+  }
+  // A binary tree stores no payload bytes, so its node count is the one check left.
+  if (binary && tree.size() != h.size) throw std::runtime_error("corrupt OctoMap binary data");
+  return octreeObstacles(tree, options, report);
+}
 
 }  // namespace
 
@@ -307,29 +332,20 @@ PointCloud readOctomap(const std::string& path, const LoadOptions& options, Load
   if (binary) {
     report.format = "octomap-bt";
     expectFirstLine(in, "# Octomap OcTree binary file", ".bt");
-    validateTree(in, true);
-    octomap::OcTree tree(0.1);  // readBinary takes the resolution from the file
-    const MutedCerr muted;
-    if (!tree.readBinary(in)) throw std::runtime_error("corrupt OctoMap binary data");
-    return octreeObstacles(tree, options, report);
+    // Binary files hold occupancy only, whatever their id says: read as an OcTree.
+    return readTreeData<octomap::OcTree>(in, validateTree(in, true), true, options, report);
   }
   report.format = "octomap-ot";
   expectFirstLine(in, "# Octomap OcTree file", ".ot");
-  validateTree(in, false);
-  std::unique_ptr<octomap::AbstractOcTree> tree;
-  {
-    const MutedCerr muted;
-    tree.reset(octomap::AbstractOcTree::read(in));
-  }
-  if (!tree) throw std::runtime_error("corrupt OctoMap data (liboctomap could not read the tree)");
-  if (const auto* t = dynamic_cast<const octomap::OcTree*>(tree.get()))
-    return octreeObstacles(*t, options, report);
-  if (const auto* t = dynamic_cast<const octomap::ColorOcTree*>(tree.get()))
-    return octreeObstacles(*t, options, report);
-  if (const auto* t = dynamic_cast<const octomap::OcTreeStamped*>(tree.get()))
-    return octreeObstacles(*t, options, report);
-  throw std::runtime_error("octree type '" + tree->getTreeType() +
-                           "' holds no occupancy (expected OcTree, ColorOcTree or OcTreeStamped)");
+  const TreeHeader h = validateTree(in, false);
+  if (h.id == "OcTree") return readTreeData<octomap::OcTree>(in, h, false, options, report);
+  if (h.id == "ColorOcTree")
+    return readTreeData<octomap::ColorOcTree>(in, h, false, options, report);
+  if (h.id == "OcTreeStamped")
+    return readTreeData<octomap::OcTreeStamped>(in, h, false, options, report);
+  throw std::runtime_error("octree type '" + h.id +
+                           "' holds no occupancy we read (expected OcTree, ColorOcTree or "
+                           "OcTreeStamped)");
 }
 
 }  // namespace skelgraph::io_detail

@@ -37,7 +37,7 @@ BackendKind parseBackend(const std::string& text) {
   if (text == "auto") return BackendKind::Auto;
   if (text == "kdtree") return BackendKind::KdTree;
   if (text == "grid") return BackendKind::Grid;
-  throw std::invalid_argument("--backend: expected auto, kdtree or grid, got '" + text + "'");
+  throw std::invalid_argument("backend must be auto, kdtree or grid, got '" + text + "'");
 }
 
 double gridResolution(const SkeletonParams& params) {
