@@ -533,10 +533,12 @@ may reach from its centre (default: the graph's max_ray_length).
   m.def(
       "build",
       [](const py::object& points, const py::object& params, const py::object& bounds,
-         const py::object& start, const std::optional<std::string>& map_name, int threads,
-         double memory_limit_mb, const std::string& backend, const std::string& unknown,
-         bool remove_outliers) {
-        const SkeletonParams p = paramsFromObject(params);
+         const py::object& start, const std::optional<std::string>& preset_name,
+         const std::optional<std::string>& map_name, int threads, double memory_limit_mb,
+         const std::string& backend, const std::string& unknown, bool remove_outliers) {
+        if (preset_name && !params.is_none())
+          throw py::value_error("give params or preset, not both");
+        const SkeletonParams p = preset_name ? preset(*preset_name) : paramsFromObject(params);
         MapBuildOptions options;
         options.setup = setupOptions(unknown, remove_outliers, memory_limit_mb);
         options.backend = parseBackend(backend);
@@ -571,8 +573,9 @@ may reach from its centre (default: the graph's max_ray_length).
         return makeGraph(std::move(result.graph), std::move(map));
       },
       py::arg("points"), py::arg("params") = py::none(), py::arg("bounds") = py::none(),
-      py::arg("start") = py::none(), py::kw_only(), py::arg("map_name") = py::none(),
-      py::arg("threads") = 1, py::arg("memory_limit_mb") = double(kDefaultMemoryLimitBytes >> 20),
+      py::arg("start") = py::none(), py::kw_only(), py::arg("preset") = py::none(),
+      py::arg("map_name") = py::none(), py::arg("threads") = 1,
+      py::arg("memory_limit_mb") = double(kDefaultMemoryLimitBytes >> 20),
       py::arg("backend") = "auto", py::arg("unknown") = "occupied",
       py::arg("remove_outliers") = false,
       R"doc(
@@ -583,9 +586,10 @@ file (save(timings=False) and `skelgraph build --no-timings` are byte-identical)
 points: a map file in any format `skelgraph build` reads (.pcd, .ply, .obj, .stl, .xyz/.txt,
 .bt/.ot), or an (N, 3) array of obstacle points (float32 C-contiguous is read without
 conversion; other real dtypes are converted), set up as a file holding them would be.
-params: a Params, a preset name or None (defaults). bounds: ((xmin, ymin, zmin), (xmax, ymax,
-zmax)), default the map's box in x/y and floor to ceiling in z (its height histogram). start:
-(x, y, z) of the first node, default chosen automatically. map_name: recorded in meta.map
+params: a Params, a preset name or None (defaults); preset= names one instead, as --preset.
+bounds: ((xmin, ymin, zmin), (xmax, ymax, zmax)), default the map's box in x/y and floor to
+ceiling in z (its height histogram). start: (x, y, z) of the first node, default chosen
+automatically. map_name: recorded in meta.map
 (default: the file path, or ""). threads: threads casting rays (the graph is the same for
 every count). memory_limit_mb: cap on loading, indexing and the build's grids, as
 --memory-limit. backend: "auto", "kdtree" or "grid", as --backend. unknown: what an OctoMap's

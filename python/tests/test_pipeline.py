@@ -116,7 +116,7 @@ def test_python_and_cli_write_the_same_graph_file(maps, workdir, name):
     path, preset = maps[name]
     cli_file = workdir / f"cli_{name}.json"
     run_cli("-q", "build", path, "-o", cli_file, "--preset", preset, "--no-timings")
-    graph = skelgraph.build(path, preset)
+    graph = skelgraph.build(path, preset=preset)
     py_file = workdir / f"python_{name}.json"
     graph.save(py_file, timings=False)
     assert py_file.read_bytes() == cli_file.read_bytes()
@@ -168,3 +168,5 @@ def test_build_options_match_the_cli_flags(maps, workdir):
         assert graph.to_json(timings=False) == cli_file.read_text(), flags
     with pytest.raises(ValueError, match="backend must be auto, kdtree or grid, got 'fast'"):
         skelgraph.build(path, preset, backend="fast")
+    with pytest.raises(ValueError, match="params or preset, not both"):
+        skelgraph.build(path, preset, preset=preset)
