@@ -3,6 +3,7 @@
 
 #include "shell_test_utils.hpp"
 #include "skelgraph/io.hpp"
+#include "skelgraph/map_pipeline.hpp"
 #include "skelgraph/map_setup.hpp"
 #include "skelgraph/pipeline.hpp"
 #include "skelgraph/scenes.hpp"
@@ -11,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -150,6 +152,11 @@ TEST(MapSetup, TheForestsCanopyCapsTheBoundsAndNoRoofIsOne) {
         skelgraph::buildFromCloud(forest.cloud, skelgraph::preset("outdoor"), pipeline);
     ASSERT_GT(result.graph.vertices.size(), 20u);
     for (const auto& v : result.graph.vertices) ASSERT_LT(v.position.z(), *layers.canopy);
+    // The build with the automatic bounds says so in one line.
+    const auto automatic = skelgraph::buildFromPoints(forest.cloud, skelgraph::preset("outdoor"));
+    EXPECT_EQ(automatic.graph.meta.bounds.max.z(), bounds.max.z());
+    EXPECT_TRUE(std::any_of(automatic.notes.begin(), automatic.notes.end(),
+                            [](const std::string& n) { return n.find("canopy") != n.npos; }));
   }
   for (const auto& name : skelgraph::sceneNames()) {
     if (name == "forest") continue;

@@ -64,6 +64,13 @@ MapBuildResult buildFromPrepared(PreparedMap map, const SkeletonParams& given_pa
   }
   addSetupTimings(out.graph.meta, map.load_s, backend.index_s);
   if (floor_note) out.notes.push_back(*floor_note);
+  if (!options.bounds && !map.layers.ceiling && map.layers.canopy) {
+    std::ostringstream s;
+    s << std::fixed << std::setprecision(2) << "a canopy's underside at z = " << *map.layers.canopy
+      << " m: the bounds stop below it, at " << bounds.max.z()
+      << " m (give bounds to plan in or above it)";
+    out.notes.push_back(s.str());
+  }
   out.map = std::move(map);
   out.backend = std::move(backend);
   return out;
