@@ -115,6 +115,8 @@ class SkeletonBuilder {
   /// the map and the bounds, and growth does not read it.
   void startFreeGrid();
   void buildFreeGrid();
+  /// Ours: the enclosed cells of the free grid (inside_fraction > 0), into inside_.
+  void markInside();
   /// Whether p lies in an enclosed cell of the free grid (inside_fraction); true when the
   /// restriction is off.
   bool insideStructure(const Vec3& p) const;

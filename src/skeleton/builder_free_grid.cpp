@@ -1,0 +1,99 @@
+// Ours: the occupancy grid of one-margin cells that the re-seeding, the bridging, the cycle
+// closing and the inside restriction (inside_fraction) share, and the grid-path helpers they
+// use: the Voronoi partition among the vertices, the chain of cells between two vertices, its
+// string pulling into checked edges.
+
+#include "skeleton/builder.hpp"
+
+#include "map/enclosure.hpp"
+#include "map/occupancy_grid.hpp"
+
+#include <utility>
+#include <vector>
+
+namespace skelgraph::detail {
+
+// The grid Voronoi keeps per cell a label, a record of depth, queue place and parent's
+// place (three entries), a queue entry and a visited bit.
+static_assert(BuildOptions::kReseedBytesPerCell >=
+              plan::OccupancyGrid::kOwnBytesPerCell + 5 * 4 + 1);
+
+void SkeletonBuilder::buildFreeGrid() {
+  const double m = params_.search_margin;
+  free_grid_.emplace(field_, field_.bounds(), m, m, std::size_t(1) << 31,
+                     options_.memory_limit_bytes, BuildOptions::kReseedBytesPerCell);
+}
+
+void SkeletonBuilder::markInside() {
+  inside_ = plan::enclosedCells(
+      freeGrid(), plan::enclosureHitsFor(params_.inside_fraction),
+      plan::EnclosureFaces::ofBuild(field_.bounds(), params_.artificial_floor, options_.map_extent,
+                                    params_.search_margin));
+}
+
+bool SkeletonBuilder::insideStructure(const Vec3& p) const {
+  return inside_.empty() || plan::testPointBit(*free_grid_, inside_, p);
+}
+
+void SkeletonBuilder::startFreeGrid() {
+  if (pool_.size() < 2 || free_grid_ || free_grid_ready_.valid()) return;
+  if (params_.reseed_spacing <= 0 && params_.loop_stretch <= 0) return;  // never needed
+  free_grid_ready_ = pool_.runAside([this] { buildFreeGrid(); });
+}
+
+const plan::OccupancyGrid& SkeletonBuilder::freeGrid() {
+  if (free_grid_ready_.valid()) free_grid_ready_.get();  // rethrows what the build threw
+  if (!free_grid_) buildFreeGrid();
+  return *free_grid_;
+}
+
+GridVoronoi SkeletonBuilder::gridVoronoi() {
+  const plan::OccupancyGrid& grid = freeGrid();
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> sources;
+  sources.reserve(graph_.vertices.size());
+  for (std::uint32_t v = 0; v < graph_.vertices.size(); ++v) {
+    if (const auto cell = grid.cellOf(graph_.vertices[v].position))
+      sources.emplace_back(std::uint32_t(*cell), v);
+  }
+  return GridVoronoi(grid, sources, &pool_, inside_.empty() ? nullptr : &inside_);
+}
+
+std::vector<Vec3> SkeletonBuilder::gridChain(const GridVoronoi& voronoi,
+                                             const GridVoronoi::Meeting& m) const {
+  const plan::OccupancyGrid& grid = *free_grid_;
+  std::vector<Vec3> chain{graph_.vertices[m.a].position};
+  const auto to_a = voronoi.pathToSource(m.cell_a);
+  for (auto it = to_a.rbegin(); it != to_a.rend(); ++it) chain.push_back(grid.center(*it));
+  for (const std::uint32_t c : voronoi.pathToSource(m.cell_b)) chain.push_back(grid.center(c));
+  chain.push_back(graph_.vertices[m.b].position);
+  return chain;
+}
+
+std::optional<std::vector<Vec3>> SkeletonBuilder::pullString(const std::vector<Vec3>& chain) const {
+  std::vector<Vec3> route{chain.front()};
+  for (std::size_t i = 0; i + 1 < chain.size();) {
+    std::size_t j = chain.size() - 1;
+    while (j > i + 1 && !segmentClearOfObstacles(route.back(), chain[j])) --j;
+    if (!segmentClearOfObstacles(route.back(), chain[j]) ||
+        (j + 1 < chain.size() && !pointClear(chain[j]))) {
+      return std::nullopt;
+    }
+    route.push_back(chain[j]);
+    i = j;
+  }
+  return route;
+}
+
+void SkeletonBuilder::addRoute(std::uint32_t from, const std::vector<Vec3>& route,
+                               std::uint32_t to) {
+  std::uint32_t prev = from;
+  for (std::size_t k = 1; k + 1 < route.size(); ++k) {
+    const auto gate = addVertex(VertexKind::Gate, route[k]);
+    ++stats_.intermediate_vertices;
+    link(prev, gate);
+    prev = gate;
+  }
+  link(prev, to);
+}
+
+}  // namespace skelgraph::detail

@@ -1,0 +1,129 @@
+// Ours: re-seeding. Where growth stopped short of free space the map encloses (rooms behind
+// narrow doors, a deck, a pocket between unknown voxels), new roots are seeded and grown,
+// block by block of the one-margin grid. reseed_spacing = 0 turns it (and the bridging that
+// follows it) off.
+
+#include "skeleton/builder.hpp"
+
+#include "skeleton/floor_check.hpp"
+#include "skeleton/vertex_buckets.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+#include <vector>
+
+namespace skelgraph::detail {
+
+// Candidates are free points connected to the graph through free space: a flood fill over
+// an occupancy grid with cells of one margin, from the cells of the nodes (with the inside
+// restriction, through the enclosed cells only). Cells that small cannot straddle a wall
+// (two centres a diagonal apart cannot both be a margin from a surface between them), so
+// the space behind a wall is never seeded. The grid is cut into blocks of k cells a side
+// (k = reseed_spacing / margin), and a block's candidate is its reached cell farthest from
+// the occupied cells that no polyhedron holds yet (the middle of whatever room or passage
+// the block holds, where a fixed lattice point missed rooms it did not fall into).
+//
+// Two passes. The first takes candidates with clearance of at least 2 margins, the middle
+// of rooms and corridors, in order of decreasing clearance. The second takes what is left
+// down to 1.05 margins, but only where no vertex is in clear view within max_ray_length:
+// the narrow pieces of free space that no vertex serves (an OctoMap's free space between
+// unknown voxels, a niche behind a door), not the crannies beside a vertex.
+//
+// The first pass skips cells within 2 margins of a polyhedron; the second only those a
+// polyhedron holds: a cranny beside a polyhedron that no vertex sees (behind furniture, up
+// under a cluttered ceiling) is what it is for, and its own view test is the filter.
+bool SkeletonBuilder::reseedUncovered() {
+  const double m = params_.search_margin;
+  const plan::OccupancyGrid& grid = freeGrid();
+  std::vector<std::size_t> seeds;
+  for (const NodeRecord& n : nodes_) {
+    if (const auto c = grid.cellOf(n.position)) seeds.push_back(*c);
+  }
+  // Only through the enclosed cells, with the restriction on: what lies beyond an open
+  // scan's mouth is not seeded.
+  const plan::CellBytes reached =
+      inside_.empty() ? grid.reachableFrom(seeds) : grid.reachableWithin(seeds, inside_);
+  // Face steps to the occupied cells: one step (a face neighbour is occupied) leaves less
+  // than a margin and a half at the centre, two about two margins.
+  const plan::CellBytes depth = grid.stepsToOccupied();
+  const auto stride = std::size_t(std::max(1.0, std::round(params_.reseed_spacing / m)));
+  if (!reseedPass(grid, reached, depth, stride, 2, 2 * m, false)) return false;
+  return reseedPass(grid, reached, depth, stride, 1, kNarrowReseedClearance * m, true);
+}
+
+bool SkeletonBuilder::reseedPass(const plan::OccupancyGrid& grid, const plan::CellBytes& reached,
+                                 const plan::CellBytes& depth, std::size_t stride,
+                                 std::uint8_t min_depth, double min_clearance, bool only_unseen) {
+  const double m = params_.search_margin;
+  const auto& dims = grid.dims();
+  const double served = only_unseen ? 0.0 : 2 * m;  // distance to a polyhedron that serves
+  const std::size_t max_tries = only_unseen ? kNarrowReseedTriesPerBlock : kReseedTriesPerBlock;
+  // Vertices in buckets of max_ray_length, for "a vertex in clear view"; those added by the
+  // pass go in as they come.
+  const double reach = params_.max_ray_length;
+  VertexBuckets buckets(reach);
+  std::size_t bucketed = 0;
+  const auto sees_a_vertex = [&](const Vec3& p) {
+    for (; bucketed < graph_.vertices.size(); ++bucketed)
+      buckets.add(graph_.vertices[bucketed].position, std::uint32_t(bucketed));
+    std::vector<std::pair<double, std::uint32_t>> near;
+    buckets.forEachNear(p, [&](std::uint32_t v) {
+      const double d = (graph_.vertices[v].position - p).norm();
+      if (d <= reach) near.emplace_back(d, v);
+    });
+    std::sort(near.begin(), near.end());
+    for (const auto& [d, v] : near)
+      if (segmentClearOfObstacles(p, graph_.vertices[v].position)) return true;
+    return false;
+  };
+  std::vector<std::pair<double, Vec3>> candidates;
+  std::vector<std::pair<std::uint8_t, std::uint32_t>> open;  // (depth, cell) of one block
+  for (std::size_t bz = 0; bz < dims[2]; bz += stride) {
+    for (std::size_t by = 0; by < dims[1]; by += stride) {
+      for (std::size_t bx = 0; bx < dims[0]; bx += stride) {
+        open.clear();
+        for (std::size_t z = bz; z < std::min(dims[2], bz + stride); ++z)
+          for (std::size_t y = by; y < std::min(dims[1], by + stride); ++y)
+            for (std::size_t x = bx; x < std::min(dims[0], bx + stride); ++x) {
+              const std::size_t cell = grid.index(x, y, z);
+              if (depth[cell] >= min_depth && reached[cell]) open.emplace_back(depth[cell], cell);
+            }
+        // Deepest first (ties: the lower cell). Most blocks lie in polyhedra already built,
+        // and the loop below skips those (the store only grows): a block split by walls
+        // (rooms seen through a door) still seeds the part no polyhedron reached. A few
+        // tries per block bound the cost.
+        const auto tries = std::min(open.size(), max_tries);
+        std::partial_sort(open.begin(), open.begin() + std::ptrdiff_t(tries), open.end(),
+                          [](const auto& a, const auto& b) {
+                            return a.first > b.first || (a.first == b.first && a.second < b.second);
+                          });
+        for (std::size_t k = 0; k < tries; ++k) {
+          const Vec3 p = grid.center(open[k].second);
+          if (polyhedra_.near(p, served)) continue;
+          // The second pass looks on past the cells a vertex sees (a block split by walls
+          // into pieces one of which a vertex serves).
+          if (only_unseen && sees_a_vertex(p)) continue;
+          const double clearance = field_.distanceUpTo(p, params_.max_ray_length);
+          if (clearance >= min_clearance && clearance < params_.max_ray_length)
+            candidates.emplace_back(clearance, p);
+          break;
+        }
+      }
+    }
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (const auto& [c, p] : candidates) {
+    if (polyhedra_.near(p, served)) continue;
+    if (only_unseen && sees_a_vertex(p)) continue;
+    if (params_.floor_check && !floorHeightBelow(field_, p, params_.max_ray_length)) continue;
+    ++stats_.reseeds_tried;
+    if (!expandNode(p, std::nullopt)) continue;
+    ++stats_.reseeds_grown;
+    if (!grow()) return false;
+  }
+  return true;
+}
+
+}  // namespace skelgraph::detail
