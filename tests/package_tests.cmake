@@ -1,6 +1,7 @@
 # Tests of the packaging, run by ctest like the others: a C++ program built against an
-# installed copy of this build (cpp_consumer_test.cmake). It works in its own folder under
-# the build folder and changes nothing else there.
+# installed copy of this build (cpp_consumer_test.cmake), and `pip install` of the
+# repository into a fresh venv (pip_install_test.py). Each works in its own folder under
+# the build folder; neither changes the build folder itself.
 
 set(SKELGRAPH_CONSUMER_FLAGS "")
 if(SKELGRAPH_SANITIZE)
@@ -13,3 +14,13 @@ add_test(NAME package.cpp_consumer
     "-DEXTRA_FLAGS=${SKELGRAPH_CONSUMER_FLAGS}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/cpp_consumer_test.cmake)
 set_tests_properties(package.cpp_consumer PROPERTIES TIMEOUT 300)
+
+# The module pip builds is this build's skelgraph_python target (SKELGRAPH_PIP_BUILD_DIR,
+# see setup.py), so the test costs a venv and a wheel, not a second build of the library.
+if(SKELGRAPH_BUILD_PYTHON)
+  add_test(NAME package.pip_install
+    COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/pip_install_test.py
+      --source ${PROJECT_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/pip_install
+      --build-dir ${PROJECT_BINARY_DIR})
+  set_tests_properties(package.pip_install PROPERTIES TIMEOUT 600)
+endif()
