@@ -36,7 +36,7 @@ FloorCeiling detectFloorCeiling(const PointCloud& cloud, double bin = 0.1);
 
 /// The underside of a forest's canopy: the lowest height (m) where at least 30 % of the
 /// cloud's 1 m x 1 m columns hold foliage, above an open understorey (2 m of height, the
-/// ground's layer excluded, where at most 15 % of the columns hold points: trunks). Foliage is
+/// ground's layer excluded, where at most 20 % of the columns hold points: trunks). Foliage is
 /// a volume of scattered returns, not a surface: the columns there hold points over at
 /// least 0.75 m of the 2 m above the height (median), which a cave's roof or a ceiling
 /// (one surface per column) never does. nullopt without one, and on a slope whose canopy

@@ -2,7 +2,7 @@
 // The nodes' star-shaped polyhedra as one triangle mesh, for mesh tools (MeshLab,
 // CloudCompare, Blender): every polyhedron keeps its node's id.
 
-#include "skelgraph/skeleton.hpp"
+#include "skelgraph/node_polyhedron.hpp"
 
 #include <string>
 #include <vector>

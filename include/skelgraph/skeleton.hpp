@@ -5,6 +5,7 @@
 #include "skelgraph/distance_map.hpp"
 #include "skelgraph/graph.hpp"
 #include "skelgraph/memory_limit.hpp"
+#include "skelgraph/node_polyhedron.hpp"
 #include "skelgraph/params.hpp"
 
 #include <array>
@@ -15,15 +16,6 @@
 #include <vector>
 
 namespace skelgraph {
-
-/// A node's star-shaped polyhedron (for export and viewing): vertex positions and
-/// triangles with outward orientation.
-struct NodePolyhedron {
-  std::uint32_t vertex_id = 0;  ///< the node's id in the graph
-  Vec3 center = Vec3::Zero();   ///< centre the polyhedron is star-shaped about
-  std::vector<Vec3> vertices;
-  std::vector<std::array<std::uint32_t, 3>> facets;
-};
 
 /// Progress report for long builds (the CLI shows it; the library never prints).
 struct BuildProgress {

@@ -13,7 +13,7 @@ namespace {
 constexpr double kColumn = 1.0;        // m, side of a column
 constexpr double kSlice = 0.25;        // m, height of a slice of a column
 constexpr double kCanopyShare = 0.3;   // of the columns hold foliage at the canopy's underside
-constexpr double kOpenShare = 0.15;    // at most, of the columns hold points in the understorey
+constexpr double kOpenShare = 0.2;     // at most, of the columns hold points in the understorey
 constexpr double kUnderstorey = 2.0;   // m of open space asked for below the canopy
 constexpr double kGroundLayer = 0.5;   // m above the lowest point: the ground's own slices
 constexpr double kFoliageDepth = 2.0;  // m above the underside in which foliage is counted
