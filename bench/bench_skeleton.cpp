@@ -246,11 +246,11 @@ BENCHMARK(BM_NodeShapeAndFrontiers)->Unit(benchmark::kMicrosecond);
 // The re-seeding's occupancy grid as the builder makes it: the lattice splat (which cells are
 // free) and the open-move masks, over the maze's bounds at the margin, with the floor and
 // ceiling planes.
-skelgraph::plan::OccupancyGrid reseedGrid(const skelgraph::detail::ObstacleField& field,
-                                          const skelgraph::SkeletonParams& params) {
+skelgraph::map_detail::OccupancyGrid reseedGrid(const skelgraph::detail::ObstacleField& field,
+                                                const skelgraph::SkeletonParams& params) {
   const double margin = params.search_margin;
-  return skelgraph::plan::OccupancyGrid(field, field.bounds(), margin, margin,
-                                        std::size_t(1) << 31);
+  return skelgraph::map_detail::OccupancyGrid(field, field.bounds(), margin, margin,
+                                              std::size_t(1) << 31);
 }
 
 void BM_OccupancyGrid(benchmark::State& state) {
@@ -266,7 +266,7 @@ BENCHMARK(BM_OccupancyGrid)->Unit(benchmark::kMillisecond);
 // once), for the passes over that grid that start from the vertices.
 struct MazeGrid {
   skelgraph::detail::ObstacleField field{maze().map, maze().scene.bounds, maze().params};
-  skelgraph::plan::OccupancyGrid grid = reseedGrid(field, maze().params);
+  skelgraph::map_detail::OccupancyGrid grid = reseedGrid(field, maze().params);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> vertex_cells;  ///< (cell, vertex)
 
   MazeGrid() {

@@ -17,8 +17,8 @@
 namespace skelgraph {
 namespace {
 
-using plan::EnclosureFaces;
-using plan::OccupancyGrid;
+using map_detail::EnclosureFaces;
+using map_detail::OccupancyGrid;
 
 // How many of the 26 directions from `cell` meet a cell that is not free, or leave the
 // grid through a blocking face, walking cell by cell.
@@ -90,9 +90,9 @@ TEST(Enclosure, CountsMatchAWalkAlongEveryDirection) {
     for (std::size_t c = 0; c < g.grid.cellCount(); ++c)
       if (g.grid.isFree(c)) count[c] = blockedDirections(g.grid, c, faces);
     for (const int k : {1, 8, 13, 19, 24, 26}) {
-      const auto inside = plan::enclosedCells(g.grid, k, faces);
+      const auto inside = map_detail::enclosedCells(g.grid, k, faces);
       for (std::size_t c = 0; c < g.grid.cellCount(); ++c) {
-        ASSERT_EQ(plan::testCellBit(inside, c), count[c] >= k)
+        ASSERT_EQ(map_detail::testCellBit(inside, c), count[c] >= k)
             << "cell " << c << " k " << k << " walk " << count[c];
         ++checked;
       }
@@ -104,12 +104,12 @@ TEST(Enclosure, CountsMatchAWalkAlongEveryDirection) {
 TEST(Enclosure, ZeroHitsIsEveryFreeCellAndTooManyIsNone) {
   const Aabb bounds{{0, 0, 0}, {6, 4, 3}};
   const RandomGrid g(randomClutter(3, bounds, 80), bounds);
-  EXPECT_EQ(plan::enclosedCells(g.grid, 0), g.grid.freeBits());
-  const auto none = plan::enclosedCells(g.grid, 27);
+  EXPECT_EQ(map_detail::enclosedCells(g.grid, 0), g.grid.freeBits());
+  const auto none = map_detail::enclosedCells(g.grid, 27);
   EXPECT_TRUE(std::all_of(none.begin(), none.end(), [](std::uint64_t w) { return w == 0; }));
-  EXPECT_EQ(plan::enclosureHitsFor(0), 0);
-  EXPECT_EQ(plan::enclosureHitsFor(0.7), 19);
-  EXPECT_EQ(plan::enclosureHitsFor(1), 26);
+  EXPECT_EQ(map_detail::enclosureHitsFor(0), 0);
+  EXPECT_EQ(map_detail::enclosureHitsFor(0.7), 19);
+  EXPECT_EQ(map_detail::enclosureHitsFor(1), 26);
 }
 
 // A tunnel open at both ends, in a box four times its width: the tunnel is inside, the space
@@ -123,18 +123,19 @@ TEST(Enclosure, OpenTunnelIsInsideAndItsSurroundingsAreNot) {
   const Aabb bounds{{0, 0, 0}, {20, 10, 10}};
   const KdTreeMap map(cloud);
   const OccupancyGrid grid(map, bounds, 0.2, 0.2, 10'000'000);
-  const auto inside = plan::enclosedCells(grid, plan::enclosureHitsFor(0.7), {false, false, {}});
+  const auto inside =
+      map_detail::enclosedCells(grid, map_detail::enclosureHitsFor(0.7), {false, false, {}});
   const auto at = [&](double x, double y, double z) {
-    return plan::testCellBit(inside, *grid.cellOf(Vec3(x, y, z)));
+    return map_detail::testCellBit(inside, *grid.cellOf(Vec3(x, y, z)));
   };
   EXPECT_TRUE(at(10, 5, 5));     // the axis
   EXPECT_TRUE(at(3, 5.6, 4.5));  // near an open end, off the axis
   EXPECT_FALSE(at(10, 5, 8.5));  // above the tunnel
   EXPECT_FALSE(at(10, 1, 5));    // beside it
   EXPECT_FALSE(at(19.5, 5, 5));  // beyond its mouth
-  const auto cropped = plan::enclosedCells(grid, plan::enclosureHitsFor(0.7),
-                                           {true, true, {true, true, true, true}});
-  EXPECT_TRUE(plan::testCellBit(cropped, *grid.cellOf(Vec3(10, 1, 5))));
+  const auto cropped = map_detail::enclosedCells(grid, map_detail::enclosureHitsFor(0.7),
+                                                 {true, true, {true, true, true, true}});
+  EXPECT_TRUE(map_detail::testCellBit(cropped, *grid.cellOf(Vec3(10, 1, 5))));
 }
 
 TEST(Enclosure, CutSidesAreThoseInsideTheMap) {
@@ -175,7 +176,7 @@ TEST(OccupancyGridHelpers, LargestComponentAndStepsMatchPlainSearches) {
   const int best = int(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
   const auto largest = grid.largestComponent(grid.freeBits());
   for (std::size_t c = 0; c < grid.cellCount(); ++c)
-    ASSERT_EQ(plan::testCellBit(largest, c), label[c] == best) << c;
+    ASSERT_EQ(map_detail::testCellBit(largest, c), label[c] == best) << c;
 
   const auto steps = grid.stepsToOccupied();
   const auto& dims = grid.dims();

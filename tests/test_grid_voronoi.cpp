@@ -16,7 +16,7 @@ namespace skelgraph {
 namespace {
 
 using detail::GridVoronoi;
-using plan::OccupancyGrid;
+using map_detail::OccupancyGrid;
 
 struct Fixture {
   Scene scene;

@@ -17,7 +17,7 @@
 namespace skelgraph {
 namespace {
 
-using plan::OccupancyGrid;
+using map_detail::OccupancyGrid;
 
 // A step by (dx, dy, dz) from c, by definition: inside the grid, to a free cell, and every
 // cell of the block it crosses (each non-empty subset of its non-zero components) free.
@@ -143,7 +143,7 @@ TEST(OccupancyGrid, FreeBitsAreTheFreeFlags) {
 // testAndSet, at word boundaries and in the padding on both sides.
 TEST(CellBits, MatchPlainFlags) {
   constexpr std::size_t kCells = 1000, kPad = 70;
-  plan::CellBits bits(kCells, kPad);
+  map_detail::CellBits bits(kCells, kPad);
   std::vector<bool> plain(kCells + 2 * kPad, false);  // index cell + kPad
   std::mt19937 rng(4);
   for (int i = 0; i < 300; ++i) {

@@ -929,7 +929,7 @@ TEST(GridAStar, LandmarksKeepTheShortestPathsAndVisitLess) {
   // landmarks are placed in the left room only.
   TwoRooms scene;
   const KdTreeMap map(scene.cloud);
-  const plan::OccupancyGrid grid(map, scene.graph.meta.bounds, 0.2, 0.25, 10'000'000);
+  const map_detail::OccupancyGrid grid(map, scene.graph.meta.bounds, 0.2, 0.25, 10'000'000);
   plan::GridAStar plain(grid);
   plan::GridAStar alt(grid);
   const auto left = grid.cellOf(Vec3(3, 3, 1.5));
@@ -988,7 +988,8 @@ TEST(GridAStar, LandmarksVisitLessInASerpentine) {
     addBlock(cloud, Vec3(x, low_gap ? 1.5 : 0.0, 0), Vec3(x, low_gap ? 10.0 : 8.5, 1), 0.1);
   }
   const KdTreeMap map(cloud);
-  const plan::OccupancyGrid grid(map, Aabb{Vec3(0, 0, 0), Vec3(12, 10, 1)}, 0.2, 0.3, 1'000'000);
+  const map_detail::OccupancyGrid grid(map, Aabb{Vec3(0, 0, 0), Vec3(12, 10, 1)}, 0.2, 0.3,
+                                       1'000'000);
   plan::GridAStar plain(grid);
   plan::GridAStar alt(grid);
   const auto from = grid.cellOf(Vec3(1, 5, 0.5));

@@ -101,7 +101,7 @@ TEST(SkeletonScenes, CaveSkeletonStaysInsideTheClosedTunnels) {
   expectHealthy(b, 0.9);
   const double margin = preset("cave").search_margin;
   const KdTreeMap map(b.scene.cloud);
-  const plan::OccupancyGrid grid(map, b.scene.bounds, margin, margin, std::size_t(1) << 30);
+  const map_detail::OccupancyGrid grid(map, b.scene.bounds, margin, margin, std::size_t(1) << 30);
   std::vector<char> inside(grid.cellCount(), 0);
   std::vector<std::size_t> queue{*grid.cellOf(b.scene.start)};
   inside[queue[0]] = 1;

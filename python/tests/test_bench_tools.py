@@ -83,7 +83,7 @@ def test_perf_shares_sum_the_matching_symbols():
 #
     19.49%  [.] skelgraph::detail::PointBvh::firstContacts   -      -
     18.43%  [.] skelgraph::detail::GridVoronoi::GridVoronoi   -      -
-     0.45%  [.] skelgraph::detail::GridVoronoi::GridVoronoi(skelgraph::plan::OccupancyGrid const&)
+     0.45%  [.] skelgraph::detail::GridVoronoi::GridVoronoi(skelgraph::map_detail::OccupancyGrid const&)
      8.03%  [.] skelgraph::detail::PolyhedronStore::castRay   -      -
      2.66%  [.] skelgraph::detail::PolyhedronStore::add   -      -
      0.41%  [k] exc_page_fault   -      -

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace skelgraph::plan {
+namespace skelgraph::map_detail {
 
 /// One bit per cell of a grid with `pad` cells of padding on both sides; with pad at least
 /// one z-layer, one row and 64 (nx ny + nx + 64), the 3x3x3 block of any cell can be read
@@ -63,4 +63,4 @@ class CellBits {
   std::vector<std::uint64_t> words_;
 };
 
-}  // namespace skelgraph::plan
+}  // namespace skelgraph::map_detail

@@ -5,7 +5,7 @@
 #include <bit>
 #include <cmath>
 
-namespace skelgraph::plan {
+namespace skelgraph::map_detail {
 
 namespace {
 
@@ -231,4 +231,4 @@ std::vector<std::uint64_t> enclosedCells(const OccupancyGrid& grid, int min_hits
   return inside;
 }
 
-}  // namespace skelgraph::plan
+}  // namespace skelgraph::map_detail

@@ -10,7 +10,7 @@
 #include <optional>
 #include <vector>
 
-namespace skelgraph::plan {
+namespace skelgraph::map_detail {
 
 /// Number of lattice directions the enclosure test casts along: the 6 axes, 12 edge and
 /// 8 corner diagonals.
@@ -62,4 +62,4 @@ inline bool testPointBit(const OccupancyGrid& grid, const std::vector<std::uint6
   return cell && testCellBit(bits, *cell);
 }
 
-}  // namespace skelgraph::plan
+}  // namespace skelgraph::map_detail

@@ -13,7 +13,7 @@
 #include <sys/mman.h>
 #endif
 
-namespace skelgraph::detail {
+namespace skelgraph::map_detail {
 
 template <class T>
 struct HugePageAllocator {
@@ -58,4 +58,4 @@ struct HugePageAllocator {
   }
 };
 
-}  // namespace skelgraph::detail
+}  // namespace skelgraph::map_detail

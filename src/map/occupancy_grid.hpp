@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-namespace skelgraph::plan {
+namespace skelgraph::map_detail {
 
 /// One byte per cell of a grid (flags, step counts), in huge pages where the system has them.
-using CellBytes = std::vector<std::uint8_t, detail::HugePageAllocator<std::uint8_t>>;
+using CellBytes = std::vector<std::uint8_t, HugePageAllocator<std::uint8_t>>;
 
 class OccupancyGrid {
  public:
@@ -133,7 +133,7 @@ class OccupancyGrid {
   // Bit k: moves_[k] from this cell is a step (to a free cell, between free cells). Computed
   // once for all cells, so that each search visits neighbours through a bit scan instead of
   // bounds and side checks per move: the skeleton runs four searches over the same grid.
-  std::vector<std::uint32_t, detail::HugePageAllocator<std::uint32_t>> open_;
+  std::vector<std::uint32_t, HugePageAllocator<std::uint32_t>> open_;
   std::size_t free_count_ = 0;
   std::array<Move, 26> moves_{};
   std::uint32_t face_moves_ = 0;     ///< the bits of the 6 face moves
@@ -166,4 +166,4 @@ void OccupancyGrid::forEachNeighbour(std::size_t cell, Visit&& visit) const {
   }
 }
 
-}  // namespace skelgraph::plan
+}  // namespace skelgraph::map_detail

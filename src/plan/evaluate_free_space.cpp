@@ -23,10 +23,10 @@ FreeComponent findFreeComponent(const EvalContext& context) {
   // The bare map has no planes: the bounds' top is the build's ceiling, and its bottom a
   // floor where the graph was built with one.
   const bool floor_plane = context.floor_plane;
-  out.inside =
-      enclosedCells(out.grid, enclosureHitsFor(context.inside_fraction),
-                    EnclosureFaces::ofBuild(graph.meta.bounds, floor_plane,
-                                            context.options->map_extent, graphSearchMargin(graph)));
+  out.inside = map_detail::enclosedCells(
+      out.grid, map_detail::enclosureHitsFor(context.inside_fraction),
+      map_detail::EnclosureFaces::ofBuild(graph.meta.bounds, floor_plane,
+                                          context.options->map_extent, graphSearchMargin(graph)));
   std::vector<std::size_t> seeds;
   for (std::size_t v = 0; v < graph.vertices.size(); ++v) {
     if (context.component_of[v] != context.largest_component) continue;
@@ -67,9 +67,10 @@ void countVerticesOutside(const EvalContext& context, const FreeComponent& free_
             bool in_grid = true;
             for (std::size_t a = 0; a < 3; ++a)
               in_grid = in_grid && n[a] >= 0 && n[a] < std::ptrdiff_t(dims[a]);
-            near_inside = in_grid && testCellBit(free_space.inside,
-                                                 grid.index(std::size_t(n[0]), std::size_t(n[1]),
-                                                            std::size_t(n[2])));
+            near_inside =
+                in_grid && map_detail::testCellBit(
+                               free_space.inside,
+                               grid.index(std::size_t(n[0]), std::size_t(n[1]), std::size_t(n[2])));
           }
     }
     if (near_inside) continue;

@@ -12,6 +12,10 @@
 
 namespace skelgraph::plan {
 
+// The map layer's grid, which the grid planner and the evaluation search.
+using map_detail::CellBytes;
+using map_detail::OccupancyGrid;
+
 /// segmentClear's default tolerance: a segment needs this much slack over the margin.
 constexpr double kSegmentTolerance = 1e-3;
 

@@ -95,7 +95,7 @@ void planOnGrid(const OccupancyGrid& grid, GridAStar& search, const DistanceMap&
 
 struct GridPlanner::Impl {
   const DistanceMap* map;
-  plan::OccupancyGrid grid;
+  map_detail::OccupancyGrid grid;
   plan::GridAStar search;
 
   Impl(const DistanceMap& m, const Aabb& bounds, double resolution, double margin,

@@ -8,6 +8,10 @@
 
 namespace skelgraph::plan {
 
+// The map layer's grid, which the grid planner and the evaluation search.
+using map_detail::CellBytes;
+using map_detail::OccupancyGrid;
+
 /// 3D octile distance (m) between two cells: the length of the shortest 26-connected path
 /// with no obstacles, so an admissible and consistent heuristic for the grid.
 double octileDistance(const std::array<std::size_t, 3>& a, const std::array<std::size_t, 3>& b,

@@ -531,7 +531,8 @@ BuildResult SkeletonBuilder::run(std::optional<Vec3> start_given) {
   if (!insideStructure(start)) {
     std::ostringstream s;
     s << "start " << formatPoint(start) << " is not inside the space the map encloses: fewer than "
-      << plan::enclosureHitsFor(params_.inside_fraction) << " of " << plan::kEnclosureDirections
+      << map_detail::enclosureHitsFor(params_.inside_fraction) << " of "
+      << map_detail::kEnclosureDirections
       << " directions meet an obstacle before the sides of the bounds (inside_fraction "
       << params_.inside_fraction << "); give a start inside the scan, or inside_fraction=0 to "
       << "grow in all free space";

@@ -85,8 +85,8 @@ class SkeletonBuilder {
   /// face steps from the occupied cells, clearance at least `min_clearance`), tried in order
   /// of decreasing clearance; with `only_unseen`, only where no vertex is in clear view.
   /// False if a limit stopped the growth.
-  bool reseedPass(const plan::OccupancyGrid& grid, const plan::CellBytes& reached,
-                  const plan::CellBytes& depth, std::size_t stride, std::uint8_t min_depth,
+  bool reseedPass(const map_detail::OccupancyGrid& grid, const map_detail::CellBytes& reached,
+                  const map_detail::CellBytes& depth, std::size_t stride, std::uint8_t min_depth,
                   double min_clearance, bool only_unseen);
   /// The second pass's least clearance, in margins: a little more than the margin, so
   /// that the root's first rays leave the wall.
@@ -110,7 +110,7 @@ class SkeletonBuilder {
   void closeGridCycles(const GridVoronoi& voronoi);
   /// The occupancy grid of one-margin cells, built on first use, or waited for if a worker
   /// is building it (startFreeGrid).
-  const plan::OccupancyGrid& freeGrid();
+  const map_detail::OccupancyGrid& freeGrid();
   /// With more than one thread, a worker builds the grid while growth runs: it needs only
   /// the map and the bounds, and growth does not read it.
   void startFreeGrid();
@@ -148,9 +148,9 @@ class SkeletonBuilder {
   BuildStats stats_;
   std::chrono::steady_clock::time_point started_;
   /// Occupancy grid of one-margin cells, for re-seeding, grid bridging and the grid Voronoi.
-  std::optional<plan::OccupancyGrid> free_grid_;
+  std::optional<map_detail::OccupancyGrid> free_grid_;
   std::future<void> free_grid_ready_;  ///< valid while a worker builds free_grid_
-  /// The enclosed cells of free_grid_ (plan::enclosedCells), in freeBits()' layout; empty
+  /// The enclosed cells of free_grid_ (map_detail::enclosedCells), in freeBits()' layout; empty
   /// when inside_fraction is 0. Computed before growth, which it restricts.
   std::vector<std::uint64_t> inside_;
   /// BuildOptions::threads; casts the rays of a node in parallel, builds free_grid_ aside.

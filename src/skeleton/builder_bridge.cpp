@@ -65,7 +65,7 @@ void SkeletonBuilder::bridgeComponents() {
 // pieces: once a piece is joined, its vertices' cells become sources and the same search
 // goes on (one pass over the grid, not one per piece).
 void SkeletonBuilder::bridgeAlongGridPaths() {
-  const plan::OccupancyGrid& grid = freeGrid();
+  const map_detail::OccupancyGrid& grid = freeGrid();
   constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   std::vector<std::uint32_t> component;
   if (graph_.connectedComponents(&component) <= 1) return;
@@ -78,7 +78,7 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
   const auto reached_by = std::make_unique_for_overwrite<std::uint8_t[]>(grid.cellCount());
   const auto& dims = grid.dims();
   const auto nx = std::ptrdiff_t(dims[0]), nxy = std::ptrdiff_t(dims[0] * dims[1]);
-  plan::CellBits visited(grid.cellCount(), std::size_t(nxy + nx + 64));
+  map_detail::CellBits visited(grid.cellCount(), std::size_t(nxy + nx + 64));
   // With the inside restriction, the free cells outside the enclosed space count as visited
   // from the start: the search (and so every bridge) stays inside.
   if (!inside_.empty()) visited.setLeftOut(grid.freeBits(), inside_);
@@ -89,7 +89,7 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
   // Free cell -> a vertex of another piece (the first one, as the map's emplace kept), and
   // the cells that have one: the flag is what the search reads for every cell it visits.
   std::map<std::uint32_t, std::uint32_t> target_at;
-  plan::CellBits is_target(grid.cellCount(), std::size_t(nxy + nx + 64));
+  map_detail::CellBits is_target(grid.cellCount(), std::size_t(nxy + nx + 64));
   std::vector<std::uint32_t> queue;
   // The search passes nearly every free cell (maze60: 351.6 k of 351.7 k before it meets the
   // one piece it can reach): room for all at once, not a copy at every doubling.
@@ -127,7 +127,7 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
           std::uint32_t(visited.test(c - nxy)) << 4 | std::uint32_t(visited.test(c - nx)) << 10 |
           (row & 1u) << 12 | ((row >> 2) & 1u) << 13 | std::uint32_t(visited.test(c + nx)) << 15 |
           std::uint32_t(visited.test(c + nxy)) << 21;
-      for (std::uint32_t fresh = open[cell] & plan::OccupancyGrid::kFaceMoveBits & ~seen;
+      for (std::uint32_t fresh = open[cell] & map_detail::OccupancyGrid::kFaceMoveBits & ~seen;
            fresh != 0; fresh &= fresh - 1) {
         const auto move = std::countr_zero(fresh);
         const auto next = std::uint32_t(c + grid.moveOffset(std::size_t(move)));

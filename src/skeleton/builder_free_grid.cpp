@@ -16,7 +16,7 @@ namespace skelgraph::detail {
 // The grid Voronoi keeps per cell a label, a record of depth, queue place and parent's
 // place (three entries), a queue entry and a visited bit.
 static_assert(BuildOptions::kReseedBytesPerCell >=
-              plan::OccupancyGrid::kOwnBytesPerCell + 5 * 4 + 1);
+              map_detail::OccupancyGrid::kOwnBytesPerCell + 5 * 4 + 1);
 
 void SkeletonBuilder::buildFreeGrid() {
   const double m = params_.search_margin;
@@ -25,14 +25,14 @@ void SkeletonBuilder::buildFreeGrid() {
 }
 
 void SkeletonBuilder::markInside() {
-  inside_ = plan::enclosedCells(
-      freeGrid(), plan::enclosureHitsFor(params_.inside_fraction),
-      plan::EnclosureFaces::ofBuild(field_.bounds(), params_.artificial_floor, options_.map_extent,
-                                    params_.search_margin));
+  inside_ = map_detail::enclosedCells(
+      freeGrid(), map_detail::enclosureHitsFor(params_.inside_fraction),
+      map_detail::EnclosureFaces::ofBuild(field_.bounds(), params_.artificial_floor,
+                                          options_.map_extent, params_.search_margin));
 }
 
 bool SkeletonBuilder::insideStructure(const Vec3& p) const {
-  return inside_.empty() || plan::testPointBit(*free_grid_, inside_, p);
+  return inside_.empty() || map_detail::testPointBit(*free_grid_, inside_, p);
 }
 
 void SkeletonBuilder::startFreeGrid() {
@@ -41,14 +41,14 @@ void SkeletonBuilder::startFreeGrid() {
   free_grid_ready_ = pool_.runAside([this] { buildFreeGrid(); });
 }
 
-const plan::OccupancyGrid& SkeletonBuilder::freeGrid() {
+const map_detail::OccupancyGrid& SkeletonBuilder::freeGrid() {
   if (free_grid_ready_.valid()) free_grid_ready_.get();  // rethrows what the build threw
   if (!free_grid_) buildFreeGrid();
   return *free_grid_;
 }
 
 GridVoronoi SkeletonBuilder::gridVoronoi() {
-  const plan::OccupancyGrid& grid = freeGrid();
+  const map_detail::OccupancyGrid& grid = freeGrid();
   std::vector<std::pair<std::uint32_t, std::uint32_t>> sources;
   sources.reserve(graph_.vertices.size());
   for (std::uint32_t v = 0; v < graph_.vertices.size(); ++v) {
@@ -60,7 +60,7 @@ GridVoronoi SkeletonBuilder::gridVoronoi() {
 
 std::vector<Vec3> SkeletonBuilder::gridChain(const GridVoronoi& voronoi,
                                              const GridVoronoi::Meeting& m) const {
-  const plan::OccupancyGrid& grid = *free_grid_;
+  const map_detail::OccupancyGrid& grid = *free_grid_;
   std::vector<Vec3> chain{graph_.vertices[m.a].position};
   const auto to_a = voronoi.pathToSource(m.cell_a);
   for (auto it = to_a.rbegin(); it != to_a.rend(); ++it) chain.push_back(grid.center(*it));

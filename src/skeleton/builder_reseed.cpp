@@ -35,25 +35,26 @@ namespace skelgraph::detail {
 // under a cluttered ceiling) is what it is for, and its own view test is the filter.
 bool SkeletonBuilder::reseedUncovered() {
   const double m = params_.search_margin;
-  const plan::OccupancyGrid& grid = freeGrid();
+  const map_detail::OccupancyGrid& grid = freeGrid();
   std::vector<std::size_t> seeds;
   for (const NodeRecord& n : nodes_) {
     if (const auto c = grid.cellOf(n.position)) seeds.push_back(*c);
   }
   // Only through the enclosed cells, with the restriction on: what lies beyond an open
   // scan's mouth is not seeded.
-  const plan::CellBytes reached =
+  const map_detail::CellBytes reached =
       inside_.empty() ? grid.reachableFrom(seeds) : grid.reachableWithin(seeds, inside_);
   // Face steps to the occupied cells: one step (a face neighbour is occupied) leaves less
   // than a margin and a half at the centre, two about two margins.
-  const plan::CellBytes depth = grid.stepsToOccupied();
+  const map_detail::CellBytes depth = grid.stepsToOccupied();
   const auto stride = std::size_t(std::max(1.0, std::round(params_.reseed_spacing / m)));
   if (!reseedPass(grid, reached, depth, stride, 2, 2 * m, false)) return false;
   return reseedPass(grid, reached, depth, stride, 1, kNarrowReseedClearance * m, true);
 }
 
-bool SkeletonBuilder::reseedPass(const plan::OccupancyGrid& grid, const plan::CellBytes& reached,
-                                 const plan::CellBytes& depth, std::size_t stride,
+bool SkeletonBuilder::reseedPass(const map_detail::OccupancyGrid& grid,
+                                 const map_detail::CellBytes& reached,
+                                 const map_detail::CellBytes& depth, std::size_t stride,
                                  std::uint8_t min_depth, double min_clearance, bool only_unseen) {
   const double m = params_.search_margin;
   const auto& dims = grid.dims();

@@ -152,13 +152,13 @@ std::optional<Vec3> detail::findStartWhere(const DistanceMap& map, const Aabb& b
 
 std::optional<Vec3> detail::findStartInside(const DistanceMap& map, const Aabb& bounds,
                                             const SkeletonParams& params,
-                                            const plan::OccupancyGrid& grid,
+                                            const map_detail::OccupancyGrid& grid,
                                             const std::vector<std::uint64_t>& inside) {
   // In the largest piece: an OctoMap's free space, bounded by unknown voxels, falls into
   // pieces, and a start in a small one would leave the rest without a graph.
   const std::vector<std::uint64_t> largest = grid.largestComponent(inside);
   return findStartWhere(map, bounds, params,
-                        [&](const Vec3& p) { return plan::testPointBit(grid, largest, p); });
+                        [&](const Vec3& p) { return map_detail::testPointBit(grid, largest, p); });
 }
 
 std::optional<Vec3> findStart(const DistanceMap& map, const Aabb& bounds,
@@ -167,13 +167,13 @@ std::optional<Vec3> findStart(const DistanceMap& map, const Aabb& bounds,
   if (!(params.inside_fraction > 0)) return detail::findStartWhere(map, bounds, params, {});
   // The build's own test of the enclosed space, on the grid the build makes.
   const detail::ObstacleField field(map, bounds, params);
-  const plan::OccupancyGrid grid(field, bounds, params.search_margin, params.search_margin,
-                                 std::size_t(1) << 31);
+  const map_detail::OccupancyGrid grid(field, bounds, params.search_margin, params.search_margin,
+                                       std::size_t(1) << 31);
   return detail::findStartInside(
       map, bounds, params, grid,
-      plan::enclosedCells(
-          grid, plan::enclosureHitsFor(params.inside_fraction),
-          plan::EnclosureFaces::ofBuild(bounds, params.artificial_floor, std::nullopt, 0)));
+      map_detail::enclosedCells(
+          grid, map_detail::enclosureHitsFor(params.inside_fraction),
+          map_detail::EnclosureFaces::ofBuild(bounds, params.artificial_floor, std::nullopt, 0)));
 }
 
 }  // namespace skelgraph

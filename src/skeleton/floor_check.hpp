@@ -26,7 +26,8 @@ std::optional<Vec3> findStartWhere(const DistanceMap& map, const Aabb& bounds,
 /// findStartWhere() restricted to the largest piece of `inside`, the enclosed cells of `grid`
 /// (enclosedCells' layout): the start the build chooses with the inside restriction.
 std::optional<Vec3> findStartInside(const DistanceMap& map, const Aabb& bounds,
-                                    const SkeletonParams& params, const plan::OccupancyGrid& grid,
+                                    const SkeletonParams& params,
+                                    const map_detail::OccupancyGrid& grid,
                                     const std::vector<std::uint64_t>& inside);
 
 /// Height (m) of the floor surface below p, or nullopt if none within max_length.

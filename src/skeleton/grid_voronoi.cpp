@@ -55,14 +55,15 @@ class PairIndex {
 
 }  // namespace
 
-GridVoronoi::GridVoronoi(const plan::OccupancyGrid& grid,
+GridVoronoi::GridVoronoi(const map_detail::OccupancyGrid& grid,
                          const std::vector<std::pair<std::uint32_t, std::uint32_t>>& sources,
                          WorkerPool* pool, const std::vector<std::uint64_t>* passable)
     : label_(grid.cellCount(), kNone),
-      step_(HugePageAllocator<Step>().allocate(grid.cellCount()), StepsDeleter{grid.cellCount()}) {
+      step_(map_detail::HugePageAllocator<Step>().allocate(grid.cellCount()),
+            StepsDeleter{grid.cellCount()}) {
   const auto& dims = grid.dims();
   const auto nx = std::ptrdiff_t(dims[0]), nxy = std::ptrdiff_t(dims[0] * dims[1]);
-  plan::CellBits visited(grid.cellCount(), std::size_t(nxy + nx + 64));
+  map_detail::CellBits visited(grid.cellCount(), std::size_t(nxy + nx + 64));
   // Cells left out count as visited from the start: never labelled, never a meeting.
   if (passable != nullptr) visited.setLeftOut(grid.freeBits(), *passable);
   // Row (dy, dz) of the 3x3x3 block starts `row_offset` from the cell; its three cells are

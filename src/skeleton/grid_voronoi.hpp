@@ -28,7 +28,7 @@ class GridVoronoi {
   /// `sources` are (cell, label) pairs; a cell's first pair wins, occupied cells are skipped.
   /// With a pool of workers the meetings are collected in parallel (the same meetings).
   /// With `passable` (freeBits()' layout), only the free cells it holds are partitioned.
-  GridVoronoi(const plan::OccupancyGrid& grid,
+  GridVoronoi(const map_detail::OccupancyGrid& grid,
               const std::vector<std::pair<std::uint32_t, std::uint32_t>>& sources,
               WorkerPool* pool = nullptr, const std::vector<std::uint64_t>* passable = nullptr);
 
@@ -65,11 +65,14 @@ class GridVoronoi {
   /// Frees the records (allocated uninitialised, of the grid's size).
   struct StepsDeleter {
     std::size_t count = 0;
-    void operator()(Step* steps) const { HugePageAllocator<Step>().deallocate(steps, count); }
+    void operator()(Step* steps) const {
+      map_detail::HugePageAllocator<Step>().deallocate(steps, count);
+    }
   };
-  std::vector<std::uint32_t, HugePageAllocator<std::uint32_t>> label_;  ///< its own array: the
-                                                                        ///< meeting scan streams
-                                                                        ///< through it
+  std::vector<std::uint32_t, map_detail::HugePageAllocator<std::uint32_t>>
+      label_;  ///< its own array: the
+               ///< meeting scan streams
+               ///< through it
   std::unique_ptr<Step[], StepsDeleter> step_;
   std::vector<std::uint32_t> queue_;  ///< the cells in the order the search took them
   std::vector<Meeting> meetings_;

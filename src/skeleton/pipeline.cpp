@@ -28,9 +28,9 @@ BuildResult buildFromMap(const DistanceMap& map, const Aabb& map_extent,
   // The grid of one-margin cells (the inside restriction's, the re-seeding's) is refused now
   // rather than after the growth has run.
   if (params.reseed_spacing > 0 || params.loop_stretch > 0 || params.inside_fraction > 0) {
-    plan::OccupancyGrid::checkMemory("re-seeding grid", bounds, params.search_margin,
-                                     BuildOptions::kReseedBytesPerCell,
-                                     options.build.memory_limit_bytes);
+    map_detail::OccupancyGrid::checkMemory("re-seeding grid", bounds, params.search_margin,
+                                           BuildOptions::kReseedBytesPerCell,
+                                           options.build.memory_limit_bytes);
   }
   BuildOptions build = options.build;
   if (!build.map_extent) build.map_extent = map_extent;
