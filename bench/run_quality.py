@@ -3,13 +3,16 @@
 else) and evaluates the graph with `skelgraph eval --inside`: coverage and random queries
 drawn from the free space the map encloses, and the fraction of vertices outside it. One row
 per scene: vertices, share inside, inside coverage, inside query success, median path ratio
-against grid A*, and the build's total time (median of --runs builds).
+against grid A*, and the build's total time (median of --runs builds). The evaluation runs
+with --seeds seeds (1, 2, ...): coverage and success are the shares over all their samples
+and queries, the ratio the median of their medians (one seed of 300 queries moves a 97 %
+success by a point either way).
 
 With --baseline OLD_CLI, each scene is also built by that CLI and its graph evaluated by the
 same (new) evaluator, so that the two columns compare graphs, not evaluators.
 
   python3 bench/run_quality.py                                  # all scenes
-  python3 bench/run_quality.py --scenes mine_ramp_crop.pcd espeleo_cave.ply --queries 300
+  python3 bench/run_quality.py --scenes mine_ramp_crop.pcd espeleo_cave.ply --seeds 1
   python3 bench/run_quality.py --baseline OLD/build/skelgraph --markdown quality.md
 """
 
@@ -41,23 +44,30 @@ def build(cli, path, build_args, out, runs):
     return statistics.median(totals), graph
 
 
-def evaluate(cli, graph_path, path, queries, samples):
-    cmd = [cli, "-q", "eval", graph_path, "--map", path, "--inside", "--json",
-           "--queries", str(queries), "--samples", str(samples)]
-    done = subprocess.run(cmd, capture_output=True, text=True, check=True)
-    return json.loads(done.stdout)
+def evaluate(cli, graph_path, path, queries, samples, seeds):
+    """One `skelgraph eval --inside` report per seed."""
+    reports = []
+    for seed in range(1, seeds + 1):
+        cmd = [cli, "-q", "eval", graph_path, "--map", path, "--inside", "--json",
+               "--queries", str(queries), "--samples", str(samples), "--seed", str(seed)]
+        done = subprocess.run(cmd, capture_output=True, text=True, check=True)
+        reports.append(json.loads(done.stdout))
+    return reports
 
 
-def row(report, total_s):
-    counts, free, queries = report["counts"], report["free_space"], report["queries"]
+def row(reports, total_s):
+    report = reports[0]  # counts, inside and validity do not depend on the seed
+    counts, free = report["counts"], report["free_space"]
     vertices = counts["nodes"] + counts["gates"]
-    ratio = queries["median_length_ratio"]
+    ratios = [r["queries"]["median_length_ratio"] for r in reports
+              if r["queries"]["median_length_ratio"] is not None]
     return {
         "vertices": vertices,
         "inside": 100 * (1 - free["outside_vertex_fraction"]),
-        "coverage": 100 * report["coverage"]["fraction"],
-        "success": 100 * queries["success_rate"],
-        "ratio": ratio if ratio is not None else float("nan"),
+        "coverage": 100 * statistics.mean(r["coverage"]["fraction"] for r in reports),
+        "success": 100 * sum(r["queries"]["found"] for r in reports) /
+                   max(1, sum(r["queries"]["count"] for r in reports)),
+        "ratio": statistics.median(ratios) if ratios else float("nan"),
         "valid": min(report["validity"]["valid_vertex_fraction"],
                      report["validity"]["valid_edge_fraction"]) * 100,
         "total_s": total_s,
@@ -76,7 +86,8 @@ def main():
     ap.add_argument("--baseline", help="another CLI whose graphs are evaluated the same way")
     ap.add_argument("--scenes", nargs="*", default=DEFAULT_SCENES)
     ap.add_argument("--runs", type=int, default=3, help="builds per scene for the time")
-    ap.add_argument("--queries", type=int, default=300)
+    ap.add_argument("--queries", type=int, default=1000, help="per seed")
+    ap.add_argument("--seeds", type=int, default=3, help="evaluations per graph, seeds 1..N")
     ap.add_argument("--samples", type=int, default=2000)
     ap.add_argument("--markdown", help="also write the table to this file")
     args = ap.parse_args()
@@ -101,8 +112,9 @@ def main():
                     results.append(None)
                     print(f"{name}: {cli}: {e}", file=sys.stderr)
                     continue
-                report = evaluate(args.cli, graph_path, path, args.queries, args.samples)
-                results.append(row(report, total_s))
+                reports = evaluate(args.cli, graph_path, path, args.queries, args.samples,
+                                   args.seeds)
+                results.append(row(reports, total_s))
             cells = [cell(r) if r else "failed" for r in results]
             if args.baseline:
                 lines.append(f"| {name} | {preset} | " + " | ".join(
