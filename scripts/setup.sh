@@ -13,7 +13,16 @@ PACKAGES=(build-essential cmake ninja-build pkg-config
   # the sanitizer stage of test.sh (GCC's ASan/UBSan runtimes) and scripts/fuzz.sh (clang's
   # libFuzzer runtime above; llvm-symbolizer for readable crash reports)
   libasan8 libubsan1 llvm-14
-  libpng-dev chromium)
+  libpng-dev chromium
+  # the ROS1 node (ros/): roscpp, the message headers it uses, the definitions and generators
+  # our messages are built with; the master, roslaunch, rosrun and rospy (with the Python side
+  # of the messages) for its tests
+  libroscpp-dev libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev libnav-msgs-dev
+  libvisualization-msgs-dev libstd-srvs-dev ros-std-msgs ros-geometry-msgs
+  python3-genmsg python3-gencpp python3-genpy
+  python3-rosmaster python3-roslaunch python3-rospy rosbash rospack-tools
+  python3-sensor-msgs python3-nav-msgs python3-std-srvs python3-geometry-msgs
+  python3-visualization-msgs)
 # Node.js and npm fetch three.js for the viewer (viewer/package-lock.json); any install will do.
 command -v npm >/dev/null 2>&1 || PACKAGES+=(nodejs npm)
 

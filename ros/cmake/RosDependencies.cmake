@@ -1,0 +1,30 @@
+# Finds what the ROS node needs among Debian's ROS1 packages, which install to /usr without a
+# catkin workspace: roscpp by pkg-config, the message headers it uses, the message generators
+# (RosMessages.cmake). Sets SKELGRAPH_ROS_FOUND, and SKELGRAPH_ROS_MISSING (what is not there,
+# for the configure message).
+find_package(PkgConfig QUIET)
+set(SKELGRAPH_ROS_MISSING "")
+if(PkgConfig_FOUND)
+  pkg_check_modules(SKELGRAPH_ROSCPP QUIET IMPORTED_TARGET roscpp)
+endif()
+if(NOT SKELGRAPH_ROSCPP_FOUND)
+  list(APPEND SKELGRAPH_ROS_MISSING "roscpp (libroscpp-dev)")
+endif()
+foreach(header sensor_msgs/PointCloud2.h nav_msgs/GetPlan.h visualization_msgs/MarkerArray.h
+    std_srvs/Trigger.h geometry_msgs/Point.h std_msgs/Header.h)
+  string(MAKE_C_IDENTIFIER "SKELGRAPH_ROS_${header}" var)
+  find_path(${var} ${header})
+  if(NOT ${var})
+    list(APPEND SKELGRAPH_ROS_MISSING ${header})
+  endif()
+endforeach()
+include(${CMAKE_CURRENT_LIST_DIR}/RosMessages.cmake)
+if(NOT SKELGRAPH_ROS_MESSAGES_FOUND)
+  list(APPEND SKELGRAPH_ROS_MISSING "message generators (${SKELGRAPH_ROS_MESSAGES_MISSING})")
+endif()
+if(SKELGRAPH_ROS_MISSING STREQUAL "")
+  set(SKELGRAPH_ROS_FOUND TRUE)
+else()
+  set(SKELGRAPH_ROS_FOUND FALSE)
+  list(JOIN SKELGRAPH_ROS_MISSING ", " SKELGRAPH_ROS_MISSING)
+endif()

@@ -1,0 +1,37 @@
+// skelgraph_node: builds the skeleton graph of a map (a file, or PointCloud2 on ~map_topic),
+// publishes it (~graph, ~markers) and plans on it (~plan). See README.md, "ROS".
+
+#include "node_config.hpp"
+#include "skelgraph_node.hpp"
+
+#include <ros/ros.h>
+
+#include <cstdio>
+#include <exception>
+
+int main(int argc, char** argv) {
+  // rosconsole writes INFO lines to stdout: line-buffered, they reach a log file or a pipe
+  // (systemd, a test) when they happen, not when the buffer fills.
+  std::setvbuf(stdout, nullptr, _IOLBF, BUFSIZ);
+  ros::init(argc, argv, "skelgraph");
+  ros::NodeHandle nh;
+  ros::NodeHandle private_nh("~");
+  skelgraph::ros_node::NodeConfig config;
+  try {
+    config = skelgraph::ros_node::readNodeConfig(private_nh);
+  } catch (const std::exception& e) {
+    ROS_FATAL_STREAM("skelgraph: " << e.what());
+    return 2;
+  }
+  for (const auto& [name, nearest] : skelgraph::ros_node::unknownParameters(private_nh)) {
+    ROS_WARN_STREAM("skelgraph: unknown parameter ~"
+                    << name << (nearest.empty() ? "" : " (did you mean ~" + nearest + "?)")
+                    << ", ignored");
+  }
+  skelgraph::ros_node::SkelgraphNode node(nh, private_nh, std::move(config));
+  // Two threads: a plan may wait on the planner while a save or a new map is answered.
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  ros::waitForShutdown();
+  return 0;
+}

@@ -1,0 +1,31 @@
+#pragma once
+// The node's private parameters, read once at start-up into one value.
+
+#include "built_graph.hpp"
+
+#include <ros/node_handle.h>
+
+#include <string>
+
+namespace skelgraph::ros_node {
+
+struct NodeConfig {
+  std::string map_file;           ///< ~map_file: built at start-up when set
+  std::string map_topic = "map";  ///< ~map_topic: sensor_msgs/PointCloud2 maps
+  std::string frame_id = "map";   ///< ~frame_id: the frame of a map file (a cloud has its own)
+  std::string preset;             ///< ~preset: "" = the maze defaults, as in the CLI
+  /// The preset with every ~<skeleton parameter> applied; ~bounds, ~start, ~threads,
+  /// ~memory_limit_mb; the planner's ~clearance_weight, ~shortcut, ~margin.
+  BuildSettings settings;
+};
+
+/// Reads the node's private parameters. Throws std::invalid_argument naming the parameter
+/// (as ~name) for a value of the wrong type or out of range, or an unknown preset.
+NodeConfig readNodeConfig(const ros::NodeHandle& private_nh);
+
+/// Private parameters that are set but that the node does not read, each with the nearest
+/// name it does read ("" if none is close): typos that would otherwise be ignored silently.
+std::vector<std::pair<std::string, std::string>> unknownParameters(
+    const ros::NodeHandle& private_nh);
+
+}  // namespace skelgraph::ros_node

@@ -1,0 +1,212 @@
+#include "skelgraph_node.hpp"
+
+#include "cloud_points.hpp"
+#include "graph_messages.hpp"
+
+#include "skelgraph/memory_limit.hpp"
+
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <utility>
+
+namespace skelgraph::ros_node {
+
+namespace {
+
+std::string formatPoint(const Vec3& p) {
+  char buffer[96];
+  std::snprintf(buffer, sizeof buffer, "(%.2f, %.2f, %.2f)", p.x(), p.y(), p.z());
+  return buffer;
+}
+
+Vec3 position(const geometry_msgs::PoseStamped& pose) {
+  return {pose.pose.position.x, pose.pose.position.y, pose.pose.position.z};
+}
+
+std::string buildSummary(const CurrentGraph& current) {
+  const SkeletonGraph& graph = current.built->graph();
+  const GraphCounts counts = graph.counts();
+  const auto seconds = [&](const char* name) {
+    for (const auto& [key, s] : graph.meta.timings_s) {
+      if (key == name) return s;
+    }
+    return 0.0;
+  };
+  char buffer[320];
+  std::snprintf(
+      buffer, sizeof buffer,
+      "%zu map points%s, built in %.2f s (load %.2f s, %s backend): %zu nodes, "
+      "%zu gates, %zu edges, %zu components%s",
+      current.built->mapPoints(),
+      current.skipped_points > 0
+          ? (" (" + std::to_string(current.skipped_points) + " non-finite skipped)").c_str()
+          : "",
+      seconds("total"), seconds("load"), graph.meta.backend.c_str(), counts.nodes, counts.gates,
+      counts.edges, graph.connectedComponents(),
+      graph.meta.complete ? "" : " (incomplete: a limit stopped the build)");
+  return buffer;
+}
+
+}  // namespace
+
+SkelgraphNode::SkelgraphNode(ros::NodeHandle nh, ros::NodeHandle private_nh, NodeConfig config)
+    : nh_(std::move(nh)),
+      private_nh_(std::move(private_nh)),
+      config_(std::move(config)),
+      queue_([this](MapRequest request) { build(std::move(request)); }) {
+  // Latched: RViz or a planner started later still gets the last graph.
+  graph_pub_ = private_nh_.advertise<skelgraph_msgs::SkeletonGraph>("graph", 1, true);
+  markers_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
+  path_pub_ = private_nh_.advertise<nav_msgs::Path>("path", 1, true);
+  plan_srv_ = private_nh_.advertiseService("plan", &SkelgraphNode::onPlan, this);
+  save_srv_ = private_nh_.advertiseService("save", &SkelgraphNode::onSave, this);
+  map_sub_ = nh_.subscribe(config_.map_topic, 1, &SkelgraphNode::onMap, this);
+  ROS_INFO_STREAM("skelgraph: preset "
+                  << (config_.preset.empty() ? "(maze defaults)" : config_.preset) << ", maps from "
+                  << (config_.map_file.empty() ? "" : config_.map_file + " and ") << "topic "
+                  << map_sub_.getTopic());
+  if (!config_.map_file.empty()) {
+    MapRequest request;
+    request.file = config_.map_file;
+    request.frame_id = config_.frame_id;
+    request.source = config_.map_file;
+    queue_.submit(std::move(request));
+  }
+}
+
+void SkelgraphNode::onMap(const sensor_msgs::PointCloud2ConstPtr& msg) {
+  const std::string topic = map_sub_.getTopic();
+  CloudPoints points;
+  try {
+    points = cloudPoints(*msg);
+  } catch (const std::exception& e) {
+    ROS_ERROR_STREAM("skelgraph: map on " << topic << " refused: " << e.what());
+    return;
+  }
+  if (points.cloud.empty()) {
+    ROS_ERROR_STREAM("skelgraph: map on " << topic << " refused: the map has no points ("
+                                          << points.skipped << " non-finite skipped)");
+    return;
+  }
+  MapRequest request;
+  request.cloud = std::move(points.cloud);
+  request.skipped_points = points.skipped;
+  request.frame_id = msg->header.frame_id.empty() ? config_.frame_id : msg->header.frame_id;
+  request.source = topic;
+  ROS_INFO_STREAM("skelgraph: map on " << topic << " (" << request.cloud.size()
+                                       << " points), building");
+  if (queue_.submit(std::move(request))) {
+    ROS_INFO("skelgraph: a newer map replaced one still waiting to be built");
+  }
+}
+
+void SkelgraphNode::build(MapRequest request) {
+  const std::string keeping =
+      currentGraph() ? "; still answering from the previous graph" : "; no graph yet";
+  try {
+    auto current = std::make_shared<CurrentGraph>();
+    current->built = request.file.empty() ? buildGraphFromPoints(std::move(request.cloud),
+                                                                 config_.settings, request.source)
+                                          : buildGraphFromFile(request.file, config_.settings);
+    current->frame_id = request.frame_id;
+    current->source = request.source;
+    current->skipped_points = request.skipped_points;
+    for (const std::string& note : current->built->notes()) {
+      ROS_INFO_STREAM("skelgraph: " << note);
+    }
+    {
+      const std::lock_guard<std::mutex> lock(graph_mutex_);
+      graph_ = current;
+    }
+    ROS_INFO_STREAM("skelgraph: " << request.source << ": " << buildSummary(*current));
+    publish(*current);
+  } catch (const MemoryLimitError& e) {
+    ROS_ERROR_STREAM("skelgraph: map " << request.source << " refused: " << e.what()
+                                       << " (~memory_limit_mb)" << keeping);
+  } catch (const std::exception& e) {
+    ROS_ERROR_STREAM("skelgraph: map " << request.source << " refused: " << e.what() << keeping);
+  }
+}
+
+void SkelgraphNode::publish(const CurrentGraph& current) {
+  std_msgs::Header header;
+  header.stamp = ros::Time::now();
+  header.frame_id = current.frame_id;
+  graph_pub_.publish(graphMessage(current, config_.preset, header));
+  markers_pub_.publish(graphMarkers(current.built->graph(), header));
+}
+
+std::shared_ptr<const CurrentGraph> SkelgraphNode::currentGraph() const {
+  const std::lock_guard<std::mutex> lock(graph_mutex_);
+  return graph_;
+}
+
+bool SkelgraphNode::onPlan(nav_msgs::GetPlan::Request& request,
+                           nav_msgs::GetPlan::Response& response) {
+  const Vec3 start = position(request.start);
+  const Vec3 goal = position(request.goal);
+  const std::string query = "plan " + formatPoint(start) + " -> " + formatPoint(goal);
+  // A request that cannot be answered gets an empty path (the service call itself succeeds,
+  // as nav_msgs/GetPlan clients expect) and one log line with the reason.
+  const std::shared_ptr<const CurrentGraph> state = currentGraph();
+  response.plan.header.stamp = ros::Time::now();
+  if (!state) {
+    response.plan.header.frame_id = config_.frame_id;
+    ROS_WARN_STREAM("skelgraph: " << query << ": no path (no graph yet)");
+    path_pub_.publish(response.plan);
+    return true;
+  }
+  response.plan.header.frame_id = state->frame_id;
+  for (const auto* pose : {&request.start, &request.goal}) {
+    const std::string& frame = pose->header.frame_id;
+    if (!frame.empty() && frame != state->frame_id) {
+      ROS_WARN_STREAM("skelgraph: " << query << ": no path (a pose is in frame '" << frame
+                                    << "', the graph in '" << state->frame_id
+                                    << "'; the node does not transform)");
+      path_pub_.publish(response.plan);
+      return true;
+    }
+  }
+  const PlanAnswer result = state->built->plan(start, goal);
+  if (result.found) {
+    response.plan = pathMessage(result.waypoints, response.plan.header);
+    ROS_INFO("skelgraph: %s: %.2f m, %zu waypoints, %.0f us", query.c_str(), result.length_m,
+             result.waypoints.size(), result.time_us);
+  } else {
+    ROS_WARN_STREAM("skelgraph: " << query << ": no path (" << result.reason
+                                  << "): " << result.message);
+  }
+  path_pub_.publish(response.plan);
+  return true;
+}
+
+bool SkelgraphNode::onSave(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response) {
+  // Read at each call, so that `rosparam set ~save_path ...` picks the next file.
+  std::string path = "skelgraph_graph.json";
+  private_nh_.param("save_path", path, path);
+  const std::shared_ptr<const CurrentGraph> state = currentGraph();
+  if (!state) {
+    response.success = false;
+    response.message = "no graph yet";
+  } else {
+    try {
+      state->built->save(path);
+      response.success = true;
+      response.message = "wrote " + path + " (" +
+                         std::to_string(state->built->graph().vertices.size()) + " vertices, " +
+                         std::to_string(state->built->graph().edges.size()) + " edges)";
+    } catch (const std::exception& e) {
+      response.success = false;
+      response.message = e.what();
+    }
+  }
+  if (response.success) {
+    ROS_INFO_STREAM("skelgraph: save: " << response.message);
+  } else {
+    ROS_WARN_STREAM("skelgraph: save refused: " << response.message);
+  }
+  return true;
+}
+
+}  // namespace skelgraph::ros_node
