@@ -31,8 +31,11 @@ foreach(file package.xml launch/skelgraph.launch launch/skelgraph_headless.launc
 endforeach()
 
 # Tests against a real rosmaster and the real node (rospy clients): only where the master
-# and rospy are installed.
-if(SKELGRAPH_BUILD_TESTS)
+# and rospy are installed, and not in the sanitizer build, of which scripts/test.sh builds
+# only the CLI and the gtest suite.
+if(SKELGRAPH_BUILD_TESTS AND SKELGRAPH_SANITIZE)
+  message(STATUS "ROS node tests: not registered in the sanitizer build")
+elseif(SKELGRAPH_BUILD_TESTS)
   find_program(SKELGRAPH_ROSMASTER rosmaster)
   execute_process(COMMAND ${Python_EXECUTABLE} -c "import rospy, sensor_msgs.msg, nav_msgs.srv"
     RESULT_VARIABLE SKELGRAPH_ROSPY_MISSING OUTPUT_QUIET ERROR_QUIET)

@@ -19,7 +19,7 @@ namespace {
 // The node's own parameters; every name of paramTable() is read as well.
 const std::vector<std::string>& nodeParameterNames() {
   static const std::vector<std::string> names = {
-      "map_file", "map_topic",       "frame_id",         "preset",   "bounds", "start",
+      "map_file", "map_topic",       "config",           "frame_id", "preset", "bounds",   "start",
       "threads",  "memory_limit_mb", "clearance_weight", "shortcut", "margin", "save_path"};
   return names;
 }
@@ -39,8 +39,9 @@ double toDouble(XmlRpc::XmlRpcValue& value, const std::string& name) {
   }
 }
 
-// Numbers from a list ([1, 2, 3]) or from text ("1,2,3", as the CLI takes them; roslaunch's
-// `_start:=1,2,3` arrives as text).
+// Numbers from a list (rosparam's [1, 2, 3]) or from text: "1,2,3" as the CLI takes them, or
+// "[1,2,3]", as roscpp passes rosrun's `_start:=[1,2,3]` on (its `_name:=value` knows
+// numbers and booleans, no lists).
 std::vector<double> readNumbers(const ros::NodeHandle& nh, const std::string& name,
                                 std::size_t count) {
   XmlRpc::XmlRpcValue value;
@@ -50,7 +51,9 @@ std::vector<double> readNumbers(const ros::NodeHandle& nh, const std::string& na
     for (int i = 0; i < value.size(); ++i) numbers.push_back(toDouble(value[i], name));
   } else if (value.getType() == XmlRpc::XmlRpcValue::TypeString) {
     std::string text = static_cast<std::string>(value);
-    std::replace(text.begin(), text.end(), ',', ' ');
+    for (char& c : text) {
+      if (c == ',' || c == '[' || c == ']') c = ' ';
+    }
     std::istringstream in(text);
     for (double v = 0; in >> v;) numbers.push_back(v);
     if (!in.eof()) throw paramError(name, "expected numbers, got '" + std::string(value) + "'");
@@ -87,8 +90,22 @@ std::string parameterText(XmlRpc::XmlRpcValue& value, const std::string& name) {
   }
 }
 
+// In the CLI's order: the preset, a parameter file (--config), single parameters (--set).
 SkeletonParams readSkeletonParams(const ros::NodeHandle& nh, const std::string& preset_name) {
-  SkeletonParams params = preset_name.empty() ? SkeletonParams{} : preset(preset_name);
+  SkeletonParams params;
+  try {
+    if (!preset_name.empty()) params = preset(preset_name);
+  } catch (const std::invalid_argument& e) {
+    throw paramError("preset", e.what());
+  }
+  std::string config_file;
+  if (nh.getParam("config", config_file) && !config_file.empty()) {
+    try {
+      loadParamsFile(params, config_file);
+    } catch (const std::exception& e) {
+      throw paramError("config", e.what());
+    }
+  }
   for (const ParamInfo& info : paramTable()) {
     XmlRpc::XmlRpcValue value;
     if (!nh.getParam(info.name, value)) continue;

@@ -6,6 +6,8 @@
 #include <ros/node_handle.h>
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace skelgraph::ros_node {
 
@@ -14,8 +16,9 @@ struct NodeConfig {
   std::string map_topic = "map";  ///< ~map_topic: sensor_msgs/PointCloud2 maps
   std::string frame_id = "map";   ///< ~frame_id: the frame of a map file (a cloud has its own)
   std::string preset;             ///< ~preset: "" = the maze defaults, as in the CLI
-  /// The preset with every ~<skeleton parameter> applied; ~bounds, ~start, ~threads,
-  /// ~memory_limit_mb; the planner's ~clearance_weight, ~shortcut, ~margin.
+  /// The preset, then ~config (a YAML or JSON parameter file, as --config), then every
+  /// ~<skeleton parameter>; ~bounds, ~start, ~threads, ~memory_limit_mb; the planner's
+  /// ~clearance_weight, ~shortcut, ~margin.
   BuildSettings settings;
 };
 

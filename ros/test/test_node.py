@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The skelgraph node against a real master, with real messages: builds a generated maze from
 its file (same vertex count as the library's build of that file), plans on it, refuses what it
-cannot answer and keeps running, rebuilds from a PointCloud2 on the map topic, and saves.
+cannot answer and keeps running, rebuilds from a PointCloud2 on the map topic, and saves; a
+second node refuses a map beyond its memory limit and still answers.
 """
 
 import json
@@ -208,6 +209,21 @@ def main():
             text = f.read()
         check(text.count("<node id=") == len(rebuilt.vertices), "the saved GraphML's vertices")
         check(node.poll() is None, "the node exited")
+
+        # A second node whose memory limit the map exceeds: one line saying so, no graph,
+        # and its plans answered (empty) all the same.
+        limited = world.start([ARGS.node, "__name:=limited", "_map_file:=" + map_path,
+                               "_preset:=" + PRESET, "_memory_limit_mb:=1",
+                               "_map_topic:=unused"], "limited.log")
+        wait_until(lambda: "refused" in world.log(limited), 30, "the refusal of a map too big")
+        check("memory limit" in world.log(limited) and "~memory_limit_mb" in world.log(limited),
+              "the refusal does not name the memory limit: " + world.log(limited))
+        rospy.wait_for_service("/limited/plan", timeout=10)
+        path = rospy.ServiceProxy("/limited/plan", GetPlan)(request(start, goal)).plan
+        check(len(path.poses) == 0 and "no graph yet" in world.log(limited), "plan without graph")
+        check(limited.poll() is None, "the node with no graph exited")
+        print("limited: " + next(line for line in world.log(limited).splitlines()
+                                 if "refused" in line))
     print("ros_node test passed in %.1f s" % (time.monotonic() - started))
 
 
