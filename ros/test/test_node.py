@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """The skelgraph node against a real master, with real messages: builds a generated maze from
 its file (same vertex count as the library's build of that file), plans on it, refuses what it
-cannot answer and keeps running, rebuilds from a PointCloud2 on the map topic, and saves; a
-second node refuses a map beyond its memory limit and still answers.
+cannot answer and keeps running, rebuilds from a PointCloud2 on the map topic, saves, answers
+from the last graph while a new one builds; a second node refuses a map beyond its memory
+limit and still answers.
 """
 
 import json
@@ -139,6 +140,22 @@ def organised_cloud(points, frame_id):
     return msg
 
 
+def xyz_cloud(points, frame_id):
+    """An unorganised float32 x/y/z cloud (the common layout), built with numpy."""
+    msg = PointCloud2()
+    msg.header.frame_id = frame_id
+    msg.header.stamp = rospy.Time.now()
+    msg.height, msg.width = 1, len(points)
+    msg.fields = [PointField(name, 4 * i, PointField.FLOAT32, 1)
+                  for i, name in enumerate("xyz")]
+    msg.is_bigendian = False
+    msg.point_step = 12
+    msg.row_step = 12 * len(points)
+    msg.is_dense = True
+    msg.data = points.astype("<f4").tobytes()
+    return msg
+
+
 def main():
     started = time.monotonic()
     with RosWorld() as world:
@@ -209,6 +226,23 @@ def main():
             text = f.read()
         check(text.count("<node id=") == len(rebuilt.vertices), "the saved GraphML's vertices")
         check(node.poll() is None, "the node exited")
+
+        # A larger map (about a second to build): plans asked while it builds are answered
+        # from the last complete graph.
+        big_path = world.path("maze60.pcd")
+        generate_maze(ARGS.cli, big_path, size=60)
+        count = len(graphs)
+        map_pub.publish(xyz_cloud(read_pcd_xyz(big_path), "map"))
+        wait_until(lambda: world.log(node).count("building") >= 2, 30,
+                   "the node to start building the larger map")
+        path = plan(request(start, goal)).plan
+        during_build = len(graphs) == count
+        check(len(path.poses) >= 2 and same_point(path.poses[0], start)
+              and same_point(path.poses[-1], goal), "no answer from the last graph")
+        wait_until(lambda: len(graphs) > count, 60, "the graph of the larger map")
+        check(graphs[-1].stats.map_points > rebuilt.stats.map_points, "the larger map's graph")
+        print("plan while building: answered %s the new graph arrived"
+              % ("before" if during_build else "after (the build was quicker than the call)"))
 
         # A second node whose memory limit the map exceeds: one line saying so, no graph,
         # and its plans answered (empty) all the same.
