@@ -46,7 +46,9 @@ elseif(SKELGRAPH_BUILD_TESTS)
           --node $<TARGET_FILE:skelgraph_node> --cli $<TARGET_FILE:skelgraph_cli>
           --messages ${skelgraph_ros_msgs_PYTHON_DIR}
           --package-dir ${CMAKE_CURRENT_BINARY_DIR})
-      set_tests_properties(ros_${test} PROPERTIES TIMEOUT 120 LABELS ros)
+      # No __pycache__ in the source tree from importing ros_harness.
+      set_tests_properties(ros_${test} PROPERTIES TIMEOUT 120 LABELS ros
+        ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
     endforeach()
   else()
     message(STATUS "ROS node tests: not registered (need rosmaster and python3-rospy)")
