@@ -20,15 +20,23 @@ namespace {
 using map_detail::EnclosureFaces;
 using map_detail::OccupancyGrid;
 
+struct Blocked {
+  int all = 0;
+  int horizontal = 0;  ///< of the 8 with dz = 0
+};
+
 // How many of the 26 directions from `cell` meet a cell that is not free, or leave the
 // grid through a blocking face, walking cell by cell.
-int blockedDirections(const OccupancyGrid& grid, std::size_t cell, const EnclosureFaces& faces) {
+Blocked blockedDirections(const OccupancyGrid& grid, std::size_t cell,
+                          const EnclosureFaces& faces) {
   const auto& dims = grid.dims();
+  Blocked out;
   int hits = 0;
   for (int dz = -1; dz <= 1; ++dz)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
         if (dx == 0 && dy == 0 && dz == 0) continue;
+        const int before = hits;
         const auto c = grid.coords(cell);
         long p[3] = {long(c[0]), long(c[1]), long(c[2])};
         const int d[3] = {dx, dy, dz};
@@ -53,8 +61,10 @@ int blockedDirections(const OccupancyGrid& grid, std::size_t cell, const Enclosu
             break;
           }
         }
+        if (dz == 0) out.horizontal += hits - before;
       }
-  return hits;
+  out.all = hits;
+  return out;
 }
 
 // Random boxes of points in a small box: free space of every shape, rows longer than a word.
@@ -76,25 +86,33 @@ PointCloud randomClutter(unsigned seed, const Aabb& bounds, int count) {
   return cloud;
 }
 
+// A cell is enclosed when at least k of the 26 directions, and kMinHorizontalHits of the
+// 8 horizontal ones (at most k), are blocked. Grids of 1, 64, 81 and 128 cells along x: a
+// word's edges and a row shorter than a word.
 TEST(Enclosure, CountsMatchAWalkAlongEveryDirection) {
-  const Aabb bounds{{0, 0, 0}, {20.1, 4.3, 3.1}};  // 81 cells along x: two words and some
-  const RandomGrid g(randomClutter(7, bounds, 400), bounds);
   const std::vector<EnclosureFaces> variants = {{true, false, {}},
                                                 {false, false, {}},
                                                 {true, true, {}},
                                                 {true, false, {true, false, false, true}},
                                                 {false, true, {false, true, true, false}}};
   std::size_t checked = 0;
-  for (const EnclosureFaces& faces : variants) {
-    std::vector<int> count(g.grid.cellCount(), -1);
-    for (std::size_t c = 0; c < g.grid.cellCount(); ++c)
-      if (g.grid.isFree(c)) count[c] = blockedDirections(g.grid, c, faces);
-    for (const int k : {1, 8, 13, 19, 24, 26}) {
-      const auto inside = map_detail::enclosedCells(g.grid, k, faces);
-      for (std::size_t c = 0; c < g.grid.cellCount(); ++c) {
-        ASSERT_EQ(map_detail::testCellBit(inside, c), count[c] >= k)
-            << "cell " << c << " k " << k << " walk " << count[c];
-        ++checked;
+  for (const double length : {0.25, 16.0, 20.25, 32.0}) {
+    const Aabb bounds{{0, 0, 0}, {length, 4.25, 3.0}};
+    const RandomGrid g(randomClutter(7, bounds, int(20 * length) + 20), bounds);
+    for (const EnclosureFaces& faces : variants) {
+      std::vector<Blocked> count(g.grid.cellCount(), Blocked{-1, -1});
+      for (std::size_t c = 0; c < g.grid.cellCount(); ++c)
+        if (g.grid.isFree(c)) count[c] = blockedDirections(g.grid, c, faces);
+      for (const int k : {1, 3, 8, 13, 19, 24, 26}) {
+        const auto inside = map_detail::enclosedCells(g.grid, k, faces);
+        const int horizontal = std::min(map_detail::kMinHorizontalHits, k);
+        for (std::size_t c = 0; c < g.grid.cellCount(); ++c) {
+          ASSERT_EQ(map_detail::testCellBit(inside, c),
+                    count[c].all >= k && count[c].horizontal >= horizontal)
+              << "length " << length << " cell " << c << " k " << k << " walk " << count[c].all
+              << " horizontal " << count[c].horizontal;
+          ++checked;
+        }
       }
     }
   }

@@ -1,6 +1,8 @@
 // The automatic start computes only some clearances; it must choose exactly the point that
 // sorting every lattice point's clearance would.
 
+#include "map/enclosure.hpp"
+#include "map/occupancy_grid.hpp"
 #include "skeleton/floor_check.hpp"
 #include "skeleton/obstacle_field.hpp"
 #include "skelgraph/kdtree_map.hpp"
@@ -20,10 +22,16 @@ namespace skelgraph {
 namespace {
 
 // The plain definition: every clearance, sorted (stable: lattice order among equals), the
-// first that passes the floor and enclosure tests.
+// first that lies in the largest enclosed piece (with the inside restriction) and passes
+// the floor and enclosure tests.
 std::optional<Vec3> startBySortingEverything(const DistanceMap& map, const Aabb& bounds,
                                              const SkeletonParams& params) {
   const detail::ObstacleField field(map, bounds, params);
+  const int min_hits = map_detail::enclosureHitsFor(params.inside_fraction);
+  const map_detail::OccupancyGrid grid(field, bounds, params.search_margin, params.search_margin,
+                                       std::size_t(1) << 31);
+  const auto largest = grid.largestComponent(map_detail::enclosedCells(
+      grid, min_hits, map_detail::EnclosureFaces::ofBuild(bounds, params.artificial_floor, {}, 0)));
   const double spacing = std::max(0.5, 2 * params.resolution);
   const Vec3 size = bounds.extent();
   const int nx = std::max(1, int(size.x() / spacing));
@@ -36,14 +44,15 @@ std::optional<Vec3> startBySortingEverything(const DistanceMap& map, const Aabb&
         const Vec3 p = bounds.min + Vec3((ix + 0.5) * size.x() / nx, (iy + 0.5) * size.y() / ny,
                                          (iz + 0.5) * size.z() / nz);
         const double clearance = field.distance(p);
-        if (clearance > params.search_margin + 1e-3 && clearance < params.max_ray_length)
+        if (clearance > 1.1 * params.search_margin && clearance < params.max_ray_length &&
+            (min_hits == 0 || map_detail::testPointBit(grid, largest, p)))
           candidates.emplace_back(clearance, p);
       }
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const auto& a, const auto& b) { return a.first > b.first; });
   for (const auto& [clearance, p] : candidates) {
     if (params.floor_check && !detail::floorHeightBelow(field, p, params.max_ray_length)) continue;
-    if (detail::enclosedByMap(field, p, params.max_ray_length)) return p;
+    if (min_hits == 0 || detail::enclosedByMap(field, p, params.max_ray_length, min_hits)) return p;
   }
   return std::nullopt;
 }

@@ -110,8 +110,43 @@ std::array<bool, 4> EnclosureFaces::cutSides(const Aabb& bounds, const Aabb& map
 EnclosureFaces EnclosureFaces::ofBuild(const Aabb& bounds, bool artificial_floor,
                                        const std::optional<Aabb>& map_extent, double tolerance) {
   EnclosureFaces faces{true, artificial_floor, {}};
-  if (map_extent) faces.sides = cutSides(bounds, *map_extent, tolerance);
+  if (map_extent) {
+    faces.sides = cutSides(bounds, *map_extent, tolerance);
+    faces.bottom = faces.bottom || bounds.min.z() > map_extent->min.z() + tolerance;
+  }
   return faces;
+}
+
+bool nearPointBit(const OccupancyGrid& grid, const std::vector<std::uint64_t>& bits,
+                  const Vec3& p) {
+  const auto cell = grid.cellOf(p);
+  if (!cell) return false;
+  const auto& dims = grid.dims();
+  const auto c = grid.coords(*cell);
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const std::array<std::ptrdiff_t, 3> n{std::ptrdiff_t(c[0]) + dx, std::ptrdiff_t(c[1]) + dy,
+                                              std::ptrdiff_t(c[2]) + dz};
+        bool in_grid = true;
+        for (std::size_t a = 0; a < 3; ++a)
+          in_grid = in_grid && n[a] >= 0 && n[a] < std::ptrdiff_t(dims[a]);
+        if (in_grid &&
+            testCellBit(bits, grid.index(std::size_t(n[0]), std::size_t(n[1]), std::size_t(n[2]))))
+          return true;
+      }
+  return false;
+}
+
+bool segmentNearBits(const OccupancyGrid& grid, const std::vector<std::uint64_t>& bits,
+                     const Vec3& a, const Vec3& b) {
+  const double length = (b - a).norm();
+  const auto steps = std::size_t(std::ceil(length / (0.5 * grid.resolution())));
+  for (std::size_t k = 0; k <= steps; ++k) {
+    const double t = steps == 0 ? 0.0 : double(k) / double(steps);
+    if (!nearPointBit(grid, bits, a + t * (b - a))) return false;
+  }
+  return true;
 }
 
 int enclosureHitsFor(double fraction) {
@@ -127,6 +162,7 @@ std::vector<std::uint64_t> enclosedCells(const OccupancyGrid& grid, int min_hits
   const std::size_t nx = dims[0], ny = dims[1], nz = dims[2];
   const std::size_t rows = ny * nz;
   if (min_hits > kEnclosureDirections) return Words((grid.cellCount() + 63) / 64, 0);
+  const int min_horizontal = std::min(kMinHorizontalHits, min_hits);
 
   // Free cells, and blocked ones (not free), row-aligned.
   const Words free_cells = grid.freeBits();
@@ -141,8 +177,9 @@ std::vector<std::uint64_t> enclosedCells(const OccupancyGrid& grid, int min_hits
     }
   }
 
-  std::array<Words, 5> count;
+  std::array<Words, 5> count, horizontal;
   for (auto& plane : count) plane.assign(free_rows.words().size(), 0);
+  for (auto& plane : horizontal) plane.assign(free_rows.words().size(), 0);
   RowBits hit(nx, rows);
   std::vector<std::uint64_t> source(wpr), all(wpr);
   for (std::size_t k = 0; k < wpr; ++k) all[k] = hit.validMask(k);
@@ -218,13 +255,15 @@ std::vector<std::uint64_t> enclosedCells(const OccupancyGrid& grid, int min_hits
           }
         }
         addToCounter(count, hit.words());
+        if (dz == 0) addToCounter(horizontal, hit.words());
       }
 
   Words inside((grid.cellCount() + 63) / 64, 0);
   for (std::size_t r = 0; r < rows; ++r) {
     for (std::size_t w = 0; w < wpr; ++w) {
       const std::size_t i = r * wpr + w;
-      const std::uint64_t bits = free_rows.words()[i] & atLeast(count, i, min_hits);
+      const std::uint64_t bits = free_rows.words()[i] & atLeast(count, i, min_hits) &
+                                 atLeast(horizontal, i, min_horizontal);
       if (bits != 0) orBits(inside, r * nx + 64 * w, bits, std::min<std::size_t>(64, nx - 64 * w));
     }
   }

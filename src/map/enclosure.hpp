@@ -23,9 +23,9 @@ int enclosureHitsFor(double fraction);
 /// Which faces of the grid block a direction that leaves through them: the bounds' top is
 /// the skeleton's ceiling plane, its bottom a floor plane where artificial_floor is on. A
 /// grid over a map with those planes has them as occupied cells already; one over the bare
-/// map (the evaluation's) needs them said here. A side blocks where the bounds cut the map
-/// (the scan goes on beyond it: a crop), not where they enclose it (beyond the scan's own
-/// extent lies what it did not see).
+/// map (the evaluation's) needs them said here. A side, and the bottom, block where the
+/// bounds cut the map (the scan goes on beyond it: a crop), not where they enclose it
+/// (beyond the scan's own extent lies what it did not see).
 struct EnclosureFaces {
   bool top = true;
   bool bottom = false;
@@ -35,18 +35,25 @@ struct EnclosureFaces {
   /// lying inside it.
   static std::array<bool, 4> cutSides(const Aabb& bounds, const Aabb& map_extent, double tolerance);
   /// The faces as the skeleton's build takes them: the top (its ceiling plane), the bottom
-  /// with an artificial floor, and the sides of `bounds` that crop `map_extent` by more than
-  /// `tolerance` (none where the extent is not known).
+  /// with an artificial floor, and the sides and the bottom of `bounds` that crop
+  /// `map_extent` by more than `tolerance` (none where the extent is not known).
   static EnclosureFaces ofBuild(const Aabb& bounds, bool artificial_floor,
                                 const std::optional<Aabb>& map_extent, double tolerance);
 };
 
-/// The free cells of `grid` from which at least `min_hits` of the 26 lattice directions run
-/// into a cell that is not free before they leave the grid (or leave it through a blocking
-/// face), as bits in freeBits()' layout (bit c % 64 of word c / 64). Inside a tunnel only the
-/// directions along its axis run out; beside an open scan half of them or more leave through the
-/// sides and the open top or bottom. The distance along a direction does not matter: a hall is
-/// enclosed by walls far away. Linear in the cells (bit-parallel, 64 cells a word); deterministic.
+/// Of the 8 horizontal directions (the axes and diagonals of x and y), the least number that
+/// must be blocked too: the ceiling plane above and the ground below alone block 18 of the
+/// 26, so open ground beside a scan would pass on one stray hit. A tunnel's sides block 6,
+/// a room's walls all 8.
+constexpr int kMinHorizontalHits = 4;
+
+/// The free cells of `grid` from which at least `min_hits` of the 26 lattice directions, and
+/// kMinHorizontalHits of the horizontal ones, run into a cell that is not free before they
+/// leave the grid (or leave it through a blocking face), as bits in freeBits()' layout (bit c % 64
+/// of word c / 64). Inside a tunnel only the directions along its axis run out; beside an open scan
+/// half of them or more leave through the sides and the open top or bottom. The distance along a
+/// direction does not matter: a hall is enclosed by walls far away. Linear in the cells
+/// (bit-parallel, 64 cells a word); deterministic.
 std::vector<std::uint64_t> enclosedCells(const OccupancyGrid& grid, int min_hits,
                                          EnclosureFaces faces = {});
 
@@ -61,5 +68,14 @@ inline bool testPointBit(const OccupancyGrid& grid, const std::vector<std::uint6
   const auto cell = grid.cellOf(p);
   return cell && testCellBit(bits, *cell);
 }
+
+/// Whether the cell of `grid` holding p, or one of its 26 neighbours, has its bit set in
+/// `bits`: a point beside the enclosed space (a gate in a doorway, a vertex one cell from a
+/// wall, where the cell's own centre is not free) counts as in it.
+bool nearPointBit(const OccupancyGrid& grid, const std::vector<std::uint64_t>& bits, const Vec3& p);
+
+/// Whether every point of the segment a-b, at steps of half a cell, passes nearPointBit.
+bool segmentNearBits(const OccupancyGrid& grid, const std::vector<std::uint64_t>& bits,
+                     const Vec3& a, const Vec3& b);
 
 }  // namespace skelgraph::map_detail

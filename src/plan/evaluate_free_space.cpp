@@ -19,14 +19,29 @@ FreeComponent findFreeComponent(const EvalContext& context) {
                                   context.options->memory_limit_bytes, kEvalBytesPerCell),
                     {},
                     {},
+                    {},
+                    {},
                     {}};
   // The bare map has no planes: the bounds' top is the build's ceiling, and its bottom a
   // floor where the graph was built with one.
   const bool floor_plane = context.floor_plane;
-  out.inside = map_detail::enclosedCells(
-      out.grid, map_detail::enclosureHitsFor(context.inside_fraction),
+  // The enclosed space as the build marks it, on cells of one build margin (the grid
+  // resolution changes which lattice walks slip between a scan's points), then read at the
+  // centres of this grid's free cells.
+  const double build_margin = graphSearchMargin(graph);
+  out.enclosure_grid.emplace(*context.map, graph.meta.bounds, build_margin, build_margin,
+                             context.options->max_grid_cells, context.options->memory_limit_bytes,
+                             kEvalBytesPerCell);
+  out.enclosed = map_detail::enclosedCells(
+      *out.enclosure_grid, map_detail::enclosureHitsFor(context.inside_fraction),
       map_detail::EnclosureFaces::ofBuild(graph.meta.bounds, floor_plane,
-                                          context.options->map_extent, graphSearchMargin(graph)));
+                                          context.options->map_extent, build_margin));
+  out.inside = out.grid.freeBits();
+  for (std::size_t cell = 0; cell < out.grid.cellCount(); ++cell) {
+    if (map_detail::testCellBit(out.inside, cell) &&
+        !map_detail::testPointBit(*out.enclosure_grid, out.enclosed, out.grid.center(cell)))
+      out.inside[cell >> 6] &= ~(std::uint64_t(1) << (cell & 63));
+  }
   std::vector<std::size_t> seeds;
   for (std::size_t v = 0; v < graph.vertices.size(); ++v) {
     if (context.component_of[v] != context.largest_component) continue;
@@ -53,26 +68,9 @@ FreeComponent findFreeComponent(const EvalContext& context) {
 
 void countVerticesOutside(const EvalContext& context, const FreeComponent& free_space,
                           EvalReport& report) {
-  const OccupancyGrid& grid = free_space.grid;
-  const auto& dims = grid.dims();
   for (const Vertex& v : context.graph->vertices) {
-    bool near_inside = false;
-    if (const auto cell = grid.cellOf(v.position)) {
-      const auto c = grid.coords(*cell);
-      for (int dz = -1; dz <= 1 && !near_inside; ++dz)
-        for (int dy = -1; dy <= 1 && !near_inside; ++dy)
-          for (int dx = -1; dx <= 1 && !near_inside; ++dx) {
-            const std::array<std::ptrdiff_t, 3> n{
-                std::ptrdiff_t(c[0]) + dx, std::ptrdiff_t(c[1]) + dy, std::ptrdiff_t(c[2]) + dz};
-            bool in_grid = true;
-            for (std::size_t a = 0; a < 3; ++a)
-              in_grid = in_grid && n[a] >= 0 && n[a] < std::ptrdiff_t(dims[a]);
-            near_inside =
-                in_grid && map_detail::testCellBit(
-                               free_space.inside,
-                               grid.index(std::size_t(n[0]), std::size_t(n[1]), std::size_t(n[2])));
-          }
-    }
+    const bool near_inside =
+        map_detail::nearPointBit(*free_space.enclosure_grid, free_space.enclosed, v.position);
     if (near_inside) continue;
     ++report.vertices_outside;
     if (report.outside_examples.size() < context.options->max_offenders)

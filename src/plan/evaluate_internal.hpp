@@ -52,6 +52,9 @@ struct FreeComponent {
   CellBytes member;                   ///< per grid cell
   std::vector<std::size_t> cells;     ///< the member cells
   std::vector<std::uint64_t> inside;  ///< enclosed free cells (enclosedCells' layout)
+  /// The grid of one build margin the enclosure is decided on, and its enclosed cells.
+  std::optional<OccupancyGrid> enclosure_grid;
+  std::vector<std::uint64_t> enclosed;
 };
 
 FreeComponent findFreeComponent(const EvalContext& context);

@@ -370,8 +370,7 @@ void SkeletonBuilder::formCycles(std::uint32_t node_id, const NodeRays& rays,
       ok = field_.bounds().contains(end) && insideStructure(end) && pointClear(end) &&
            (!params_.floor_check || floorHeightBelow(field_, end, params_.max_ray_length));
     }
-    ok = ok && segmentClearOfObstacles(node.position, end) &&
-         segmentClearOfObstacles(owner.position, end);
+    ok = ok && connectionAllowed(node.position, end) && connectionAllowed(owner.position, end);
     if (!ok) {
       ++stats_.loops_refused_blocked;
       continue;

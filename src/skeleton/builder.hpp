@@ -117,9 +117,14 @@ class SkeletonBuilder {
   void buildFreeGrid();
   /// Ours: the enclosed cells of the free grid (inside_fraction > 0), into inside_.
   void markInside();
-  /// Whether p lies in an enclosed cell of the free grid (inside_fraction); true when the
-  /// restriction is off.
+  /// Whether p lies in or beside an enclosed cell of the free grid (inside_fraction); true
+  /// when the restriction is off.
   bool insideStructure(const Vec3& p) const;
+  /// Whether the segment a-b stays in or beside the enclosed cells (true without the
+  /// restriction): the connections our additions make stay inside as the vertices do.
+  bool segmentInside(const Vec3& a, const Vec3& b) const;
+  /// segmentClearOfObstacles and segmentInside.
+  bool connectionAllowed(const Vec3& a, const Vec3& b) const;
   double minimumDetour() const;
   /// Graph distances from `source` up to `limit` into dist (touched: entries set).
   void graphDistancesWithin(std::uint32_t source, double limit, std::vector<double>& dist,

@@ -48,8 +48,7 @@ void SkeletonBuilder::bridgeComponents() {
     for (const auto& [d, a, z] : pairs) {
       const std::uint32_t ra = find(component[a]), rz = find(component[z]);
       if (ra == rz) continue;
-      if (!segmentClearOfObstacles(graph_.vertices[a].position, graph_.vertices[z].position))
-        continue;
+      if (!connectionAllowed(graph_.vertices[a].position, graph_.vertices[z].position)) continue;
       link(a, z);
       ++stats_.bridges_added;
       root[std::max(ra, rz)] = std::min(ra, rz);
@@ -110,6 +109,18 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
     }
   };
   add_sources_and_targets();
+  // A piece that cannot be joined from where the search met it stops being a target: the
+  // search goes on to the others.
+  const auto drop_piece = [&](std::uint32_t piece) {
+    for (auto it = target_at.begin(); it != target_at.end();) {
+      if (component[it->second] != piece) {
+        ++it;
+        continue;
+      }
+      is_target.clear(it->first);
+      it = target_at.erase(it);
+    }
+  };
   std::size_t head = 0;
   const std::uint32_t* open = grid.openMovesData();
   for (;;) {
@@ -154,13 +165,19 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
     }
     std::sort(candidates.begin(), candidates.end());
     const auto seen = std::find_if(candidates.begin(), candidates.end(), [&](const auto& c) {
-      return segmentClearOfObstacles(graph_.vertices[c.second].position, cells.back());
+      return connectionAllowed(graph_.vertices[c.second].position, cells.back());
     });
-    if (seen == candidates.end()) return;
+    if (seen == candidates.end()) {
+      drop_piece(component[from]);
+      continue;
+    }
     const std::uint32_t to = seen->second;
     cells.push_back(graph_.vertices[to].position);
     const auto route = pullString(cells);
-    if (!route) return;  // cannot be made clear: give up on bridging
+    if (!route) {  // cannot be made clear (or inside)
+      drop_piece(component[from]);
+      continue;
+    }
     addRoute(from, *route, to);
     ++stats_.bridges_added;
     ++stats_.grid_bridges_added;

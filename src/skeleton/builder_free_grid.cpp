@@ -32,7 +32,15 @@ void SkeletonBuilder::markInside() {
 }
 
 bool SkeletonBuilder::insideStructure(const Vec3& p) const {
-  return inside_.empty() || map_detail::testPointBit(*free_grid_, inside_, p);
+  return inside_.empty() || map_detail::nearPointBit(*free_grid_, inside_, p);
+}
+
+bool SkeletonBuilder::segmentInside(const Vec3& a, const Vec3& b) const {
+  return inside_.empty() || map_detail::segmentNearBits(*free_grid_, inside_, a, b);
+}
+
+bool SkeletonBuilder::connectionAllowed(const Vec3& a, const Vec3& b) const {
+  return segmentClearOfObstacles(a, b) && segmentInside(a, b);
 }
 
 void SkeletonBuilder::startFreeGrid() {
@@ -73,8 +81,8 @@ std::optional<std::vector<Vec3>> SkeletonBuilder::pullString(const std::vector<V
   std::vector<Vec3> route{chain.front()};
   for (std::size_t i = 0; i + 1 < chain.size();) {
     std::size_t j = chain.size() - 1;
-    while (j > i + 1 && !segmentClearOfObstacles(route.back(), chain[j])) --j;
-    if (!segmentClearOfObstacles(route.back(), chain[j]) ||
+    while (j > i + 1 && !connectionAllowed(route.back(), chain[j])) --j;
+    if (!connectionAllowed(route.back(), chain[j]) ||
         (j + 1 < chain.size() && !pointClear(chain[j]))) {
       return std::nullopt;
     }

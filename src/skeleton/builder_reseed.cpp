@@ -105,9 +105,11 @@ bool SkeletonBuilder::reseedPass(const map_detail::OccupancyGrid& grid,
           // The second pass looks on past the cells a vertex sees (a block split by walls
           // into pieces one of which a vertex serves).
           if (only_unseen && sees_a_vertex(p)) continue;
+          // Beyond max_ray_length (the middle of a hall larger than a node sees) the next
+          // cell of the block may still do.
           const double clearance = field_.distanceUpTo(p, params_.max_ray_length);
-          if (clearance >= min_clearance && clearance < params_.max_ray_length)
-            candidates.emplace_back(clearance, p);
+          if (clearance < min_clearance || clearance >= params_.max_ray_length) continue;
+          candidates.emplace_back(clearance, p);
           break;
         }
       }

@@ -27,12 +27,12 @@ std::vector<Vec3> compassDirections() {
 
 namespace detail {
 
-bool enclosedByMap(const ObstacleField& field, const Vec3& p, double reach) {
-  // At most 30 % of the rays may miss (7 of 26), the share the inside restriction's default
-  // allows too.
-  constexpr double kAllowedMissFraction = 0.3;
+// More than the ray's stopping distance (a margin and 5 %).
+constexpr double kStartClearance = 1.1;
+
+bool enclosedByMap(const ObstacleField& field, const Vec3& p, double reach, int min_hits) {
   static const std::vector<Vec3> dirs = compassDirections();
-  const auto allowed_misses = std::size_t(kAllowedMissFraction * double(dirs.size()));
+  const auto allowed_misses = dirs.size() - std::size_t(std::clamp(min_hits, 0, int(dirs.size())));
   std::size_t misses = 0;
   for (const Vec3& dir : dirs) {
     if (field.castRay(p, dir, reach).target == HitTarget::None && ++misses > allowed_misses) {
@@ -64,7 +64,9 @@ std::optional<Vec3> detail::findStartWhere(const DistanceMap& map, const Aabb& b
   const int nx = std::max(1, int(size.x() / spacing));
   const int ny = std::max(1, int(size.y() / spacing));
   const int nz = std::max(1, int(size.z() / spacing));
-  const double min_clearance = params.search_margin + 1e-3;
+  // A ray stops a little short of the margin (castRay's tolerance): from a point closer
+  // than that to an obstacle every ray ends at once, and would count as a hit.
+  const double min_clearance = kStartClearance * params.search_margin;
   const auto index = [&](int ix, int iy, int iz) { return std::size_t(ix + nx * (iy + ny * iz)); };
   // Cell centres of a lattice spread evenly over the bounds.
   const auto point = [&](int ix, int iy, int iz) {
@@ -146,7 +148,9 @@ std::optional<Vec3> detail::findStartWhere(const DistanceMap& map, const Aabb& b
     if (params.floor_check && !detail::floorHeightBelow(field, p, params.max_ray_length)) {
       continue;
     }
-    if (detail::enclosedByMap(field, p, params.max_ray_length)) return p;
+    // Without the inside restriction the start may stand in the open, as the growth may.
+    const int min_hits = map_detail::enclosureHitsFor(params.inside_fraction);
+    if (min_hits == 0 || detail::enclosedByMap(field, p, params.max_ray_length, min_hits)) return p;
   }
 }
 

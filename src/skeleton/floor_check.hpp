@@ -14,9 +14,10 @@ namespace skelgraph::detail {
 
 /// A point cloud has no inside or outside: around a scanned cave or building the empty space
 /// outside looks free too, with the largest clearance of all. A point is enclosed when at
-/// least 70% of 26 rays (axes, edge and corner diagonals) hit something within `reach`, as
-/// they do in a corridor, a room or a tunnel. Used to pick starts and re-seeds.
-bool enclosedByMap(const ObstacleField& field, const Vec3& p, double reach);
+/// least `min_hits` of 26 rays (axes, edge and corner diagonals) hit something within
+/// `reach`, as they do in a corridor, a room or a tunnel. The automatic start asks it with
+/// the inside restriction's share.
+bool enclosedByMap(const ObstacleField& field, const Vec3& p, double reach, int min_hits);
 
 /// findStart() with an extra test every candidate must pass (empty: none).
 std::optional<Vec3> findStartWhere(const DistanceMap& map, const Aabb& bounds,
