@@ -1,10 +1,10 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 
+#include "skelgraph/file_util.hpp"
 #include "skelgraph/io.hpp"
 #include "skelgraph/scenes.hpp"
 
-#include <algorithm>
 #include <memory>
 
 namespace skelgraph::cli {
@@ -19,23 +19,16 @@ struct GenArgs {
   bool no_floor = false;
 };
 
-bool endsWith(const std::string& s, const std::string& suffix) {
-  if (s.size() < suffix.size()) return false;
-  std::string tail = s.substr(s.size() - suffix.size());
-  std::transform(tail.begin(), tail.end(), tail.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
-  return tail == suffix;
-}
-
 void runGen(const GenArgs& args) {
   SceneOptions options;
   options.seed = args.seed;
   options.size = args.size;
   options.with_floor = !args.no_floor;
   const Scene scene = generateScene(args.scene, options);
-  if (endsWith(args.output, ".ply")) {
+  const std::string ext = lowercaseExtension(args.output);
+  if (ext == ".ply") {
     savePly(scene.cloud, args.output);
-  } else if (endsWith(args.output, ".pcd")) {
+  } else if (ext == ".pcd") {
     savePcd(scene.cloud, args.output);
   } else {
     throw std::invalid_argument("-o " + args.output + ": use a .pcd or .ply file name");

@@ -1,6 +1,7 @@
 #pragma once
 // Graph file formats. JSON is canonical and loads back losslessly.
 
+#include "skelgraph/file_util.hpp"  // writeFileAtomically, which saveGraph uses
 #include "skelgraph/graph.hpp"
 
 #include <string>
@@ -20,9 +21,5 @@ SkeletonGraph graphFromJson(const std::string& text);
 /// File versions. Writing is atomic (temporary file, then rename).
 void saveGraph(const SkeletonGraph& graph, const std::string& path, bool include_timings = true);
 SkeletonGraph loadGraph(const std::string& path);
-
-/// Writes `content` to `path` atomically: a temporary file beside it, then rename, so a
-/// failure never leaves a partial file. Throws std::runtime_error.
-void writeFileAtomically(const std::string& path, const std::string& content);
 
 }  // namespace skelgraph

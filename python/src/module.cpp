@@ -2,27 +2,18 @@
 
 #include "common.hpp"
 
+#include "skelgraph/file_util.hpp"
 #include "skelgraph/graph.hpp"
 #include "skelgraph/io.hpp"
 #include "skelgraph/scenes.hpp"
 
 #include <pybind11/stl.h>
 
-#include <algorithm>
-#include <cctype>
 #include <exception>
-#include <filesystem>
 #include <string>
 
 namespace skelgraph::python {
 namespace {
-
-std::string lowerExtension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
 
 std::string pathArgument(const py::handle& value) {
   std::string path;
@@ -114,7 +105,7 @@ min(resolution, search_margin / 2)), an OctoMap's unknown space "occupied" or "f
       [](const py::object& path, const py::object& points) {
         const std::string file = sp::pathArgument(path);
         const skelgraph::PointCloud cloud = sp::cloudFromArray(points, "points");
-        const std::string ext = sp::lowerExtension(file);
+        const std::string ext = skelgraph::lowercaseExtension(file);
         if (ext != ".pcd" && ext != ".ply") {
           throw py::value_error(file + ": use a .pcd or .ply file name");
         }

@@ -2,21 +2,13 @@
 
 #include "skelgraph/graph_formats.hpp"
 
+#include "skelgraph/file_util.hpp"
 #include "skelgraph/graph_io.hpp"
 
-#include <algorithm>
-#include <cctype>
-#include <filesystem>
 #include <stdexcept>
 
 namespace skelgraph {
 namespace {
-
-std::string lowercase(std::string_view text) {
-  std::string out(text);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
 
 std::string formatList() {
   std::string list;
@@ -48,14 +40,14 @@ std::vector<GraphFormat> graphFormats() {
 GraphFormat chooseGraphFormat(const std::string& path, std::string_view format_name) {
   const std::vector<GraphFormat> formats = graphFormats();
   if (!format_name.empty()) {
-    const std::string name = lowercase(format_name);
+    const std::string name = toLowerAscii(format_name);
     for (GraphFormat f : formats) {
       if (name == toString(f)) return f;
     }
     throw std::invalid_argument("unknown graph format '" + std::string(format_name) +
                                 "' (formats: " + formatList() + ")");
   }
-  const std::string ext = lowercase(std::filesystem::path(path).extension().string());
+  const std::string ext = lowercaseExtension(path);
   for (GraphFormat f : formats) {
     if (ext.size() > 1 && ext[0] == '.' && ext.compare(1, std::string::npos, toString(f)) == 0) {
       return f;

@@ -14,12 +14,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -426,28 +423,6 @@ SkeletonGraph graphFromJson(const std::string& text) {
   graph.edges = readEdges(root, graph.vertices);
   graph.meta = readMeta(root, graph);
   return graph;
-}
-
-void writeFileAtomically(const std::string& path, const std::string& content) {
-  // Same directory as the target, so the rename stays on one file system and is atomic.
-  const std::string temp = path + ".tmp." + std::to_string(::getpid());
-  std::FILE* file = std::fopen(temp.c_str(), "wb");
-  if (file == nullptr) {
-    fail("cannot write '" + path + "': cannot create '" + temp + "': " + errnoText());
-  }
-  const bool written = std::fwrite(content.data(), 1, content.size(), file) == content.size();
-  std::string error = written ? "" : errnoText();
-  // fclose flushes, so it can be the call that hits a full disk.
-  if (std::fclose(file) != 0 && written) error = errnoText();
-  if (!error.empty()) {
-    std::remove(temp.c_str());
-    fail("cannot write '" + path + "': " + error);
-  }
-  if (std::rename(temp.c_str(), path.c_str()) != 0) {
-    error = errnoText();
-    std::remove(temp.c_str());
-    fail("cannot write '" + path + "': rename from '" + temp + "' failed: " + error);
-  }
 }
 
 void saveGraph(const SkeletonGraph& graph, const std::string& path, bool include_timings) {

@@ -3,13 +3,12 @@
 
 #include "skelgraph/polyhedron_mesh.hpp"
 
+#include "skelgraph/file_util.hpp"
 #include "skelgraph/graph_io.hpp"
 
 #include "graph/number_text.hpp"
 
 #include <algorithm>
-#include <cctype>
-#include <filesystem>
 #include <stdexcept>
 
 namespace skelgraph {
@@ -54,8 +53,7 @@ void appendPoint(std::string& out, const Vec3& v, bool as_float) {
 }  // namespace
 
 MeshFormat chooseMeshFormat(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = lowercaseExtension(path);
   if (ext == ".ply") return MeshFormat::Ply;
   if (ext == ".obj") return MeshFormat::Obj;
   throw std::invalid_argument(path + ": polyhedra are written as .ply or .obj meshes, not '" + ext +

@@ -7,6 +7,7 @@
 #include "io/ply_header.hpp"
 #include "io/quiet_pcl.hpp"
 #include "io/triangle_mesh.hpp"
+#include "skelgraph/file_util.hpp"
 #include "skelgraph/io.hpp"
 
 #include <fcntl.h>
@@ -16,7 +17,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cctype>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
@@ -27,13 +27,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace io_detail;
-
-std::string lowerExtension(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
-  return ext;
-}
 
 void checkFile(const std::string& path) {
   std::error_code ec;
@@ -155,7 +148,7 @@ PointCloud loadMap(const std::string& path, const LoadOptions& options, LoadRepo
   LoadReport local;
   LoadReport& r = report ? *report : local;
   r = LoadReport{};
-  const std::string ext = lowerExtension(path);
+  const std::string ext = lowercaseExtension(path);
   try {
     checkFile(path);
     if (ext == ".pcd") return loadPcd(path, r);
@@ -183,7 +176,7 @@ PointCloud loadPointCloud(const std::string& path, LoadReport* report) {
   r = LoadReport{};
   try {
     checkFile(path);
-    const std::string ext = lowerExtension(path);
+    const std::string ext = lowercaseExtension(path);
     if (ext == ".pcd") return loadPcd(path, r);
     if (ext == ".ply") return loadPly(path, r);
     throw std::runtime_error("unsupported extension '" + ext + "' (expected .pcd or .ply)");

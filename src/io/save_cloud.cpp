@@ -3,12 +3,11 @@
 
 #include "skelgraph/io.hpp"
 
+#include "skelgraph/file_util.hpp"
+
 #include <array>
 #include <bit>
 #include <cstdint>
-#include <filesystem>
-#include <fstream>
-#include <stdexcept>
 #include <string>
 
 namespace skelgraph {
@@ -22,35 +21,12 @@ void appendLe(std::string& out, float v) {
   for (int shift = 0; shift < 32; shift += 8) out.push_back(char((bits >> shift) & 0xffu));
 }
 
-std::string rawXyz(const PointCloud& cloud) {
-  std::string out;
-  out.reserve(cloud.size() * 12);
+// The header followed by the points' raw coordinates, in one buffer for one atomic write.
+std::string withRawXyz(std::string header, const PointCloud& cloud) {
+  header.reserve(header.size() + cloud.size() * 12);
   for (const Vec3f& p : cloud.points)
-    for (int axis = 0; axis < 3; ++axis) appendLe(out, p[axis]);
-  return out;
-}
-
-void writeAtomically(const std::string& path, const std::string& header, const std::string& body) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(path + ": cannot create " + tmp);
-    out.write(header.data(), std::streamsize(header.size()));
-    out.write(body.data(), std::streamsize(body.size()));
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(tmp, ignored);
-      throw std::runtime_error(path + ": write failed (disk full?)");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw std::runtime_error(path + ": cannot rename the temporary file: " + ec.message());
-  }
+    for (int axis = 0; axis < 3; ++axis) appendLe(header, p[axis]);
+  return header;
 }
 
 }  // namespace
@@ -73,7 +49,7 @@ void savePcd(const PointCloud& cloud, const std::string& path) {
       n +
       "\n"
       "DATA binary\n";
-  writeAtomically(path, header, rawXyz(cloud));
+  writeFileAtomically(path, withRawXyz(header, cloud));
 }
 
 void savePly(const PointCloud& cloud, const std::string& path) {
@@ -88,7 +64,7 @@ void savePly(const PointCloud& cloud, const std::string& path) {
       "property float y\n"
       "property float z\n"
       "end_header\n";
-  writeAtomically(path, header, rawXyz(cloud));
+  writeFileAtomically(path, withRawXyz(header, cloud));
 }
 
 }  // namespace skelgraph

@@ -2,6 +2,8 @@
 
 #include "skelgraph/params.hpp"
 
+#include "skelgraph/file_util.hpp"
+
 #include "params/param_fields.hpp"
 
 #include <algorithm>
@@ -18,12 +20,6 @@ std::string_view trim(std::string_view text) {
   while (!text.empty() && is_space(text.front())) text.remove_prefix(1);
   while (!text.empty() && is_space(text.back())) text.remove_suffix(1);
   return text;
-}
-
-std::string lowercase(std::string_view text) {
-  std::string out(text);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
 }
 
 // from_chars accepts neither a leading '+' nor trailing text; both are common in
@@ -49,7 +45,7 @@ bool parseValue(std::string_view text, int& out) {
 }
 
 bool parseValue(std::string_view text, bool& out) {
-  const std::string word = lowercase(text);
+  const std::string word = toLowerAscii(text);
   if (word == "true" || word == "1" || word == "yes" || word == "on") {
     out = true;
     return true;
@@ -98,7 +94,7 @@ std::size_t editDistance(std::string_view a, std::string_view b) {
 std::string nearestName(std::string_view name, const std::vector<std::string>& candidates) {
   // Compare case-insensitively and with '-' as '_': "Max-Nodes" is clearly max_nodes.
   const auto normal = [](std::string_view text) {
-    std::string out = lowercase(text);
+    std::string out = toLowerAscii(text);
     std::replace(out.begin(), out.end(), '-', '_');
     return out;
   };

@@ -4,13 +4,14 @@
 
 #include "skelgraph/params.hpp"
 
+#include "skelgraph/file_util.hpp"
+
 #include "params/param_fields.hpp"
 
 #include <yaml-cpp/yaml.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -98,12 +99,6 @@ std::vector<Entry> yamlEntries(const std::string& path, const std::string& text)
     entries.push_back({key, value.Scalar()});
   }
   return entries;
-}
-
-std::string lowercaseExtension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 #include "plan/clearance_field.hpp"
 
-#include "plan/format.hpp"
+#include "core/format.hpp"
 #include "skelgraph/clearance.hpp"
 
 #include <algorithm>
@@ -33,8 +33,8 @@ ClearanceField::ClearanceField(const DistanceMap& map, const Aabb& box, double r
                                std::size_t memory_limit_bytes)
     : map_(&map), min_(box.min), h_(resolution), concave_(concave_bound) {
   if (!box.min.allFinite() || !box.max.allFinite() || !box.isValid()) {
-    throw std::invalid_argument("clearance field: bounds " + formatPoint(box.min) + " - " +
-                                formatPoint(box.max) + " are not a valid box");
+    throw std::invalid_argument("clearance field: bounds " + core::formatPoint(box.min) + " - " +
+                                core::formatPoint(box.max) + " are not a valid box");
   }
   if (!(resolution > 0) || !std::isfinite(resolution)) {
     throw std::invalid_argument("clearance field: resolution must be > 0, got " +
@@ -52,7 +52,7 @@ ClearanceField::ClearanceField(const DistanceMap& map, const Aabb& box, double r
   }
   const double bytes = count * double(kBytesPerNode);
   checkMemoryLimit("clearance field of " + std::to_string(std::size_t(std::min(count, 1e18))) +
-                       " nodes at " + formatMetres(resolution),
+                       " nodes at " + core::formatMetres(resolution),
                    bytes < 9.2e18 ? std::size_t(bytes) : std::size_t(9.2e18), memory_limit_bytes);
   nx_ = std::size_t(cells[0]) + 1;
   ny_ = std::size_t(cells[1]) + 1;

@@ -1,23 +1,12 @@
 #pragma once
-// Short text forms of numbers and points for the planners' messages.
+// The message helpers under their former name: src/map/occupancy_grid.cpp still includes
+// this header and calls them as plan::formatMetres / plan::formatPoint.
 
-#include "skelgraph/types.hpp"
-
-#include <cstdio>
-#include <string>
+#include "core/format.hpp"
 
 namespace skelgraph::plan {
 
-inline std::string formatMetres(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.3f m", value);
-  return buffer;
-}
-
-inline std::string formatPoint(const Vec3& p) {
-  char buffer[96];
-  std::snprintf(buffer, sizeof buffer, "(%.3f, %.3f, %.3f)", p.x(), p.y(), p.z());
-  return buffer;
-}
+using core::formatMetres;
+using core::formatPoint;
 
 }  // namespace skelgraph::plan

@@ -1,8 +1,8 @@
 // GraphPlanner: attach start and goal, A* on the skeleton graph, then string pulling.
 
+#include "core/format.hpp"
 #include "plan/attachment.hpp"
 #include "plan/clearance_field.hpp"
-#include "plan/format.hpp"
 #include "plan/graph_search.hpp"
 #include "plan/pair_cache.hpp"
 #include "plan/shortcut.hpp"
@@ -178,29 +178,29 @@ struct GraphPlanner::Impl {
     const char* name = is_start ? "start" : "goal";
     if (bounds.isValid() && !bounds.contains(p)) {
       return fail(result, is_start ? PlanStatus::StartOutsideBounds : PlanStatus::GoalOutsideBounds,
-                  std::string(name) + " " + plan::formatPoint(p) + " is outside the bounds " +
-                      plan::formatPoint(bounds.min) + " - " + plan::formatPoint(bounds.max));
+                  std::string(name) + " " + core::formatPoint(p) + " is outside the bounds " +
+                      core::formatPoint(bounds.min) + " - " + core::formatPoint(bounds.max));
     }
     if (checker.pointClear(p, margin)) return true;
     const double clearance = map->distance(p);  // only for the message
     return fail(result, is_start ? PlanStatus::StartInObstacle : PlanStatus::GoalInObstacle,
-                std::string(name) + " " + plan::formatPoint(p) + " is " +
-                    plan::formatMetres(clearance) + " from an obstacle, closer than the margin " +
-                    plan::formatMetres(margin));
+                std::string(name) + " " + core::formatPoint(p) + " is " +
+                    core::formatMetres(clearance) + " from an obstacle, closer than the margin " +
+                    core::formatMetres(margin));
   }
 
   bool attach(const Vec3& start, const Vec3& goal, std::uint32_t& s, std::uint32_t& t,
               PlanResult& result) {
     const auto not_connected = [&](bool is_start) {
       const Vec3& p = is_start ? start : goal;
-      std::string message = std::string(is_start ? "start " : "goal ") + plan::formatPoint(p);
+      std::string message = std::string(is_start ? "start " : "goal ") + core::formatPoint(p);
       message +=
           csr.vertexCount() == 0
               ? " cannot attach: the graph has no vertices"
               : " sees none of its " +
                     std::to_string(std::min(csr.vertexCount(), plan::Attacher::kMaxCandidates)) +
                     " nearest vertices (no collision-free segment at margin " +
-                    plan::formatMetres(margin) + ")";
+                    core::formatMetres(margin) + ")";
       return fail(result, is_start ? PlanStatus::StartNotConnected : PlanStatus::GoalNotConnected,
                   std::move(message));
     };

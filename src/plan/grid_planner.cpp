@@ -1,7 +1,7 @@
 // GridPlanner: the occupancy-grid A* baseline of the paper's Table II.
 
+#include "core/format.hpp"
 #include "map/occupancy_grid.hpp"
-#include "plan/format.hpp"
 #include "plan/grid_plan.hpp"
 #include "plan/shortcut.hpp"
 #include "skelgraph/planner.hpp"
@@ -39,19 +39,20 @@ std::optional<std::size_t> endCell(const OccupancyGrid& grid, const DistanceMap&
   const auto cell = grid.cellOf(p);
   if (!grid.bounds().contains(p) || !cell) {
     result.reason = is_start ? PlanStatus::StartOutsideBounds : PlanStatus::GoalOutsideBounds;
-    result.message = name + formatPoint(p) + " is outside the grid's bounds " +
-                     formatPoint(grid.bounds().min) + " - " + formatPoint(grid.bounds().max);
+    result.message = name + core::formatPoint(p) + " is outside the grid's bounds " +
+                     core::formatPoint(grid.bounds().min) + " - " +
+                     core::formatPoint(grid.bounds().max);
     return std::nullopt;
   }
   if (!grid.isFree(*cell)) {
     result.reason = is_start ? PlanStatus::StartInObstacle : PlanStatus::GoalInObstacle;
     const double clearance = map.distance(p);
     result.message = clearance < grid.margin()
-                         ? name + formatPoint(p) + " is " + formatMetres(clearance) +
+                         ? name + core::formatPoint(p) + " is " + core::formatMetres(clearance) +
                                " from an obstacle, closer than the margin " +
-                               formatMetres(grid.margin())
-                         : name + formatPoint(p) + " lies in a blocked grid cell (centre " +
-                               formatPoint(grid.center(*cell)) + ")";
+                               core::formatMetres(grid.margin())
+                         : name + core::formatPoint(p) + " lies in a blocked grid cell (centre " +
+                               core::formatPoint(grid.center(*cell)) + ")";
     return std::nullopt;
   }
   return cell;
