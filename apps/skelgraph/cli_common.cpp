@@ -1,6 +1,7 @@
 #include "cli_common.hpp"
 
 #include "skelgraph/memory_limit.hpp"
+#include "skelgraph/meta_params.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -143,23 +144,9 @@ PreparedMap loadMapForBuild(const std::string& path, const SkeletonParams& param
 }
 
 SkeletonParams graphParams(const SkeletonGraph& graph) {
-  SkeletonParams params;
-  // A graph that does not record inside_fraction was built before the restriction existed:
-  // its polyhedra are rebuilt without it.
-  params.inside_fraction = 0;
-  for (const auto& [name, text] : graph.meta.params) {
-    try {
-      applyOverride(params, name + "=" + text);
-    } catch (const std::exception&) {
-      // A graph from another version may carry parameters this one does not know.
-    }
-  }
-  try {
-    params.validate();
-  } catch (const std::exception&) {
-    return SkeletonParams{};
-  }
-  return params;
+  MetaParams read = paramsFromMeta(graph.meta.params);
+  for (const std::string& line : read.ignored) detail("graph parameters: " + line);
+  return read.params;
 }
 
 std::string backendLine(const DistanceBackend& backend) {

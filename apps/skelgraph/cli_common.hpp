@@ -66,8 +66,8 @@ PreparedMap loadMapForBuild(const std::string& path, const SkeletonParams& param
 /// "loaded N points from PATH (format, ...)", the line --verbose prints about a map.
 std::string loadLine(const PreparedMap& map);
 
-/// The parameters a graph was built with (meta.params over the defaults; unknown or
-/// malformed entries are ignored), for loading its map the same way.
+/// The parameters a graph was built with (paramsFromMeta), for loading its map the same way;
+/// with --verbose, says which recorded entries were left out.
 SkeletonParams graphParams(const SkeletonGraph& graph);
 
 /// Builds the distance backend over `bounds` (with --verbose, says which).

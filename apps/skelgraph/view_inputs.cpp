@@ -3,7 +3,7 @@
 #include "skelgraph/graph_io.hpp"
 #include "skelgraph/kdtree_map.hpp"
 #include "skelgraph/map_backend.hpp"
-#include "skelgraph/params.hpp"
+#include "skelgraph/meta_params.hpp"
 #include "skelgraph/pipeline.hpp"
 #include "skelgraph/planner.hpp"
 
@@ -85,15 +85,9 @@ std::array<std::int64_t, 3> key(const Vec3& p) {
 }  // namespace
 
 RebuiltPolyhedra rebuildPolyhedra(const SkeletonGraph& graph, const PointCloud& cloud) {
-  SkeletonParams params;
-  for (const auto& [name, value] : graph.meta.params) {
-    try {
-      setParam(params, name, value);
-    } catch (const std::invalid_argument&) {
-      // A parameter this version does not know: the rebuild may differ; matching tells.
-    }
-  }
-  params.validate();
+  // Unknown or unreadable entries are left out: the rebuild may then differ, which the
+  // matching of rebuilt nodes to the graph's shows.
+  const SkeletonParams params = paramsFromMeta(graph.meta.params).params;
   PipelineOptions options;
   if (graph.meta.bounds.isValid()) options.bounds = graph.meta.bounds;
   options.start = graph.meta.start;

@@ -7,7 +7,7 @@
 #include "skelgraph/convex_corridor.hpp"
 
 #include "skelgraph/graph_io.hpp"
-#include "skelgraph/params.hpp"
+#include "skelgraph/meta_params.hpp"
 
 #include "graph/number_text.hpp"
 #include "map/cloud_kdtree.hpp"
@@ -137,17 +137,8 @@ ConvexCorridor CorridorBuilder::build(const Vec3& center, double radius_m,
 }
 
 double defaultCorridorRadius(const SkeletonGraph& graph) {
-  for (const auto& [name, text] : graph.meta.params) {
-    if (name != "max_ray_length") continue;
-    try {
-      std::size_t used = 0;
-      const double value = std::stod(text, &used);
-      if (used == text.size() && value > 0 && std::isfinite(value)) return value;
-    } catch (const std::exception&) {
-      // not a number: fall through to the default
-    }
-  }
-  return SkeletonParams{}.max_ray_length;  // the default's, as the build would have used
+  // The recorded max_ray_length (validated, so positive), else the default the build used.
+  return paramsFromMeta(graph.meta.params).params.max_ray_length;
 }
 
 std::vector<ConvexCorridor> convexCorridors(const PointCloud& cloud, const SkeletonGraph& graph,

@@ -1,9 +1,7 @@
 // Names of the planners' outcomes, and the graph parameters they read.
 
-#include "skelgraph/params.hpp"
+#include "skelgraph/meta_params.hpp"
 #include "skelgraph/planner.hpp"
-
-#include <charconv>
 
 namespace skelgraph {
 
@@ -32,19 +30,7 @@ const char* toString(PlanStatus status) {
 }
 
 std::optional<double> graphParam(const SkeletonGraph& graph, std::string_view name) {
-  for (const auto& [key, text] : graph.meta.params) {
-    if (key != name) continue;
-    // A bool parameter reads as 1 or 0.
-    if (text == "true") return 1.0;
-    if (text == "false") return 0.0;
-    // from_chars ignores the locale, so "0.25" parses the same everywhere.
-    double value = 0;
-    const char* end = text.data() + text.size();
-    const auto [ptr, error] = std::from_chars(text.data(), end, value);
-    if (error != std::errc() || ptr != end) return std::nullopt;
-    return value;
-  }
-  return std::nullopt;
+  return metaParam(graph.meta.params, name);
 }
 
 double graphSearchMargin(const SkeletonGraph& graph) {
