@@ -4,7 +4,8 @@ max of the load, index, start search, expansion and total times, the peak memory
 the build process, and the graph's size, as a Markdown table.
 
 Generated scenes come from `skelgraph gen` (with the bounds and preset it suggests); the
-real maps are read from ../shared/maps when present. Every build is its own process, so the
+real maps are read from the sample maps' folder (SKELGRAPH_SAMPLE_MAPS, else ../shared/maps
+beside the repository) when present. Every build is its own process, so the
 peak RSS is that build's alone (os.wait4).
 
   python3 bench/run_scenes.py                       # all scenes, 3 runs each
@@ -25,7 +26,14 @@ import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SHARED_MAPS = os.path.normpath(os.path.join(ROOT, "..", "shared", "maps"))
+
+
+def sample_maps_dir():
+    """The folder of the shared sample maps: $SKELGRAPH_SAMPLE_MAPS, else ../shared/maps
+    beside the repository (the tests look in the same place)."""
+    return os.environ.get("SKELGRAPH_SAMPLE_MAPS") or os.path.normpath(
+        os.path.join(ROOT, "..", "shared", "maps"))
+
 
 # name -> (gen scene, size in metres or 0 for the default)
 GENERATED = {
@@ -33,7 +41,7 @@ GENERATED = {
     "maze240": ("maze", 240), "office": ("office", 0), "multistorey": ("multistorey", 0),
     "cave": ("cave", 0), "forest": ("forest", 0),
 }
-# name -> (file in ../shared/maps, preset)
+# name -> (file in sample_maps_dir(), preset)
 REAL = {
     "geb079.pcd": ("geb079.pcd", "machine_hall"), "geb079.bt": ("geb079.bt", "machine_hall"),
     "fr_078_tidyup.bt": ("fr_078_tidyup.bt", "machine_hall"),
@@ -65,7 +73,7 @@ def prepare(cli, name, workdir):
         m = re.search(r"suggested: skelgraph build \S+ -o \S+ (.*)", out.stderr)
         return path, shlex.split(m.group(1)) if m else []
     file, preset = REAL[name]
-    path = os.path.join(SHARED_MAPS, file)
+    path = os.path.join(sample_maps_dir(), file)
     if not os.path.exists(path):
         return None
     return path, ["--preset", preset]
@@ -79,7 +87,8 @@ def prepared_scenes(cli, names, workdir, tool):
             sys.exit(f"{tool}: unknown scene {name}; known: {', '.join(list(GENERATED) + list(REAL))}")
         prepared = prepare(cli, name, workdir)
         if prepared is None:
-            print(f"{name}: skipped (map not found)", file=sys.stderr)
+            print(f"{name}: skipped (map not found in {sample_maps_dir()}; "
+                  "SKELGRAPH_SAMPLE_MAPS names the folder)", file=sys.stderr)
             continue
         yield (name, *prepared)
 

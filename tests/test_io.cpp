@@ -4,6 +4,7 @@
 
 #include "skelgraph/io.hpp"
 
+#include "sample_maps.hpp"
 #include "temp_dir_test.hpp"
 
 #include <gtest/gtest.h>
@@ -346,15 +347,17 @@ TEST_F(IoTest, RefusesZeroPointsNoFinitePointsAndHugeCoordinates) {
 }
 
 TEST_F(IoTest, LoadsTheSharedSampleMaps) {
-  const std::string dir = SKELGRAPH_SHARED_MAPS;
-  if (!fs::exists(dir + "/geb079.pcd")) GTEST_SKIP() << "sample maps not found in " << dir;
+  SKIP_WITHOUT_SAMPLE_MAP("geb079.pcd");
+  SKIP_WITHOUT_SAMPLE_MAP("espeleo_cave.ply");
+  using skelgraph::testing::sampleMap;
   LoadReport report;
-  const PointCloud geb = skelgraph::loadPointCloud(dir + "/geb079.pcd", &report);
+  const PointCloud geb = skelgraph::loadPointCloud(sampleMap("geb079.pcd").string(), &report);
   EXPECT_EQ(geb.size(), 185673u);  // as its README says
   EXPECT_EQ(report.format, "pcd-binary");
   const skelgraph::Aabb box = skelgraph::boundingBox(geb);
   EXPECT_NEAR(box.min.x(), -8.0, 0.1);
   EXPECT_NEAR(box.max.x(), 30.9, 0.1);
-  const PointCloud cave = skelgraph::loadPointCloud(dir + "/espeleo_cave.ply", &report);
+  const PointCloud cave =
+      skelgraph::loadPointCloud(sampleMap("espeleo_cave.ply").string(), &report);
   EXPECT_EQ(cave.size(), 19410u);  // mesh vertices
 }

@@ -1,10 +1,11 @@
-// End to end on the real scans in SKELGRAPH_SHARED_MAPS (never copied into the repository):
+// End to end on the shared sample maps (tests/sample_maps.hpp says where they are found):
 // each one builds with `skelgraph build MAP --preset P` and nothing else, one preset per
 // map family, and `skelgraph eval --inside` (coverage and queries drawn from the space the
 // scan encloses) finds every vertex and edge valid, the vertices inside the structure, nearly
 // all of the graph in one piece, and most of the enclosed free space covered and joined. Floors sit
 // a little under what was measured (BENCHMARK.md); skipped where the maps are absent.
 
+#include "sample_maps.hpp"
 #include "shell_test_utils.hpp"
 
 #include <gtest/gtest.h>
@@ -43,16 +44,11 @@ class RealMapTest : public ::testing::TestWithParam<RealMap> {
   fs::path dir_;
 };
 
-std::string sharedMaps() {
-  const char* env = std::getenv("SKELGRAPH_SHARED_MAPS");
-  return env ? env : SKELGRAPH_SHARED_MAPS;
-}
-
 }  // namespace
 
 TEST_P(RealMapTest, BuildsAValidConnectedGraphWithThePresetAlone) {
-  const fs::path map = fs::path(sharedMaps()) / GetParam().file;
-  if (!fs::exists(map)) GTEST_SKIP() << map << " is absent";
+  SKIP_WITHOUT_SAMPLE_MAP(GetParam().file);
+  const fs::path map = skelgraph::testing::sampleMap(GetParam().file);
   if (GetParam().slow && std::getenv("SKELGRAPH_SLOW_TESTS") == nullptr)
     GTEST_SKIP() << GetParam().file << " takes over 10 s; set SKELGRAPH_SLOW_TESTS=1";
   const fs::path graph = dir_ / (std::string(GetParam().file) + ".json");

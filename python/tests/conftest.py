@@ -1,4 +1,5 @@
-"""Shared fixtures: the built module, the CLI beside it, and an 18 m maze built once.
+"""Shared fixtures: the built module, the CLI beside it, an 18 m maze built once, and the
+shared sample maps ($SKELGRAPH_SAMPLE_MAPS, else ../shared/maps beside the repository).
 
 scripts/test.sh runs these with PYTHONPATH=<build>/python. Run by hand, they look for the
 module in $SKELGRAPH_BUILD_DIR/python (default build/python); the CLI is $SKELGRAPH_CLI or
@@ -42,6 +43,19 @@ def run_cli(*args, check=True):
     if check and result.returncode != 0:
         pytest.fail(f"skelgraph {' '.join(map(str, args))} failed: {result.stderr}")
     return result
+
+
+def sample_maps_dir():
+    """The folder of the shared sample maps (real scans, never copied into the repository)."""
+    return Path(os.environ.get("SKELGRAPH_SAMPLE_MAPS") or REPO.parent / "shared" / "maps")
+
+
+def sample_map(name):
+    """The sample map `name`; skips the calling test, saying where it looked, when absent."""
+    path = sample_maps_dir() / name
+    if not path.exists():
+        pytest.skip(f"{path} is absent (SKELGRAPH_SAMPLE_MAPS names the sample maps' folder)")
+    return path
 
 
 def cli_error(*args):

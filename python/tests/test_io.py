@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import skelgraph
-from conftest import cli_error, read_json
+from conftest import cli_error, read_json, sample_map
 
 
 def assert_same_graph(a, b):
@@ -119,3 +119,8 @@ def test_scene_generation():
     assert scene["probes"].shape[1] == 3
     with pytest.raises(ValueError, match="maze"):
         skelgraph.generate_scene("castle")
+
+
+def test_loads_a_shared_sample_map():
+    points = skelgraph.load_map(sample_map("geb079.pcd"))
+    assert points.shape == (185673, 3)  # as the maps' README says
