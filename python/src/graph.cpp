@@ -355,9 +355,12 @@ between nodes); KIND_NAMES[k] is the name used in the graph file.
           "meta", [](const PyGraph& g) { return metaDict(g.graph); },
           "The graph file's meta object as a new dict: map, backend, bounds, start, params, "
           "counts, timings_s, stats, complete, version.")
-      .def_property_readonly("num_vertices",
-                             [](const PyGraph& g) { return g.graph.vertices.size(); })
-      .def_property_readonly("num_edges", [](const PyGraph& g) { return g.graph.edges.size(); })
+      .def_property_readonly(
+          "num_vertices", [](const PyGraph& g) { return g.graph.vertices.size(); },
+          "Number of vertices, nodes and gates together (len(vertices)).")
+      .def_property_readonly(
+          "num_edges", [](const PyGraph& g) { return g.graph.edges.size(); },
+          "Number of undirected edges (len(edges)).")
       .def_property(
           "map",
           [](PyGraph& g) -> py::object {
@@ -479,7 +482,8 @@ A networkx.Graph: node i has attributes position (x, y, z tuple), kind ("node" o
 in the graph file) and clearance; each edge has length; graph.graph["meta"] is the meta dict.
 Needs networkx (ImportError otherwise).
 )doc")
-      .def("__repr__", &reprOf);
+      .def("__repr__", &reprOf,
+           "<skelgraph.Graph: counts of vertices, nodes, gates and edges, and of the map points>.");
 
   m.def(
       "convex_corridors",

@@ -205,16 +205,24 @@ validate() and by build(). Strings are parsed like `skelgraph build --set key=va
       .def(
           "to_dict", [](const PyParams& p) { return toDict(p.value); },
           "name -> value for every field, in table order.")
-      .def("copy", [](const PyParams& p) { return p; })
-      .def("__copy__", [](const PyParams& p) { return p; })
-      .def("__deepcopy__", [](const PyParams& p, const py::object&) { return p; })
-      .def("__eq__",
-           [](const PyParams& a, const py::object& b) -> py::object {
-             if (!py::isinstance<PyParams>(b))
-               return py::reinterpret_borrow<py::object>(Py_NotImplemented);
-             return py::bool_(equal(a.value, b.cast<const PyParams&>().value));
-           })
-      .def("__repr__", [](const PyParams& p) { return reprOf(p.value); })
+      .def(
+          "copy", [](const PyParams& p) { return p; }, "An independent copy.")
+      .def(
+          "__copy__", [](const PyParams& p) { return p; }, "copy.copy(): an independent copy.")
+      .def(
+          "__deepcopy__", [](const PyParams& p, const py::object&) { return p; },
+          "copy.deepcopy(): an independent copy (the fields are plain values).")
+      .def(
+          "__eq__",
+          [](const PyParams& a, const py::object& b) -> py::object {
+            if (!py::isinstance<PyParams>(b))
+              return py::reinterpret_borrow<py::object>(Py_NotImplemented);
+            return py::bool_(equal(a.value, b.cast<const PyParams&>().value));
+          },
+          "Equal when every field is equal.")
+      .def(
+          "__repr__", [](const PyParams& p) { return reprOf(p.value); },
+          "Params(name=value, ...) with every field, in table order.")
       .def(py::pickle([](const PyParams& p) { return toDict(p.value); },
                       [](const py::dict& state) {
                         PyParams p;
