@@ -441,6 +441,9 @@ async function main() {
   $('sg-version').textContent = 'skelgraph ' + data.version + ' \u00b7 three.js ' + data.three.version +
       (counts.shown_points < counts.map_points ? ' \u00b7 ' + fmtInt(counts.shown_points) + ' of ' + fmtInt(counts.map_points) + ' map points shown' : '');
 
+  // Start-up options in the URL's fragment, e.g. view.html#view=top&show=polyhedra&hide=points
+  const options = new URLSearchParams(location.hash.slice(1));
+
   // Height slice: clipping planes on everything.
   const zLo = data.bounds.min[2];
   const zHi = data.bounds.max[2];
@@ -457,6 +460,19 @@ async function main() {
   }
   zmin.value = zmin.min;
   zmax.value = zmax.max;
+  // The band the page opens on: the one `skelgraph view` chose (under a building's ceiling,
+  // whose slab of points would hide the graph from above), or #slice=all / #slice=LO,HI.
+  let band = data.slice ? [data.slice.min, data.slice.max] : [null, null];
+  const sliceOption = options.get('slice');
+  if (sliceOption === 'all') {
+    band = [null, null];
+  } else if (sliceOption) {
+    const parts = sliceOption.split(',').map(Number);
+    if (parts.length === 2 && parts.every(Number.isFinite)) band = parts;
+  }
+  if (band[0] !== null) zmin.value = band[0];
+  if (band[1] !== null) zmax.value = band[1];
+  $('sg-slice-note').hidden = !(data.slice && !sliceOption);
   function slice(changed) {
     let a = Number(zmin.value);
     let b = Number(zmax.value);
@@ -503,8 +519,6 @@ async function main() {
   });
   window.addEventListener('resize', resize);
 
-  // Start-up options in the URL's fragment, e.g. view.html#view=top&show=polyhedra&hide=points
-  const options = new URLSearchParams(location.hash.slice(1));
   for (const [key, visible] of [['show', true], ['hide', false]]) {
     for (const name of (options.get(key) || '').split(',')) {
       const box = document.querySelector('#sg-layers input[data-layer="' + name + '"]');

@@ -25,7 +25,6 @@ void detail(const std::string& message) {
   if (verbosity() == Verbosity::Verbose) std::cerr << message << "\n";
 }
 
-namespace {
 std::vector<double> parseNumbers(const std::string& text, std::size_t count,
                                  const std::string& what) {
   std::vector<double> values;
@@ -54,7 +53,6 @@ std::vector<double> parseNumbers(const std::string& text, std::size_t count,
   }
   return values;
 }
-}  // namespace
 
 Vec3 parseVec3(const std::string& text, const std::string& what) {
   const auto v = parseNumbers(text, 3, what);

@@ -29,6 +29,10 @@ void note(const std::string& message);
 /// Prints to stderr only with --verbose.
 void detail(const std::string& message);
 
+/// Parses exactly `count` comma-separated finite numbers (throws std::invalid_argument
+/// naming `what`).
+std::vector<double> parseNumbers(const std::string& text, std::size_t count,
+                                 const std::string& what);
 /// Parses "x,y,z" (throws std::invalid_argument naming `what`).
 Vec3 parseVec3(const std::string& text, const std::string& what);
 /// Parses "xmin,ymin,zmin,xmax,ymax,zmax" and checks min < max on every axis.

@@ -3,12 +3,14 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "height_slice_option.hpp"
 #include "view_inputs.hpp"
 
 #include "skelgraph/graph_io.hpp"
 #include "skelgraph/io.hpp"
 
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace skelgraph::cli {
@@ -23,6 +25,7 @@ struct RenderArgs {
   std::string output = "view.png";
   std::string view = "top";
   int width = 1600;
+  HeightSliceOption slice;
 };
 
 void runRender(const RenderArgs& args) {
@@ -30,7 +33,9 @@ void runRender(const RenderArgs& args) {
   options.view = render::parseView(args.view);
   options.width = args.width;
   const SkeletonGraph graph = loadGraph(args.graph);
-  const PointCloud cloud = loadMapForBuild(args.map, graphParams(graph), args.map_options).cloud;
+  const PreparedMap map = loadMapForBuild(args.map, graphParams(graph), args.map_options);
+  const std::optional<view::HeightSlice> slice = args.slice.resolve(map, graph);
+  const PointCloud cloud = slice ? view::pointsInSlice(map.cloud, *slice) : map.cloud;
   render::RenderScene scene;
   scene.graph = &graph;
   scene.cloud = &cloud;
@@ -48,6 +53,7 @@ void registerRenderCommand(CLI::App& app) {
       "render",
       "Draw a static orthographic PNG without a browser: map points as dots coloured by\n"
       "height, edges, nodes (squares) and gates (circles), the path, a scale bar, a legend.\n"
+      "Map points over a detected ceiling are left out unless --slice all is given.\n"
       "Example: skelgraph render graph.json --map maze.pcd --path path.json -o view.png");
   cmd->add_option("GRAPH", args->graph, "graph file (.json)")->required();
   cmd->add_option("--map", args->map, "the map the graph was built from (any format build reads)")
@@ -60,6 +66,7 @@ void registerRenderCommand(CLI::App& app) {
   cmd->add_option("--width", args->width, "image width in px (200 to 16384)")
       ->check(CLI::Range(200, 16384))
       ->capture_default_str();
+  args->slice.addTo(*cmd, "of the map points drawn (the graph is drawn whole)");
   cmd->add_option("-o,--output", args->output, "PNG file to write")->capture_default_str();
   args->map_options.addTo(*cmd, "", false);
   cmd->callback([args] { runRender(*args); });

@@ -4,6 +4,7 @@
 #include "build_report.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "height_slice_option.hpp"
 #include "view_inputs.hpp"
 
 #include "skelgraph/graph_io.hpp"
@@ -26,14 +27,17 @@ struct ViewArgs {
   bool polyhedra = false;
   std::size_t max_points = 200000;
   std::string title;
+  HeightSliceOption slice;
 };
 
 void runView(const ViewArgs& args) {
   const SkeletonGraph graph = loadGraph(args.graph);
-  const PointCloud cloud = loadMapForBuild(args.map, graphParams(graph), args.map_options).cloud;
+  const PreparedMap map = loadMapForBuild(args.map, graphParams(graph), args.map_options);
+  const PointCloud& cloud = map.cloud;
   view::ViewInput input;
   input.graph = &graph;
   input.cloud = &cloud;
+  input.slice = args.slice.resolve(map, graph);
   input.max_points = args.max_points;
   input.title = args.title.empty() ? "skelgraph view: " + args.graph : args.title;
   if (!args.path.empty()) input.path = view::loadPathWaypoints(args.path);
@@ -58,7 +62,9 @@ void registerViewCommand(CLI::App& app) {
       "Write one self-contained HTML file (three.js inlined, opens from disk, no network)\n"
       "showing the map's points coloured by height, nodes, gates, edges, a planned path and\n"
       "optionally the node polyhedra: orbit, pan, zoom, layer toggles, a height slice.\n"
-      "view.html#view=top&show=polyhedra&hide=points opens with that view and those layers.\n"
+      "The height slice opens under a detected ceiling (--slice; view.html#slice=all shows\n"
+      "everything). view.html#view=top&show=polyhedra&hide=points opens with that view and\n"
+      "those layers.\n"
       "Example: skelgraph view graph.json --map maze.pcd --path path.json -o view.html");
   cmd->add_option("GRAPH", args->graph, "graph file (.json)")->required();
   cmd->add_option("--map", args->map, "the map the graph was built from (any format build reads)")
@@ -73,6 +79,7 @@ void registerViewCommand(CLI::App& app) {
       ->check(positiveNumber())
       ->capture_default_str();
   cmd->add_option("--title", args->title, "page title");
+  args->slice.addTo(*cmd, "the page's height slice opens on (its sliders change them)");
   cmd->add_option("-o,--output", args->output, "HTML file to write")->capture_default_str();
   args->map_options.addTo(*cmd, "", false);
   cmd->callback([args] { runView(*args); });

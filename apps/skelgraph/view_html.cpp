@@ -238,6 +238,13 @@ std::string makeViewHtml(const ViewInput& input) {
     data["points"] = quantized(pts);
   }
   data["z_range"] = {zmin, zmax};
+  if (input.slice) {
+    // An open side (an infinite limit) has no JSON number: null, the slider's end.
+    const auto limit = [](double z) { return std::isfinite(z) ? Json(z) : Json(nullptr); };
+    data["slice"] = {{"min", limit(input.slice->min)}, {"max", limit(input.slice->max)}};
+  } else {
+    data["slice"] = nullptr;
+  }
 
   Json positions = Json::array();
   std::string kinds;

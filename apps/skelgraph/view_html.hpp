@@ -3,11 +3,14 @@
 // (map points downsampled to a budget, vertices, edges, path, polyhedra) in one file that
 // opens from disk without a network.
 
+#include "view_slice.hpp"
+
 #include "skelgraph/graph.hpp"
 #include "skelgraph/skeleton.hpp"
 #include "skelgraph/types.hpp"
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -23,6 +26,9 @@ struct ViewInput {
   std::size_t max_points = 200000;  ///< map points kept (a deterministic random subset)
   std::string title = "skelgraph view";
   std::string map_label;  ///< shown under the title (default: the graph's meta.map)
+  /// The height band the page opens on (its sliders still reach every height); nullopt:
+  /// all of them.
+  std::optional<HeightSlice> slice;
 };
 
 /// The page. Throws std::invalid_argument without a graph or with max_points 0.
