@@ -1,6 +1,7 @@
 #include "cli_common.hpp"
 
 #include "skelgraph/memory_limit.hpp"
+#include "skelgraph/meta_params.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -24,7 +25,6 @@ void detail(const std::string& message) {
   if (verbosity() == Verbosity::Verbose) std::cerr << message << "\n";
 }
 
-namespace {
 std::vector<double> parseNumbers(const std::string& text, std::size_t count,
                                  const std::string& what) {
   std::vector<double> values;
@@ -53,7 +53,6 @@ std::vector<double> parseNumbers(const std::string& text, std::size_t count,
   }
   return values;
 }
-}  // namespace
 
 Vec3 parseVec3(const std::string& text, const std::string& what) {
   const auto v = parseNumbers(text, 3, what);
@@ -143,23 +142,9 @@ PreparedMap loadMapForBuild(const std::string& path, const SkeletonParams& param
 }
 
 SkeletonParams graphParams(const SkeletonGraph& graph) {
-  SkeletonParams params;
-  // A graph that does not record inside_fraction was built before the restriction existed:
-  // its polyhedra are rebuilt without it.
-  params.inside_fraction = 0;
-  for (const auto& [name, text] : graph.meta.params) {
-    try {
-      applyOverride(params, name + "=" + text);
-    } catch (const std::exception&) {
-      // A graph from another version may carry parameters this one does not know.
-    }
-  }
-  try {
-    params.validate();
-  } catch (const std::exception&) {
-    return SkeletonParams{};
-  }
-  return params;
+  MetaParams read = paramsFromMeta(graph.meta.params);
+  for (const std::string& line : read.ignored) detail("graph parameters: " + line);
+  return read.params;
 }
 
 std::string backendLine(const DistanceBackend& backend) {

@@ -29,6 +29,10 @@ void note(const std::string& message);
 /// Prints to stderr only with --verbose.
 void detail(const std::string& message);
 
+/// Parses exactly `count` comma-separated finite numbers (throws std::invalid_argument
+/// naming `what`).
+std::vector<double> parseNumbers(const std::string& text, std::size_t count,
+                                 const std::string& what);
 /// Parses "x,y,z" (throws std::invalid_argument naming `what`).
 Vec3 parseVec3(const std::string& text, const std::string& what);
 /// Parses "xmin,ymin,zmin,xmax,ymax,zmax" and checks min < max on every axis.
@@ -66,8 +70,8 @@ PreparedMap loadMapForBuild(const std::string& path, const SkeletonParams& param
 /// "loaded N points from PATH (format, ...)", the line --verbose prints about a map.
 std::string loadLine(const PreparedMap& map);
 
-/// The parameters a graph was built with (meta.params over the defaults; unknown or
-/// malformed entries are ignored), for loading its map the same way.
+/// The parameters a graph was built with (paramsFromMeta), for loading its map the same way;
+/// with --verbose, says which recorded entries were left out.
 SkeletonParams graphParams(const SkeletonGraph& graph);
 
 /// Builds the distance backend over `bounds` (with --verbose, says which).
