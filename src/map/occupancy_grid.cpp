@@ -1,6 +1,6 @@
 #include "map/occupancy_grid.hpp"
 
-#include "plan/format.hpp"
+#include "core/format.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -35,7 +35,7 @@ void OccupancyGrid::checkMemory(const std::string& what, const Aabb& bounds, dou
     dims << (a == 0 ? "" : " x ")
          << std::max(1.0, std::ceil(bounds.extent()[a] / resolution - 1e-9));
   }
-  checkMemoryLimit(what + " of " + dims.str() + " cells at " + plan::formatMetres(resolution) +
+  checkMemoryLimit(what + " of " + dims.str() + " cells at " + core::formatMetres(resolution) +
                        " (" + std::to_string(bytes_per_cell) + " bytes per cell)",
                    needed, memory_limit_bytes);
 }
@@ -45,8 +45,8 @@ OccupancyGrid::OccupancyGrid(const DistanceMap& map, const Aabb& bounds, double 
                              std::size_t bytes_per_cell)
     : bounds_(bounds), resolution_(resolution), margin_(margin) {
   if (!bounds.min.allFinite() || !bounds.max.allFinite() || !bounds.isValid()) {
-    throw std::invalid_argument("occupancy grid: bounds " + plan::formatPoint(bounds.min) + " - " +
-                                plan::formatPoint(bounds.max) + " are not a valid box");
+    throw std::invalid_argument("occupancy grid: bounds " + core::formatPoint(bounds.min) + " - " +
+                                core::formatPoint(bounds.max) + " are not a valid box");
   }
   if (!(resolution > 0) || !std::isfinite(resolution)) {
     throw std::invalid_argument("occupancy grid: resolution must be > 0, got " +
@@ -65,7 +65,7 @@ OccupancyGrid::OccupancyGrid(const DistanceMap& map, const Aabb& bounds, double 
   if (cells > double(max_cells) || cells >= 4294967295.0) {
     throw std::invalid_argument(
         "occupancy grid of " + std::to_string(dims_[0]) + " x " + std::to_string(dims_[1]) + " x " +
-        std::to_string(dims_[2]) + " cells at resolution " + plan::formatMetres(resolution) +
+        std::to_string(dims_[2]) + " cells at resolution " + core::formatMetres(resolution) +
         " exceeds the limit of " + std::to_string(max_cells) + " cells; use a coarser resolution");
   }
   checkMemory("occupancy grid", bounds, resolution, bytes_per_cell, memory_limit_bytes);
