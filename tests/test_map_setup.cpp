@@ -163,8 +163,31 @@ TEST(MapSetup, TheForestsCanopyCapsTheBoundsAndNoRoofIsOne) {
     const auto scene = skelgraph::generateScene(name, {});
     EXPECT_FALSE(skelgraph::detectFloorCeiling(scene.cloud).canopy) << name;
   }
-  const PointCloud r = room();
-  EXPECT_FALSE(skelgraph::canopyBase(r, 0, 3));
+  // A flat roof 6 m up over ground and a few pillars: dense and open below, but one surface
+  // per column, not foliage.
+  PointCloud roof;
+  for (int i = 0; i <= 200; ++i)
+    for (int j = 0; j <= 200; ++j) {
+      roof.points.emplace_back(0.1f * i, 0.1f * j, 0.0f);
+      roof.points.emplace_back(0.1f * i, 0.1f * j, 6.0f);
+    }
+  for (float x : {5.0f, 15.0f})
+    for (float y : {5.0f, 15.0f})
+      for (int k = 0; k <= 60; ++k) roof.points.emplace_back(x, y, 0.1f * k);
+  EXPECT_FALSE(skelgraph::canopyBase(roof, 0, 6));
+  // The same roof as a slab of scattered foliage from 6 to 7 m is a canopy, at its underside.
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<float> u(0, 1);
+  PointCloud crowns;
+  for (int i = 0; i <= 200; ++i)
+    for (int j = 0; j <= 200; ++j) crowns.points.emplace_back(0.1f * i, 0.1f * j, 0.0f);
+  for (int k = 0; k < 20000; ++k) crowns.points.emplace_back(20 * u(rng), 20 * u(rng), 6 + u(rng));
+  for (float x : {5.0f, 15.0f})
+    for (float y : {5.0f, 15.0f})
+      for (int k = 0; k <= 60; ++k) crowns.points.emplace_back(x, y, 0.1f * k);
+  const auto base = skelgraph::canopyBase(crowns, 0, 7);
+  ASSERT_TRUE(base);
+  EXPECT_NEAR(*base, 6.0, 0.26);
 }
 
 TEST(MapSetup, DownsampleKeepsOnePointPerVoxelWithinTheDiagonal) {

@@ -29,7 +29,7 @@ struct RealMap {
   const char* preset;
   double min_coverage;  ///< fraction of sampled enclosed free points that see a vertex
   double min_success;   ///< fraction of random queries between them that the graph answers
-  int max_vertices;     ///< sparse: no pile-up of vertices (open scans once had thousands)
+  int max_vertices;     ///< sparse: no pile-up of vertices (an open scan's outside would add thousands)
   bool slow;            ///< over 10 s on one core: runs only with SKELGRAPH_SLOW_TESTS=1
 };
 

@@ -123,8 +123,10 @@ void registerBuildCommand(CLI::App& app) {
       "build",
       "Build the skeleton graph of a map's free space.\n"
       "Without --bounds the map's box is used, in z from the floor to the ceiling found in\n"
-      "its height histogram; without --start the start is the point of largest clearance\n"
-      "on a 0.5 m lattice over the bounds that has a floor below it (when floor_check is on).\n"
+      "its height histogram (or below a canopy); without --start the start is the point of\n"
+      "largest clearance on a lattice over the bounds (0.5 m, or two resolutions) that has a\n"
+      "floor below it (when floor_check is on) and lies in the space the map encloses (when\n"
+      "inside_fraction is above 0).\n"
       "Example: skelgraph build maze.pcd -o graph.json --preset maze");
   cmd->add_option("MAP", args->map,
                   "map file: .pcd, .ply, .obj, .stl, .xyz/.txt, .bt/.ot (OctoMap)")

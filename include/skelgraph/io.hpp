@@ -26,7 +26,7 @@ struct LoadOptions {
   /// m^3. With unknown space occupied, a pocket of unknown voxels that known voxels enclose
   /// and that holds at most this volume is a gap between the sensor's rays (the rays passed
   /// all around it), not unobserved space: it counts as free. Scattered through a scanned
-  /// corridor, such gaps made it impassable. 0: every unknown voxel is occupied.
+  /// corridor, such gaps would make it impassable. 0: every unknown voxel is occupied.
   double unknown_gap_volume = 0.125;
   /// Cap on the points a mesh or an OctoMap may expand to (12 bytes each).
   std::size_t memory_limit_bytes = kDefaultMemoryLimitBytes;

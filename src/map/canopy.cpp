@@ -27,7 +27,8 @@ std::optional<double> canopyBase(const PointCloud& cloud, double z_low, double z
   const auto understorey = std::size_t(std::lround(kUnderstorey / kSlice));
   const auto ground = std::size_t(std::lround(kGroundLayer / kSlice));
   const auto depth = std::size_t(std::lround(kFoliageDepth / kSlice));
-  if (slices < ground + understorey + depth) return std::nullopt;
+  const auto min_filled = std::size_t(std::ceil(kMinFilled / kSlice));
+  if (slices < ground + understorey + min_filled) return std::nullopt;
   const Aabb box = boundingBox(cloud);
   // Per column the slices that hold a point, as bits (columns are a few hundred thousand at
   // most: a 500 m square).
@@ -57,14 +58,14 @@ std::optional<double> canopyBase(const PointCloud& cloud, double z_low, double z
   // against the understorey (a forest with ground has them filled everywhere).
   std::size_t open_run = 0;
   bool open_below = false;
-  for (std::size_t s = 0; s + depth <= slices; ++s) {
+  for (std::size_t s = 0; s + min_filled <= slices; ++s) {
     if (double(share[s]) >= kCanopyShare * double(columns) && open_below) {
       // Foliage or a surface: how much of the depth above the columns here fill.
       std::vector<std::size_t> fill;
       for (std::size_t c = 0; c < columns; ++c) {
         if (!has(c, s)) continue;
         std::size_t n = 0;
-        for (std::size_t k = s; k < s + depth; ++k) n += has(c, k) ? 1 : 0;
+        for (std::size_t k = s; k < std::min(slices, s + depth); ++k) n += has(c, k) ? 1 : 0;
         fill.push_back(n);
       }
       std::nth_element(fill.begin(), fill.begin() + std::ptrdiff_t(fill.size() / 2), fill.end());

@@ -185,7 +185,7 @@ double groundCoverage(const PointCloud& cloud, double below) {
     const auto n = std::size_t(std::count(cells.begin(), cells.end(), true));
     if (double(n) >= kFilled * double(cells.size())) ++ground;
   }
-  return double(ground) / double(columns.size());
+  return columns.empty() ? 0.0 : double(ground) / double(columns.size());
 }
 
 double estimateResolution(const PointCloud& cloud, std::size_t samples) {

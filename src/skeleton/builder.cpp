@@ -590,7 +590,7 @@ BuildResult SkeletonBuilder::run(std::optional<Vec3> start_given) {
   meta.params = paramValuesJson(params_);
   meta.stats = stats_.named();
   lap("finish");
-  // The start search is timed apart, as the pipeline always reported it.
+  // The start search is timed apart (its own phase in meta.timings_s).
   meta.timings_s.emplace_back(
       "expansion",
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count() -

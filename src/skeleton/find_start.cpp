@@ -7,6 +7,8 @@
 #include <array>
 #include <cmath>
 #include <queue>
+#include <sstream>
+#include <stdexcept>
 #include <vector>
 
 namespace skelgraph {
@@ -29,6 +31,8 @@ namespace detail {
 
 // More than the ray's stopping distance (a margin and 5 %).
 constexpr double kStartClearance = 1.1;
+// Lattice points the start search may hold (8 bytes each).
+constexpr double kMaxStartLattice = 5e7;
 
 bool enclosedByMap(const ObstacleField& field, const Vec3& p, double reach, int min_hits) {
   static const std::vector<Vec3> dirs = compassDirections();
@@ -61,6 +65,17 @@ std::optional<Vec3> detail::findStartWhere(const DistanceMap& map, const Aabb& b
   const detail::ObstacleField field(map, bounds, params);
   const double spacing = std::max(0.5, 2 * params.resolution);
   const Vec3 size = bounds.extent();
+  // One clearance per lattice point: a city's bounds at half a metre would not fit.
+  const double lattice = std::max(1.0, std::floor(size.x() / spacing)) *
+                         std::max(1.0, std::floor(size.y() / spacing)) *
+                         std::max(1.0, std::floor(size.z() / spacing));
+  if (!(lattice <= kMaxStartLattice)) {
+    std::ostringstream s;
+    s << "the automatic start search would test " << lattice << " lattice points (bounds "
+      << size.x() << " x " << size.y() << " x " << size.z() << " m, at " << spacing
+      << " m), more than " << kMaxStartLattice << "; give a start position";
+    throw std::invalid_argument(s.str());
+  }
   const int nx = std::max(1, int(size.x() / spacing));
   const int ny = std::max(1, int(size.y() / spacing));
   const int nz = std::max(1, int(size.z() / spacing));
