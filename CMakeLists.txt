@@ -56,7 +56,7 @@ endif()
 # ---- core library: no PCL, no printing ----
 file(GLOB SKELGRAPH_CORE_SOURCES CONFIGURE_DEPENDS
   src/map/*.cpp src/skeleton/*.cpp src/graph/*.cpp src/plan/*.cpp src/scenes/*.cpp
-  src/params/*.cpp)
+  src/params/*.cpp src/tiles/*.cpp)
 add_library(skelgraph ${SKELGRAPH_CORE_SOURCES})
 add_library(skelgraph::skelgraph ALIAS skelgraph)
 target_include_directories(skelgraph PUBLIC

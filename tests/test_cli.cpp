@@ -219,6 +219,31 @@ TEST_F(CliTest, BuildWithoutTimingsIsByteIdentical) {
   EXPECT_FALSE(contains(first, "timings_s"));
 }
 
+TEST_F(CliTest, BuildInTilesWritesAGraphThatEvalReads) {
+  const CliRun r = build({"--preset", "maze", "--tile-size", "7", "--tile-overlap", "3",
+                          "--threads", "2", "--no-timings"});
+  ASSERT_EQ(r.status, 0) << r;
+  const nlohmann::json stats = loadJson(outPath("G.json"))["meta"]["stats"];
+  EXPECT_EQ(stats["tile_size_m"], 7.0);
+  EXPECT_EQ(stats["tile_overlap_m"], 3.0);
+  EXPECT_EQ(stats["tiles"], 4.0);  // the 12 m maze (and the bounds' margin) in 2 x 2 tiles
+  const skelgraph::SkeletonGraph graph = skelgraph::loadGraph(outPath("G.json"));
+  EXPECT_EQ(graph.connectedComponents(), 1u);
+
+  const CliRun eval =
+      runCli({"eval", outPath("G.json"), "--map", maze_.string(), "--queries", "20", "--json"});
+  ASSERT_EQ(eval.status, 0) << eval;
+  const nlohmann::json report = nlohmann::json::parse(eval.out);
+  EXPECT_EQ(report["validity"]["invalid_vertices"], 0) << eval.out;
+  EXPECT_EQ(report["validity"]["invalid_edges"], 0) << eval.out;
+
+  const CliRun polyhedra = runCli({"build", maze_.string(), "-o", outPath("H.json"), "--tile-size",
+                                   "6", "--polyhedra", outPath("P.obj")});
+  EXPECT_EQ(polyhedra.status, 2) << polyhedra;
+  EXPECT_TRUE(contains(polyhedra.err, "--polyhedra")) << polyhedra;
+  EXPECT_FALSE(fs::exists(out_ / "H.json"));
+}
+
 TEST_F(CliTest, BuildHonoursBoundsAndStart) {
   // The cloud's own box reaches down to the floor's underside (z = -0.2); these bounds start
   // at z = 0 and stop short of the outer walls, so they cannot be the default.

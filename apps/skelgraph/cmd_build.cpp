@@ -30,6 +30,9 @@ struct BuildArgs {
   int max_nodes = 0;
   double time_limit = 0;
   int threads = 1;
+  double tile_size = 0;
+  double tile_overlap = 0;
+  CLI::Option* tile_overlap_option = nullptr;
   // Set when given, so that a given value is always applied and range-checked (0 or -3 used
   // to be ignored silently).
   CLI::Option* max_nodes_option = nullptr;
@@ -45,6 +48,9 @@ void checkOutputs(const BuildArgs& args) {
                                            {"--corridors", args.outputs.corridors}});
   outputGraphFormat(args.output, args.outputs.format);
   if (!args.outputs.polyhedra.empty()) chooseMeshFormat(args.outputs.polyhedra);
+  if (args.tile_size > 0 && !args.outputs.polyhedra.empty()) {
+    throw std::invalid_argument("--polyhedra: a tiled build (--tile-size) keeps no polyhedra");
+  }
 }
 
 void runBuild(const BuildArgs& args) {
@@ -61,6 +67,13 @@ void runBuild(const BuildArgs& args) {
   if (!args.start.empty()) options.start = parseVec3(args.start, "--start");
   options.build.on_progress = progressPrinter();
   options.build.threads = args.threads;
+  if (args.tile_size > 0) {
+    // Tiles side by side use the threads better than rays cast in parallel within each.
+    options.tiles.tile_size = args.tile_size;
+    if (args.tile_overlap_option->count() > 0) options.tiles.tile_overlap = args.tile_overlap;
+    options.tiles.workers = args.threads;
+    options.build.threads = 1;
+  }
   options.build.keep_polyhedra = !args.outputs.polyhedra.empty();
   const MapBuildResult result = buildFromFile(args.map, params, options);
   std::vector<ConvexCorridor> corridors;
@@ -145,6 +158,15 @@ void registerBuildCommand(CLI::App& app) {
   cmd->add_option("--threads", args->threads,
                   "threads for casting rays (the graph is the same for every count)")
       ->check(CLI::Range(1, kMaxBuildThreads));
+  cmd->add_option("--tile-size", args->tile_size,
+                  "build in tiles of at most M metres in x and y, stitched into one graph "
+                  "(--threads: tiles built at once)")
+      ->check(CLI::NonNegativeNumber);
+  args->tile_overlap_option =
+      cmd->add_option("--tile-overlap", args->tile_overlap,
+                      "metres each tile's build reaches into its neighbours "
+                      "(default: max_ray_length)")
+          ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--no-timings", args->no_timings,
                 "leave timings out of the graph file (byte-identical files for equal inputs)");
   cmd->callback([args] { runBuild(*args); });

@@ -10,6 +10,7 @@
 #include "skelgraph/map_backend.hpp"
 #include "skelgraph/map_setup.hpp"
 #include "skelgraph/skeleton.hpp"
+#include "skelgraph/tiled_build.hpp"
 
 #include <cstddef>
 #include <optional>
@@ -65,10 +66,14 @@ struct MapBuildOptions {
   /// Threads, progress, polyhedra, tracing. Its memory_limit_bytes is replaced by the setup's
   /// (one limit for the whole build) and its map_extent by the map's bounding box.
   BuildOptions build;
+  /// tile_size > 0: built in tiles and stitched (buildTiled; its limit is then each tile's,
+  /// and `start` must be unset: each tile chooses its own).
+  TileOptions tiles;
 };
 
 /// The built graph (meta.map, meta.backend, bounds, start, timings) with the map it was built
-/// on and the backend that indexed it.
+/// on and the backend that indexed it (a tiled build: the exact index of the whole map that
+/// checked the seams and the final graph; the tiles' own are in meta.backend).
 struct MapBuildResult : BuildResult {
   PreparedMap map;
   DistanceBackend backend;
@@ -77,7 +82,8 @@ struct MapBuildResult : BuildResult {
 /// Builds on a prepared map: bounds (given or suggested), the backend over them, the artificial
 /// floor where the map has no ground (addFloorWhereNoGround, its line in notes), the skeleton.
 /// meta.timings_s: "load" (PreparedMap::load_s), "index", "start_search" (when the start is
-/// chosen), "expansion" and "total" (all of them), in seconds.
+/// chosen), "expansion" and "total" (all of them), in seconds; tiled: "load", "index" (the
+/// whole map's), "tiles", "stitch" and "total".
 /// Throws std::invalid_argument for invalid params, bounds that span no volume, a start that
 /// does not fit or none found ("<name>: " first when the map is named); MemoryLimitError.
 MapBuildResult buildFromPrepared(PreparedMap map, const SkeletonParams& params,

@@ -30,6 +30,26 @@ void addSetupTimings(GraphMeta& meta, double load_s, double index_s) {
     if (name == "total") value = value + index_s + load_s;
 }
 
+// The tiled build: the tiles index their own points; the whole map gets the exact index that
+// the seams and the final check need (no grid over the whole bounds).
+BuildResult buildTiledOn(const PreparedMap& map, const Aabb& bounds, const SkeletonParams& params,
+                         const MapBuildOptions& options, DistanceBackend& whole) {
+  if (options.start) {
+    throw std::invalid_argument("a tiled build chooses each tile's start itself: give no start");
+  }
+  whole = makeDistanceBackend(map.cloud, bounds, params, BackendKind::KdTree,
+                              options.setup.memory_limit_bytes);
+  whole.reason = "the whole map, for the seams and the final check (tiles: their own)";
+  TiledBuildOptions tiled;
+  tiled.tiles = options.tiles;
+  tiled.backend = options.backend;
+  tiled.map_name = options.map_name.empty() ? map.name : options.map_name;
+  tiled.build.threads = options.build.threads;
+  tiled.build.memory_limit_bytes = options.setup.memory_limit_bytes;
+  tiled.build.map_extent = boundingBox(map.cloud);
+  return buildTiled(map.cloud, *whole.map, bounds, params, tiled);
+}
+
 }  // namespace
 
 MapBuildResult buildFromPrepared(PreparedMap map, const SkeletonParams& given_params,
@@ -43,6 +63,18 @@ MapBuildResult buildFromPrepared(PreparedMap map, const SkeletonParams& given_pa
   if (!options.bounds && !bounds.isValid()) {
     throw std::invalid_argument(prefix + "the points span no volume (bounds " + corners(bounds) +
                                 "); give bounds with some extent on every axis");
+  }
+  if (options.tiles.tile_size > 0) {
+    MapBuildResult out;
+    try {
+      static_cast<BuildResult&>(out) = buildTiledOn(map, bounds, params, options, out.backend);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(prefix + e.what());
+    }
+    addSetupTimings(out.graph.meta, map.load_s, out.backend.index_s);
+    if (floor_note) out.notes.push_back(*floor_note);
+    out.map = std::move(map);
+    return out;
   }
   DistanceBackend backend = makeDistanceBackend(map.cloud, bounds, params, options.backend,
                                                 options.setup.memory_limit_bytes);
