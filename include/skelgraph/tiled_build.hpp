@@ -50,7 +50,9 @@ struct TiledBuildOptions {
 
 /// Builds `bounds` tile by tile on `cloud` (each tile by buildFromMap on a backend over the
 /// points within its bounds grown by max_ray_length, start chosen automatically; a tile
-/// without a free start contributes nothing) and stitches them:
+/// without a free start contributes nothing; points of the tile's own box that no vertex
+/// sees, where its free space falls apart into pieces joined only outside it, start further
+/// builds, a few at most) and stitches them:
 /// - a tile keeps the vertices in its own box (each point of the bounds in exactly one box:
 ///   the overlaps' duplicates go) and the edges between them;
 /// - an edge from a kept vertex to one dropped into a neighbour's box is replaced by a
@@ -65,7 +67,7 @@ struct TiledBuildOptions {
 ///   fails is dropped, then vertices left without edges.
 /// Ids: vertices by tile (row-major), then by their id in the tile; edges sorted. The graph
 /// is byte-identical for every worker count and tile order. meta.stats gets tile_size_m,
-/// tile_overlap_m, tiles, tiles_empty and the seam counts; meta.timings_s "tiles", "stitch"
+/// tile_overlap_m, tiles, tiles_empty, the seam and piece counts; meta.timings_s "tiles", "stitch"
 /// and "total". `params` are used as given (decide the artificial floor for the whole map
 /// first: addFloorWhereNoGround). Throws std::invalid_argument for invalid params, bounds,
 /// tile_size <= 0 or a negative overlap; MemoryLimitError from a tile.

@@ -7,6 +7,7 @@
 #include "skeleton/obstacle_field.hpp"
 #include "skelgraph/pipeline.hpp"
 #include "tiles/tile_grid.hpp"
+#include "tiles/tile_pieces.hpp"
 #include "tiles/tile_stitch.hpp"
 
 #include <algorithm>
@@ -33,8 +34,15 @@ struct TileOutcome {
   std::exception_ptr error;
 };
 
-// One tile's build on the points near it. A tile without points near it, or without a free
-// start point, builds nothing: there is no free space in it that a build could reach.
+// Builds of a tile beyond the first, for the pieces of its box the first does not reach
+// (tile_pieces.hpp), and the starts tried for them (a point may lie outside the space the
+// map encloses, or have no floor): bounds on the work a tile of scattered pockets costs.
+constexpr std::size_t kMaxPieceBuilds = 8;
+constexpr std::size_t kMaxPieceStarts = 16;
+
+// One tile's build on the points near it, and the builds of its unreached pieces. A tile
+// without points near it, or without a free start point, builds nothing: there is no free
+// space in it that a build could reach.
 TileOutcome buildTile(const PointCloud& cloud, const Aabb& own, const Aabb& bounds,
                       const Aabb& map_extent, double overlap, const SkeletonParams& params,
                       const TiledBuildOptions& options) {
@@ -56,6 +64,27 @@ TileOutcome buildTile(const PointCloud& cloud, const Aabb& own, const Aabb& boun
     return out;
   }
   out.backend = backend.name;
+  const detail::ObstacleField field(*backend.map, tile_bounds, params);
+  std::size_t pieces = 0, starts = 0;
+  std::vector<Vec3> refused;
+  while (pieces < kMaxPieceBuilds && starts < kMaxPieceStarts) {
+    std::vector<Vec3> unseen = detail::unseenPoints(field, own, out.graph, params);
+    std::erase_if(unseen, [&](const Vec3& p) {
+      return std::find(refused.begin(), refused.end(), p) != refused.end();
+    });
+    if (unseen.empty()) break;
+    pipeline.start = unseen.front();
+    ++starts;
+    try {
+      detail::appendPiece(out.graph,
+                          buildFromMap(*backend.map, map_extent, params, pipeline).graph);
+      ++pieces;
+    } catch (const std::invalid_argument&) {
+      refused.push_back(unseen.front());
+    }
+  }
+  detail::addStats(out.graph.meta.stats, {{"tile_piece_builds", double(pieces)},
+                                          {"tile_piece_starts_refused", double(refused.size())}});
   return out;
 }
 
@@ -90,17 +119,7 @@ std::vector<TileOutcome> buildTiles(const PointCloud& cloud, const detail::TileG
 // The tiles' counters summed by name, in the order they first appear.
 void addSummedStats(std::vector<std::pair<std::string, double>>& stats,
                     const std::vector<TileOutcome>& outcomes) {
-  for (const TileOutcome& outcome : outcomes) {
-    for (const auto& [name, value] : outcome.graph.meta.stats) {
-      auto it = std::find_if(stats.begin(), stats.end(),
-                             [&](const auto& entry) { return entry.first == name; });
-      if (it == stats.end()) {
-        stats.emplace_back(name, value);
-      } else {
-        it->second += value;
-      }
-    }
-  }
+  for (const TileOutcome& outcome : outcomes) detail::addStats(stats, outcome.graph.meta.stats);
 }
 
 // "kdtree", "grid", or both ("grid+kdtree") when the tiles chose differently.
