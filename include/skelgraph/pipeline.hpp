@@ -2,6 +2,7 @@
 // One call for the common case (like small_gicp's registration helper): a point cloud in,
 // a skeleton graph out, with bounds and start chosen automatically when not given.
 
+#include "skelgraph/map_setup.hpp"
 #include "skelgraph/skeleton.hpp"
 
 #include <optional>
@@ -21,7 +22,10 @@ struct PipelineOptions {
 /// ground (groundCoverage below one fifth, under the canopy if there is one): the floor checks
 /// would find no floor anywhere, or only on the canopy, so the artificial floor at the bottom of
 /// the bounds is turned on. Returns the line that says so, nullopt when nothing changed.
-std::optional<std::string> addFloorWhereNoGround(SkeletonParams& params, const PointCloud& cloud);
+/// `layers`: the cloud's detectFloorCeiling(), where the caller has it already (its canopy
+/// is read; nullptr: computed here when needed).
+std::optional<std::string> addFloorWhereNoGround(SkeletonParams& params, const PointCloud& cloud,
+                                                 const FloorCeiling* layers = nullptr);
 
 /// Indexes the cloud (k-d tree), picks bounds and start if needed, adds the artificial floor
 /// a map without ground needs (addFloorWhereNoGround, its line in BuildResult::notes),

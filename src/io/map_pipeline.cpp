@@ -58,7 +58,8 @@ MapBuildResult buildFromPrepared(PreparedMap map, const SkeletonParams& given_pa
   // Errors about this map's points say which map; nameless points (an array) have no prefix.
   const std::string prefix = map.name.empty() ? "" : map.name + ": ";
   SkeletonParams params = given_params;
-  const std::optional<std::string> floor_note = addFloorWhereNoGround(params, map.cloud);
+  const std::optional<std::string> floor_note =
+      addFloorWhereNoGround(params, map.cloud, &map.layers);
   const Aabb bounds = options.bounds.value_or(map.suggested_bounds);
   if (!options.bounds && !bounds.isValid()) {
     throw std::invalid_argument(prefix + "the points span no volume (bounds " + corners(bounds) +

@@ -41,13 +41,14 @@ BuildResult buildFromMap(const DistanceMap& map, const Aabb& map_extent,
   return result;
 }
 
-std::optional<std::string> addFloorWhereNoGround(SkeletonParams& params, const PointCloud& cloud) {
+std::optional<std::string> addFloorWhereNoGround(SkeletonParams& params, const PointCloud& cloud,
+                                                 const FloorCeiling* layers) {
   if (!params.floor_check || params.artificial_floor) return std::nullopt;
   constexpr double kLeastGround = 0.2;
   double ground = groundCoverage(cloud);
   if (ground >= kLeastGround) {
     // A canopy's underside can pass for ground: then only what lies under it counts.
-    const std::optional<double> canopy = detectFloorCeiling(cloud).canopy;
+    const std::optional<double> canopy = layers ? layers->canopy : detectFloorCeiling(cloud).canopy;
     if (!canopy) return std::nullopt;
     ground = groundCoverage(cloud, *canopy);
     if (ground >= kLeastGround) return std::nullopt;
