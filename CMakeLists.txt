@@ -6,18 +6,22 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-option(SKELGRAPH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SKELGRAPH_BUILD_BENCH "Build benchmarks" OFF)
 option(SKELGRAPH_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(SKELGRAPH_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
-# The core library needs Eigen, nanoflann, Qhull, nlohmann_json and yaml-cpp only; each part
-# below adds its own dependencies and can be left out.
+# The core library needs Eigen, nanoflann and Qhull only; each part below adds its own
+# dependencies and can be left out.
+option(SKELGRAPH_BUILD_FORMATS
+  "Build the graph, parameter and report files, skelgraph::formats (nlohmann_json, yaml-cpp)" ON)
 option(SKELGRAPH_BUILD_IO "Build the map loaders, skelgraph::io (PCL io, OctoMap)" ON)
-option(SKELGRAPH_BUILD_VIEWER "Build the viewer and renderer (libpng, three.js in viewer/)" ON)
 include(CMakeDependentOption)
-# The CLI loads maps and has the view/render commands, so it needs both parts.
+# The viewer reads graph files.
+cmake_dependent_option(SKELGRAPH_BUILD_VIEWER
+  "Build the viewer and renderer (libpng, three.js in viewer/)" ON "SKELGRAPH_BUILD_FORMATS" OFF)
+# The CLI reads and writes graph files, loads maps and has the view/render commands, so it
+# needs all three parts; so do the tests.
 cmake_dependent_option(SKELGRAPH_BUILD_CLI "Build the skelgraph command-line tool" ON
-  "SKELGRAPH_BUILD_IO;SKELGRAPH_BUILD_VIEWER" OFF)
+  "SKELGRAPH_BUILD_FORMATS;SKELGRAPH_BUILD_IO;SKELGRAPH_BUILD_VIEWER" OFF)
 
 # Python bindings (python/): Debian's pybind11 on the system Python. Looking Python up first
 # (quietly) keeps pybind11's own required lookup from failing the configure without it. The
@@ -33,7 +37,10 @@ if(SKELGRAPH_BUILD_IO)
 endif()
 cmake_dependent_option(SKELGRAPH_BUILD_PYTHON
   "Build the Python module (default: on where pybind11 is found)" "${pybind11_FOUND}"
-  "SKELGRAPH_BUILD_IO" OFF)
+  "SKELGRAPH_BUILD_IO;SKELGRAPH_BUILD_FORMATS" OFF)
+
+cmake_dependent_option(SKELGRAPH_BUILD_TESTS "Build the GoogleTest suite" ON
+  "SKELGRAPH_BUILD_FORMATS" OFF)
 
 include(cmake/CompilerOptions.cmake)
 include(GNUInstallDirs)
@@ -41,8 +48,10 @@ include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nanoflann REQUIRED)
 find_package(Qhull REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
-find_package(yaml-cpp REQUIRED)
+if(SKELGRAPH_BUILD_FORMATS)
+  find_package(nlohmann_json 3 REQUIRED)
+  find_package(yaml-cpp REQUIRED)
+endif()
 if(SKELGRAPH_BUILD_IO)
   # PCL's io module only, and only for the map loaders (target skelgraph_io). Debian's PCL
   # config drags in VTK, whose exported targets name MPI::MPI_C; looking MPI up first (C
@@ -64,10 +73,23 @@ target_include_directories(skelgraph PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(skelgraph PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(skelgraph PUBLIC Eigen3::Eigen
-  PRIVATE nanoflann::nanoflann Qhull::qhull_r nlohmann_json::nlohmann_json yaml-cpp)
+  PRIVATE nanoflann::nanoflann Qhull::qhull_r)
 target_compile_definitions(skelgraph PRIVATE SKELGRAPH_VERSION="${PROJECT_VERSION}")
 skelgraph_set_warnings(skelgraph)
 set_target_properties(skelgraph PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# ---- graph, parameter and report files (JSON, YAML, GraphML, PLY/OBJ line sets) ----
+if(SKELGRAPH_BUILD_FORMATS)
+  file(GLOB SKELGRAPH_FORMATS_SOURCES CONFIGURE_DEPENDS src/formats/*.cpp)
+  add_library(skelgraph_formats ${SKELGRAPH_FORMATS_SOURCES})
+  add_library(skelgraph::formats ALIAS skelgraph_formats)
+  set_target_properties(skelgraph_formats PROPERTIES EXPORT_NAME formats
+    POSITION_INDEPENDENT_CODE ON)
+  target_link_libraries(skelgraph_formats PUBLIC skelgraph
+    PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
+  target_include_directories(skelgraph_formats PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  skelgraph_set_warnings(skelgraph_formats)
+endif()
 
 # ---- map loaders (PCL io) ----
 if(SKELGRAPH_BUILD_IO)
@@ -97,12 +119,12 @@ if(SKELGRAPH_BUILD_CLI)
   list(FILTER SKELGRAPH_CLI_SOURCES EXCLUDE REGEX "/(render|view)_[^/]*\\.cpp$")  # the viewer's
   add_executable(skelgraph_cli ${SKELGRAPH_CLI_SOURCES})
   set_target_properties(skelgraph_cli PROPERTIES OUTPUT_NAME skelgraph EXPORT_NAME cli)
-  target_link_libraries(skelgraph_cli PRIVATE skelgraph skelgraph_io skelgraph_viewer
-    CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_link_libraries(skelgraph_cli PRIVATE skelgraph skelgraph_formats skelgraph_io
+    skelgraph_viewer CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_definitions(skelgraph_cli PRIVATE SKELGRAPH_VERSION="${PROJECT_VERSION}")
   skelgraph_set_warnings(skelgraph_cli)
 endif()
-message(STATUS "skelgraph: IO ${SKELGRAPH_BUILD_IO}, viewer ${SKELGRAPH_BUILD_VIEWER}, "
+message(STATUS "skelgraph: formats ${SKELGRAPH_BUILD_FORMATS}, IO ${SKELGRAPH_BUILD_IO}, viewer ${SKELGRAPH_BUILD_VIEWER}, "
   "CLI ${SKELGRAPH_BUILD_CLI}, Python ${SKELGRAPH_BUILD_PYTHON}")
 
 # ---- cmake --install: headers, libraries, CLI, skelgraphConfig.cmake ----
@@ -122,7 +144,8 @@ if(SKELGRAPH_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
 # The ROS1 node (ros/): built where Debian's roscpp, message headers and generators are found.
-option(SKELGRAPH_BUILD_ROS "Build the ROS node in ros/ where ROS is installed" ON)
+cmake_dependent_option(SKELGRAPH_BUILD_ROS "Build the ROS node in ros/ where ROS is installed" ON
+  "SKELGRAPH_BUILD_IO;SKELGRAPH_BUILD_FORMATS" OFF)
 if(SKELGRAPH_BUILD_ROS)
   include(ros/cmake/RosDependencies.cmake)
 endif()

@@ -28,7 +28,7 @@ file(GLOB SKELGRAPH_VIEWER_SOURCES CONFIGURE_DEPENDS
 add_library(skelgraph_viewer STATIC ${SKELGRAPH_VIEWER_SOURCES} ${SKELGRAPH_VIEWER_ASSETS})
 target_include_directories(skelgraph_viewer PUBLIC ${PROJECT_SOURCE_DIR}/apps/skelgraph
   PRIVATE ${PROJECT_BINARY_DIR}/generated)
-target_link_libraries(skelgraph_viewer PUBLIC skelgraph PRIVATE PNG::PNG
+target_link_libraries(skelgraph_viewer PUBLIC skelgraph skelgraph_formats PRIVATE PNG::PNG
   nlohmann_json::nlohmann_json)
 target_compile_definitions(skelgraph_viewer PRIVATE SKELGRAPH_VERSION="${PROJECT_VERSION}")
 skelgraph_set_warnings(skelgraph_viewer)

@@ -1,6 +1,6 @@
 # libFuzzer targets, one per loader (SKELGRAPH_BUILD_FUZZERS=ON, clang only; scripts/fuzz.sh
 # builds them into build-fuzz and runs them all). They link the libraries as every other
-# program does (skelgraph::io, and through it the core library); in a fuzz build all code is
+# program does (skelgraph::io and skelgraph::formats, and through them the core library); in a fuzz build all code is
 # compiled with -fsanitize=fuzzer-no-link,address,undefined (cmake/CompilerOptions.cmake), so
 # the fuzzer sees the libraries' coverage and the sanitizers check them. (That compiles the
 # skeleton and the planners too, which no loader calls: one definition of what the libraries
@@ -20,7 +20,7 @@ endif()
 
 function(skelgraph_add_fuzzer name)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
-  target_link_libraries(fuzz_${name} PRIVATE skelgraph::io)
+  target_link_libraries(fuzz_${name} PRIVATE skelgraph::io skelgraph::formats)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
 endfunction()
 

@@ -4,6 +4,7 @@
 
 #include "fuzz_input_file.hpp"
 #include "skelgraph/params.hpp"
+#include "skelgraph/params_file.hpp"
 
 #include <cstdlib>
 #include <stdexcept>

@@ -13,7 +13,7 @@ pybind11_add_module(skelgraph_python MODULE NO_EXTRAS ${SKELGRAPH_PYTHON_SOURCES
 set_target_properties(skelgraph_python PROPERTIES
   OUTPUT_NAME skelgraph
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(skelgraph_python PRIVATE skelgraph skelgraph_io
+target_link_libraries(skelgraph_python PRIVATE skelgraph skelgraph_formats skelgraph_io
   nlohmann_json::nlohmann_json)
 target_compile_definitions(skelgraph_python PRIVATE SKELGRAPH_VERSION="${PROJECT_VERSION}")
 skelgraph_set_warnings(skelgraph_python)

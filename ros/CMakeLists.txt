@@ -13,7 +13,8 @@ skelgraph_generate_messages(TARGET skelgraph_ros_msgs PACKAGE skelgraph
 # Two standards (see src/built_graph.hpp): the calls into the build pipeline and the planner
 # are C++20 like the library, the ROS side is C++17, as Debian's ROS message headers need.
 add_library(skelgraph_node_library STATIC src/built_graph.cpp)
-target_link_libraries(skelgraph_node_library PUBLIC skelgraph PRIVATE skelgraph_io)
+target_link_libraries(skelgraph_node_library PUBLIC skelgraph skelgraph_formats
+  PRIVATE skelgraph_io)
 skelgraph_set_warnings(skelgraph_node_library)
 
 file(GLOB SKELGRAPH_NODE_SOURCES CONFIGURE_DEPENDS src/*.cpp)

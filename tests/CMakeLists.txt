@@ -18,7 +18,7 @@ if(SKELGRAPH_BUILD_CLI)  # the CLI implies the IO part and the viewer
 endif()
 
 add_executable(skelgraph_tests ${SKELGRAPH_TEST_SOURCES})
-target_link_libraries(skelgraph_tests PRIVATE skelgraph GTest::gtest_main
+target_link_libraries(skelgraph_tests PRIVATE skelgraph skelgraph_formats GTest::gtest_main
   nlohmann_json::nlohmann_json)
 target_include_directories(skelgraph_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(skelgraph_tests PRIVATE

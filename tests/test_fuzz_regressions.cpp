@@ -7,6 +7,7 @@
 #include "skelgraph/graph_io.hpp"
 #include "skelgraph/io.hpp"
 #include "skelgraph/params.hpp"
+#include "skelgraph/params_file.hpp"
 
 #include "shell_test_utils.hpp"
 

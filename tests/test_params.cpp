@@ -1,6 +1,7 @@
 // Parameters: the table, presets, range checks, text parsing and parameter files.
 
 #include "skelgraph/params.hpp"
+#include "skelgraph/params_file.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,6 +2,7 @@
 
 #include "skelgraph/memory_limit.hpp"
 #include "skelgraph/meta_params.hpp"
+#include "skelgraph/params_file.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -3,6 +3,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 
+#include "skelgraph/eval_report_json.hpp"
 #include "skelgraph/evaluate.hpp"
 #include "skelgraph/graph_io.hpp"
 #include "skelgraph/io.hpp"

@@ -139,9 +139,4 @@ struct EvalReport {
 EvalReport evaluate(const SkeletonGraph& graph, const DistanceMap& map,
                     const EvalOptions& options = {});
 
-/// The report as JSON text, the document `skelgraph eval --json` prints: margin_m,
-/// grid_resolution_m, counts, validity, free_space, coverage, queries, timings_s.
-/// Undefined fractions and medians (NaN) are null. `indent` < 0: one line.
-std::string evalReportToJson(const EvalReport& report, int indent = 2);
-
 }  // namespace skelgraph

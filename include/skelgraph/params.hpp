@@ -112,10 +112,6 @@ void setParam(SkeletonParams& params, std::string_view name, std::string_view va
 /// "key=value" form of setParam.
 void applyOverride(SkeletonParams& params, std::string_view key_equals_value);
 
-/// Applies every key of a JSON or YAML file (chosen by extension; .json, .yaml, .yml) onto
-/// params. A key "preset" is applied first. Throws std::runtime_error with file and key.
-void loadParamsFile(SkeletonParams& params, const std::string& path);
-
 /// Field values as name -> JSON-compatible text, in table order (for the graph's meta).
 std::vector<std::pair<std::string, std::variant<double, int, bool>>> paramValues(
     const SkeletonParams& params);

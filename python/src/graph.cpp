@@ -4,6 +4,7 @@
 #include "common.hpp"
 
 #include "skelgraph/convex_corridor.hpp"
+#include "skelgraph/eval_report_json.hpp"
 #include "skelgraph/evaluate.hpp"
 #include "skelgraph/graph_formats.hpp"
 #include "skelgraph/graph_io.hpp"

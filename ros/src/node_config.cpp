@@ -1,6 +1,7 @@
 #include "node_config.hpp"
 
 #include "skelgraph/memory_limit.hpp"
+#include "skelgraph/params_file.hpp"
 
 #include <ros/param.h>
 #include <xmlrpcpp/XmlRpcValue.h>

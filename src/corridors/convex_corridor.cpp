@@ -6,10 +6,10 @@
 
 #include "skelgraph/convex_corridor.hpp"
 
-#include "skelgraph/graph_io.hpp"
+#include "skelgraph/file_util.hpp"
 #include "skelgraph/meta_params.hpp"
 
-#include "graph/number_text.hpp"
+#include "core/number_text.hpp"
 #include "map/cloud_kdtree.hpp"
 
 #include <algorithm>

@@ -4,9 +4,8 @@
 #include "skelgraph/polyhedron_mesh.hpp"
 
 #include "skelgraph/file_util.hpp"
-#include "skelgraph/graph_io.hpp"
 
-#include "graph/number_text.hpp"
+#include "core/number_text.hpp"
 
 #include <algorithm>
 #include <stdexcept>

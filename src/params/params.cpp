@@ -2,11 +2,12 @@
 
 #include "skelgraph/params.hpp"
 
+#include "core/json_number.hpp"
 #include "params/param_fields.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <stdexcept>
+#include <string>
+#include <type_traits>
 
 namespace skelgraph {
 namespace {
@@ -73,10 +74,20 @@ std::vector<std::pair<std::string, std::variant<double, int, bool>>> paramValues
 std::vector<std::pair<std::string, std::string>> paramValuesJson(const SkeletonParams& params) {
   std::vector<std::pair<std::string, std::string>> texts;
   for (const auto& entry : paramValues(params)) {
-    // nlohmann's shortest round-trip form, so the graph file reads back to the same text.
+    // JSON's spelling of each value, so the graph file reads back to the same text.
     // (`entry`, not a structured binding: clang before 16 cannot capture those.)
     const std::string& name = entry.first;
-    std::visit([&](auto v) { texts.emplace_back(name, nlohmann::json(v).dump()); }, entry.second);
+    std::visit(
+        [&](auto v) {
+          if constexpr (std::is_same_v<decltype(v), bool>) {
+            texts.emplace_back(name, v ? "true" : "false");
+          } else if constexpr (std::is_same_v<decltype(v), int>) {
+            texts.emplace_back(name, std::to_string(v));
+          } else {
+            texts.emplace_back(name, jsonNumberText(v));
+          }
+        },
+        entry.second);
   }
   return texts;
 }

@@ -5,8 +5,8 @@
 #include "skelgraph/graph_formats.hpp"
 #include "skelgraph/graph_io.hpp"
 
-#include "graph/number_text.hpp"
-#include "graph/xml_text.hpp"
+#include "core/number_text.hpp"
+#include "formats/xml_text.hpp"
 
 #include <stdexcept>
 

@@ -2,7 +2,7 @@
 // (key, text) pairs and applied through setParam, so files, --set and presets share one
 // parser and one set of messages.
 
-#include "skelgraph/params.hpp"
+#include "skelgraph/params_file.hpp"
 
 #include "skelgraph/file_util.hpp"
 

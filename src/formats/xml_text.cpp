@@ -1,4 +1,4 @@
-#include "graph/xml_text.hpp"
+#include "formats/xml_text.hpp"
 
 #include <cstddef>
 #include <cstdint>

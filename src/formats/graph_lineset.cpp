@@ -4,7 +4,7 @@
 
 #include "skelgraph/graph_formats.hpp"
 
-#include "graph/number_text.hpp"
+#include "core/number_text.hpp"
 
 #include <stdexcept>
 

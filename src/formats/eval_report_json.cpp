@@ -1,7 +1,7 @@
 // The evaluation report as JSON: one serialisation for `skelgraph eval --json` and the
 // Python binding's evaluate() (which reads this text back).
 
-#include "skelgraph/evaluate.hpp"
+#include "skelgraph/eval_report_json.hpp"
 
 #include <nlohmann/json.hpp>
 

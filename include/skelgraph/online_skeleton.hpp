@@ -1,0 +1,80 @@
+#pragma once
+// The skeleton of a map that grows, update by update. The bounds are cut into tiles as a
+// tiled build cuts them (tiled_build.hpp); an update rebuilds only the tiles whose inputs
+// the new points change (the points within reach of the tile, and which of its sides cut
+// into the map) and stitches the tiles again. So after every update the graph is the one
+// that a single update with all the points so far would give, byte for byte: each of its
+// vertices and edges keeps the margin against the map as it is then, and the same sequence
+// of updates gives the same graph at every thread count.
+
+#include "skelgraph/distance_map.hpp"
+#include "skelgraph/map_backend.hpp"
+#include "skelgraph/skeleton.hpp"
+
+#include <cstddef>
+#include <memory>
+#include <optional>
+
+namespace skelgraph {
+
+struct OnlineOptions {
+  /// m, side of the tiles; 0: twice max_ray_length plus the overlap, at least 8 m. Smaller
+  /// tiles make an update cheaper and the overlaps (built twice) a larger share of the work.
+  double tile_size = 0;
+  /// m, how far each tile's build reaches into its neighbours; unset: max_ray_length.
+  std::optional<double> tile_overlap;
+  /// m, points closer than this to one already in the map (the same cell of a grid of this
+  /// spacing) add nothing: a surface seen again does not grow the map. 0 keeps every point.
+  double voxel_size = 0.05;
+  BackendKind backend = BackendKind::Auto;  ///< each tile's distance backend
+  /// Tiles rebuilt at once; the graph is the same for every count.
+  int workers = 1;
+  /// Each tile's build: threads and memory limit (per tile build).
+  BuildOptions build;
+};
+
+/// What one update did.
+struct OnlineUpdate {
+  std::size_t points_given = 0;
+  std::size_t points_added = 0;  ///< of those, the points new to the map
+  std::size_t points_total = 0;  ///< in the map after the update
+  std::size_t tiles = 0;
+  std::size_t tiles_rebuilt = 0;
+  double index_s = 0;   ///< taking the points into the map's index
+  double tiles_s = 0;   ///< rebuilding the tiles (their distance backends included)
+  double stitch_s = 0;  ///< stitching the tiles and checking the result
+  double total_s = 0;
+};
+
+class OnlineSkeleton {
+ public:
+  /// Throws std::invalid_argument for invalid params, bounds, tile size or overlap.
+  OnlineSkeleton(const SkeletonParams& params, const Aabb& bounds, OnlineOptions options = {});
+  ~OnlineSkeleton();
+  OnlineSkeleton(OnlineSkeleton&&) noexcept;
+  OnlineSkeleton& operator=(OnlineSkeleton&&) noexcept;
+
+  /// Takes the points into the map (non-finite ones are skipped) and brings the graph up to
+  /// date. Throws MemoryLimitError from a tile's build; the skeleton is then as before.
+  OnlineUpdate addPoints(const PointCloud& points);
+
+  /// The graph after the last update (empty before the first). meta.stats has the tiled
+  /// build's counters and "online_updates".
+  const SkeletonGraph& graph() const;
+  /// Every point the map holds, in the order they were added.
+  const PointCloud& cloud() const;
+  /// The map's exact distances (an index that takes new points tile by tile), the map that
+  /// every vertex and edge is checked against.
+  const DistanceMap& map() const;
+  const Aabb& bounds() const;
+  const SkeletonParams& params() const;
+  /// The tile size and overlap in use.
+  double tileSize() const;
+  double tileOverlap() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace skelgraph
