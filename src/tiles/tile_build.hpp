@@ -1,0 +1,48 @@
+#pragma once
+// One tile's build, and the tiles' graphs stitched into one graph with its meta: the parts of
+// a tiled build that the online skeleton (which rebuilds a few tiles per update) shares.
+
+#include "skelgraph/distance_map.hpp"
+#include "skelgraph/map_backend.hpp"
+#include "skelgraph/skeleton.hpp"
+#include "tiles/tile_grid.hpp"
+
+#include <exception>
+#include <string>
+#include <vector>
+
+namespace skelgraph::detail {
+
+struct TileOutcome {
+  SkeletonGraph graph;
+  std::string backend;  ///< empty: nothing built (no points near, or no free start)
+  std::exception_ptr error;
+};
+
+/// The build settings every tile shares.
+struct TileBuildSettings {
+  Aabb bounds;      ///< of the whole tiled build
+  Aabb map_extent;  ///< the whole map's box: which sides of a tile's bounds cut into it
+  double overlap = 0;
+  BackendKind backend = BackendKind::Auto;
+  int threads = 1;
+  std::size_t memory_limit_bytes = kDefaultMemoryLimitBytes;
+};
+
+/// The bounds of the build of the tile whose own box is `own`.
+Aabb tileBuildBounds(const Aabb& own, const TileBuildSettings& settings);
+
+/// One tile's build on `near` (the points pointsNear gives for its build bounds and
+/// max_ray_length), and the builds of its unreached pieces. A tile without points near it, or
+/// without a free start point, builds nothing. Errors other than a missing start propagate.
+TileOutcome buildTile(const PointCloud& near, const Aabb& own, const SkeletonParams& params,
+                      const TileBuildSettings& settings);
+
+/// The tiles' graphs stitched (tiled_build.hpp says how), checked against `whole_map` and
+/// given their meta: map name, backends, bounds, params, start, stats (no timings).
+BuildResult stitchOutcomes(const TileGrid& grid, const std::vector<TileOutcome>& outcomes,
+                           const DistanceMap& whole_map, const SkeletonParams& params,
+                           const TileBuildSettings& settings, double tile_size,
+                           const std::string& map_name);
+
+}  // namespace skelgraph::detail
