@@ -65,7 +65,7 @@ endif()
 # ---- core library: no PCL, no printing ----
 file(GLOB SKELGRAPH_CORE_SOURCES CONFIGURE_DEPENDS
   src/map/*.cpp src/skeleton/*.cpp src/graph/*.cpp src/corridors/*.cpp src/plan/*.cpp
-  src/scenes/*.cpp src/params/*.cpp src/core/*.cpp src/tiles/*.cpp)
+  src/scenes/*.cpp src/params/*.cpp src/core/*.cpp src/tiles/*.cpp src/online/*.cpp)
 add_library(skelgraph ${SKELGRAPH_CORE_SOURCES})
 add_library(skelgraph::skelgraph ALIAS skelgraph)
 target_include_directories(skelgraph PUBLIC

@@ -58,8 +58,8 @@ class OnlineSkeleton {
   /// date. Throws MemoryLimitError from a tile's build; the skeleton is then as before.
   OnlineUpdate addPoints(const PointCloud& points);
 
-  /// The graph after the last update (empty before the first). meta.stats has the tiled
-  /// build's counters and "online_updates".
+  /// The graph after the last update (empty before the first); meta as a tiled build's,
+  /// timings of the last update ("index", "tiles", "stitch", "total").
   const SkeletonGraph& graph() const;
   /// Every point the map holds, in the order they were added.
   const PointCloud& cloud() const;

@@ -1,0 +1,261 @@
+// OnlineSkeleton: the tiles of a tiled build, each rebuilt when its inputs change. A tile's
+// build depends on the points within max_ray_length of its build bounds (in the cloud's
+// order, which only grows at the end) and on which sides of those bounds cut into the map's
+// box; everything else it sees is fixed at construction. So a tile none of whose inputs
+// changed would build the same graph again, and the update skips it.
+
+#include "skelgraph/online_skeleton.hpp"
+
+#include "map/enclosure.hpp"
+#include "tiles/tile_build.hpp"
+#include "tiles/tile_grid.hpp"
+#include "tiles/tile_point_index.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <exception>
+#include <stdexcept>
+#include <thread>
+#include <unordered_set>
+#include <utility>
+
+namespace skelgraph {
+
+namespace {
+
+double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double chooseTileSize(const OnlineOptions& options, const SkeletonParams& params, double overlap) {
+  if (options.tile_size > 0) return options.tile_size;
+  if (options.tile_size < 0 || !std::isfinite(options.tile_size)) {
+    throw std::invalid_argument("tile_size must be a positive number of metres (or 0: chosen)");
+  }
+  constexpr double kLeastTile = 8;
+  return std::max(kLeastTile, 2 * params.max_ray_length + overlap);
+}
+
+// The faces a tile's build takes as closed, as far as the map's box decides them.
+struct CutFaces {
+  std::array<bool, 4> sides{};
+  bool bottom = false;
+  bool operator==(const CutFaces&) const = default;
+};
+
+}  // namespace
+
+struct OnlineSkeleton::State {
+  SkeletonParams params;
+  OnlineOptions options;
+  double overlap = 0;
+  double tile_size = 0;
+  detail::TileGrid grid;
+  detail::TileBuildSettings settings;
+  detail::TilePointIndex index;
+  PointCloud cloud;
+  std::unordered_set<std::uint64_t> voxels;
+  bool has_extent = false;
+  std::vector<detail::TileOutcome> outcomes;
+  std::vector<char> dirty;      ///< inputs changed since the tile was last built
+  std::vector<CutFaces> faces;  ///< at the tile's last build
+  std::vector<char> built_once;
+  SkeletonGraph graph;
+  std::size_t updates = 0;
+
+  State(const SkeletonParams& p, const Aabb& bounds, OnlineOptions o, double ov, double size)
+      : params(p),
+        options(std::move(o)),
+        overlap(ov),
+        tile_size(size),
+        grid(bounds, size),
+        index(grid, bounds),
+        outcomes(grid.size()),
+        dirty(grid.size(), 0),
+        faces(grid.size()),
+        built_once(grid.size(), 0) {
+    settings.bounds = bounds;
+    settings.overlap = overlap;
+    settings.backend = options.backend;
+    settings.threads = options.build.threads;
+    settings.memory_limit_bytes = options.build.memory_limit_bytes;
+  }
+
+  // Same grid cell of voxel_size as a point already in: nothing new.
+  bool isNew(const Vec3f& p) {
+    if (!(options.voxel_size > 0)) return true;
+    const auto cell = [&](float x) {
+      return std::uint64_t(std::int64_t(std::floor(double(x) / options.voxel_size)) & 0x1FFFFF);
+    };
+    const std::uint64_t key = cell(p.x()) | (cell(p.y()) << 21) | (cell(p.z()) << 42);
+    return voxels.insert(key).second;
+  }
+
+  CutFaces cutFaces(std::size_t t) const {
+    if (params.inside_fraction <= 0) return {};  // the build does not look at them
+    const map_detail::EnclosureFaces f = map_detail::EnclosureFaces::ofBuild(
+        detail::tileBuildBounds(grid.box(t), settings), params.artificial_floor,
+        settings.map_extent, params.search_margin);
+    return {f.sides, f.bottom};
+  }
+
+  // The tiles whose build sees p: p within max_ray_length of their build bounds in x and y.
+  void markTilesSeeing(const Vec3f& p) {
+    const double reach = overlap + params.max_ray_length;
+    const std::size_t a = grid.owner(Vec3(p.x() - reach, p.y() - reach, 0));
+    const std::size_t b = grid.owner(Vec3(p.x() + reach, p.y() + reach, 0));
+    const std::size_t columns = grid.columns();
+    for (std::size_t j = a / columns; j <= b / columns; ++j) {
+      for (std::size_t i = a % columns; i <= b % columns; ++i) {
+        const std::size_t t = i + columns * j;
+        if (dirty[t]) continue;
+        const Aabb box = detail::tileBuildBounds(grid.box(t), settings);
+        const double by = params.max_ray_length;
+        if (p.x() >= box.min.x() - by && p.x() <= box.max.x() + by && p.y() >= box.min.y() - by &&
+            p.y() <= box.max.y() + by) {
+          dirty[t] = 1;
+        }
+      }
+    }
+  }
+
+  void rebuildDirty(std::size_t& rebuilt) {
+    std::vector<std::size_t> todo;
+    for (std::size_t t = 0; t < grid.size(); ++t)
+      if (dirty[t]) todo.push_back(t);
+    std::vector<detail::TileOutcome> fresh(todo.size());
+    std::atomic<std::size_t> next{0};
+    const auto work = [&] {
+      for (std::size_t k = next++; k < todo.size(); k = next++) {
+        const std::size_t t = todo[k];
+        try {
+          const Aabb own = grid.box(t);
+          const PointCloud near = index.pointsNear(cloud, detail::tileBuildBounds(own, settings),
+                                                   params.max_ray_length);
+          fresh[k] = detail::buildTile(near, own, params, settings);
+        } catch (...) {
+          fresh[k].error = std::current_exception();
+        }
+      }
+    };
+    const std::size_t workers = std::min(todo.size(), std::size_t(std::max(1, options.workers)));
+    std::vector<std::thread> threads;
+    for (std::size_t w = 1; w < workers; ++w) threads.emplace_back(work);
+    work();
+    for (std::thread& thread : threads) thread.join();
+    // Tiles that failed stay dirty (the next update tries them again); the first failure in
+    // tile order is thrown after the others are kept.
+    std::exception_ptr error;
+    for (std::size_t k = 0; k < todo.size(); ++k) {
+      const std::size_t t = todo[k];
+      if (fresh[k].error) {
+        if (!error) error = fresh[k].error;
+        continue;
+      }
+      outcomes[t] = std::move(fresh[k]);
+      faces[t] = cutFaces(t);
+      built_once[t] = 1;
+      dirty[t] = 0;
+      ++rebuilt;
+    }
+    if (error) std::rethrow_exception(error);
+  }
+};
+
+OnlineSkeleton::OnlineSkeleton(const SkeletonParams& params, const Aabb& bounds,
+                               OnlineOptions options) {
+  params.validate();
+  if (!bounds.isValid())
+    throw std::invalid_argument("the online skeleton needs bounds with some extent");
+  const double overlap = options.tile_overlap.value_or(params.max_ray_length);
+  if (!(overlap >= 0) || !std::isfinite(overlap)) {
+    throw std::invalid_argument("tile_overlap must be a finite number of metres, at least 0");
+  }
+  if (options.voxel_size < 0 || !std::isfinite(options.voxel_size)) {
+    throw std::invalid_argument("voxel_size must be a finite number of metres, at least 0");
+  }
+  const double tile_size = chooseTileSize(options, params, overlap);
+  state_ = std::make_unique<State>(params, bounds, std::move(options), overlap, tile_size);
+}
+
+OnlineSkeleton::~OnlineSkeleton() = default;
+OnlineSkeleton::OnlineSkeleton(OnlineSkeleton&&) noexcept = default;
+OnlineSkeleton& OnlineSkeleton::operator=(OnlineSkeleton&&) noexcept = default;
+
+OnlineUpdate OnlineSkeleton::addPoints(const PointCloud& points) {
+  State& s = *state_;
+  const auto t0 = std::chrono::steady_clock::now();
+  OnlineUpdate update;
+  update.points_given = points.points.size();
+  const std::size_t first = s.cloud.points.size();
+  for (const Vec3f& p : points.points) {
+    if (!p.allFinite() || !s.isNew(p)) continue;
+    s.cloud.points.push_back(p);
+  }
+  update.points_added = s.cloud.points.size() - first;
+  update.points_total = s.cloud.points.size();
+  s.index.add(s.cloud, first);
+  update.index_s = since(t0);
+
+  const auto t1 = std::chrono::steady_clock::now();
+  for (std::size_t i = first; i < s.cloud.points.size(); ++i) {
+    const Vec3 p = s.cloud.points[i].cast<double>();
+    if (!s.has_extent) {
+      s.settings.map_extent = Aabb{p, p};
+      s.has_extent = true;
+    } else {
+      s.settings.map_extent.min = s.settings.map_extent.min.cwiseMin(p);
+      s.settings.map_extent.max = s.settings.map_extent.max.cwiseMax(p);
+    }
+    s.markTilesSeeing(s.cloud.points[i]);
+  }
+  // A grown box can turn a side of a tile that was open (the map ended there) into a cut.
+  for (std::size_t t = 0; t < s.grid.size(); ++t) {
+    if (s.built_once[t] && !s.dirty[t] && s.cutFaces(t) != s.faces[t]) s.dirty[t] = 1;
+  }
+  update.tiles = s.grid.size();
+  if (s.has_extent) s.rebuildDirty(update.tiles_rebuilt);
+  update.tiles_s = since(t1);
+
+  const auto t2 = std::chrono::steady_clock::now();
+  if (s.has_extent) {
+    BuildResult stitched =
+        detail::stitchOutcomes(s.grid, s.outcomes, s.index, s.params, s.settings, s.tile_size, "");
+    s.graph = std::move(stitched.graph);
+  }
+  ++s.updates;
+  update.stitch_s = since(t2);
+  update.total_s = since(t0);
+  s.graph.meta.timings_s = {{"index", update.index_s},
+                            {"tiles", update.tiles_s},
+                            {"stitch", update.stitch_s},
+                            {"total", update.total_s}};
+  return update;
+}
+
+const SkeletonGraph& OnlineSkeleton::graph() const {
+  return state_->graph;
+}
+const PointCloud& OnlineSkeleton::cloud() const {
+  return state_->cloud;
+}
+const DistanceMap& OnlineSkeleton::map() const {
+  return state_->index;
+}
+const Aabb& OnlineSkeleton::bounds() const {
+  return state_->settings.bounds;
+}
+const SkeletonParams& OnlineSkeleton::params() const {
+  return state_->params;
+}
+double OnlineSkeleton::tileSize() const {
+  return state_->tile_size;
+}
+double OnlineSkeleton::tileOverlap() const {
+  return state_->overlap;
+}
+
+}  // namespace skelgraph

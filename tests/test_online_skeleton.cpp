@@ -1,0 +1,221 @@
+// The online skeleton (online_skeleton.hpp) on a simulated exploration of a maze: valid after
+// every update against the map as it is then, the same graph as one update with all the points
+// (and at every thread count), and local: an update rebuilds only the tiles it reaches.
+
+#include "skeleton_checks.hpp"
+
+#include "skelgraph/graph_io.hpp"
+#include "skelgraph/kdtree_map.hpp"
+#include "skelgraph/online_skeleton.hpp"
+#include "skelgraph/scan_sequence.hpp"
+#include "skelgraph/scenes.hpp"
+#include "skelgraph/tiled_build.hpp"
+#include "tiles/tile_grid.hpp"
+#include "tiles/tile_point_index.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace skelgraph;
+
+constexpr double kTileSize = 8;
+
+class OnlineSkeletonTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    SceneOptions scene_options;
+    scene_options.size = 24;
+    scene_ = new Scene(generateScene("maze", scene_options));
+    ScanOptions scan_options;
+    scan_options.scans = 8;
+    scan_options.sensor_range = 6;
+    scans_ = new std::vector<Scan>(simulateScans(*scene_, scan_options));
+  }
+  static void TearDownTestSuite() {
+    delete scans_;
+    delete scene_;
+  }
+
+  static OnlineOptions options(int workers = 1, int threads = 1) {
+    OnlineOptions o;
+    o.tile_size = kTileSize;
+    o.workers = workers;
+    o.build.threads = threads;
+    return o;
+  }
+
+  static std::string text(const SkeletonGraph& graph) { return graphToJson(graph, false); }
+
+  static inline Scene* scene_ = nullptr;
+  static inline std::vector<Scan>* scans_ = nullptr;
+};
+
+TEST_F(OnlineSkeletonTest, ScansSeeTheSceneFromAClearPathAndGrowTheMap) {
+  ASSERT_EQ(scans_->size(), 8u);
+  const KdTreeMap scene_map(scene_->cloud);
+  std::size_t total = 0;
+  for (const Scan& scan : *scans_) {
+    EXPECT_GE(scene_map.distance(scan.sensor), 0.5 - 1e-6);
+    EXPECT_GT(scan.cloud.size(), 100u);
+    for (const Vec3f& p : scan.cloud.points) {
+      ASSERT_LE((p.cast<double>() - scan.sensor).norm(), 6 + 1e-4);
+      ASSERT_LT(scene_map.distance(p.cast<double>()), 1e-6);  // a point of the scene
+    }
+    total += scan.cloud.size();
+  }
+  // Not everything is seen from the first position: later scans add to it.
+  EXPECT_GT(total, 2 * scans_->front().cloud.size());
+  EXPECT_NE(scans_->front().sensor, scans_->back().sensor);
+  // Deterministic.
+  ScanOptions again;
+  again.scans = 8;
+  again.sensor_range = 6;
+  const std::vector<Scan> repeat = simulateScans(*scene_, again);
+  for (std::size_t k = 0; k < repeat.size(); ++k) {
+    EXPECT_EQ(repeat[k].sensor, (*scans_)[k].sensor);
+    EXPECT_EQ(repeat[k].cloud.points, (*scans_)[k].cloud.points);
+  }
+}
+
+TEST_F(OnlineSkeletonTest, EveryUpdateIsValidAgainstTheMapAsItIsThen) {
+  const SkeletonParams params = preset(scene_->preset);
+  OnlineSkeleton online(params, scene_->bounds, options());
+  EXPECT_TRUE(online.graph().vertices.empty());
+  std::size_t last_points = 0;
+  for (std::size_t k = 0; k < scans_->size(); ++k) {
+    const OnlineUpdate update = online.addPoints((*scans_)[k].cloud);
+    EXPECT_EQ(update.points_given, (*scans_)[k].cloud.size());
+    EXPECT_EQ(update.points_total, last_points + update.points_added);
+    last_points = update.points_total;
+    ASSERT_GT(online.graph().vertices.size(), 0u) << "step " << k;
+    const KdTreeMap now(online.cloud());
+    EXPECT_TRUE(skelgraph::testing::graphIsCollisionFree(online.graph(), now, params.search_margin))
+        << "step " << k;
+    for (const Vertex& v : online.graph().vertices) {
+      EXPECT_TRUE(scene_->bounds.contains(v.position));
+      // The index the update checks against gives the exact distances.
+      EXPECT_NEAR(online.map().distance(v.position), now.distance(v.position), 1e-6);
+    }
+  }
+  // The map grows, and the graph with it.
+  EXPECT_GT(online.cloud().size(), 2 * (*scans_)[0].cloud.size() / 2);
+}
+
+TEST_F(OnlineSkeletonTest, IsTheGraphOfOneUpdateWithAllThePointsAtEveryThreadCount) {
+  const SkeletonParams params = preset(scene_->preset);
+  OnlineSkeleton stepwise(params, scene_->bounds, options());
+  OnlineSkeleton parallel(params, scene_->bounds, options(2, 2));
+  std::size_t rebuilt = 0, offered = 0;
+  for (const Scan& scan : *scans_) {
+    const OnlineUpdate update = stepwise.addPoints(scan.cloud);
+    parallel.addPoints(scan.cloud);
+    rebuilt += update.tiles_rebuilt;
+    offered += update.tiles;
+    EXPECT_EQ(text(parallel.graph()), text(stepwise.graph()));
+  }
+  OnlineSkeleton at_once(params, scene_->bounds, options());
+  at_once.addPoints(stepwise.cloud());
+  EXPECT_EQ(at_once.cloud().points, stepwise.cloud().points);
+  EXPECT_EQ(text(at_once.graph()), text(stepwise.graph()));
+  EXPECT_LE(rebuilt, offered);
+}
+
+TEST_F(OnlineSkeletonTest, AnUpdateRebuildsOnlyTheTilesWithinReachOfItsPoints) {
+  const SkeletonParams params = preset(scene_->preset);
+  OnlineSkeleton online(params, scene_->bounds, options());
+  for (const Scan& scan : *scans_) online.addPoints(scan.cloud);
+  // A post at the map's point nearest to a corner of the bounds (so that the map's box does
+  // not grow): only the tiles whose builds reach it are rebuilt.
+  Vec3 corner = scene_->bounds.min;
+  Vec3 base = online.cloud().points.front().cast<double>();
+  for (const Vec3f& p : online.cloud().points) {
+    const Vec3 q(p.x(), p.y(), corner.z());
+    if ((q - corner).norm() < (Vec3(base.x(), base.y(), corner.z()) - corner).norm())
+      base = p.cast<double>();
+  }
+  PointCloud post;
+  for (int k = 0; k < 10; ++k)
+    post.points.push_back((base + Vec3(0.02, 0.02, 0.1 * k)).cast<float>());
+  std::size_t reached = 0;
+  const double reach = params.max_ray_length;
+  for (const Aabb& own : tileBoxes(scene_->bounds, kTileSize)) {
+    const Aabb build = detail::growXY(own, online.tileOverlap(), scene_->bounds);
+    if (base.x() + 0.02 >= build.min.x() - reach && base.x() + 0.02 <= build.max.x() + reach &&
+        base.y() + 0.02 >= build.min.y() - reach && base.y() + 0.02 <= build.max.y() + reach)
+      ++reached;
+  }
+  ASSERT_LT(reached, 9u);
+  const OnlineUpdate update = online.addPoints(post);
+  ASSERT_EQ(update.tiles, 9u);
+  EXPECT_GT(update.points_added, 0u);
+  EXPECT_EQ(update.tiles_rebuilt, reached);
+  OnlineSkeleton at_once(params, scene_->bounds, options());
+  at_once.addPoints(online.cloud());
+  EXPECT_EQ(text(at_once.graph()), text(online.graph()));
+}
+
+TEST_F(OnlineSkeletonTest, PointsAlreadyInTheMapAddNothingAndRebuildNothing) {
+  OnlineSkeleton online(preset(scene_->preset), scene_->bounds, options());
+  online.addPoints(scans_->front().cloud);
+  const std::string before = text(online.graph());
+  const OnlineUpdate again = online.addPoints(scans_->front().cloud);
+  EXPECT_EQ(again.points_added, 0u);
+  EXPECT_EQ(again.tiles_rebuilt, 0u);
+  EXPECT_EQ(text(online.graph()), before);
+}
+
+TEST(OnlineSkeleton, RefusesBadSettings) {
+  const SkeletonParams params = preset("maze");
+  Aabb flat;
+  flat.max = Vec3(10, 10, 0);
+  EXPECT_THROW(OnlineSkeleton(params, flat), std::invalid_argument);
+  Aabb bounds;
+  bounds.max = Vec3(10, 10, 3);
+  OnlineOptions bad;
+  bad.tile_size = -1;
+  EXPECT_THROW(OnlineSkeleton(params, bounds, bad), std::invalid_argument);
+  bad = {};
+  bad.tile_overlap = NAN;
+  EXPECT_THROW(OnlineSkeleton(params, bounds, bad), std::invalid_argument);
+  bad = {};
+  bad.voxel_size = -0.1;
+  EXPECT_THROW(OnlineSkeleton(params, bounds, bad), std::invalid_argument);
+  OnlineSkeleton fine(params, bounds);
+  EXPECT_GE(fine.tileSize(), 8);
+  EXPECT_EQ(fine.tileOverlap(), params.max_ray_length);
+}
+
+TEST(TilePointIndex, GivesTheExactDistancesOfOneIndexOverAllThePoints) {
+  Aabb bounds;
+  bounds.min = Vec3(0, 0, 0);
+  bounds.max = Vec3(30, 20, 4);
+  const detail::TileGrid grid(bounds, 7);
+  detail::TilePointIndex index(grid, bounds);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> x(-5, 35), y(-5, 25), z(-1, 5);
+  PointCloud cloud;
+  for (int batch = 0; batch < 3; ++batch) {
+    const std::size_t first = cloud.size();
+    // Clustered, so that most tiles hold few points or none and the rings matter.
+    for (int i = 0; i < 300; ++i)
+      cloud.points.push_back(Vec3f(float(x(rng) * 0.3), float(y(rng)), float(z(rng))));
+    index.add(cloud, first);
+    const KdTreeMap exact(cloud);
+    for (int q = 0; q < 500; ++q) {
+      const Vec3 p(x(rng), y(rng), z(rng));
+      ASSERT_NEAR(index.distance(p), exact.distance(p), 1e-9);
+      ASSERT_NEAR(index.nearest(p).distance, exact.distance(p), 1e-9);
+      ASSERT_NEAR(index.distanceUpTo(p, 1.0), std::min(1.0, exact.distance(p)), 1e-9);
+    }
+    const Aabb box = grid.box(4);
+    EXPECT_EQ(index.pointsNear(cloud, box, 2).points, detail::pointsNear(cloud, box, 2).points);
+  }
+}
+
+}  // namespace
