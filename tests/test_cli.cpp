@@ -17,6 +17,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -572,3 +573,62 @@ TEST_F(CliTest, HelpMentionsExamples) {
 }
 
 }  // namespace
+
+// --------------------------------------------------------------------------------- replay
+
+TEST_F(CliTest, GenScansAndReplayWriteGraphsAndAReport) {
+  const std::string scans = outPath("scans");
+  const CliRun gen =
+      runCli({"gen", "maze", "--size", "16", "--scans", "4", "--sensor-range", "5", "-o", scans});
+  ASSERT_EQ(gen.status, 0) << gen;
+  const nlohmann::json sequence = loadJson(fs::path(scans) / "sequence.json");
+  EXPECT_EQ(sequence["preset"], "maze");
+  ASSERT_EQ(sequence["scans"].size(), 4u);
+  for (const auto& scan : sequence["scans"]) {
+    EXPECT_TRUE(fs::exists(fs::path(scans) / scan["file"].get<std::string>()));
+    EXPECT_GT(scan["points"].get<int>(), 0);
+  }
+
+  const auto replay = [&](const std::string& out, const std::string& threads) {
+    return runCli({"replay", scans, "-o", out, "--compare", "--queries", "10", "--no-timings",
+                   "--tile-size", "8", "--every", "2", "--threads", threads});
+  };
+  const CliRun r = replay(outPath("rep"), "1");
+  ASSERT_EQ(r.status, 0) << r;
+  EXPECT_TRUE(contains(r.err + r.out, "step 4/4")) << r;
+  const nlohmann::json report = loadJson(out_ / "rep" / "report.json");
+  ASSERT_EQ(report["steps"].size(), 4u);
+  std::size_t points = 0;
+  for (const auto& step : report["steps"]) {
+    EXPECT_GE(step["points"].get<std::size_t>(), points);
+    points = step["points"];
+    EXPECT_TRUE(step["update_s"].is_null());  // --no-timings
+    EXPECT_GT(step["vertices"].get<int>(), 0) << step;
+    EXPECT_EQ(step["valid_fraction"], 1.0) << step;
+    EXPECT_EQ(step["batch_valid_fraction"], 1.0) << step;
+    for (const char* key : {"edges", "batch_vertices", "coverage", "batch_coverage", "success_rate",
+                            "batch_success_rate", "tiles_rebuilt", "tiles"})
+      EXPECT_TRUE(step.contains(key)) << key << " missing in " << step;
+  }
+  std::vector<std::string> written = listDir(out_ / "rep");
+  std::sort(written.begin(), written.end());
+  EXPECT_EQ(written,
+            (std::vector<std::string>{"graph_0002.json", "graph_0004.json", "report.json"}));
+  const skelgraph::SkeletonGraph last = skelgraph::loadGraph((out_ / "rep" / "graph_0004.json"));
+  EXPECT_EQ(last.vertices.size(), report["steps"][3]["vertices"].get<std::size_t>());
+
+  // The same replay with tiles rebuilt two at a time: the same bytes.
+  const CliRun parallel = replay(outPath("rep2"), "2");
+  ASSERT_EQ(parallel.status, 0) << parallel;
+  EXPECT_EQ(readFile(out_ / "rep2" / "graph_0004.json"),
+            readFile(out_ / "rep" / "graph_0004.json"));
+  EXPECT_EQ(readFile(out_ / "rep2" / "report.json"), readFile(out_ / "rep" / "report.json"));
+}
+
+TEST_F(CliTest, ReplayOfAFolderWithoutScansFails) {
+  fs::create_directories(out_ / "empty");
+  const CliRun r = runCli({"replay", (out_ / "empty").string(), "-o", outPath("rep")});
+  EXPECT_EQ(r.status, 2) << r;
+  EXPECT_TRUE(contains(r.err, "no .pcd, .ply or .xyz scans")) << r;
+  EXPECT_FALSE(fs::exists(out_ / "rep"));
+}

@@ -188,7 +188,7 @@ TEST(OnlineSkeleton, RefusesBadSettings) {
   EXPECT_THROW(OnlineSkeleton(params, bounds, bad), std::invalid_argument);
   OnlineSkeleton fine(params, bounds);
   EXPECT_GE(fine.tileSize(), 8);
-  EXPECT_EQ(fine.tileOverlap(), params.max_ray_length);
+  EXPECT_EQ(fine.tileOverlap(), 1.5 * params.max_ray_length);
 }
 
 TEST(TilePointIndex, GivesTheExactDistancesOfOneIndexOverAllThePoints) {

@@ -7,6 +7,7 @@ namespace skelgraph::cli {
 
 void registerBuildCommand(CLI::App& app);
 void registerGenCommand(CLI::App& app);
+void registerReplayCommand(CLI::App& app);
 void registerDemoCommand(CLI::App& app);
 void registerPlanCommand(CLI::App& app);
 void registerEvalCommand(CLI::App& app);

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   });
   cli::registerBuildCommand(app);
   cli::registerGenCommand(app);
+  cli::registerReplayCommand(app);
   cli::registerDemoCommand(app);
   cli::registerPlanCommand(app);
   cli::registerEvalCommand(app);

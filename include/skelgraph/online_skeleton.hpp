@@ -18,10 +18,12 @@
 namespace skelgraph {
 
 struct OnlineOptions {
-  /// m, side of the tiles; 0: twice max_ray_length plus the overlap, at least 8 m. Smaller
-  /// tiles make an update cheaper and the overlaps (built twice) a larger share of the work.
+  /// m, side of the tiles; 0: twice the sum of max_ray_length and the overlap, at least
+  /// 8 m. Smaller tiles rebuild less per update, and spend more of it in the overlaps.
   double tile_size = 0;
-  /// m, how far each tile's build reaches into its neighbours; unset: max_ray_length.
+  /// m, how far each tile's build reaches into its neighbours; unset: 1.5 max_ray_length.
+  /// Its sides are open for the inside test (the map's box holds space no scan has seen
+  /// yet), so its own box keeps this far from them.
   std::optional<double> tile_overlap;
   /// m, points closer than this to one already in the map (the same cell of a grid of this
   /// spacing) add nothing: a surface seen again does not grow the map. 0 keeps every point.

@@ -2,6 +2,7 @@
 // Pieces shared by the binding's translation units: conversions between numpy arrays and the
 // library's types, and the translation of file errors into OSError.
 
+#include "skelgraph/graph.hpp"
 #include "skelgraph/io.hpp"
 #include "skelgraph/map_pipeline.hpp"
 #include "skelgraph/params.hpp"
@@ -67,7 +68,11 @@ struct PyParams {
 /// params argument of build(): None (defaults), a Params, or a preset name.
 SkeletonParams paramsFromObject(const py::handle& params);
 
+/// A skelgraph.Graph holding `graph`, planning in `map` (its points).
+py::object graphObject(SkeletonGraph graph, PointCloud map);
+
 void bindParams(py::module_& m);
 void bindGraph(py::module_& m);
+void bindOnline(py::module_& m);
 
 }  // namespace skelgraph::python

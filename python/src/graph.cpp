@@ -273,6 +273,12 @@ std::string reprOf(const PyGraph& g) {
 
 }  // namespace
 
+py::object graphObject(SkeletonGraph graph, PointCloud map) {
+  auto data = std::make_shared<MapData>();
+  data->cloud = std::move(map);
+  return py::cast(makeGraph(std::move(graph), std::move(data)));
+}
+
 void bindGraph(py::module_& m) {
   py::exception<PlanningErrorTag> error_type(m, "PlanningError", PyExc_RuntimeError);
   planningError = error_type.inc_ref().ptr();

@@ -149,4 +149,5 @@ skeleton reaches), loops and storey_floors. size 0: the scene's default.
 
   sp::bindParams(m);
   sp::bindGraph(m);
+  sp::bindOnline(m);
 }

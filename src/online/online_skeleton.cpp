@@ -1,12 +1,12 @@
 // OnlineSkeleton: the tiles of a tiled build, each rebuilt when its inputs change. A tile's
-// build depends on the points within max_ray_length of its build bounds (in the cloud's
-// order, which only grows at the end) and on which sides of those bounds cut into the map's
-// box; everything else it sees is fixed at construction. So a tile none of whose inputs
-// changed would build the same graph again, and the update skips it.
+// build depends only on the points within max_ray_length of its build bounds (in the cloud's
+// order, which only grows at the end): its sides are open for the inside test, since the
+// map's box holds space no scan has seen yet, and everything else it sees is fixed at
+// construction. So a tile without new points within reach would build the same graph again,
+// and the update skips it.
 
 #include "skelgraph/online_skeleton.hpp"
 
-#include "map/enclosure.hpp"
 #include "tiles/tile_build.hpp"
 #include "tiles/tile_grid.hpp"
 #include "tiles/tile_point_index.hpp"
@@ -30,21 +30,24 @@ double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// The online tiles' sides are open for the inside test (online_skeleton.hpp), so a cell of a
+// tile's own box must lie farther from them than in a tiled build for the directions it
+// looks along to meet the walls beyond.
+double chooseOverlap(const OnlineOptions& options, const SkeletonParams& params) {
+  constexpr double kOverlapPerRay = 1.5;
+  return options.tile_overlap.value_or(kOverlapPerRay * params.max_ray_length);
+}
+
 double chooseTileSize(const OnlineOptions& options, const SkeletonParams& params, double overlap) {
   if (options.tile_size > 0) return options.tile_size;
   if (options.tile_size < 0 || !std::isfinite(options.tile_size)) {
     throw std::invalid_argument("tile_size must be a positive number of metres (or 0: chosen)");
   }
+  // Smaller tiles would spend most of their build in the overlaps, larger ones rebuild more
+  // than an update's points reach.
   constexpr double kLeastTile = 8;
-  return std::max(kLeastTile, 2 * params.max_ray_length + overlap);
+  return std::max(kLeastTile, 2 * (params.max_ray_length + overlap));
 }
-
-// The faces a tile's build takes as closed, as far as the map's box decides them.
-struct CutFaces {
-  std::array<bool, 4> sides{};
-  bool bottom = false;
-  bool operator==(const CutFaces&) const = default;
-};
 
 }  // namespace
 
@@ -58,11 +61,8 @@ struct OnlineSkeleton::State {
   detail::TilePointIndex index;
   PointCloud cloud;
   std::unordered_set<std::uint64_t> voxels;
-  bool has_extent = false;
   std::vector<detail::TileOutcome> outcomes;
-  std::vector<char> dirty;      ///< inputs changed since the tile was last built
-  std::vector<CutFaces> faces;  ///< at the tile's last build
-  std::vector<char> built_once;
+  std::vector<char> dirty;  ///< points within its reach added since the tile was last built
   SkeletonGraph graph;
   std::size_t updates = 0;
 
@@ -74,10 +74,9 @@ struct OnlineSkeleton::State {
         grid(bounds, size),
         index(grid, bounds),
         outcomes(grid.size()),
-        dirty(grid.size(), 0),
-        faces(grid.size()),
-        built_once(grid.size(), 0) {
+        dirty(grid.size(), 0) {
     settings.bounds = bounds;
+    settings.open_sides = true;
     settings.overlap = overlap;
     settings.backend = options.backend;
     settings.threads = options.build.threads;
@@ -92,14 +91,6 @@ struct OnlineSkeleton::State {
     };
     const std::uint64_t key = cell(p.x()) | (cell(p.y()) << 21) | (cell(p.z()) << 42);
     return voxels.insert(key).second;
-  }
-
-  CutFaces cutFaces(std::size_t t) const {
-    if (params.inside_fraction <= 0) return {};  // the build does not look at them
-    const map_detail::EnclosureFaces f = map_detail::EnclosureFaces::ofBuild(
-        detail::tileBuildBounds(grid.box(t), settings), params.artificial_floor,
-        settings.map_extent, params.search_margin);
-    return {f.sides, f.bottom};
   }
 
   // The tiles whose build sees p: p within max_ray_length of their build bounds in x and y.
@@ -156,8 +147,6 @@ struct OnlineSkeleton::State {
         continue;
       }
       outcomes[t] = std::move(fresh[k]);
-      faces[t] = cutFaces(t);
-      built_once[t] = 1;
       dirty[t] = 0;
       ++rebuilt;
     }
@@ -170,7 +159,7 @@ OnlineSkeleton::OnlineSkeleton(const SkeletonParams& params, const Aabb& bounds,
   params.validate();
   if (!bounds.isValid())
     throw std::invalid_argument("the online skeleton needs bounds with some extent");
-  const double overlap = options.tile_overlap.value_or(params.max_ray_length);
+  const double overlap = chooseOverlap(options, params);
   if (!(overlap >= 0) || !std::isfinite(overlap)) {
     throw std::invalid_argument("tile_overlap must be a finite number of metres, at least 0");
   }
@@ -202,26 +191,14 @@ OnlineUpdate OnlineSkeleton::addPoints(const PointCloud& points) {
 
   const auto t1 = std::chrono::steady_clock::now();
   for (std::size_t i = first; i < s.cloud.points.size(); ++i) {
-    const Vec3 p = s.cloud.points[i].cast<double>();
-    if (!s.has_extent) {
-      s.settings.map_extent = Aabb{p, p};
-      s.has_extent = true;
-    } else {
-      s.settings.map_extent.min = s.settings.map_extent.min.cwiseMin(p);
-      s.settings.map_extent.max = s.settings.map_extent.max.cwiseMax(p);
-    }
     s.markTilesSeeing(s.cloud.points[i]);
   }
-  // A grown box can turn a side of a tile that was open (the map ended there) into a cut.
-  for (std::size_t t = 0; t < s.grid.size(); ++t) {
-    if (s.built_once[t] && !s.dirty[t] && s.cutFaces(t) != s.faces[t]) s.dirty[t] = 1;
-  }
   update.tiles = s.grid.size();
-  if (s.has_extent) s.rebuildDirty(update.tiles_rebuilt);
+  if (!s.cloud.empty()) s.rebuildDirty(update.tiles_rebuilt);
   update.tiles_s = since(t1);
 
   const auto t2 = std::chrono::steady_clock::now();
-  if (s.has_extent) {
+  if (!s.cloud.empty()) {
     BuildResult stitched =
         detail::stitchOutcomes(s.grid, s.outcomes, s.index, s.params, s.settings, s.tile_size, "");
     s.graph = std::move(stitched.graph);

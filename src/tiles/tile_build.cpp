@@ -48,15 +48,17 @@ TileOutcome buildTile(const PointCloud& near, const Aabb& own, const SkeletonPar
   TileOutcome out;
   if (near.empty()) return out;
   const Aabb tile_bounds = tileBuildBounds(own, settings);
+  // An extent no larger than the bounds: no side cuts into it.
+  const Aabb map_extent = settings.open_sides ? tile_bounds : settings.map_extent;
   const DistanceBackend backend =
       makeDistanceBackend(near, tile_bounds, params, settings.backend, settings.memory_limit_bytes);
   PipelineOptions pipeline;
   pipeline.bounds = tile_bounds;
   pipeline.build.threads = settings.threads;
   pipeline.build.memory_limit_bytes = settings.memory_limit_bytes;
-  pipeline.build.map_extent = settings.map_extent;
+  pipeline.build.map_extent = map_extent;
   try {
-    out.graph = buildFromMap(*backend.map, settings.map_extent, params, pipeline).graph;
+    out.graph = buildFromMap(*backend.map, map_extent, params, pipeline).graph;
   } catch (const std::invalid_argument&) {
     // Params and bounds were checked before: what is left is a tile without a start.
     return out;
@@ -74,8 +76,7 @@ TileOutcome buildTile(const PointCloud& near, const Aabb& own, const SkeletonPar
     pipeline.start = unseen.front();
     ++starts;
     try {
-      appendPiece(out.graph,
-                  buildFromMap(*backend.map, settings.map_extent, params, pipeline).graph);
+      appendPiece(out.graph, buildFromMap(*backend.map, map_extent, params, pipeline).graph);
       ++pieces;
     } catch (const std::invalid_argument&) {
       refused.push_back(unseen.front());

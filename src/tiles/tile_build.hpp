@@ -23,6 +23,10 @@ struct TileOutcome {
 struct TileBuildSettings {
   Aabb bounds;      ///< of the whole tiled build
   Aabb map_extent;  ///< the whole map's box: which sides of a tile's bounds cut into it
+  /// Take every side of a tile's bounds as open for the inside test (as a single build takes
+  /// the sides of bounds beyond the map), not those that cut into map_extent as closed: for
+  /// a map still being explored, whose box holds space no scan has seen yet.
+  bool open_sides = false;
   double overlap = 0;
   BackendKind backend = BackendKind::Auto;
   int threads = 1;

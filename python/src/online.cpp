@@ -1,0 +1,155 @@
+// skelgraph.OnlineSkeleton and skelgraph.simulate_scans: the library's online skeleton and its
+// simulated explorations.
+
+#include "common.hpp"
+
+#include "skelgraph/online_skeleton.hpp"
+#include "skelgraph/scan_sequence.hpp"
+#include "skelgraph/scenes.hpp"
+
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace skelgraph::python {
+
+namespace {
+
+py::dict updateDict(const OnlineUpdate& u) {
+  py::dict d;
+  d["points_given"] = u.points_given;
+  d["points_added"] = u.points_added;
+  d["points_total"] = u.points_total;
+  d["tiles"] = u.tiles;
+  d["tiles_rebuilt"] = u.tiles_rebuilt;
+  d["index_s"] = u.index_s;
+  d["tiles_s"] = u.tiles_s;
+  d["stitch_s"] = u.stitch_s;
+  d["total_s"] = u.total_s;
+  return d;
+}
+
+py::tuple boundsTuple(const Aabb& b) {
+  return py::make_tuple(py::make_tuple(b.min.x(), b.min.y(), b.min.z()),
+                        py::make_tuple(b.max.x(), b.max.y(), b.max.z()));
+}
+
+}  // namespace
+
+void bindOnline(py::module_& m) {
+  py::class_<OnlineSkeleton> cls(m, "OnlineSkeleton", R"doc(
+The skeleton of a map that grows, update by update (the library's OnlineSkeleton, which
+`skelgraph replay` drives). The bounds are cut into tiles; add_points() takes new points into
+the map and rebuilds only the tiles they reach, so that after every update the graph is the
+one a single update with all the points so far gives, its vertices and edges clear of the map
+as it is then.
+
+    online = skelgraph.OnlineSkeleton("maze", bounds)
+    for scan in scans:                     # (N, 3) arrays in the map frame
+        online.add_points(scan)
+    graph = online.graph                   # a Graph that plans in the map so far
+)doc");
+  cls.def(
+      py::init([](const py::object& params, const py::object& bounds, double tile_size,
+                  std::optional<double> tile_overlap, double voxel_size, int workers, int threads) {
+        OnlineOptions options;
+        options.tile_size = tile_size;
+        options.tile_overlap = tile_overlap;
+        options.voxel_size = voxel_size;
+        options.workers = workers;
+        options.build.threads = threads;
+        if (workers < 1 || threads < 1 || threads > kMaxBuildThreads) {
+          throw py::value_error("workers and threads must be at least 1");
+        }
+        return std::make_unique<OnlineSkeleton>(paramsFromObject(params), boundsFromObject(bounds),
+                                                options);
+      }),
+      py::arg("params"), py::arg("bounds"), py::kw_only(), py::arg("tile_size") = 0.0,
+      py::arg("tile_overlap") = py::none(), py::arg("voxel_size") = 0.05, py::arg("workers") = 1,
+      py::arg("threads") = 1,
+      R"doc(
+params: a Params, a preset name or None; bounds: ((xmin, ymin, zmin), (xmax, ymax, zmax)),
+the area the map will cover. tile_size 0: chosen from the ray length; tile_overlap None: 1.5
+max_ray_length; voxel_size: points within a cell of this grid of one already in the map add
+nothing (0 keeps all); workers: tiles rebuilt at once, threads: each tile build's threads
+(the graph is the same for every count). ValueError for invalid values.
+)doc");
+  cls.def(
+      "add_points",
+      [](OnlineSkeleton& online, const py::object& points) {
+        PointCloud cloud;
+        if (py::len(points) > 0) cloud = cloudFromArray(points, "points");
+        OnlineUpdate update;
+        {
+          py::gil_scoped_release release;
+          update = online.addPoints(cloud);
+        }
+        return updateDict(update);
+      },
+      py::arg("points"), R"doc(
+Takes an (N, 3) array of obstacle points (map frame) into the map and brings the graph up to
+date. Returns what the update did: points_given, points_added (new to the map), points_total,
+tiles, tiles_rebuilt, and index_s, tiles_s, stitch_s, total_s (seconds).
+)doc");
+  cls.def_property_readonly(
+      "graph",
+      [](const OnlineSkeleton& online) { return graphObject(online.graph(), online.cloud()); },
+      "The graph after the last update (a new Graph, planning in the map so far; empty before "
+      "the first).");
+  cls.def_property_readonly(
+      "points", [](const OnlineSkeleton& online) { return cloudCopy(online.cloud()); },
+      "Every point the map holds, in the order they were added ((N, 3) float32, a copy).");
+  cls.def_property_readonly(
+      "bounds", [](const OnlineSkeleton& online) { return boundsTuple(online.bounds()); },
+      "((xmin, ymin, zmin), (xmax, ymax, zmax)) as given.");
+  cls.def_property_readonly("tile_size", &OnlineSkeleton::tileSize, "The tiles' side (m).");
+  cls.def_property_readonly("tile_overlap", &OnlineSkeleton::tileOverlap,
+                            "How far each tile's build reaches into its neighbours (m).");
+
+  m.def(
+      "simulate_scans",
+      [](const std::string& scene_name, std::size_t scans, double sensor_range, double step,
+         double clearance, std::uint64_t seed, double size) {
+        SceneOptions scene_options;
+        scene_options.seed = seed;
+        scene_options.size = size;
+        ScanOptions options;
+        options.scans = scans;
+        options.sensor_range = sensor_range;
+        options.step = step;
+        options.clearance = clearance;
+        options.seed = seed;
+        Scene scene;
+        std::vector<Scan> result;
+        {
+          py::gil_scoped_release release;
+          scene = generateScene(scene_name, scene_options);
+          result = simulateScans(scene, options);
+        }
+        py::list out;
+        for (const Scan& scan : result) {
+          py::dict d;
+          d["sensor"] = vec3Array(scan.sensor);
+          d["points"] = cloudCopy(scan.cloud);
+          out.append(d);
+        }
+        py::dict sequence;
+        sequence["scans"] = out;
+        sequence["bounds"] = boundsTuple(scene.bounds);
+        sequence["preset"] = scene.preset;
+        return sequence;
+      },
+      py::arg("scene"), py::kw_only(), py::arg("scans") = 20, py::arg("sensor_range") = 8.0,
+      py::arg("step") = 0.0, py::arg("clearance") = 0.5, py::arg("seed") = 1, py::arg("size") = 0.0,
+      R"doc(
+A simulated exploration of a generated scene, as `skelgraph gen SCENE --scans N` writes it: a
+range sensor driven through the free space from the scene's start, each scan keeping the
+scene's points it sees. Returns a dict with scans (a list of dicts: sensor (3,), points
+(N, 3) float32), bounds and preset (the scene's). step 0: a fifth of the range; clearance: how
+far the path keeps from the scene; size 0: the scene's default.
+)doc");
+}
+
+}  // namespace skelgraph::python
