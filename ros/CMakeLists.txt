@@ -41,7 +41,7 @@ elseif(SKELGRAPH_BUILD_TESTS)
   execute_process(COMMAND ${Python_EXECUTABLE} -c "import rospy, sensor_msgs.msg, nav_msgs.srv"
     RESULT_VARIABLE SKELGRAPH_ROSPY_MISSING OUTPUT_QUIET ERROR_QUIET)
   if(SKELGRAPH_ROSMASTER AND NOT SKELGRAPH_ROSPY_MISSING)
-    foreach(test node launch)
+    foreach(test node launch online)
       add_test(NAME ros_${test}
         COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/test_${test}.py
           --node $<TARGET_FILE:skelgraph_node> --cli $<TARGET_FILE:skelgraph_cli>

@@ -612,8 +612,10 @@ TEST_F(CliTest, GenScansAndReplayWriteGraphsAndAReport) {
   }
   std::vector<std::string> written = listDir(out_ / "rep");
   std::sort(written.begin(), written.end());
-  EXPECT_EQ(written,
-            (std::vector<std::string>{"graph_0002.json", "graph_0004.json", "report.json"}));
+  EXPECT_EQ(written, (std::vector<std::string>{"graph_0002.json", "graph_0004.json", "map.pcd",
+                                               "report.json"}));
+  EXPECT_EQ(skelgraph::loadPointCloud((out_ / "rep" / "map.pcd").string()).size(),
+            report["steps"][3]["points"].get<std::size_t>());
   const skelgraph::SkeletonGraph last = skelgraph::loadGraph((out_ / "rep" / "graph_0004.json"));
   EXPECT_EQ(last.vertices.size(), report["steps"][3]["vertices"].get<std::size_t>());
 

@@ -103,8 +103,8 @@ TEST_F(OnlineSkeletonTest, EveryUpdateIsValidAgainstTheMapAsItIsThen) {
       EXPECT_NEAR(online.map().distance(v.position), now.distance(v.position), 1e-6);
     }
   }
-  // The map grows, and the graph with it.
-  EXPECT_GT(online.cloud().size(), 2 * (*scans_)[0].cloud.size() / 2);
+  // The map grows beyond what the first scan saw.
+  EXPECT_GT(online.cloud().size(), (*scans_)[0].cloud.size() * 3 / 2);
 }
 
 TEST_F(OnlineSkeletonTest, IsTheGraphOfOneUpdateWithAllThePointsAtEveryThreadCount) {
@@ -130,8 +130,8 @@ TEST_F(OnlineSkeletonTest, AnUpdateRebuildsOnlyTheTilesWithinReachOfItsPoints) {
   const SkeletonParams params = preset(scene_->preset);
   OnlineSkeleton online(params, scene_->bounds, options());
   for (const Scan& scan : *scans_) online.addPoints(scan.cloud);
-  // A post at the map's point nearest to a corner of the bounds (so that the map's box does
-  // not grow): only the tiles whose builds reach it are rebuilt.
+  // A post at the map's point nearest to a corner of the bounds: only the tiles whose builds
+  // reach it are rebuilt.
   Vec3 corner = scene_->bounds.min;
   Vec3 base = online.cloud().points.front().cast<double>();
   for (const Vec3f& p : online.cloud().points) {
@@ -170,6 +170,23 @@ TEST_F(OnlineSkeletonTest, PointsAlreadyInTheMapAddNothingAndRebuildNothing) {
   EXPECT_EQ(text(online.graph()), before);
 }
 
+TEST(OnlineSkeleton, APointExactlyAtTheReachOfATileMarksIt) {
+  // Tiles of 8 m, overlap 6.75 m, rays of 4.5 m: tile 0's build takes in points up to
+  // x = 8 + 6.75 + 4.5 = 19.25 m, the edge of tile 1 (to which 8 m belongs) 11.25 m before.
+  const SkeletonParams params = preset("maze");
+  ASSERT_EQ(params.max_ray_length, 4.5);
+  Aabb bounds;
+  bounds.max = Vec3(40, 40, 3);
+  OnlineOptions options;
+  options.tile_size = 8;
+  options.tile_overlap = 6.75;
+  OnlineSkeleton online(params, bounds, options);
+  PointCloud post;
+  for (int k = 0; k < 10; ++k) post.points.push_back(Vec3f(19.25f, 4.0f, 0.25f * float(k)));
+  // Columns 0 to 3 (column 4 starts at 32 - 11.25 = 20.75) and rows 0 and 1.
+  EXPECT_EQ(online.addPoints(post).tiles_rebuilt, 8u);
+}
+
 TEST(OnlineSkeleton, RefusesBadSettings) {
   const SkeletonParams params = preset("maze");
   Aabb flat;
@@ -183,8 +200,16 @@ TEST(OnlineSkeleton, RefusesBadSettings) {
   bad = {};
   bad.tile_overlap = NAN;
   EXPECT_THROW(OnlineSkeleton(params, bounds, bad), std::invalid_argument);
+  for (double voxel : {-0.1, 1e-9, double(NAN)}) {
+    bad = {};
+    bad.voxel_size = voxel;
+    EXPECT_THROW(OnlineSkeleton(params, bounds, bad), std::invalid_argument) << voxel;
+  }
   bad = {};
-  bad.voxel_size = -0.1;
+  bad.build.threads = 0;
+  EXPECT_THROW(OnlineSkeleton(params, bounds, bad), std::invalid_argument);
+  bad = {};
+  bad.workers = 0;
   EXPECT_THROW(OnlineSkeleton(params, bounds, bad), std::invalid_argument);
   OnlineSkeleton fine(params, bounds);
   EXPECT_GE(fine.tileSize(), 8);

@@ -51,18 +51,39 @@ struct ReplayArgs {
   double voxel_size = 0.05;
   int threads = 1;
   bool no_timings = false;
+  bool save_maps = false;
 };
 
-// The scans of the folder: its point-cloud files in name order.
-std::vector<fs::path> scanFiles(const std::string& dir) {
-  if (!fs::is_directory(dir)) throw std::invalid_argument(dir + ": not a folder of scans");
-  std::vector<fs::path> files;
-  for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
-    if (!entry.is_regular_file()) continue;
-    const std::string ext = lowercaseExtension(entry.path().string());
-    if (ext == ".pcd" || ext == ".ply" || ext == ".xyz") files.push_back(entry.path());
+// One scan to apply: its file, and whether sequence.json says it holds no points (a sensor
+// that saw nothing; the loaders refuse an empty file).
+struct ScanFile {
+  fs::path path;
+  bool empty = false;
+};
+
+// The scans of the folder: those sequence.json lists, in its order, where there is one; else
+// its point-cloud files in name order.
+std::vector<ScanFile> scanFiles(const std::string& dir, const std::optional<Json>& sequence) {
+  std::vector<ScanFile> files;
+  if (sequence && sequence->contains("scans")) {
+    try {
+      for (const Json& scan : sequence->at("scans")) {
+        files.push_back({fs::path(dir) / scan.at("file").get<std::string>(),
+                         scan.value("points", std::size_t(1)) == 0});
+      }
+    } catch (const Json::exception&) {
+      throw std::invalid_argument((fs::path(dir) / "sequence.json").string() +
+                                  ": \"scans\" must be a list of {\"file\": name, ...}");
+    }
+  } else {
+    for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
+      if (!entry.is_regular_file()) continue;
+      const std::string ext = lowercaseExtension(entry.path().string());
+      if (ext == ".pcd" || ext == ".ply" || ext == ".xyz") files.push_back({entry.path()});
+    }
+    std::sort(files.begin(), files.end(),
+              [](const ScanFile& a, const ScanFile& b) { return a.path < b.path; });
   }
-  std::sort(files.begin(), files.end());
   if (files.empty()) throw std::invalid_argument(dir + ": no .pcd, .ply or .xyz scans in it");
   return files;
 }
@@ -111,8 +132,11 @@ double validFraction(const EvalReport& r) {
 }
 
 void runReplay(const ReplayArgs& args) {
-  const std::vector<fs::path> files = scanFiles(args.scans_dir);
+  if (!fs::is_directory(args.scans_dir)) {
+    throw std::invalid_argument(args.scans_dir + ": not a folder of scans");
+  }
   const std::optional<Json> sequence = readSequence(args.scans_dir);
+  const std::vector<ScanFile> files = scanFiles(args.scans_dir, sequence);
   ParamOptions param_options = args.params;
   if (param_options.preset.empty() && sequence && sequence->contains("preset"))
     param_options.preset = sequence->at("preset").get<std::string>();
@@ -120,7 +144,8 @@ void runReplay(const ReplayArgs& args) {
 
   std::vector<PointCloud> scans;
   scans.reserve(files.size());
-  for (const fs::path& file : files) scans.push_back(loadMap(file.string()));
+  for (const ScanFile& file : files)
+    scans.push_back(file.empty ? PointCloud{} : loadMap(file.path.string()));
   Aabb bounds;
   std::string bounds_from;
   if (!args.bounds.empty()) {
@@ -167,7 +192,7 @@ void runReplay(const ReplayArgs& args) {
     const SkeletonGraph& graph = online.graph();
     Json step;
     step["step"] = k + 1;
-    step["file"] = files[k].filename().string();
+    step["file"] = files[k].path.filename().string();
     step["points"] = update.points_total;
     step["points_added"] = update.points_added;
     step["update_s"] = args.no_timings ? Json(nullptr) : Json(update.total_s);
@@ -232,11 +257,17 @@ void runReplay(const ReplayArgs& args) {
       char name[32];
       std::snprintf(name, sizeof name, "graph_%04zu.json", k + 1);
       saveGraph(graph, (fs::path(args.output) / name).string(), !args.no_timings);
+      if (args.save_maps) {
+        std::snprintf(name, sizeof name, "map_%04zu.pcd", k + 1);
+        savePcd(online.cloud(), (fs::path(args.output) / name).string());
+      }
     }
     writeFileAtomically(report_path, report.dump(2) + "\n");
     note(line);
   }
-  note("wrote " + args.output + ": the graphs and report.json");
+  // The accumulated map, for a batch build of it (or another replay's comparison).
+  savePcd(online.cloud(), (fs::path(args.output) / "map.pcd").string());
+  note("wrote " + args.output + ": the graphs, report.json and map.pcd (the map as accumulated)");
 }
 
 }  // namespace
@@ -246,7 +277,8 @@ void registerReplayCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "replay",
       "Apply a folder of scans (one cloud per step in the map frame, name order) to the online "
-      "skeleton; write the graph every K steps and OUT/report.json.\n"
+      "skeleton; write the graph every K steps, OUT/report.json and OUT/map.pcd (the accumulated "
+      "map).\n"
       "Example: skelgraph gen maze -o scans --scans 30 && skelgraph replay scans -o replay "
       "--compare");
   cmd->add_option("SCANS_DIR", args->scans_dir, "folder of .pcd/.ply/.xyz scans")->required();
@@ -279,6 +311,9 @@ void registerReplayCommand(CLI::App& app) {
   cmd->add_option("--threads", args->threads,
                   "tiles rebuilt at once (the graphs are the same for every count)")
       ->check(CLI::Range(1, kMaxBuildThreads));
+  cmd->add_flag("--save-maps", args->save_maps,
+                "with each graph, the map as accumulated then (map_NNNN.pcd), to view or "
+                "render the graph on it");
   cmd->add_flag("--no-timings", args->no_timings,
                 "leave the timings out of the graphs and the report (byte-stable output)");
   cmd->callback([args] { runReplay(*args); });

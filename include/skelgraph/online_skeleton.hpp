@@ -1,11 +1,12 @@
 #pragma once
 // The skeleton of a map that grows, update by update. The bounds are cut into tiles as a
-// tiled build cuts them (tiled_build.hpp); an update rebuilds only the tiles whose inputs
-// the new points change (the points within reach of the tile, and which of its sides cut
-// into the map) and stitches the tiles again. So after every update the graph is the one
-// that a single update with all the points so far would give, byte for byte: each of its
-// vertices and edges keeps the margin against the map as it is then, and the same sequence
-// of updates gives the same graph at every thread count.
+// tiled build cuts them (tiled_build.hpp); an update rebuilds only the tiles whose input
+// the new points change (the points within reach of the tile's build) and stitches the
+// tiles again. So after every update the graph is the one that a single update with all the
+// points so far would give, byte for byte apart from meta.timings_s (unless a time limit,
+// time_limit_s, cut a tile's build short): each of its vertices and edges keeps the margin
+// against the map as it is then, and the same sequence of updates gives the same graph at
+// every worker and thread count.
 
 #include "skelgraph/distance_map.hpp"
 #include "skelgraph/map_backend.hpp"
@@ -25,13 +26,15 @@ struct OnlineOptions {
   /// Its sides are open for the inside test (the map's box holds space no scan has seen
   /// yet), so its own box keeps this far from them.
   std::optional<double> tile_overlap;
-  /// m, points closer than this to one already in the map (the same cell of a grid of this
-  /// spacing) add nothing: a surface seen again does not grow the map. 0 keeps every point.
+  /// m, a point in the same cell of a grid of this spacing as one already in the map adds
+  /// nothing: a surface seen again does not grow the map. 0 keeps every point; else at
+  /// least 0.1 mm.
   double voxel_size = 0.05;
   BackendKind backend = BackendKind::Auto;  ///< each tile's distance backend
   /// Tiles rebuilt at once; the graph is the same for every count.
   int workers = 1;
-  /// Each tile's build: threads and memory limit (per tile build).
+  /// Each tile's build: its threads (1..kMaxBuildThreads) and memory limit are used, the
+  /// other fields not.
   BuildOptions build;
 };
 
@@ -50,14 +53,18 @@ struct OnlineUpdate {
 
 class OnlineSkeleton {
  public:
-  /// Throws std::invalid_argument for invalid params, bounds, tile size or overlap.
+  /// Throws std::invalid_argument for invalid params, bounds, tile size, overlap, voxel size,
+  /// workers or threads.
   OnlineSkeleton(const SkeletonParams& params, const Aabb& bounds, OnlineOptions options = {});
   ~OnlineSkeleton();
   OnlineSkeleton(OnlineSkeleton&&) noexcept;
   OnlineSkeleton& operator=(OnlineSkeleton&&) noexcept;
 
   /// Takes the points into the map (non-finite ones are skipped) and brings the graph up to
-  /// date. Throws MemoryLimitError from a tile's build; the skeleton is then as before.
+  /// date. Throws MemoryLimitError from a tile's build: the points are then in the map,
+  /// graph() is the last complete graph, and the tiles that failed are rebuilt by the next
+  /// update (which fails again unless the limit was the build's alone to meet; tiles only
+  /// gain points). Not thread-safe: one caller at a time, and none reading meanwhile.
   OnlineUpdate addPoints(const PointCloud& points);
 
   /// The graph after the last update (empty before the first); meta as a tiled build's,

@@ -29,9 +29,11 @@ struct Scan {
 
 /// Drives the sensor from scene.start: each step goes `step` in the direction (of a few
 /// dozen, horizontal and 35 degrees up or down, seeded) whose end is clear of the scene and
-/// farthest from every earlier position, preferring straight on; where no direction is clear
-/// it goes back one position. A point is seen when the straight line to it passes no other
-/// point of the scene closer than half the point spacing. Deterministic for a seed. Throws
+/// farthest from every earlier position, preferring straight on; where nothing new is within
+/// reach it goes back one position, and where it cannot it scans from where it is again. A
+/// point is seen when a sphere of half the point spacing travels the straight line to it
+/// without touching the scene more than two spacings before the point (its neighbours on
+/// the surface touch the line near its end). Deterministic for a seed. Throws
 /// std::invalid_argument for a scene without points, or options out of range.
 std::vector<Scan> simulateScans(const Scene& scene, const ScanOptions& options,
                                 double point_spacing = 0.1);

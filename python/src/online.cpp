@@ -10,8 +10,10 @@
 #include <pybind11/stl.h>
 
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <utility>
 
 namespace skelgraph::python {
 
@@ -31,6 +33,14 @@ py::dict updateDict(const OnlineUpdate& u) {
   return d;
 }
 
+/// What Python holds: the skeleton and the lock that lets an update run with the GIL
+/// released while other threads wait to read it.
+struct PyOnline {
+  explicit PyOnline(OnlineSkeleton skeleton) : online(std::move(skeleton)) {}
+  OnlineSkeleton online;
+  std::mutex mutex;
+};
+
 py::tuple boundsTuple(const Aabb& b) {
   return py::make_tuple(py::make_tuple(b.min.x(), b.min.y(), b.min.z()),
                         py::make_tuple(b.max.x(), b.max.y(), b.max.z()));
@@ -39,7 +49,7 @@ py::tuple boundsTuple(const Aabb& b) {
 }  // namespace
 
 void bindOnline(py::module_& m) {
-  py::class_<OnlineSkeleton> cls(m, "OnlineSkeleton", R"doc(
+  py::class_<PyOnline> cls(m, "OnlineSkeleton", R"doc(
 The skeleton of a map that grows, update by update (the library's OnlineSkeleton, which
 `skelgraph replay` drives). The bounds are cut into tiles; add_points() takes new points into
 the map and rebuilds only the tiles they reach, so that after every update the graph is the
@@ -60,11 +70,8 @@ as it is then.
         options.voxel_size = voxel_size;
         options.workers = workers;
         options.build.threads = threads;
-        if (workers < 1 || threads < 1 || threads > kMaxBuildThreads) {
-          throw py::value_error("workers and threads must be at least 1");
-        }
-        return std::make_unique<OnlineSkeleton>(paramsFromObject(params), boundsFromObject(bounds),
-                                                options);
+        return std::make_unique<PyOnline>(
+            OnlineSkeleton(paramsFromObject(params), boundsFromObject(bounds), options));
       }),
       py::arg("params"), py::arg("bounds"), py::kw_only(), py::arg("tile_size") = 0.0,
       py::arg("tile_overlap") = py::none(), py::arg("voxel_size") = 0.05, py::arg("workers") = 1,
@@ -78,35 +85,57 @@ nothing (0 keeps all); workers: tiles rebuilt at once, threads: each tile build'
 )doc");
   cls.def(
       "add_points",
-      [](OnlineSkeleton& online, const py::object& points) {
-        PointCloud cloud;
-        if (py::len(points) > 0) cloud = cloudFromArray(points, "points");
+      [](PyOnline& self, const py::object& points) {
+        const PointCloud cloud = cloudFromArray(points, "points");
         OnlineUpdate update;
         {
           py::gil_scoped_release release;
-          update = online.addPoints(cloud);
+          const std::lock_guard<std::mutex> lock(self.mutex);
+          update = self.online.addPoints(cloud);
         }
         return updateDict(update);
       },
       py::arg("points"), R"doc(
-Takes an (N, 3) array of obstacle points (map frame) into the map and brings the graph up to
-date. Returns what the update did: points_given, points_added (new to the map), points_total,
-tiles, tiles_rebuilt, and index_s, tiles_s, stitch_s, total_s (seconds).
+Takes an (N, 3) array of obstacle points (map frame; NaN/inf raise ValueError) into the map
+and brings the graph up to date, with the GIL released (other threads reading this object
+wait for the update). Returns what the update did: points_given, points_added (new to the
+map), points_total, tiles, tiles_rebuilt, and index_s, tiles_s, stitch_s, total_s (seconds).
 )doc");
   cls.def_property_readonly(
       "graph",
-      [](const OnlineSkeleton& online) { return graphObject(online.graph(), online.cloud()); },
+      [](PyOnline& self) {
+        SkeletonGraph graph;
+        PointCloud cloud;
+        {
+          py::gil_scoped_release release;
+          const std::lock_guard<std::mutex> lock(self.mutex);
+          graph = self.online.graph();
+          cloud = self.online.cloud();
+        }
+        return graphObject(std::move(graph), std::move(cloud));
+      },
       "The graph after the last update (a new Graph, planning in the map so far; empty before "
       "the first).");
   cls.def_property_readonly(
-      "points", [](const OnlineSkeleton& online) { return cloudCopy(online.cloud()); },
+      "points",
+      [](PyOnline& self) {
+        PointCloud cloud;
+        {
+          py::gil_scoped_release release;
+          const std::lock_guard<std::mutex> lock(self.mutex);
+          cloud = self.online.cloud();
+        }
+        return cloudCopy(cloud);
+      },
       "Every point the map holds, in the order they were added ((N, 3) float32, a copy).");
   cls.def_property_readonly(
-      "bounds", [](const OnlineSkeleton& online) { return boundsTuple(online.bounds()); },
+      "bounds", [](PyOnline& self) { return boundsTuple(self.online.bounds()); },
       "((xmin, ymin, zmin), (xmax, ymax, zmax)) as given.");
-  cls.def_property_readonly("tile_size", &OnlineSkeleton::tileSize, "The tiles' side (m).");
-  cls.def_property_readonly("tile_overlap", &OnlineSkeleton::tileOverlap,
-                            "How far each tile's build reaches into its neighbours (m).");
+  cls.def_property_readonly(
+      "tile_size", [](PyOnline& self) { return self.online.tileSize(); }, "The tiles' side (m).");
+  cls.def_property_readonly(
+      "tile_overlap", [](PyOnline& self) { return self.online.tileOverlap(); },
+      "How far each tile's build reaches into its neighbours (m).");
 
   m.def(
       "simulate_scans",

@@ -66,6 +66,8 @@ def test_bad_arguments():
         skelgraph.OnlineSkeleton("maze", bounds, tile_size=-1.0)
     with pytest.raises(ValueError):
         skelgraph.OnlineSkeleton("maze", bounds, workers=0)
+    with pytest.raises(ValueError):
+        skelgraph.OnlineSkeleton("maze", bounds, threads=1000)
     online = skelgraph.OnlineSkeleton("maze", bounds)
     with pytest.raises(ValueError):
         online.add_points(np.zeros((5, 2)))

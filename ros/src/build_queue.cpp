@@ -4,8 +4,8 @@
 
 namespace skelgraph::ros_node {
 
-BuildQueue::BuildQueue(std::function<void(MapRequest)> build)
-    : build_(std::move(build)), worker_([this] { run(); }) {}
+BuildQueue::BuildQueue(std::function<void(MapRequest)> build, bool increments)
+    : build_(std::move(build)), increments_(increments), worker_([this] { run(); }) {}
 
 BuildQueue::~BuildQueue() {
   {
@@ -22,7 +22,14 @@ bool BuildQueue::submit(MapRequest request) {
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     replaced = waiting_.has_value();
-    waiting_ = std::move(request);
+    if (replaced && increments_ && waiting_->file.empty() && request.file.empty()) {
+      auto& points = waiting_->cloud.points;
+      points.insert(points.end(), request.cloud.points.begin(), request.cloud.points.end());
+      waiting_->skipped_points += request.skipped_points;
+      waiting_->frame_id = request.frame_id;
+    } else {
+      waiting_ = std::move(request);
+    }
   }
   wake_.notify_one();
   return replaced;

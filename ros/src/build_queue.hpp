@@ -1,6 +1,8 @@
 #pragma once
 // Builds maps one after another on a worker thread. A map that arrives during a build waits;
-// one that arrives while another waits replaces it, as only the newest map matters.
+// one that arrives while another waits replaces it, as only the newest map matters, or, for
+// maps that are increments of one map, is appended to it (one update with both gives the
+// same graph as two).
 
 #include "skelgraph/types.hpp"
 
@@ -24,20 +26,22 @@ struct MapRequest {
 
 class BuildQueue {
  public:
-  /// Starts the worker, which calls `build` for each request taken.
-  explicit BuildQueue(std::function<void(MapRequest)> build);
+  /// Starts the worker, which calls `build` for each request taken. `increments`: requests
+  /// waiting together are merged (points appended) instead of the newest replacing.
+  explicit BuildQueue(std::function<void(MapRequest)> build, bool increments = false);
   /// Lets a running build finish, drops a waiting one, joins the worker.
   ~BuildQueue();
   BuildQueue(const BuildQueue&) = delete;
   BuildQueue& operator=(const BuildQueue&) = delete;
 
-  /// Queues `request`; returns true when it replaced one still waiting.
+  /// Queues `request`; returns true when one was still waiting (and was replaced or merged).
   bool submit(MapRequest request);
 
  private:
   void run();
 
   std::function<void(MapRequest)> build_;
+  bool increments_ = false;
   std::mutex mutex_;
   std::condition_variable wake_;
   std::optional<MapRequest> waiting_;

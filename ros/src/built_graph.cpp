@@ -1,8 +1,14 @@
 #include "built_graph.hpp"
 
 #include "skelgraph/graph_formats.hpp"
+#include "skelgraph/io.hpp"
+#include "skelgraph/kdtree_map.hpp"
 #include "skelgraph/map_pipeline.hpp"
+#include "skelgraph/online_skeleton.hpp"
 #include "skelgraph/planner.hpp"
+
+#include <chrono>
+#include <stdexcept>
 
 #include <mutex>
 #include <utility>
@@ -88,6 +94,49 @@ std::shared_ptr<BuiltGraph> buildGraphFromPoints(PointCloud cloud, const BuildSe
                                                  const std::string& name) {
   return withPlanner(
       buildFromPoints(std::move(cloud), settings.params, buildOptions(settings), name), settings);
+}
+
+struct OnlineGraphBuilder::Impl {
+  BuildSettings settings;
+  OnlineSkeleton online;
+};
+
+OnlineGraphBuilder::OnlineGraphBuilder(const BuildSettings& settings,
+                                       const OnlineSettings& online) {
+  if (!settings.bounds) {
+    throw std::invalid_argument("the online skeleton needs the area the map will cover (~bounds)");
+  }
+  OnlineOptions options;
+  options.tile_size = online.tile_size;
+  options.voxel_size = online.voxel_size;
+  options.workers = settings.threads;
+  options.build.memory_limit_bytes = settings.memory_limit_bytes;
+  impl_ = std::make_unique<Impl>(
+      Impl{settings, OnlineSkeleton(settings.params, *settings.bounds, options)});
+}
+
+OnlineGraphBuilder::~OnlineGraphBuilder() = default;
+
+std::shared_ptr<BuiltGraph> OnlineGraphBuilder::addFile(const std::string& path) {
+  MapSetupOptions setup;
+  setup.memory_limit_bytes = impl_->settings.memory_limit_bytes;
+  return add(loadMap(path, loadOptionsFor(impl_->settings.params, setup)), path);
+}
+
+std::shared_ptr<BuiltGraph> OnlineGraphBuilder::add(const PointCloud& increment,
+                                                    const std::string& name) {
+  const OnlineUpdate update = impl_->online.addPoints(increment);
+  MapBuildResult build;
+  build.graph = impl_->online.graph();
+  build.graph.meta.map = name;
+  build.map.cloud = impl_->online.cloud();
+  // The plans' map: a snapshot of the map as it is now, which the next update does not touch.
+  build.backend.name = "kdtree";
+  build.backend.map = std::make_unique<KdTreeMap>(build.map.cloud);
+  build.notes.push_back("online update: +" + std::to_string(update.points_added) + " points, " +
+                        std::to_string(update.tiles_rebuilt) + " of " +
+                        std::to_string(update.tiles) + " tiles rebuilt");
+  return withPlanner(std::move(build), impl_->settings);
 }
 
 }  // namespace skelgraph::ros_node

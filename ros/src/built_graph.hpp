@@ -63,6 +63,33 @@ class BuiltGraph {
   std::unique_ptr<Impl> impl_;
 };
 
+/// The online skeleton's settings (~online_tile_size, ~online_voxel_size).
+struct OnlineSettings {
+  double tile_size = 0;      ///< m; 0: chosen from the ray length
+  double voxel_size = 0.05;  ///< m
+};
+
+/// The online skeleton (OnlineSkeleton) of maps that arrive as increments: each add() takes
+/// the points into the map and returns the graph so far with a planner over the map so far.
+class OnlineGraphBuilder {
+ public:
+  /// Throws std::invalid_argument without settings.bounds, or for invalid values.
+  OnlineGraphBuilder(const BuildSettings& settings, const OnlineSettings& online);
+  ~OnlineGraphBuilder();
+  OnlineGraphBuilder(const OnlineGraphBuilder&) = delete;
+  OnlineGraphBuilder& operator=(const OnlineGraphBuilder&) = delete;
+
+  /// Not thread-safe: one caller (the build queue's thread). Throws MemoryLimitError from a
+  /// tile's build (the points are kept; the failed tiles are tried again by the next add).
+  std::shared_ptr<BuiltGraph> add(const PointCloud& increment, const std::string& name);
+  /// A map file's points (read as buildGraphFromFile reads them) as an increment.
+  std::shared_ptr<BuiltGraph> addFile(const std::string& path);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 /// buildFromFile, what `skelgraph build MAP` does, and the planner over the result. Throws
 /// as buildFromFile does (std::runtime_error, std::invalid_argument, MemoryLimitError).
 std::shared_ptr<BuiltGraph> buildGraphFromFile(const std::string& path,

@@ -8,6 +8,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <memory>
 
 int main(int argc, char** argv) {
   // rosconsole writes INFO lines to stdout: line-buffered, they reach a log file or a pipe
@@ -28,7 +29,13 @@ int main(int argc, char** argv) {
                     << name << (nearest.empty() ? "" : " (did you mean ~" + nearest + "?)")
                     << ", ignored");
   }
-  skelgraph::ros_node::SkelgraphNode node(nh, private_nh, std::move(config));
+  std::unique_ptr<skelgraph::ros_node::SkelgraphNode> node;
+  try {
+    node = std::make_unique<skelgraph::ros_node::SkelgraphNode>(nh, private_nh, std::move(config));
+  } catch (const std::exception& e) {  // settings the online skeleton refuses
+    ROS_FATAL_STREAM("skelgraph: " << e.what());
+    return 2;
+  }
   // Two threads: a plan may wait on the planner while a save or a new map is answered.
   ros::AsyncSpinner spinner(2);
   spinner.start();

@@ -20,8 +20,9 @@ namespace {
 // The node's own parameters; every name of paramTable() is read as well.
 const std::vector<std::string>& nodeParameterNames() {
   static const std::vector<std::string> names = {
-      "map_file", "map_topic",       "config",           "frame_id", "preset", "bounds",   "start",
-      "threads",  "memory_limit_mb", "clearance_weight", "shortcut", "margin", "save_path"};
+      "map_file",  "map_topic", "config",           "frame_id",         "preset",   "bounds",
+      "start",     "threads",   "memory_limit_mb",  "clearance_weight", "shortcut", "margin",
+      "save_path", "online",    "online_tile_size", "online_voxel_size"};
   return names;
 }
 
@@ -160,6 +161,18 @@ NodeConfig readNodeConfig(const ros::NodeHandle& nh) {
     nh.getParam("margin", margin);
     if (!(margin >= 0)) throw paramError("margin", "must be 0 or more");
     config.settings.margin = margin;
+  }
+  nh.param("online", config.online, false);
+  nh.param("online_tile_size", config.online_settings.tile_size, 0.0);
+  if (!(config.online_settings.tile_size >= 0)) {
+    throw paramError("online_tile_size", "must be 0 (chosen) or more");
+  }
+  nh.param("online_voxel_size", config.online_settings.voxel_size, 0.05);
+  if (!(config.online_settings.voxel_size >= 0)) {
+    throw paramError("online_voxel_size", "must be 0 or more");
+  }
+  if (config.online && !config.settings.bounds) {
+    throw paramError("bounds", "~online needs the area the map will cover");
   }
   return config;
 }

@@ -20,6 +20,11 @@ struct NodeConfig {
   /// ~<skeleton parameter>; ~bounds, ~start, ~threads, ~memory_limit_mb; the planner's
   /// ~clearance_weight, ~shortcut, ~margin.
   BuildSettings settings;
+  /// ~online: each map on the topic (and the map file) is an increment of one growing map,
+  /// kept by the online skeleton (needs ~bounds), instead of a whole map that replaces the
+  /// last; ~online_tile_size, ~online_voxel_size.
+  bool online = false;
+  OnlineSettings online_settings;
 };
 
 /// Reads the node's private parameters. Throws std::invalid_argument naming the parameter

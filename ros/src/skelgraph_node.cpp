@@ -54,7 +54,10 @@ SkelgraphNode::SkelgraphNode(ros::NodeHandle nh, ros::NodeHandle private_nh, Nod
     : nh_(std::move(nh)),
       private_nh_(std::move(private_nh)),
       config_(std::move(config)),
-      queue_([this](MapRequest request) { build(std::move(request)); }) {
+      online_(config_.online
+                  ? std::make_unique<OnlineGraphBuilder>(config_.settings, config_.online_settings)
+                  : nullptr),
+      queue_([this](MapRequest request) { build(std::move(request)); }, config_.online) {
   // Latched: RViz or a planner started later still gets the last graph.
   graph_pub_ = private_nh_.advertise<skelgraph_msgs::SkeletonGraph>("graph", 1, true);
   markers_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
@@ -65,7 +68,8 @@ SkelgraphNode::SkelgraphNode(ros::NodeHandle nh, ros::NodeHandle private_nh, Nod
   ROS_INFO_STREAM("skelgraph: preset "
                   << (config_.preset.empty() ? "(maze defaults)" : config_.preset) << ", maps from "
                   << (config_.map_file.empty() ? "" : config_.map_file + " and ") << "topic "
-                  << map_sub_.getTopic());
+                  << map_sub_.getTopic()
+                  << (online_ ? " (online: each map is an increment of one growing map)" : ""));
   if (!config_.map_file.empty()) {
     MapRequest request;
     request.file = config_.map_file;
@@ -94,10 +98,11 @@ void SkelgraphNode::onMap(const sensor_msgs::PointCloud2ConstPtr& msg) {
   request.skipped_points = points.skipped;
   request.frame_id = msg->header.frame_id.empty() ? config_.frame_id : msg->header.frame_id;
   request.source = topic;
-  ROS_INFO_STREAM("skelgraph: map on " << topic << " (" << request.cloud.size()
-                                       << " points), building");
+  ROS_INFO_STREAM("skelgraph: map on " << topic << " (" << request.cloud.size() << " points), "
+                                       << (online_ ? "updating" : "building"));
   if (queue_.submit(std::move(request))) {
-    ROS_INFO("skelgraph: a newer map replaced one still waiting to be built");
+    ROS_INFO(online_ ? "skelgraph: the increment joins one still waiting to be added"
+                     : "skelgraph: a newer map replaced one still waiting to be built");
   }
 }
 
@@ -106,9 +111,14 @@ void SkelgraphNode::build(MapRequest request) {
       currentGraph() ? "; still answering from the previous graph" : "; no graph yet";
   try {
     auto current = std::make_shared<CurrentGraph>();
-    current->built = request.file.empty() ? buildGraphFromPoints(std::move(request.cloud),
-                                                                 config_.settings, request.source)
-                                          : buildGraphFromFile(request.file, config_.settings);
+    if (online_) {
+      current->built = request.file.empty() ? online_->add(request.cloud, request.source)
+                                            : online_->addFile(request.file);
+    } else {
+      current->built = request.file.empty() ? buildGraphFromPoints(std::move(request.cloud),
+                                                                   config_.settings, request.source)
+                                            : buildGraphFromFile(request.file, config_.settings);
+    }
     current->frame_id = request.frame_id;
     current->source = request.source;
     current->skipped_points = request.skipped_points;

@@ -42,6 +42,8 @@ class SkelgraphNode {
   ros::ServiceServer plan_srv_;
   ros::ServiceServer save_srv_;
 
+  /// ~online: the growing map's skeleton, used on the build queue's thread only.
+  std::unique_ptr<OnlineGraphBuilder> online_;
   mutable std::mutex graph_mutex_;
   std::shared_ptr<const CurrentGraph> graph_;  ///< the last complete build; null before one
   /// Last member: destroyed first, so that a running build finishes while the rest exists.

@@ -123,3 +123,22 @@ def read_pcd_xyz(path):
     marker = b"DATA binary\n"
     start = data.index(marker) + len(marker)
     return np.frombuffer(data[start:], dtype="<f4").reshape(-1, 3)
+
+
+def xyz_cloud(points, frame_id):
+    """An unorganised float32 x/y/z sensor_msgs/PointCloud2 (the common layout) of an (N, 3)
+    numpy array."""
+    import rospy
+    from sensor_msgs.msg import PointCloud2, PointField
+    msg = PointCloud2()
+    msg.header.frame_id = frame_id
+    msg.header.stamp = rospy.Time.now()
+    msg.height, msg.width = 1, len(points)
+    msg.fields = [PointField(name, 4 * i, PointField.FLOAT32, 1)
+                  for i, name in enumerate("xyz")]
+    msg.is_bigendian = False
+    msg.point_step = 12
+    msg.row_step = 12 * len(points)
+    msg.is_dense = True
+    msg.data = points.astype("<f4").tobytes()
+    return msg

@@ -19,7 +19,8 @@ import sys
 import time
 
 from map_geometry import MapPoints, free_queries
-from ros_harness import RosWorld, generate_maze, parse_args, read_pcd_xyz, wait_until
+from ros_harness import (RosWorld, generate_maze, parse_args, read_pcd_xyz, wait_until,
+                         xyz_cloud)
 
 ARGS = parse_args()
 
@@ -146,22 +147,6 @@ def organised_cloud(points, frame_id):
     msg.row_step = 16 * width
     msg.is_dense = False
     msg.data = b"".join(cells)
-    return msg
-
-
-def xyz_cloud(points, frame_id):
-    """An unorganised float32 x/y/z cloud (the common layout), built with numpy."""
-    msg = PointCloud2()
-    msg.header.frame_id = frame_id
-    msg.header.stamp = rospy.Time.now()
-    msg.height, msg.width = 1, len(points)
-    msg.fields = [PointField(name, 4 * i, PointField.FLOAT32, 1)
-                  for i, name in enumerate("xyz")]
-    msg.is_bigendian = False
-    msg.point_step = 12
-    msg.row_step = 12 * len(points)
-    msg.is_dense = True
-    msg.data = points.astype("<f4").tobytes()
     return msg
 
 

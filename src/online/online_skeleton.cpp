@@ -12,12 +12,14 @@
 #include "tiles/tile_point_index.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <exception>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <unordered_set>
 #include <utility>
@@ -49,6 +51,31 @@ double chooseTileSize(const OnlineOptions& options, const SkeletonParams& params
   return std::max(kLeastTile, 2 * (params.max_ray_length + overlap));
 }
 
+using VoxelKey = std::array<std::int64_t, 3>;
+
+struct VoxelKeyHash {
+  std::size_t operator()(const VoxelKey& k) const {
+    // splitmix64's finaliser over the three cells: well spread for neighbouring cells.
+    std::uint64_t h = 0;
+    for (std::int64_t c : k) {
+      h ^= std::uint64_t(c) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+      h = (h ^ (h >> 30)) * 0xBF58476D1CE4E5B9ull;
+      h = (h ^ (h >> 27)) * 0x94D049BB133111EBull;
+      h ^= h >> 31;
+    }
+    return std::size_t(h);
+  }
+};
+
+// Joins the threads it holds when it goes, also when starting one of them threw.
+struct JoinAll {
+  std::vector<std::thread> threads;
+  ~JoinAll() {
+    for (std::thread& thread : threads)
+      if (thread.joinable()) thread.join();
+  }
+};
+
 }  // namespace
 
 struct OnlineSkeleton::State {
@@ -60,9 +87,10 @@ struct OnlineSkeleton::State {
   detail::TileBuildSettings settings;
   detail::TilePointIndex index;
   PointCloud cloud;
-  std::unordered_set<std::uint64_t> voxels;
+  std::unordered_set<VoxelKey, VoxelKeyHash> voxels;
   std::vector<detail::TileOutcome> outcomes;
-  std::vector<char> dirty;  ///< points within its reach added since the tile was last built
+  std::vector<char> dirty;        ///< points within its reach added since the tile was last built
+  bool outcomes_changed = false;  ///< a tile was rebuilt since the last stitch
   SkeletonGraph graph;
   std::size_t updates = 0;
 
@@ -83,24 +111,35 @@ struct OnlineSkeleton::State {
     settings.memory_limit_bytes = options.build.memory_limit_bytes;
   }
 
-  // Same grid cell of voxel_size as a point already in: nothing new.
+  // Same grid cell of voxel_size as a point already in: nothing new. Cells beyond the
+  // range of the integer key (points a billion cells out) are always new.
   bool isNew(const Vec3f& p) {
     if (!(options.voxel_size > 0)) return true;
-    const auto cell = [&](float x) {
-      return std::uint64_t(std::int64_t(std::floor(double(x) / options.voxel_size)) & 0x1FFFFF);
-    };
-    const std::uint64_t key = cell(p.x()) | (cell(p.y()) << 21) | (cell(p.z()) << 42);
+    constexpr double kLargestCell = 1e15;
+    VoxelKey key{};
+    for (int axis = 0; axis < 3; ++axis) {
+      const double cell = std::floor(double(p[axis]) / options.voxel_size);
+      if (!(std::fabs(cell) < kLargestCell)) return true;
+      key[std::size_t(axis)] = std::int64_t(cell);
+    }
     return voxels.insert(key).second;
   }
 
   // The tiles whose build sees p: p within max_ray_length of their build bounds in x and y.
+  // The candidates reach one tile beyond the owners of p -/+ the reach, so that a point on
+  // a tile's edge (which belongs to the higher tile) or a rounding of the sums misses none;
+  // the exact test, pointsNear's, decides.
   void markTilesSeeing(const Vec3f& p) {
     const double reach = overlap + params.max_ray_length;
     const std::size_t a = grid.owner(Vec3(p.x() - reach, p.y() - reach, 0));
     const std::size_t b = grid.owner(Vec3(p.x() + reach, p.y() + reach, 0));
-    const std::size_t columns = grid.columns();
-    for (std::size_t j = a / columns; j <= b / columns; ++j) {
-      for (std::size_t i = a % columns; i <= b % columns; ++i) {
+    const std::size_t columns = grid.columns(), rows = grid.rows();
+    const std::size_t i0 = a % columns > 0 ? a % columns - 1 : 0;
+    const std::size_t j0 = a / columns > 0 ? a / columns - 1 : 0;
+    const std::size_t i1 = std::min(columns - 1, b % columns + 1);
+    const std::size_t j1 = std::min(rows - 1, b / columns + 1);
+    for (std::size_t j = j0; j <= j1; ++j) {
+      for (std::size_t i = i0; i <= i1; ++i) {
         const std::size_t t = i + columns * j;
         if (dirty[t]) continue;
         const Aabb box = detail::tileBuildBounds(grid.box(t), settings);
@@ -133,10 +172,11 @@ struct OnlineSkeleton::State {
       }
     };
     const std::size_t workers = std::min(todo.size(), std::size_t(std::max(1, options.workers)));
-    std::vector<std::thread> threads;
-    for (std::size_t w = 1; w < workers; ++w) threads.emplace_back(work);
-    work();
-    for (std::thread& thread : threads) thread.join();
+    {
+      JoinAll pool;
+      for (std::size_t w = 1; w < workers; ++w) pool.threads.emplace_back(work);
+      work();
+    }
     // Tiles that failed stay dirty (the next update tries them again); the first failure in
     // tile order is thrown after the others are kept.
     std::exception_ptr error;
@@ -147,6 +187,7 @@ struct OnlineSkeleton::State {
         continue;
       }
       outcomes[t] = std::move(fresh[k]);
+      outcomes_changed = true;
       dirty[t] = 0;
       ++rebuilt;
     }
@@ -163,8 +204,14 @@ OnlineSkeleton::OnlineSkeleton(const SkeletonParams& params, const Aabb& bounds,
   if (!(overlap >= 0) || !std::isfinite(overlap)) {
     throw std::invalid_argument("tile_overlap must be a finite number of metres, at least 0");
   }
-  if (options.voxel_size < 0 || !std::isfinite(options.voxel_size)) {
-    throw std::invalid_argument("voxel_size must be a finite number of metres, at least 0");
+  constexpr double kLeastVoxel = 1e-4;
+  if (!(options.voxel_size == 0 ||
+        (options.voxel_size >= kLeastVoxel && std::isfinite(options.voxel_size)))) {
+    throw std::invalid_argument("voxel_size must be 0 (keep every point) or at least 0.1 mm");
+  }
+  if (options.workers < 1) throw std::invalid_argument("workers must be at least 1");
+  if (options.build.threads < 1 || options.build.threads > kMaxBuildThreads) {
+    throw std::invalid_argument("threads must be 1 to " + std::to_string(kMaxBuildThreads));
   }
   const double tile_size = chooseTileSize(options, params, overlap);
   state_ = std::make_unique<State>(params, bounds, std::move(options), overlap, tile_size);
@@ -198,10 +245,12 @@ OnlineUpdate OnlineSkeleton::addPoints(const PointCloud& points) {
   update.tiles_s = since(t1);
 
   const auto t2 = std::chrono::steady_clock::now();
-  if (!s.cloud.empty()) {
+  // Tiles unchanged since the last stitch (the new points reach none): the same graph.
+  if (s.outcomes_changed) {
     BuildResult stitched =
         detail::stitchOutcomes(s.grid, s.outcomes, s.index, s.params, s.settings, s.tile_size, "");
     s.graph = std::move(stitched.graph);
+    s.outcomes_changed = false;
   }
   ++s.updates;
   update.stitch_s = since(t2);

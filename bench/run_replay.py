@@ -1,0 +1,158 @@
+#!/usr/bin/env python3
+"""Online benchmark: for each generated scene, a simulated exploration (`skelgraph gen SCENE
+--scans N`) replayed on the online skeleton (`skelgraph replay --compare --inside`), which at
+every step also builds the accumulated map in one batch and evaluates both. Reports, per
+scene, the median and worst update time against the batch time at the same step, the final
+map's quality (coverage, query success, median path ratio, vertices) online and batch, and
+the peak memory (RSS) of a replay without --compare against a `skelgraph build` of the final
+map, as a Markdown table.
+
+  python3 bench/run_replay.py                          # maze60, office, multistorey, cave
+  python3 bench/run_replay.py --scenes maze120 --scans 100 --markdown bench/replay.md
+"""
+
+import argparse
+import json
+import os
+import shlex
+import statistics
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+# name -> (gen scene, size in metres or 0 for the default)
+SCENES = {
+    "maze60": ("maze", 60), "maze120": ("maze", 120), "office": ("office", 0),
+    "multistorey": ("multistorey", 0), "cave": ("cave", 0),
+}
+
+
+def run(cmd):
+    """Runs cmd; returns its peak RSS in MB. Raises on failure."""
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    _, status, usage = os.wait4(proc.pid, 0)
+    err = proc.stderr.read()
+    if status != 0:
+        raise RuntimeError(f"{shlex.join(cmd)} failed:\n{err}")
+    return usage.ru_maxrss / 1024.0
+
+
+def bench_scene(cli, name, args, work):
+    scene, size = SCENES[name]
+    scans = os.path.join(work, name + "-scans")
+    gen = [cli, "gen", scene, "-o", scans, "--scans", str(args.scans),
+           "--sensor-range", str(args.sensor_range), "--seed", str(args.seed)]
+    if size:
+        gen += ["--size", str(size)]
+    run(gen)
+    with open(os.path.join(scans, "sequence.json")) as f:
+        sequence = json.load(f)
+    compared = os.path.join(work, name + "-compare")
+    run([cli, "replay", scans, "-o", compared, "--compare", "--inside", "--queries",
+         str(args.queries), "--every", str(args.scans), "--threads", str(args.threads)])
+    with open(os.path.join(compared, "report.json")) as f:
+        report = json.load(f)
+    plain = os.path.join(work, name + "-plain")
+    replay_rss = run([cli, "replay", scans, "-o", plain, "--every", str(args.scans),
+                      "--threads", str(args.threads)])
+    b = sequence["bounds"]
+    bounds = ",".join(str(v) for v in b["min"] + b["max"])
+    batch_rss = run([cli, "build", os.path.join(plain, "map.pcd"), "-o",
+                     os.path.join(work, name + "-batch.json"), "--preset", sequence["preset"],
+                     "--bounds", bounds, "--threads", str(args.threads)])
+
+    steps = report["steps"]
+    timed = [s for s in steps if s.get("batch_s")]
+    ratios = [s["update_s"] / s["batch_s"] for s in timed]
+    last = steps[-1]
+    added = [s["points_added"] / s["points"] for s in steps[1:] if s["points"]]
+    return {
+        "scene": name, "steps": len(steps), "points": last["points"],
+        "median_added": statistics.median(added) if added else float("nan"),
+        "update_median": statistics.median(s["update_s"] for s in steps),
+        "update_max": max(s["update_s"] for s in steps),
+        "batch_median": statistics.median(s["batch_s"] for s in timed),
+        "ratio_median": statistics.median(ratios), "ratio_max": max(ratios),
+        "tiles": last["tiles"],
+        "rebuilt_median": statistics.median(s["tiles_rebuilt"] for s in steps),
+        "valid": min(s["valid_fraction"] for s in steps),
+        "vertices": last["vertices"], "batch_vertices": last.get("batch_vertices"),
+        "coverage": last.get("coverage"), "batch_coverage": last.get("batch_coverage"),
+        "success": last.get("success_rate"), "batch_success": last.get("batch_success_rate"),
+        "path_ratio": last.get("median_length_ratio"),
+        "batch_path_ratio": last.get("batch_median_length_ratio"),
+        "replay_rss": replay_rss, "batch_rss": batch_rss,
+        "tile_size": report["tile_size_m"],
+    }
+
+
+def pct(v):
+    return "-" if v is None else f"{100 * v:.1f} %"
+
+
+def num(v, digits=3):
+    return "-" if v is None else f"{v:.{digits}f}"
+
+
+def markdown(rows, args):
+    lines = [
+        f"Scans: {args.scans} per scene, sensor range {args.sensor_range} m, seed {args.seed}; "
+        f"evaluation inside the scanned structure, {args.queries} queries per step; "
+        f"threads {args.threads}.",
+        "",
+        "| scene | steps | points (final) | new points per step, median | tiles rebuilt, median "
+        "(of) | update s, median / max | batch s, median | update / batch, median / max "
+        "| valid, worst step |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['scene']} | {r['steps']} | {r['points']} | {pct(r['median_added'])} | "
+            f"{r['rebuilt_median']:g} ({r['tiles']}) | {num(r['update_median'])} / "
+            f"{num(r['update_max'])} | {num(r['batch_median'])} | {num(r['ratio_median'], 1)} / "
+            f"{num(r['ratio_max'], 1)} | {pct(r['valid'])} |")
+    lines += [
+        "",
+        "| scene | vertices, online / batch | coverage, online / batch | success, online / batch "
+        "| path ratio, online / batch | peak RSS MB, replay / batch build |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['scene']} | {r['vertices']} / {r['batch_vertices']} | {pct(r['coverage'])} / "
+            f"{pct(r['batch_coverage'])} | {pct(r['success'])} / {pct(r['batch_success'])} | "
+            f"{num(r['path_ratio'])} / {num(r['batch_path_ratio'])} | {r['replay_rss']:.0f} / "
+            f"{r['batch_rss']:.0f} |")
+    return "\n".join(lines) + "\n"
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--cli", default=os.path.join(ROOT, "build", "skelgraph"))
+    parser.add_argument("--scenes", nargs="+", default=["maze60", "office", "multistorey", "cave"],
+                        choices=sorted(SCENES))
+    parser.add_argument("--scans", type=int, default=30)
+    parser.add_argument("--sensor-range", type=float, default=8.0)
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--queries", type=int, default=200)
+    parser.add_argument("--threads", type=int, default=1)
+    parser.add_argument("--markdown", help="also write the table to this file")
+    args = parser.parse_args()
+    if not os.path.exists(args.cli):
+        sys.exit(f"{args.cli}: build the CLI first (cmake --build build)")
+    rows = []
+    with tempfile.TemporaryDirectory(prefix="skelgraph-replay-") as work:
+        for name in args.scenes:
+            print(f"{name} ...", file=sys.stderr, flush=True)
+            rows.append(bench_scene(args.cli, name, args, work))
+    text = markdown(rows, args)
+    print(text)
+    if args.markdown:
+        with open(args.markdown, "w") as f:
+            f.write(text)
+
+
+if __name__ == "__main__":
+    main()
