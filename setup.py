@@ -58,7 +58,7 @@ class CMakeBuild(build_ext):
                         "-j", jobs], check=True)
         # The module's file name carries the Python ABI (pybind11 names it so): a build for
         # another Python has no file of this name.
-        built = build_dir / "python" / ("skelgraph" + sysconfig.get_config_var("EXT_SUFFIX"))
+        built = build_dir / "python" / "skelgraph" / ("_core" + sysconfig.get_config_var("EXT_SUFFIX"))
         if not built.is_file():
             sys.exit(f"{built} was not built: is {build_dir} configured for {sys.executable}?")
         target = Path(self.get_ext_fullpath(ext.name))
@@ -77,7 +77,9 @@ setup(
     long_description_content_type="text/markdown",
     python_requires=">=3.8",
     install_requires=["numpy"],
-    ext_modules=[Extension("skelgraph", sources=[])],
+    packages=["skelgraph"],
+    package_dir={"skelgraph": "python/skelgraph"},
+    ext_modules=[Extension("skelgraph._core", sources=[])],
     cmdclass={"build_ext": CMakeBuild},
     zip_safe=False,
     # setuptools' folders out of the way of build/ (the CMake build of scripts/setup.sh).

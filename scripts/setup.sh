@@ -9,6 +9,8 @@ PACKAGES=(build-essential cmake ninja-build pkg-config
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev
   python3-dev python3-pybind11 pybind11-dev python3-numpy python3-pytest python3-networkx
   python3-matplotlib
+  # python3 -m skelgraph.distributed: tiled builds fanned out on Dask
+  python3-distributed
   # `pip install .` (setup.py runs CMake) and its test, which installs into a fresh venv
   python3-setuptools python3-wheel python3-pip python3-venv
   liboctomap-dev clang libclang-rt-14-dev

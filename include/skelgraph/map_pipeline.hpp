@@ -99,4 +99,25 @@ MapBuildResult buildFromFile(const std::string& path, const SkeletonParams& para
 MapBuildResult buildFromPoints(PointCloud cloud, const SkeletonParams& params,
                                const MapBuildOptions& options = {}, const std::string& name = {});
 
+/// A tiled build of a prepared map set up as buildFromPrepared sets it up (the ground check,
+/// the bounds), for its tiles to be built elsewhere: buildTileGraph(map.cloud, bounds, t,
+/// params, tiled) for each of the `tiles` tiles, wherever, then finishTiledBuild with the
+/// graphs in tile order gives buildFromPrepared's graph.
+struct TiledBuildJob {
+  PreparedMap map;
+  SkeletonParams params;           ///< after the ground check (addFloorWhereNoGround)
+  Aabb bounds;                     ///< given or suggested
+  TiledBuildOptions tiled;         ///< what each tile's build and the stitch take
+  std::size_t tiles = 0;           ///< in the grid (tileBoxes(bounds, tile_size).size())
+  std::vector<std::string> notes;  ///< what the set-up decided on its own
+};
+
+/// Throws std::invalid_argument as buildFromPrepared does, and for tile_size <= 0 or a start.
+TiledBuildJob prepareTiledBuild(PreparedMap map, const SkeletonParams& params,
+                                const MapBuildOptions& options);
+
+/// The job's tiles stitched against the exact index of the whole map: buildFromPrepared's
+/// graph, byte for byte apart from meta.timings_s ("load", "index", "stitch", "total").
+MapBuildResult finishTiledBuild(TiledBuildJob job, const std::vector<SkeletonGraph>& tiles);
+
 }  // namespace skelgraph

@@ -74,4 +74,21 @@ struct TiledBuildOptions {
 BuildResult buildTiled(const PointCloud& cloud, const DistanceMap& whole_map, const Aabb& bounds,
                        const SkeletonParams& params, const TiledBuildOptions& options);
 
+/// The two halves of buildTiled, for tiles built elsewhere (other processes, other machines):
+/// the graph of tile `tile` (row-major, as tileBoxes numbers them) built as buildTiled builds
+/// it, on the whole `cloud` (only the points near the tile are indexed; give
+/// options.build.map_extent when `cloud` holds fewer points than the map). meta.backend names
+/// the tile's backend, "" when the tile built nothing. Throws std::invalid_argument for a
+/// tile beyond the grid, and as buildTiled does.
+SkeletonGraph buildTileGraph(const PointCloud& cloud, const Aabb& bounds, std::size_t tile,
+                             const SkeletonParams& params, const TiledBuildOptions& options);
+
+/// The tiles' graphs (buildTileGraph of every tile, in tile order, read back from the graph
+/// file format if need be) stitched as buildTiled stitches them: the same graph as
+/// buildTiled's with the same arguments, apart from meta.timings_s ("stitch", "total").
+/// Throws std::invalid_argument when there are not as many graphs as tiles.
+BuildResult stitchTileGraphs(const std::vector<SkeletonGraph>& tiles, const DistanceMap& whole_map,
+                             const Aabb& bounds, const SkeletonParams& params,
+                             const TiledBuildOptions& options);
+
 }  // namespace skelgraph

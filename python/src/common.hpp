@@ -12,6 +12,7 @@
 #include <pybind11/pybind11.h>
 
 #include <functional>
+#include <optional>
 #include <string>
 
 namespace skelgraph::python {
@@ -68,11 +69,28 @@ struct PyParams {
 /// params argument of build(): None (defaults), a Params, or a preset name.
 SkeletonParams paramsFromObject(const py::handle& params);
 
+/// build()'s params and preset keywords: one of them (ValueError for both).
+SkeletonParams paramsOrPreset(const py::object& params,
+                              const std::optional<std::string>& preset_name);
+
+/// build()'s keywords as the library's options (ValueError for invalid ones).
+MapBuildOptions buildOptions(const py::object& bounds, const py::object& start,
+                             const std::optional<std::string>& map_name, int threads,
+                             double memory_limit_mb, const std::string& backend,
+                             const std::string& unknown, bool remove_outliers, double tile_size,
+                             std::optional<double> tile_overlap);
+
+/// build()'s map: a file in any format (read with the GIL released; OSError for what keeps
+/// it from being read) or an (N, 3) array, set up (prepareMap).
+PreparedMap preparedMap(const py::object& points, const SkeletonParams& params,
+                        const MapBuildOptions& options, const std::optional<std::string>& name);
+
 /// A skelgraph.Graph holding `graph`, planning in `map` (its points).
 py::object graphObject(SkeletonGraph graph, PointCloud map);
 
 void bindParams(py::module_& m);
 void bindGraph(py::module_& m);
 void bindOnline(py::module_& m);
+void bindTiled(py::module_& m);
 
 }  // namespace skelgraph::python

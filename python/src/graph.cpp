@@ -273,6 +273,53 @@ std::string reprOf(const PyGraph& g) {
 
 }  // namespace
 
+SkeletonParams paramsOrPreset(const py::object& params,
+                              const std::optional<std::string>& preset_name) {
+  if (preset_name && !params.is_none()) throw py::value_error("give params or preset, not both");
+  return preset_name ? preset(*preset_name) : paramsFromObject(params);
+}
+
+MapBuildOptions buildOptions(const py::object& bounds, const py::object& start,
+                             const std::optional<std::string>& map_name, int threads,
+                             double memory_limit_mb, const std::string& backend,
+                             const std::string& unknown, bool remove_outliers, double tile_size,
+                             std::optional<double> tile_overlap) {
+  MapBuildOptions options;
+  options.setup = setupOptions(unknown, remove_outliers, memory_limit_mb);
+  options.backend = parseBackend(backend);
+  options.build.threads = threads;  // checked by the library
+  if (!bounds.is_none()) options.bounds = boundsFromObject(bounds);
+  if (!start.is_none()) options.start = vec3FromObject(start, "start");
+  if (map_name) options.map_name = *map_name;
+  if (!(tile_size >= 0)) throw py::value_error("tile_size: must be 0 (one build) or more");
+  if (tile_size > 0) {
+    // As the CLI: tiles side by side use the threads better than rays cast in parallel.
+    options.tiles.tile_size = tile_size;
+    options.tiles.tile_overlap = tile_overlap;
+    options.tiles.workers = threads;
+    options.build.threads = 1;
+  }
+  return options;
+}
+
+PreparedMap preparedMap(const py::object& points, const SkeletonParams& params,
+                        const MapBuildOptions& options, const std::optional<std::string>& name) {
+  // buildFromFile in its two steps, so that only the reading's errors become OSError.
+  PreparedMap prepared;
+  std::string path;
+  if (asPath(points, path)) {
+    withFileErrors(path, true, [&] {
+      py::gil_scoped_release release;
+      prepared = prepareMap(path, params, options.setup);
+    });
+  } else {
+    PointCloud cloud = cloudFromArray(points, "points");
+    py::gil_scoped_release release;
+    prepared = prepareMap(std::move(cloud), params, options.setup, name.value_or(""));
+  }
+  return prepared;
+}
+
 py::object graphObject(SkeletonGraph graph, PointCloud map) {
   auto data = std::make_shared<MapData>();
   data->cloud = std::move(map);
@@ -546,30 +593,13 @@ may reach from its centre (default: the graph's max_ray_length).
       [](const py::object& points, const py::object& params, const py::object& bounds,
          const py::object& start, const std::optional<std::string>& preset_name,
          const std::optional<std::string>& map_name, int threads, double memory_limit_mb,
-         const std::string& backend, const std::string& unknown, bool remove_outliers) {
-        if (preset_name && !params.is_none())
-          throw py::value_error("give params or preset, not both");
-        const SkeletonParams p = preset_name ? preset(*preset_name) : paramsFromObject(params);
-        MapBuildOptions options;
-        options.setup = setupOptions(unknown, remove_outliers, memory_limit_mb);
-        options.backend = parseBackend(backend);
-        options.build.threads = threads;  // checked by the library
-        if (!bounds.is_none()) options.bounds = boundsFromObject(bounds);
-        if (!start.is_none()) options.start = vec3FromObject(start, "start");
-        if (map_name) options.map_name = *map_name;
-        // buildFromFile in its two steps, so that only the reading's errors become OSError.
-        PreparedMap prepared;
-        std::string path;
-        if (asPath(points, path)) {
-          withFileErrors(path, true, [&] {
-            py::gil_scoped_release release;
-            prepared = prepareMap(path, p, options.setup);
-          });
-        } else {
-          PointCloud cloud = cloudFromArray(points, "points");
-          py::gil_scoped_release release;
-          prepared = prepareMap(std::move(cloud), p, options.setup, map_name.value_or(""));
-        }
+         const std::string& backend, const std::string& unknown, bool remove_outliers,
+         double tile_size, std::optional<double> tile_overlap) {
+        const SkeletonParams p = paramsOrPreset(params, preset_name);
+        const MapBuildOptions options =
+            buildOptions(bounds, start, map_name, threads, memory_limit_mb, backend, unknown,
+                         remove_outliers, tile_size, tile_overlap);
+        PreparedMap prepared = preparedMap(points, p, options, map_name);
         MapBuildResult result;
         {
           py::gil_scoped_release release;
@@ -588,7 +618,8 @@ may reach from its centre (default: the graph's max_ray_length).
       py::arg("map_name") = py::none(), py::arg("threads") = 1,
       py::arg("memory_limit_mb") = double(kDefaultMemoryLimitBytes >> 20),
       py::arg("backend") = "auto", py::arg("unknown") = "occupied",
-      py::arg("remove_outliers") = false,
+      py::arg("remove_outliers") = false, py::arg("tile_size") = 0.0,
+      py::arg("tile_overlap") = py::none(),
       R"doc(
 Builds the skeleton graph of the free space of a map as `skelgraph build` does
 (skelgraph::buildFromFile / buildFromPoints): the same map and options give the same graph
@@ -605,7 +636,9 @@ automatically. map_name: recorded in meta.map
 every count). memory_limit_mb: cap on loading, indexing and the build's grids, as
 --memory-limit. backend: "auto", "kdtree" or "grid", as --backend. unknown: what an OctoMap's
 unknown space counts as, "occupied" or "free", as --unknown. remove_outliers: drop isolated
-points first, as --remove-outliers.
+points first, as --remove-outliers. tile_size > 0: built in tiles of at most that many
+metres and stitched, as --tile-size (tile_overlap: --tile-overlap, default max_ray_length;
+threads then build tiles side by side, as in the CLI).
 The GIL is released while loading and building; the points built on are kept in the Graph
 (graph.map) for planning. What the set-up decides on its own (an artificial floor under a map
 without ground) comes as a UserWarning.

@@ -49,7 +49,7 @@ py::dict sceneDict(Scene& scene) {
 }  // namespace
 }  // namespace skelgraph::python
 
-PYBIND11_MODULE(skelgraph, m) {
+PYBIND11_MODULE(_core, m) {
   namespace sp = skelgraph::python;
   namespace py = pybind11;
   m.doc() = R"doc(
@@ -150,4 +150,5 @@ skeleton reaches), loops and storey_floors. size 0: the scene's default.
   sp::bindParams(m);
   sp::bindGraph(m);
   sp::bindOnline(m);
+  sp::bindTiled(m);
 }

@@ -31,7 +31,8 @@ def cli_path():
     path = os.environ.get("SKELGRAPH_CLI")
     if path:
         return Path(path)
-    return Path(skelgraph.__file__).resolve().parent.parent / "skelgraph"
+    # The package is <build>/python/skelgraph/, the CLI <build>/skelgraph.
+    return Path(skelgraph.__file__).resolve().parents[2] / "skelgraph"
 
 
 def run_cli(*args, check=True):

@@ -30,53 +30,104 @@ void addSetupTimings(GraphMeta& meta, double load_s, double index_s) {
     if (name == "total") value = value + index_s + load_s;
 }
 
-// The tiled build: the tiles index their own points; the whole map gets the exact index that
-// the seams and the final check need (no grid over the whole bounds).
-BuildResult buildTiledOn(const PreparedMap& map, const Aabb& bounds, const SkeletonParams& params,
-                         const MapBuildOptions& options, DistanceBackend& whole) {
-  if (options.start) {
-    throw std::invalid_argument("a tiled build chooses each tile's start itself: give no start");
-  }
-  whole = makeDistanceBackend(map.cloud, bounds, params, BackendKind::KdTree,
-                              options.setup.memory_limit_bytes);
+// The exact index of the whole map that a tiled build's seams and final check need (no grid
+// over the whole bounds: the tiles index their own points).
+DistanceBackend wholeMapIndex(const TiledBuildJob& job) {
+  DistanceBackend whole =
+      makeDistanceBackend(job.map.cloud, job.bounds, job.params, BackendKind::KdTree,
+                          job.tiled.build.memory_limit_bytes);
   whole.reason = "the whole map, for the seams and the final check (tiles: their own)";
-  TiledBuildOptions tiled;
-  tiled.tiles = options.tiles;
-  tiled.backend = options.backend;
-  tiled.map_name = options.map_name.empty() ? map.name : options.map_name;
-  tiled.build.threads = options.build.threads;
-  tiled.build.memory_limit_bytes = options.setup.memory_limit_bytes;
-  tiled.build.map_extent = boundingBox(map.cloud);
-  return buildTiled(map.cloud, *whole.map, bounds, params, tiled);
+  return whole;
 }
 
-}  // namespace
-
-MapBuildResult buildFromPrepared(PreparedMap map, const SkeletonParams& given_params,
-                                 const MapBuildOptions& options) {
-  given_params.validate();
-  // Errors about this map's points say which map; nameless points (an array) have no prefix.
-  const std::string prefix = map.name.empty() ? "" : map.name + ": ";
-  SkeletonParams params = given_params;
-  const std::optional<std::string> floor_note =
-      addFloorWhereNoGround(params, map.cloud, &map.layers);
+// The ground check and the bounds, as every build of a prepared map starts.
+Aabb boundsFor(const PreparedMap& map, const MapBuildOptions& options, const std::string& prefix) {
   const Aabb bounds = options.bounds.value_or(map.suggested_bounds);
   if (!options.bounds && !bounds.isValid()) {
     throw std::invalid_argument(prefix + "the points span no volume (bounds " + corners(bounds) +
                                 "); give bounds with some extent on every axis");
   }
+  return bounds;
+}
+
+std::string prefixOf(const PreparedMap& map) {
+  return map.name.empty() ? "" : map.name + ": ";
+}
+
+}  // namespace
+
+TiledBuildJob prepareTiledBuild(PreparedMap map, const SkeletonParams& params,
+                                const MapBuildOptions& options) {
+  params.validate();
+  const std::string prefix = prefixOf(map);
+  if (!(options.tiles.tile_size > 0)) {
+    throw std::invalid_argument("a tiled build needs a tile size above 0");
+  }
+  if (options.start) {
+    throw std::invalid_argument(prefix +
+                                "a tiled build chooses each tile's start itself: give no start");
+  }
+  TiledBuildJob job;
+  job.params = params;
+  if (const std::optional<std::string> note =
+          addFloorWhereNoGround(job.params, map.cloud, &map.layers)) {
+    job.notes.push_back(*note);
+  }
+  job.bounds = boundsFor(map, options, prefix);
+  job.tiled.tiles = options.tiles;
+  job.tiled.backend = options.backend;
+  job.tiled.map_name = options.map_name.empty() ? map.name : options.map_name;
+  job.tiled.build.threads = options.build.threads;
+  job.tiled.build.memory_limit_bytes = options.setup.memory_limit_bytes;
+  job.tiled.build.map_extent = boundingBox(map.cloud);
+  try {
+    job.tiles = tileBoxes(job.bounds, options.tiles.tile_size).size();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(prefix + e.what());
+  }
+  job.map = std::move(map);
+  return job;
+}
+
+MapBuildResult finishTiledBuild(TiledBuildJob job, const std::vector<SkeletonGraph>& tiles) {
+  MapBuildResult out;
+  out.backend = wholeMapIndex(job);
+  try {
+    static_cast<BuildResult&>(out) =
+        stitchTileGraphs(tiles, *out.backend.map, job.bounds, job.params, job.tiled);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(prefixOf(job.map) + e.what());
+  }
+  addSetupTimings(out.graph.meta, job.map.load_s, out.backend.index_s);
+  out.notes = std::move(job.notes);
+  out.map = std::move(job.map);
+  return out;
+}
+
+MapBuildResult buildFromPrepared(PreparedMap map, const SkeletonParams& given_params,
+                                 const MapBuildOptions& options) {
+  given_params.validate();
+  // Errors about this map's points say which map; nameless points (an array) have no prefix.
+  const std::string prefix = prefixOf(map);
   if (options.tiles.tile_size > 0) {
+    TiledBuildJob job = prepareTiledBuild(std::move(map), given_params, options);
     MapBuildResult out;
+    out.backend = wholeMapIndex(job);
     try {
-      static_cast<BuildResult&>(out) = buildTiledOn(map, bounds, params, options, out.backend);
+      static_cast<BuildResult&>(out) =
+          buildTiled(job.map.cloud, *out.backend.map, job.bounds, job.params, job.tiled);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(prefix + e.what());
     }
-    addSetupTimings(out.graph.meta, map.load_s, out.backend.index_s);
-    if (floor_note) out.notes.push_back(*floor_note);
-    out.map = std::move(map);
+    addSetupTimings(out.graph.meta, job.map.load_s, out.backend.index_s);
+    out.notes = std::move(job.notes);
+    out.map = std::move(job.map);
     return out;
   }
+  SkeletonParams params = given_params;
+  const std::optional<std::string> floor_note =
+      addFloorWhereNoGround(params, map.cloud, &map.layers);
+  const Aabb bounds = boundsFor(map, options, prefix);
   DistanceBackend backend = makeDistanceBackend(map.cloud, bounds, params, options.backend,
                                                 options.setup.memory_limit_bytes);
 

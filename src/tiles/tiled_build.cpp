@@ -55,18 +55,16 @@ std::vector<detail::TileOutcome> buildTiles(const PointCloud& cloud, const detai
   return outcomes;
 }
 
-}  // namespace
-
-BuildResult buildTiled(const PointCloud& cloud, const DistanceMap& whole_map, const Aabb& bounds,
-                       const SkeletonParams& params, const TiledBuildOptions& options) {
-  params.validate();
-  const auto t0 = std::chrono::steady_clock::now();
-  if (cloud.empty()) throw std::invalid_argument("the map has no points");
-  const double overlap = tileOverlap(options.tiles, params);
+double checkedOverlap(const TileOptions& tiles, const SkeletonParams& params) {
+  const double overlap = tileOverlap(tiles, params);
   if (!(overlap >= 0) || !std::isfinite(overlap)) {
     throw std::invalid_argument("tile_overlap must be a finite number of metres, at least 0");
   }
-  const detail::TileGrid grid(bounds, options.tiles.tile_size);
+  return overlap;
+}
+
+detail::TileBuildSettings settingsFor(const PointCloud& cloud, const Aabb& bounds, double overlap,
+                                      const TiledBuildOptions& options) {
   detail::TileBuildSettings settings;
   settings.bounds = bounds;
   settings.map_extent = options.build.map_extent.value_or(boundingBox(cloud));
@@ -74,6 +72,63 @@ BuildResult buildTiled(const PointCloud& cloud, const DistanceMap& whole_map, co
   settings.backend = options.backend;
   settings.threads = options.build.threads;
   settings.memory_limit_bytes = options.build.memory_limit_bytes;
+  return settings;
+}
+
+}  // namespace
+
+SkeletonGraph buildTileGraph(const PointCloud& cloud, const Aabb& bounds, std::size_t tile,
+                             const SkeletonParams& params, const TiledBuildOptions& options) {
+  params.validate();
+  if (cloud.empty()) throw std::invalid_argument("the map has no points");
+  const double overlap = checkedOverlap(options.tiles, params);
+  const detail::TileGrid grid(bounds, options.tiles.tile_size);
+  if (tile >= grid.size()) {
+    throw std::invalid_argument("tile " + std::to_string(tile) + ": the grid has " +
+                                std::to_string(grid.size()) + " tiles");
+  }
+  const detail::TileBuildSettings settings = settingsFor(cloud, bounds, overlap, options);
+  const Aabb own = grid.box(tile);
+  const PointCloud near =
+      detail::pointsNear(cloud, detail::tileBuildBounds(own, settings), params.max_ray_length);
+  detail::TileOutcome outcome = detail::buildTile(near, own, params, settings);
+  outcome.graph.meta.backend = outcome.backend;
+  return std::move(outcome.graph);
+}
+
+BuildResult stitchTileGraphs(const std::vector<SkeletonGraph>& tiles, const DistanceMap& whole_map,
+                             const Aabb& bounds, const SkeletonParams& params,
+                             const TiledBuildOptions& options) {
+  params.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  const double overlap = checkedOverlap(options.tiles, params);
+  const detail::TileGrid grid(bounds, options.tiles.tile_size);
+  if (tiles.size() != grid.size()) {
+    throw std::invalid_argument(std::to_string(tiles.size()) + " tile graphs for a grid of " +
+                                std::to_string(grid.size()) + " tiles");
+  }
+  std::vector<detail::TileOutcome> outcomes(tiles.size());
+  for (std::size_t t = 0; t < tiles.size(); ++t) {
+    outcomes[t].graph = tiles[t];
+    outcomes[t].backend = tiles[t].meta.backend;
+  }
+  // The map extent is not used by the stitch: only the tiles' builds look at it.
+  const detail::TileBuildSettings settings = settingsFor(PointCloud{}, bounds, overlap, options);
+  BuildResult result = detail::stitchOutcomes(grid, outcomes, whole_map, params, settings,
+                                              options.tiles.tile_size, options.map_name);
+  const double stitch_s = since(t0);
+  result.graph.meta.timings_s = {{"stitch", stitch_s}, {"total", stitch_s}};
+  return result;
+}
+
+BuildResult buildTiled(const PointCloud& cloud, const DistanceMap& whole_map, const Aabb& bounds,
+                       const SkeletonParams& params, const TiledBuildOptions& options) {
+  params.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  if (cloud.empty()) throw std::invalid_argument("the map has no points");
+  const double overlap = checkedOverlap(options.tiles, params);
+  const detail::TileGrid grid(bounds, options.tiles.tile_size);
+  const detail::TileBuildSettings settings = settingsFor(cloud, bounds, overlap, options);
   const std::vector<detail::TileOutcome> outcomes =
       buildTiles(cloud, grid, params, settings, options.tiles);
   const double tiles_s = since(t0);

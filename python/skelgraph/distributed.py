@@ -1,0 +1,113 @@
+"""A tiled build fanned out on Dask: `skelgraph build MAP --tile-size T` with the tiles built
+by the workers of a dask.distributed cluster, and stitched here by the library.
+
+    python3 -m skelgraph.distributed MAP -o GRAPH --preset P --tile-size T [--workers N]
+    python3 -m skelgraph.distributed MAP -o GRAPH --tile-size T --scheduler tcp://host:8786
+
+With --workers N (default 2) a LocalCluster of N worker processes runs here; --scheduler
+names a running cluster's scheduler instead. The graph is the one `skelgraph build` writes
+with the same options, byte for byte with --no-timings, whatever the number of workers.
+In Python: build_distributed(job, client) with a TiledBuild and a dask.distributed Client.
+"""
+
+import argparse
+import sys
+import time
+
+import skelgraph
+
+
+def _build_tile(job, tile):
+    return job.build_tile(tile)
+
+
+def build_distributed(job, client):
+    """The graph of a TiledBuild, its tiles built by the client's workers (the job is sent
+    to each worker once) and stitched here. Returns (graph, seconds building the tiles)."""
+    started = time.perf_counter()
+    shared = client.scatter(job, broadcast=True)
+    futures = [client.submit(_build_tile, shared, t, pure=False) for t in range(job.tiles)]
+    texts = client.gather(futures)
+    tiles_s = time.perf_counter() - started
+    return job.finish(texts), tiles_s
+
+
+def parse_args(argv):
+    parser = argparse.ArgumentParser(
+        prog="python3 -m skelgraph.distributed",
+        description="A tiled build (skelgraph build --tile-size) with its tiles built on a "
+                    "Dask cluster.")
+    parser.add_argument("map", help="map file (any format skelgraph build reads)")
+    parser.add_argument("-o", "--output", required=True,
+                        help="graph file (.json, .graphml, .ply, .obj)")
+    parser.add_argument("--preset", help="parameter preset (default: maze values)")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="override one parameter (repeatable)")
+    parser.add_argument("--tile-size", type=float, required=True, help="m, above 0")
+    parser.add_argument("--tile-overlap", type=float, help="m (default: max_ray_length)")
+    parser.add_argument("--bounds", help="xmin,ymin,zmin,xmax,ymax,zmax (default: suggested)")
+    parser.add_argument("--threads", type=int, default=1, help="threads of each tile's build")
+    parser.add_argument("--memory-limit", type=float, default=4096, metavar="MB",
+                        help="cap on each tile's grids and indices (default 4096)")
+    parser.add_argument("--backend", default="auto", choices=["auto", "kdtree", "grid"])
+    parser.add_argument("--unknown", default="occupied", choices=["occupied", "free"])
+    parser.add_argument("--remove-outliers", action="store_true")
+    parser.add_argument("--no-timings", action="store_true",
+                        help="leave timings out, so equal inputs give byte-identical files")
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, default=2,
+                       help="worker processes of a local cluster (default 2)")
+    where.add_argument("--scheduler", help="address of a running cluster's scheduler")
+    return parser.parse_args(argv)
+
+
+def params_of(args):
+    params = skelgraph.Params(args.preset) if args.preset else skelgraph.Params()
+    for item in args.set:
+        key, sep, value = item.partition("=")
+        if not sep:
+            raise ValueError(f"--set {item}: expected KEY=VALUE")
+        setattr(params, key.strip(), value.strip())
+    return params
+
+
+def main(argv=None):
+    args = parse_args(sys.argv[1:] if argv is None else argv)
+    try:
+        from dask.distributed import Client, LocalCluster
+    except ImportError:
+        sys.exit("skelgraph.distributed needs dask.distributed (Debian: python3-distributed)")
+    try:
+        bounds = None
+        if args.bounds:
+            b = [float(v) for v in args.bounds.split(",")]
+            if len(b) != 6:
+                raise ValueError("--bounds: expected six numbers")
+            bounds = (tuple(b[:3]), tuple(b[3:]))
+        job = skelgraph.TiledBuild(
+            args.map, params_of(args), bounds, tile_size=args.tile_size,
+            tile_overlap=args.tile_overlap, threads=args.threads,
+            memory_limit_mb=args.memory_limit, backend=args.backend, unknown=args.unknown,
+            remove_outliers=args.remove_outliers)
+        for note in job.notes:
+            print("note: " + note, file=sys.stderr)
+        if args.scheduler:
+            with Client(args.scheduler) as client:
+                graph, tiles_s = build_distributed(job, client)
+            where = args.scheduler
+        else:
+            if args.workers < 1:
+                raise ValueError("--workers: must be 1 or more")
+            with LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True,
+                              dashboard_address=None) as cluster, Client(cluster) as client:
+                graph, tiles_s = build_distributed(job, client)
+            where = f"{args.workers} local workers"
+        graph.save(args.output, timings=not args.no_timings)
+    except (ValueError, OSError, RuntimeError) as error:
+        sys.exit(f"skelgraph.distributed: error: {error}")
+    print(f"wrote {args.output}: {len(graph.vertices)} vertices, {len(graph.edges)} edges; "
+          f"{job.tiles} tiles on {where} in {tiles_s:.2f} s", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,109 @@
+"""Tiled builds in three steps (TiledBuild) and fanned out on Dask (skelgraph.distributed):
+the same graph file as `skelgraph build --tile-size`, byte for byte, at every worker count."""
+
+import os
+import pickle
+import subprocess
+import sys
+import time
+
+import pytest
+
+import skelgraph
+from conftest import run_cli
+from skelgraph import distributed
+
+TILE = "8"
+
+
+@pytest.fixture(scope="module")
+def maze(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("distributed")
+    scene = skelgraph.generate_scene("maze", size=20, seed=4)
+    path = folder / "maze.pcd"
+    skelgraph.save_map(path, scene["points"])
+    return folder, path
+
+
+@pytest.fixture(scope="module")
+def cli_graph(maze):
+    folder, path = maze
+    out = folder / "cli.json"
+    run_cli("build", path, "-o", out, "--preset", "maze", "--tile-size", TILE, "--no-timings")
+    return out.read_text()
+
+
+def module_env():
+    """The environment for `python3 -m skelgraph.distributed`: this skelgraph on its path."""
+    env = dict(os.environ)
+    here = os.path.dirname(os.path.dirname(os.path.abspath(skelgraph.__file__)))
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (here, env.get("PYTHONPATH")) if p)
+    return env
+
+
+def test_three_steps_give_the_cli_graph(maze, cli_graph):
+    folder, path = maze
+    job = skelgraph.TiledBuild(path, preset="maze", tile_size=float(TILE))
+    assert job.tiles > 1
+    texts = [job.build_tile(t) for t in reversed(range(job.tiles))][::-1]
+    graph = job.finish(texts)
+    out = folder / "steps.json"
+    graph.save(out, timings=False)
+    assert out.read_text() == cli_graph
+    # build() with the same keywords, and a pickled job (what a worker gets), agree.
+    built = skelgraph.build(path, preset="maze", tile_size=float(TILE), threads=2)
+    assert built.to_json(timings=False) == graph.to_json(timings=False)
+    again = pickle.loads(pickle.dumps(job))
+    assert again.tiles == job.tiles and again.bounds == job.bounds
+    assert again.build_tile(1) == texts[1]
+    with pytest.raises(ValueError):
+        job.build_tile(job.tiles)
+    with pytest.raises(ValueError):
+        job.finish(texts[:-1])
+    with pytest.raises(ValueError):
+        skelgraph.TiledBuild(path, preset="maze", tile_size=0.0)
+
+
+def run_distributed(maze, workers):
+    folder, path = maze
+    out = folder / f"dask{workers}.json"
+    env = module_env()
+    started = time.perf_counter()
+    result = subprocess.run(
+        [sys.executable, "-m", "skelgraph.distributed", str(path), "-o", str(out), "--preset",
+         "maze", "--tile-size", TILE, "--workers", str(workers), "--no-timings"],
+        capture_output=True, text=True, env=env, timeout=300)
+    assert result.returncode == 0, result.stderr
+    assert "tiles on %d local workers" % workers in result.stderr
+    return out.read_text(), time.perf_counter() - started
+
+
+def test_dask_gives_the_cli_graph_at_every_worker_count(maze, cli_graph):
+    one, one_s = run_distributed(maze, 1)
+    two, two_s = run_distributed(maze, 2)
+    assert one == cli_graph
+    assert two == cli_graph
+    print(f"dask: 1 worker {one_s:.1f} s, 2 workers {two_s:.1f} s (with the cluster's start)")
+
+
+def test_dask_errors_are_one_line(maze):
+    folder, path = maze
+    result = subprocess.run(
+        [sys.executable, "-m", "skelgraph.distributed", str(folder / "missing.pcd"), "-o",
+         str(folder / "x.json"), "--tile-size", TILE, "--workers", "1"],
+        capture_output=True, text=True, env=module_env(), timeout=120)
+    assert result.returncode != 0
+    assert "skelgraph.distributed: error:" in result.stderr
+    assert not (folder / "x.json").exists()
+
+
+def test_build_distributed_with_a_client(maze, cli_graph):
+    from dask.distributed import Client, LocalCluster
+    folder, path = maze
+    job = skelgraph.TiledBuild(path, preset="maze", tile_size=float(TILE))
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster, Client(cluster) as client:
+        graph, tiles_s = distributed.build_distributed(job, client)
+    assert tiles_s > 0
+    assert graph.to_json(timings=False) == skelgraph.build(
+        path, preset="maze", tile_size=float(TILE)).to_json(timings=False)
