@@ -91,7 +91,8 @@ void expectInsideBounds(const Scene& s, bool trunks_above = false) {
 
 TEST(Scenes, NamesAndUnknownName) {
   const std::vector<std::string> names = skelgraph::sceneNames();
-  EXPECT_EQ(names, (std::vector<std::string>{"maze", "office", "multistorey", "cave", "forest"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"maze", "office", "multistorey", "cave", "forest",
+                                             "campus"}));
   try {
     skelgraph::generateScene("labyrinth");
     ADD_FAILURE() << "no exception";
@@ -207,4 +208,24 @@ TEST(Scenes, ForestTrunksAreApart) {
   std::size_t tall = 0;
   for (const auto& p : s.cloud.points) tall += p.z() > 3.9f;
   EXPECT_GT(tall, 1000u);  // trunks of 4-8 m rise above the bounds
+}
+
+TEST(Scenes, CampusHasBuildingsTreesAndGroundAndIsDeterministic) {
+  const Scene s = skelgraph::generateScene("campus", sized(120, 3));
+  EXPECT_EQ(s.preset, "outdoor");
+  EXPECT_DOUBLE_EQ(s.bounds.extent().x(), 120);
+  EXPECT_DOUBLE_EQ(s.bounds.extent().y(), 120);
+  std::size_t ground = 0, raised = 0;
+  for (const auto& p : s.cloud.points) {
+    ground += std::fabs(p.z()) < 1e-4;
+    raised += p.z() > 2.0;
+  }
+  EXPECT_GT(ground, 120u * 120u * 50u);  // most of the ground, at 0.1 m
+  EXPECT_GT(raised, 10000u);             // walls, roofs, crowns
+  EXPECT_FALSE(s.probes.empty());        // rooms and storeys of its buildings
+  expectFree(s);
+  expectInsideBounds(s, true);
+  const Scene again = skelgraph::generateScene("campus", sized(120, 3));
+  EXPECT_TRUE(again.cloud.points == s.cloud.points);
+  EXPECT_THROW(skelgraph::generateScene("campus", sized(30)), std::invalid_argument);
 }

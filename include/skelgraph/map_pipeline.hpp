@@ -112,12 +112,16 @@ struct TiledBuildJob {
   std::vector<std::string> notes;  ///< what the set-up decided on its own
 };
 
-/// Throws std::invalid_argument as buildFromPrepared does, and for tile_size <= 0 or a start.
+/// Throws std::invalid_argument as buildFromPrepared does for its set-up, for tile_size <= 0,
+/// a start, a negative overlap, threads outside 1..kMaxBuildThreads or workers < 1 (what
+/// the tiles' builds would refuse, before any of them runs).
 TiledBuildJob prepareTiledBuild(PreparedMap map, const SkeletonParams& params,
                                 const MapBuildOptions& options);
 
 /// The job's tiles stitched against the exact index of the whole map: buildFromPrepared's
-/// graph, byte for byte apart from meta.timings_s ("load", "index", "stitch", "total").
-MapBuildResult finishTiledBuild(TiledBuildJob job, const std::vector<SkeletonGraph>& tiles);
+/// graph, byte for byte apart from meta.timings_s ("load", "index", "stitch", "total"; the
+/// tiles' own builds are not timed here). The result holds a copy of the job's map.
+/// Throws std::invalid_argument when there are not job.tiles graphs.
+MapBuildResult finishTiledBuild(const TiledBuildJob& job, const std::vector<SkeletonGraph>& tiles);
 
 }  // namespace skelgraph

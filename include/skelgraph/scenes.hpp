@@ -32,7 +32,7 @@ struct Scene {
   std::vector<double> storey_floors;
 };
 
-/// Names accepted by generateScene: maze, office, multistorey, cave, forest.
+/// Names accepted by generateScene: maze, office, multistorey, cave, forest, campus.
 std::vector<std::string> sceneNames();
 
 /// Builds the named scene; throws std::invalid_argument for an unknown name (listing valid ones).

@@ -70,7 +70,8 @@ struct TiledBuildOptions {
 /// tile_overlap_m, tiles, tiles_empty, the seam and piece counts; meta.timings_s "tiles", "stitch"
 /// and "total". `params` are used as given (decide the artificial floor for the whole map
 /// first: addFloorWhereNoGround). Throws std::invalid_argument for invalid params, bounds,
-/// tile_size <= 0 or a negative overlap; MemoryLimitError from a tile.
+/// tile_size <= 0, a negative overlap, threads outside 1..kMaxBuildThreads or workers < 1;
+/// MemoryLimitError from a tile.
 BuildResult buildTiled(const PointCloud& cloud, const DistanceMap& whole_map, const Aabb& bounds,
                        const SkeletonParams& params, const TiledBuildOptions& options);
 

@@ -11,6 +11,7 @@ In Python: build_distributed(job, client) with a TiledBuild and a dask.distribut
 """
 
 import argparse
+import os
 import sys
 import time
 
@@ -18,6 +19,7 @@ import skelgraph
 
 
 def _build_tile(job, tile):
+    """On a worker: tile `tile` of the job, as graph-file text."""
     return job.build_tile(tile)
 
 
@@ -32,7 +34,16 @@ def build_distributed(job, client):
     return job.finish(texts), tiles_s
 
 
+GRAPH_FORMATS = (".json", ".graphml", ".ply", ".obj")
+
+
 def parse_args(argv):
+    """The command line as `skelgraph build` takes it (a --bounds value may start with '-')."""
+    argv = list(argv)
+    for i, arg in enumerate(argv[:-1]):
+        if arg == "--bounds":
+            argv[i:i + 2] = ["--bounds=" + argv[i + 1]]
+            break
     parser = argparse.ArgumentParser(
         prog="python3 -m skelgraph.distributed",
         description="A tiled build (skelgraph build --tile-size) with its tiles built on a "
@@ -62,22 +73,40 @@ def parse_args(argv):
 
 
 def params_of(args):
+    """--preset, then each --set, as `skelgraph build` applies them (ValueError names the
+    parameter)."""
     params = skelgraph.Params(args.preset) if args.preset else skelgraph.Params()
     for item in args.set:
         key, sep, value = item.partition("=")
         if not sep:
             raise ValueError(f"--set {item}: expected KEY=VALUE")
-        setattr(params, key.strip(), value.strip())
+        key = key.strip()
+        if key not in params.to_dict():
+            raise ValueError(f"--set {item}: no parameter named '{key}'")
+        setattr(params, key, value.strip())
     return params
 
 
+def check_output(args):
+    """Refuses, before any work, an output that would overwrite the map or whose format is
+    unknown."""
+    if os.path.splitext(args.output)[1].lower() not in GRAPH_FORMATS:
+        raise ValueError(f"-o {args.output}: name the graph .json, .graphml, .ply or .obj")
+    if os.path.exists(args.output) and os.path.exists(args.map) and \
+            os.path.samefile(args.output, args.map):
+        raise ValueError(f"-o {args.output}: that is the map; name another file")
+
+
 def main(argv=None):
+    """python3 -m skelgraph.distributed: exits 0 with the graph written, else 2 with one
+    line saying why (nothing written)."""
     args = parse_args(sys.argv[1:] if argv is None else argv)
     try:
         from dask.distributed import Client, LocalCluster
     except ImportError:
         sys.exit("skelgraph.distributed needs dask.distributed (Debian: python3-distributed)")
     try:
+        check_output(args)
         bounds = None
         if args.bounds:
             b = [float(v) for v in args.bounds.split(",")]
@@ -103,8 +132,9 @@ def main(argv=None):
                 graph, tiles_s = build_distributed(job, client)
             where = f"{args.workers} local workers"
         graph.save(args.output, timings=not args.no_timings)
-    except (ValueError, OSError, RuntimeError) as error:
-        sys.exit(f"skelgraph.distributed: error: {error}")
+    except Exception as error:  # one line, as the CLI, whatever failed (workers included)
+        print(f"skelgraph.distributed: error: {error}", file=sys.stderr)
+        sys.exit(2)
     print(f"wrote {args.output}: {len(graph.vertices)} vertices, {len(graph.edges)} edges; "
           f"{job.tiles} tiles on {where} in {tiles_s:.2f} s", file=sys.stderr)
 

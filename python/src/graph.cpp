@@ -287,7 +287,8 @@ MapBuildOptions buildOptions(const py::object& bounds, const py::object& start,
   MapBuildOptions options;
   options.setup = setupOptions(unknown, remove_outliers, memory_limit_mb);
   options.backend = parseBackend(backend);
-  options.build.threads = threads;  // checked by the library
+  if (threads < 1) throw py::value_error("threads: must be 1 or more");
+  options.build.threads = threads;  // the upper limit is the library's to check
   if (!bounds.is_none()) options.bounds = boundsFromObject(bounds);
   if (!start.is_none()) options.start = vec3FromObject(start, "start");
   if (map_name) options.map_name = *map_name;

@@ -88,13 +88,31 @@ def test_dask_gives_the_cli_graph_at_every_worker_count(maze, cli_graph):
 
 def test_dask_errors_are_one_line(maze):
     folder, path = maze
+
+    def fails(*args, says):
+        result = subprocess.run(
+            [sys.executable, "-m", "skelgraph.distributed", *map(str, args), "--tile-size",
+             TILE, "--workers", "1"], capture_output=True, text=True, env=module_env(),
+            timeout=120)
+        assert result.returncode == 2, result.stderr
+        lines = result.stderr.strip().splitlines()
+        assert lines[-1].startswith("skelgraph.distributed: error:"), result.stderr
+        assert says in lines[-1], result.stderr
+        assert not (folder / "x.json").exists()
+
+    fails(folder / "missing.pcd", "-o", folder / "x.json", says="missing.pcd")
+    fails(path, "-o", folder / "x.txt", says=".json, .graphml")
+    fails(path, "-o", path, says="name the graph")
+    fails(path, "-o", folder / "x.json", "--set", "serch_margin=0.3", says="serch_margin")
+    fails(path, "-o", folder / "x.json", "--threads", "0", says="threads")
+    # Bounds that start with a minus sign, as `skelgraph build` takes them.
     result = subprocess.run(
-        [sys.executable, "-m", "skelgraph.distributed", str(folder / "missing.pcd"), "-o",
-         str(folder / "x.json"), "--tile-size", TILE, "--workers", "1"],
+        [sys.executable, "-m", "skelgraph.distributed", str(path), "-o", str(folder / "b.json"),
+         "--tile-size", TILE, "--workers", "1", "--bounds", "-10,-10,0,10,10,2.5",
+         "--no-timings", "--preset", "maze"],
         capture_output=True, text=True, env=module_env(), timeout=120)
-    assert result.returncode != 0
-    assert "skelgraph.distributed: error:" in result.stderr
-    assert not (folder / "x.json").exists()
+    assert result.returncode == 0, result.stderr
+    assert (folder / "b.json").exists()
 
 
 def test_build_distributed_with_a_client(maze, cli_graph):

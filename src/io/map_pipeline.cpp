@@ -5,6 +5,7 @@
 
 #include "skelgraph/pipeline.hpp"
 
+#include <cmath>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
@@ -63,10 +64,6 @@ TiledBuildJob prepareTiledBuild(PreparedMap map, const SkeletonParams& params,
   if (!(options.tiles.tile_size > 0)) {
     throw std::invalid_argument("a tiled build needs a tile size above 0");
   }
-  if (options.start) {
-    throw std::invalid_argument(prefix +
-                                "a tiled build chooses each tile's start itself: give no start");
-  }
   TiledBuildJob job;
   job.params = params;
   if (const std::optional<std::string> note =
@@ -74,13 +71,26 @@ TiledBuildJob prepareTiledBuild(PreparedMap map, const SkeletonParams& params,
     job.notes.push_back(*note);
   }
   job.bounds = boundsFor(map, options, prefix);
+  if (options.start) {
+    throw std::invalid_argument(prefix +
+                                "a tiled build chooses each tile's start itself: give no start");
+  }
   job.tiled.tiles = options.tiles;
   job.tiled.backend = options.backend;
   job.tiled.map_name = options.map_name.empty() ? map.name : options.map_name;
   job.tiled.build.threads = options.build.threads;
   job.tiled.build.memory_limit_bytes = options.setup.memory_limit_bytes;
   job.tiled.build.map_extent = boundingBox(map.cloud);
+  // What the tiles' builds would refuse, refused before any of them runs.
   try {
+    const double overlap = tileOverlap(job.tiled.tiles, job.params);
+    if (!(overlap >= 0) || !std::isfinite(overlap)) {
+      throw std::invalid_argument("tile_overlap must be a finite number of metres, at least 0");
+    }
+    if (job.tiled.build.threads < 1 || job.tiled.build.threads > kMaxBuildThreads) {
+      throw std::invalid_argument("threads must be 1 to " + std::to_string(kMaxBuildThreads));
+    }
+    if (job.tiled.tiles.workers < 1) throw std::invalid_argument("workers must be 1 or more");
     job.tiles = tileBoxes(job.bounds, options.tiles.tile_size).size();
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(prefix + e.what());
@@ -89,7 +99,12 @@ TiledBuildJob prepareTiledBuild(PreparedMap map, const SkeletonParams& params,
   return job;
 }
 
-MapBuildResult finishTiledBuild(TiledBuildJob job, const std::vector<SkeletonGraph>& tiles) {
+MapBuildResult finishTiledBuild(const TiledBuildJob& job, const std::vector<SkeletonGraph>& tiles) {
+  if (tiles.size() != job.tiles) {
+    throw std::invalid_argument(prefixOf(job.map) + std::to_string(tiles.size()) +
+                                " tile graphs for a grid of " + std::to_string(job.tiles) +
+                                " tiles");
+  }
   MapBuildResult out;
   out.backend = wholeMapIndex(job);
   try {
@@ -99,8 +114,8 @@ MapBuildResult finishTiledBuild(TiledBuildJob job, const std::vector<SkeletonGra
     throw std::invalid_argument(prefixOf(job.map) + e.what());
   }
   addSetupTimings(out.graph.meta, job.map.load_s, out.backend.index_s);
-  out.notes = std::move(job.notes);
-  out.map = std::move(job.map);
+  out.notes = job.notes;
+  out.map = job.map;
   return out;
 }
 

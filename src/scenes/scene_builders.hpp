@@ -11,5 +11,6 @@ Scene buildOffice(const SceneOptions& options);
 Scene buildMultistorey(const SceneOptions& options);
 Scene buildCave(const SceneOptions& options);
 Scene buildForest(const SceneOptions& options);
+Scene buildCampus(const SceneOptions& options);
 
 }  // namespace skelgraph::scenes_detail

@@ -27,6 +27,7 @@ constexpr SceneEntry kScenes[] = {
     {"multistorey", scenes_detail::buildMultistorey, 30, 24},
     {"cave", scenes_detail::buildCave, 40, 30},
     {"forest", scenes_detail::buildForest, 30, 6},
+    {"campus", scenes_detail::buildCampus, 240, 60},
 };
 
 std::string num(double v) {

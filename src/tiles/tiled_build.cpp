@@ -55,6 +55,14 @@ std::vector<detail::TileOutcome> buildTiles(const PointCloud& cloud, const detai
   return outcomes;
 }
 
+// A tile build handed invalid threads would refuse as one without a start does, silently.
+void checkThreads(const TiledBuildOptions& options) {
+  if (options.build.threads < 1 || options.build.threads > kMaxBuildThreads) {
+    throw std::invalid_argument("threads must be 1 to " + std::to_string(kMaxBuildThreads));
+  }
+  if (options.tiles.workers < 1) throw std::invalid_argument("workers must be 1 or more");
+}
+
 double checkedOverlap(const TileOptions& tiles, const SkeletonParams& params) {
   const double overlap = tileOverlap(tiles, params);
   if (!(overlap >= 0) || !std::isfinite(overlap)) {
@@ -81,6 +89,7 @@ SkeletonGraph buildTileGraph(const PointCloud& cloud, const Aabb& bounds, std::s
                              const SkeletonParams& params, const TiledBuildOptions& options) {
   params.validate();
   if (cloud.empty()) throw std::invalid_argument("the map has no points");
+  checkThreads(options);
   const double overlap = checkedOverlap(options.tiles, params);
   const detail::TileGrid grid(bounds, options.tiles.tile_size);
   if (tile >= grid.size()) {
@@ -126,6 +135,7 @@ BuildResult buildTiled(const PointCloud& cloud, const DistanceMap& whole_map, co
   params.validate();
   const auto t0 = std::chrono::steady_clock::now();
   if (cloud.empty()) throw std::invalid_argument("the map has no points");
+  checkThreads(options);
   const double overlap = checkedOverlap(options.tiles, params);
   const detail::TileGrid grid(bounds, options.tiles.tile_size);
   const detail::TileBuildSettings settings = settingsFor(cloud, bounds, overlap, options);
