@@ -38,6 +38,9 @@ py::array cloudView(const PointCloud& cloud, py::handle owner);
 /// A new (N, 3) float32 array (copied).
 py::array cloudCopy(const PointCloud& cloud);
 
+/// ((xmin, ymin, zmin), (xmax, ymax, zmax)), as bounds are given.
+py::tuple boundsTuple(const Aabb& box);
+
 /// A new float64 array of shape (3,).
 py::array vec3Array(const Vec3& v);
 

@@ -187,4 +187,9 @@ SkeletonParams paramsFromObject(const py::handle& params) {
                        py::str(py::type::handle_of(params)).cast<std::string>());
 }
 
+py::tuple boundsTuple(const Aabb& box) {
+  return py::make_tuple(py::make_tuple(box.min.x(), box.min.y(), box.min.z()),
+                        py::make_tuple(box.max.x(), box.max.y(), box.max.z()));
+}
+
 }  // namespace skelgraph::python

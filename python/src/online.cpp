@@ -41,11 +41,6 @@ struct PyOnline {
   std::mutex mutex;
 };
 
-py::tuple boundsTuple(const Aabb& b) {
-  return py::make_tuple(py::make_tuple(b.min.x(), b.min.y(), b.min.z()),
-                        py::make_tuple(b.max.x(), b.max.y(), b.max.z()));
-}
-
 }  // namespace
 
 void bindOnline(py::module_& m) {

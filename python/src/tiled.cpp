@@ -23,11 +23,6 @@ struct PyTiledBuild {
   TiledBuildJob job;
 };
 
-py::tuple boxTuple(const Aabb& b) {
-  return py::make_tuple(py::make_tuple(b.min.x(), b.min.y(), b.min.z()),
-                        py::make_tuple(b.max.x(), b.max.y(), b.max.z()));
-}
-
 std::string backendName(BackendKind kind) {
   switch (kind) {
     case BackendKind::KdTree:
@@ -46,10 +41,10 @@ py::tuple stateOf(const PyTiledBuild& self) {
   const TiledBuildJob& job = self.job;
   const TiledBuildOptions& o = job.tiled;
   return py::make_tuple(
-      cloudCopy(job.map.cloud), job.map.name, PyParams{job.params}, boxTuple(job.bounds),
+      cloudCopy(job.map.cloud), job.map.name, PyParams{job.params}, boundsTuple(job.bounds),
       o.tiles.tile_size, o.tiles.tile_overlap ? py::cast(*o.tiles.tile_overlap) : py::none(),
       backendName(o.backend), o.map_name, o.build.threads, o.build.memory_limit_bytes,
-      boxTuple(*o.build.map_extent), job.tiles, job.notes);
+      boundsTuple(*o.build.map_extent), job.tiles, job.notes);
 }
 
 PyTiledBuild fromState(const py::tuple& state) {
@@ -119,7 +114,7 @@ build() raises them.
       "tiles", [](const PyTiledBuild& self) { return self.job.tiles; },
       "How many tiles the bounds are cut into (build_tile takes 0 .. tiles - 1).");
   cls.def_property_readonly(
-      "bounds", [](const PyTiledBuild& self) { return boxTuple(self.job.bounds); },
+      "bounds", [](const PyTiledBuild& self) { return boundsTuple(self.job.bounds); },
       "((xmin, ymin, zmin), (xmax, ymax, zmax)): the bounds, given or suggested.");
   cls.def_property_readonly(
       "notes", [](const PyTiledBuild& self) { return self.job.notes; },

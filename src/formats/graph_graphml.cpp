@@ -6,6 +6,7 @@
 #include "skelgraph/graph_io.hpp"
 
 #include "core/number_text.hpp"
+#include "formats/finite_vertices.hpp"
 #include "formats/xml_text.hpp"
 
 #include <stdexcept>
@@ -64,13 +65,10 @@ std::string graphToGraphMl(const SkeletonGraph& graph, bool include_timings) {
   appendData(out, "  ", "complete", graph.meta.complete ? "true" : "false");
   appendData(out, "  ", "version", graph.meta.version);
   appendData(out, "  ", "meta", meta);
+  detail::checkFiniteVertices(graph);
   const std::size_t n = graph.vertices.size();
   for (std::size_t i = 0; i < n; ++i) {
     const Vertex& v = graph.vertices[i];
-    if (!v.position.allFinite() || !std::isfinite(v.clearance)) {
-      throw std::runtime_error("cannot write graph: vertex " + std::to_string(i) +
-                               ": position or clearance is not finite");
-    }
     out += "  <node id=\"n" + std::to_string(i) + "\">\n";
     appendData(out, "   ", "kind", toString(v.kind));
     appendNumberData(out, "x", v.position.x());

@@ -5,6 +5,7 @@
 #include "skelgraph/graph_formats.hpp"
 
 #include "core/number_text.hpp"
+#include "formats/finite_vertices.hpp"
 
 #include <stdexcept>
 
@@ -12,14 +13,8 @@ namespace skelgraph {
 namespace {
 
 void checkWritable(const SkeletonGraph& graph) {
+  detail::checkFiniteVertices(graph);
   const std::size_t n = graph.vertices.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vertex& v = graph.vertices[i];
-    if (!v.position.allFinite() || !std::isfinite(v.clearance)) {
-      throw std::runtime_error("cannot write graph: vertex " + std::to_string(i) +
-                               ": position or clearance is not finite");
-    }
-  }
   for (std::size_t i = 0; i < graph.edges.size(); ++i) {
     const Edge& e = graph.edges[i];
     if (e.source >= n || e.target >= n || e.source == e.target) {

@@ -24,6 +24,10 @@ namespace skelgraph::detail {
 
 namespace {
 
+// A node needs this many of its rays to hit the map within max_ray_length (the paper's
+// "black" rays): fewer give no polyhedron worth the name.
+constexpr int kMinBlackRays = 4;
+
 std::string formatPoint(const Vec3& p) {
   std::ostringstream s;
   s << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
@@ -189,7 +193,7 @@ bool SkeletonBuilder::expandNode(const Vec3& origin, const std::optional<Growth>
   const NodeRays rays = castNodeRays(field_, polyhedra_, mesh_, origin, params_.max_ray_length,
                                      params_.open_plane_hit_fraction * params_.max_ray_length,
                                      RayWorkers{&pool_, &ray_scratch_});
-  if (rays.black_count < 4) {
+  if (rays.black_count < kMinBlackRays) {
     ++stats_.nodes_rejected_few_black;
     return false;
   }
@@ -501,6 +505,7 @@ BuildResult SkeletonBuilder::run(std::optional<Vec3> start_given) {
     inside_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   double start_search_s = -1;
+  const bool start_chosen = !start_given;
   if (!start_given) {
     const auto t0 = std::chrono::steady_clock::now();
     start_given = inside_.empty()
@@ -517,7 +522,7 @@ BuildResult SkeletonBuilder::run(std::optional<Vec3> start_given) {
       throw std::invalid_argument(s.str());
     }
   }
-  const Vec3 start = *start_given;
+  Vec3 start = *start_given;
   if (!field_.bounds().contains(start)) {
     throw std::invalid_argument("start " + formatPoint(start) + " is outside the bounds");
   }
@@ -537,7 +542,22 @@ BuildResult SkeletonBuilder::run(std::optional<Vec3> start_given) {
       << "grow in all free space";
     throw std::invalid_argument(s.str());
   }
-  if (!expandNode(start, std::nullopt)) {
+  bool expanded = expandNode(start, std::nullopt);
+  if (!expanded && start_chosen) {
+    // The point of largest clearance can lie in open space that no ray of a node reaches
+    // across (open ground under a high ceiling): then the best point that sees the map in
+    // enough directions, as a node must.
+    const std::optional<Vec3> seeing =
+        findStartWhere(map_, field_.bounds(), params_, [&](const Vec3& p) {
+          return insideStructure(p) &&
+                 enclosedByMap(field_, p, params_.max_ray_length, kMinBlackRays);
+        });
+    if (seeing && *seeing != start) {
+      start = *seeing;
+      expanded = expandNode(start, std::nullopt);
+    }
+  }
+  if (!expanded) {
     // Each reason with the parameter that helps (a root is never refused as small or
     // absorbed).
     const std::string why =
