@@ -75,6 +75,11 @@ struct TiledBuildOptions {
 BuildResult buildTiled(const PointCloud& cloud, const DistanceMap& whole_map, const Aabb& bounds,
                        const SkeletonParams& params, const TiledBuildOptions& options);
 
+/// What buildTiled refuses in the options before any tile builds: throws
+/// std::invalid_argument for a negative or non-finite overlap, threads outside
+/// 1..kMaxBuildThreads or workers < 1.
+void checkTiledBuildOptions(const TiledBuildOptions& options, const SkeletonParams& params);
+
 /// The two halves of buildTiled, for tiles built elsewhere (other processes, other machines):
 /// the graph of tile `tile` (row-major, as tileBoxes numbers them) built as buildTiled builds
 /// it, on the whole `cloud` (only the points near the tile are indexed; give

@@ -35,6 +35,20 @@ def free_port():
         return s.getsockname()[1]
 
 
+def check(condition, message):
+    if not condition:
+        raise AssertionError(message)
+
+
+def run_test(main):
+    """Runs a test script's main: a failed check prints one line and exits 1."""
+    try:
+        main()
+    except AssertionError as e:
+        print("FAILED: %s" % e)
+        sys.exit(1)
+
+
 def wait_until(condition, timeout, what):
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:

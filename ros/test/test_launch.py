@@ -5,20 +5,14 @@ generated maze; skelgraph.launch (with RViz) is checked to parse and to name bot
 """
 
 import subprocess
-import sys
 import time
 
-from ros_harness import RosWorld, generate_maze, parse_args, wait_until
+from ros_harness import RosWorld, check, generate_maze, parse_args, run_test, wait_until
 
 ARGS = parse_args()
 
 import rospy  # noqa: E402
 from skelgraph.msg import SkeletonGraph  # noqa: E402
-
-
-def check(condition, message):
-    if not condition:
-        raise AssertionError(message)
 
 
 def wait_for_graph(topic):
@@ -57,8 +51,4 @@ def main():
 
 
 if __name__ == "__main__":
-    try:
-        main()
-    except AssertionError as e:
-        print("FAILED: %s" % e)
-        sys.exit(1)
+    run_test(main)

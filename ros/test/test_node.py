@@ -15,12 +15,11 @@ import os
 import re
 import struct
 import subprocess
-import sys
 import time
 
 from map_geometry import MapPoints, free_queries
-from ros_harness import (RosWorld, generate_maze, parse_args, read_pcd_xyz, wait_until,
-                         xyz_cloud)
+from ros_harness import (RosWorld, check, generate_maze, parse_args, read_pcd_xyz, run_test,
+                         wait_until, xyz_cloud)
 
 ARGS = parse_args()
 
@@ -36,11 +35,6 @@ from visualization_msgs.msg import MarkerArray  # noqa: E402
 PRESET = "maze"
 QUERIES = 30
 SEED = 20261223
-
-
-def check(condition, message):
-    if not condition:
-        raise AssertionError(message)
 
 
 def reference_vertex_count(world, map_path):
@@ -481,8 +475,4 @@ def main():
 
 
 if __name__ == "__main__":
-    try:
-        main()
-    except AssertionError as e:
-        print("FAILED: %s" % e)
-        sys.exit(1)
+    run_test(main)

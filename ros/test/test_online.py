@@ -11,7 +11,8 @@ import os
 import subprocess
 import time
 
-from ros_harness import RosWorld, parse_args, read_pcd_xyz, wait_until, xyz_cloud
+from ros_harness import (RosWorld, check, parse_args, read_pcd_xyz, run_test, wait_until,
+                         xyz_cloud)
 
 ARGS = parse_args()
 
@@ -23,11 +24,6 @@ from skelgraph.msg import SkeletonGraph  # noqa: E402
 
 SCANS = 5
 TILE = "8"
-
-
-def check(condition, message):
-    if not condition:
-        raise AssertionError(message)
 
 
 def vertex_set(positions):
@@ -109,4 +105,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    run_test(main)

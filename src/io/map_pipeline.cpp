@@ -5,7 +5,6 @@
 
 #include "skelgraph/pipeline.hpp"
 
-#include <cmath>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
@@ -83,14 +82,7 @@ TiledBuildJob prepareTiledBuild(PreparedMap map, const SkeletonParams& params,
   job.tiled.build.map_extent = boundingBox(map.cloud);
   // What the tiles' builds would refuse, refused before any of them runs.
   try {
-    const double overlap = tileOverlap(job.tiled.tiles, job.params);
-    if (!(overlap >= 0) || !std::isfinite(overlap)) {
-      throw std::invalid_argument("tile_overlap must be a finite number of metres, at least 0");
-    }
-    if (job.tiled.build.threads < 1 || job.tiled.build.threads > kMaxBuildThreads) {
-      throw std::invalid_argument("threads must be 1 to " + std::to_string(kMaxBuildThreads));
-    }
-    if (job.tiled.tiles.workers < 1) throw std::invalid_argument("workers must be 1 or more");
+    checkTiledBuildOptions(job.tiled, job.params);
     job.tiles = tileBoxes(job.bounds, options.tiles.tile_size).size();
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(prefix + e.what());

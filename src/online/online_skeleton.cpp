@@ -13,14 +13,12 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <exception>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <unordered_set>
 #include <utility>
 
@@ -64,15 +62,6 @@ struct VoxelKeyHash {
       h ^= h >> 31;
     }
     return std::size_t(h);
-  }
-};
-
-// Joins the threads it holds when it goes, also when starting one of them threw.
-struct JoinAll {
-  std::vector<std::thread> threads;
-  ~JoinAll() {
-    for (std::thread& thread : threads)
-      if (thread.joinable()) thread.join();
   }
 };
 
@@ -156,27 +145,10 @@ struct OnlineSkeleton::State {
     std::vector<std::size_t> todo;
     for (std::size_t t = 0; t < grid.size(); ++t)
       if (dirty[t]) todo.push_back(t);
-    std::vector<detail::TileOutcome> fresh(todo.size());
-    std::atomic<std::size_t> next{0};
-    const auto work = [&] {
-      for (std::size_t k = next++; k < todo.size(); k = next++) {
-        const std::size_t t = todo[k];
-        try {
-          const Aabb own = grid.box(t);
-          const PointCloud near = index.pointsNear(cloud, detail::tileBuildBounds(own, settings),
-                                                   params.max_ray_length);
-          fresh[k] = detail::buildTile(near, own, params, settings);
-        } catch (...) {
-          fresh[k].error = std::current_exception();
-        }
-      }
-    };
-    const std::size_t workers = std::min(todo.size(), std::size_t(std::max(1, options.workers)));
-    {
-      JoinAll pool;
-      for (std::size_t w = 1; w < workers; ++w) pool.threads.emplace_back(work);
-      work();
-    }
+    std::vector<detail::TileOutcome> fresh = detail::buildTilesOn(
+        grid, todo, options.workers, params, settings, [&](const Aabb& build_bounds) {
+          return index.pointsNear(cloud, build_bounds, params.max_ray_length);
+        });
     // Tiles that failed stay dirty (the next update tries them again); the first failure in
     // tile order is thrown after the others are kept.
     std::exception_ptr error;
@@ -201,18 +173,13 @@ OnlineSkeleton::OnlineSkeleton(const SkeletonParams& params, const Aabb& bounds,
   if (!bounds.isValid())
     throw std::invalid_argument("the online skeleton needs bounds with some extent");
   const double overlap = chooseOverlap(options, params);
-  if (!(overlap >= 0) || !std::isfinite(overlap)) {
-    throw std::invalid_argument("tile_overlap must be a finite number of metres, at least 0");
-  }
+  detail::checkOverlap(overlap);
   constexpr double kLeastVoxel = 1e-4;
   if (!(options.voxel_size == 0 ||
         (options.voxel_size >= kLeastVoxel && std::isfinite(options.voxel_size)))) {
     throw std::invalid_argument("voxel_size must be 0 (keep every point) or at least 0.1 mm");
   }
-  if (options.workers < 1) throw std::invalid_argument("workers must be at least 1");
-  if (options.build.threads < 1 || options.build.threads > kMaxBuildThreads) {
-    throw std::invalid_argument("threads must be 1 to " + std::to_string(kMaxBuildThreads));
-  }
+  detail::checkThreads(options.build.threads, options.workers);
   const double tile_size = chooseTileSize(options, params, overlap);
   state_ = std::make_unique<State>(params, bounds, std::move(options), overlap, tile_size);
 }

@@ -6,7 +6,11 @@
 #include "tiles/tile_stitch.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <cmath>
 #include <stdexcept>
+#include <string>
+#include <thread>
 #include <utility>
 
 namespace skelgraph::detail {
@@ -38,6 +42,48 @@ std::string backendNames(const std::vector<TileOutcome>& outcomes) {
 }
 
 }  // namespace
+
+void checkOverlap(double overlap) {
+  if (!(overlap >= 0) || !std::isfinite(overlap)) {
+    throw std::invalid_argument("tile_overlap must be a finite number of metres, at least 0");
+  }
+}
+
+void checkThreads(int threads, int workers) {
+  if (threads < 1 || threads > kMaxBuildThreads) {
+    throw std::invalid_argument("threads must be 1 to " + std::to_string(kMaxBuildThreads));
+  }
+  if (workers < 1) throw std::invalid_argument("workers must be 1 or more");
+}
+
+std::vector<TileOutcome> buildTilesOn(
+    const TileGrid& grid, const std::vector<std::size_t>& tiles, int workers,
+    const SkeletonParams& params, const TileBuildSettings& settings,
+    const std::function<PointCloud(const Aabb& build_bounds)>& points_near) {
+  std::vector<TileOutcome> outcomes(tiles.size());
+  std::atomic<std::size_t> next{0};
+  const auto work = [&] {
+    for (std::size_t k = next++; k < tiles.size(); k = next++) {
+      try {
+        const Aabb own = grid.box(tiles[k]);
+        outcomes[k] = buildTile(points_near(tileBuildBounds(own, settings)), own, params, settings);
+      } catch (...) {
+        outcomes[k].error = std::current_exception();
+      }
+    }
+  };
+  const std::size_t count = std::min(tiles.size(), std::size_t(std::max(1, workers)));
+  std::vector<std::thread> threads;
+  try {
+    for (std::size_t w = 1; w < count; ++w) threads.emplace_back(work);
+    work();
+  } catch (...) {  // a thread that could not start: the others finish the list
+    for (std::thread& thread : threads) thread.join();
+    throw;
+  }
+  for (std::thread& thread : threads) thread.join();
+  return outcomes;
+}
 
 Aabb tileBuildBounds(const Aabb& own, const TileBuildSettings& settings) {
   return growXY(own, settings.overlap, settings.bounds);

@@ -7,7 +7,9 @@
 #include "skelgraph/skeleton.hpp"
 #include "tiles/tile_grid.hpp"
 
+#include <cstddef>
 #include <exception>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -41,6 +43,22 @@ Aabb tileBuildBounds(const Aabb& own, const TileBuildSettings& settings);
 /// without a free start point, builds nothing. Errors other than a missing start propagate.
 TileOutcome buildTile(const PointCloud& near, const Aabb& own, const SkeletonParams& params,
                       const TileBuildSettings& settings);
+
+/// Throws std::invalid_argument for a negative or non-finite overlap.
+void checkOverlap(double overlap);
+
+/// Throws std::invalid_argument for threads outside 1..kMaxBuildThreads or workers < 1: a
+/// tile's build handed them would refuse as one without a start does, silently.
+void checkThreads(int threads, int workers);
+
+/// Builds `tiles` (grid indices) on `workers` threads, each taking the next tile of the
+/// list: outcome k is tiles[k]'s, its build on the points `points_near(build bounds)` gives
+/// (what pointsNear gives for those bounds and max_ray_length). A build's exception is kept
+/// in its outcome's `error`; the threads are joined whatever happens.
+std::vector<TileOutcome> buildTilesOn(
+    const TileGrid& grid, const std::vector<std::size_t>& tiles, int workers,
+    const SkeletonParams& params, const TileBuildSettings& settings,
+    const std::function<PointCloud(const Aabb& build_bounds)>& points_near);
 
 /// The tiles' graphs stitched (tiled_build.hpp says how), checked against `whole_map` and
 /// given their meta: map name, backends, bounds, params, start, stats (no timings).

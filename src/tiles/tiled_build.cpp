@@ -8,13 +8,11 @@
 #include "tiles/tile_grid.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <exception>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <utility>
 
 namespace skelgraph {
@@ -25,49 +23,33 @@ double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Every tile, in the options' order; the outcomes back in tile order, and the first failure
+// in tile order thrown, whichever failed first in time.
 std::vector<detail::TileOutcome> buildTiles(const PointCloud& cloud, const detail::TileGrid& grid,
                                             const SkeletonParams& params,
                                             const detail::TileBuildSettings& settings,
                                             const TileOptions& tiles) {
+  std::vector<std::size_t> order(grid.size());
+  for (std::size_t k = 0; k < order.size(); ++k)
+    order[k] = tiles.reverse_order ? grid.size() - 1 - k : k;
+  std::vector<detail::TileOutcome> built = detail::buildTilesOn(
+      grid, order, tiles.workers, params, settings, [&](const Aabb& build_bounds) {
+        return detail::pointsNear(cloud, build_bounds, params.max_ray_length);
+      });
   std::vector<detail::TileOutcome> outcomes(grid.size());
-  std::atomic<std::size_t> next{0};
-  const auto work = [&] {
-    for (std::size_t k = next++; k < grid.size(); k = next++) {
-      const std::size_t t = tiles.reverse_order ? grid.size() - 1 - k : k;
-      try {
-        const Aabb own = grid.box(t);
-        const PointCloud near = detail::pointsNear(cloud, detail::tileBuildBounds(own, settings),
-                                                   params.max_ray_length);
-        outcomes[t] = detail::buildTile(near, own, params, settings);
-      } catch (...) {
-        outcomes[t].error = std::current_exception();
-      }
-    }
-  };
-  const std::size_t workers = std::min(grid.size(), std::size_t(std::max(1, tiles.workers)));
-  std::vector<std::thread> threads;
-  for (std::size_t w = 1; w < workers; ++w) threads.emplace_back(work);
-  work();
-  for (std::thread& thread : threads) thread.join();
-  // The first failure in tile order, whichever failed first in time.
+  for (std::size_t k = 0; k < order.size(); ++k) outcomes[order[k]] = std::move(built[k]);
   for (const detail::TileOutcome& outcome : outcomes)
     if (outcome.error) std::rethrow_exception(outcome.error);
   return outcomes;
 }
 
-// A tile build handed invalid threads would refuse as one without a start does, silently.
 void checkThreads(const TiledBuildOptions& options) {
-  if (options.build.threads < 1 || options.build.threads > kMaxBuildThreads) {
-    throw std::invalid_argument("threads must be 1 to " + std::to_string(kMaxBuildThreads));
-  }
-  if (options.tiles.workers < 1) throw std::invalid_argument("workers must be 1 or more");
+  detail::checkThreads(options.build.threads, options.tiles.workers);
 }
 
 double checkedOverlap(const TileOptions& tiles, const SkeletonParams& params) {
   const double overlap = tileOverlap(tiles, params);
-  if (!(overlap >= 0) || !std::isfinite(overlap)) {
-    throw std::invalid_argument("tile_overlap must be a finite number of metres, at least 0");
-  }
+  detail::checkOverlap(overlap);
   return overlap;
 }
 
@@ -103,6 +85,11 @@ SkeletonGraph buildTileGraph(const PointCloud& cloud, const Aabb& bounds, std::s
   detail::TileOutcome outcome = detail::buildTile(near, own, params, settings);
   outcome.graph.meta.backend = outcome.backend;
   return std::move(outcome.graph);
+}
+
+void checkTiledBuildOptions(const TiledBuildOptions& options, const SkeletonParams& params) {
+  checkThreads(options);
+  checkedOverlap(options.tiles, params);
 }
 
 BuildResult stitchTileGraphs(const std::vector<SkeletonGraph>& tiles, const DistanceMap& whole_map,
