@@ -142,10 +142,11 @@ void runReplay(const ReplayArgs& args) {
     param_options.preset = sequence->at("preset").get<std::string>();
   const SkeletonParams params = param_options.resolve();
 
-  std::vector<PointCloud> scans;
-  scans.reserve(files.size());
-  for (const ScanFile& file : files)
-    scans.push_back(file.empty ? PointCloud{} : loadMap(file.path.string()));
+  const auto loadScan = [&](std::size_t k) {
+    return files[k].empty ? PointCloud{} : loadMap(files[k].path.string());
+  };
+  // Read up front only when the bounds are their box; else each as its step comes.
+  std::vector<PointCloud> preloaded;
   Aabb bounds;
   std::string bounds_from;
   if (!args.bounds.empty()) {
@@ -156,11 +157,15 @@ void runReplay(const ReplayArgs& args) {
     bounds_from = "sequence.json";
   } else {
     // A robot would know its area; a replay without one takes the box of all its scans.
-    PointCloud all;
-    for (const PointCloud& scan : scans)
-      all.points.insert(all.points.end(), scan.points.begin(), scan.points.end());
-    if (all.empty()) throw std::invalid_argument(args.scans_dir + ": the scans hold no points");
-    bounds = boundingBox(all);
+    bool any = false;
+    for (std::size_t k = 0; k < files.size(); ++k) {
+      preloaded.push_back(loadScan(k));
+      if (preloaded.back().empty()) continue;
+      const Aabb box = boundingBox(preloaded.back());
+      bounds = any ? Aabb{bounds.min.cwiseMin(box.min), bounds.max.cwiseMax(box.max)} : box;
+      any = true;
+    }
+    if (!any) throw std::invalid_argument(args.scans_dir + ": the scans hold no points");
     bounds_from = "the box of all scans";
   }
 
@@ -187,8 +192,9 @@ void runReplay(const ReplayArgs& args) {
   EvalOptions eval_options;
   eval_options.inside = args.inside;
   eval_options.seed = args.seed;
-  for (std::size_t k = 0; k < scans.size(); ++k) {
-    const OnlineUpdate update = online.addPoints(scans[k]);
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    const OnlineUpdate update =
+        online.addPoints(preloaded.empty() ? loadScan(k) : std::move(preloaded[k]));
     const SkeletonGraph& graph = online.graph();
     Json step;
     step["step"] = k + 1;
@@ -205,8 +211,8 @@ void runReplay(const ReplayArgs& args) {
     step["tiles"] = update.tiles;
     step["vertices"] = graph.vertices.size();
     step["edges"] = graph.edges.size();
-    const bool last = k + 1 == scans.size();
-    std::string line = "step " + std::to_string(k + 1) + "/" + std::to_string(scans.size()) +
+    const bool last = k + 1 == files.size();
+    std::string line = "step " + std::to_string(k + 1) + "/" + std::to_string(files.size()) +
                        ": +" + std::to_string(update.points_added) + " points (" +
                        std::to_string(update.points_total) + "), " +
                        std::to_string(update.tiles_rebuilt) + "/" + std::to_string(update.tiles) +
