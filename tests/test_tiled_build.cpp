@@ -17,6 +17,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -144,6 +145,64 @@ TEST_F(TiledBuildTest, SameBytesForEveryWorkerCountAndTileOrder) {
   const std::string one = graphToJson(*tiled_, false);
   EXPECT_EQ(graphToJson(buildTiledWith(2, false), false), one);
   EXPECT_EQ(graphToJson(buildTiledWith(2, true), false), one);
+}
+
+// The seams and the final check on the tiles' own points (no index of the whole map) answer
+// as the whole map's index does: the same graph.
+TEST_F(TiledBuildTest, TilesOwnPointsCheckTheSeamsAsTheWholeMapDoes) {
+  TiledBuildOptions options;
+  options.tiles.tile_size = kTileSize;
+  EXPECT_EQ(graphToJson(buildTiled(scene_->cloud, scene_->bounds, params_, options).graph, false),
+            graphToJson(*tiled_, false));
+}
+
+// Tile by tile on each tile's points alone (as from a file per tile), then stitched on them:
+// the same graph as the build on the whole cloud.
+TEST_F(TiledBuildTest, TileByTileOnTheirOwnPointsGivesTheSameGraph) {
+  TiledBuildOptions options;
+  options.tiles.tile_size = kTileSize;
+  options.build.map_extent = boundingBox(scene_->cloud);
+  const std::size_t tiles = tileBoxes(scene_->bounds, kTileSize).size();
+  std::vector<SkeletonGraph> graphs;
+  std::size_t loaded = 0;
+  const TilePointsSource points = [&](std::size_t t) {
+    ++loaded;
+    return tilePoints(scene_->cloud, scene_->bounds, t, params_, options.tiles);
+  };
+  for (std::size_t t = 0; t < tiles; ++t)
+    graphs.push_back(buildTileGraphOn(points(t), scene_->bounds, t, params_, options));
+  loaded = 0;
+  const BuildResult stitched = stitchTileGraphs(graphs, points, scene_->bounds, params_, options);
+  EXPECT_EQ(graphToJson(stitched.graph, false), graphToJson(*tiled_, false));
+  // The stitch goes through the tiles in order: a few loads per tile, not one per check.
+  EXPECT_LE(loaded, 4 * tiles);
+  EXPECT_GE(stat(stitched.graph, "tile_seam_checks"), double(tiles));
+
+  TiledBuildOptions no_extent = options;
+  no_extent.build.map_extent.reset();
+  EXPECT_THROW(buildTileGraphOn(points(0), scene_->bounds, 0, params_, no_extent),
+               std::invalid_argument);
+}
+
+// A tile's points are every point within its region, which holds the tile grown by the overlap
+// and the ray length.
+TEST(TilePoints, HoldEveryPointWithinTheTilesReach) {
+  PointCloud cloud;
+  for (int i = 0; i <= 100; ++i) cloud.points.emplace_back(float(i), float(i % 7), 1.0f);
+  const Aabb bounds{Vec3(0, 0, 0), Vec3(100, 10, 3)};
+  SkeletonParams params;
+  params.max_ray_length = 3;
+  TileOptions tiles;
+  tiles.tile_size = 25;
+  tiles.tile_overlap = 2;
+  const Aabb region = tilePointsRegion(bounds, 1, params, tiles);
+  EXPECT_DOUBLE_EQ(region.min.x(), 25 - 2 - 3);
+  EXPECT_DOUBLE_EQ(region.max.x(), 50 + 2 + 3);
+  const PointCloud near = tilePoints(cloud, bounds, 1, params, tiles);
+  ASSERT_EQ(near.size(), 36u);  // x = 20 .. 55
+  EXPECT_EQ(near.points.front().x(), 20.0f);
+  EXPECT_EQ(near.points.back().x(), 55.0f);
+  EXPECT_THROW(tilePointsRegion(bounds, 4, params, tiles), std::invalid_argument);
 }
 
 TEST_F(TiledBuildTest, RefusesBadTileOptions) {

@@ -72,8 +72,8 @@ struct MapBuildOptions {
 };
 
 /// The built graph (meta.map, meta.backend, bounds, start, timings) with the map it was built
-/// on and the backend that indexed it (a tiled build: the exact index of the whole map that
-/// checked the seams and the final graph; the tiles' own are in meta.backend).
+/// on and the backend that indexed it (a tiled build makes no index of the whole map: its
+/// backend is named "tiles", with no map; the tiles' own are in meta.backend).
 struct MapBuildResult : BuildResult {
   PreparedMap map;
   DistanceBackend backend;
@@ -82,8 +82,8 @@ struct MapBuildResult : BuildResult {
 /// Builds on a prepared map: bounds (given or suggested), the backend over them, the artificial
 /// floor where the map has no ground (addFloorWhereNoGround, its line in notes), the skeleton.
 /// meta.timings_s: "load" (PreparedMap::load_s), "index", "start_search" (when the start is
-/// chosen), "expansion" and "total" (all of them), in seconds; tiled: "load", "index" (the
-/// whole map's), "tiles", "stitch" and "total".
+/// chosen), "expansion" and "total" (all of them), in seconds; tiled: "load", "tiles",
+/// "stitch" and "total".
 /// Throws std::invalid_argument for invalid params, bounds that span no volume, a start that
 /// does not fit or none found ("<name>: " first when the map is named); MemoryLimitError.
 MapBuildResult buildFromPrepared(PreparedMap map, const SkeletonParams& params,
@@ -118,9 +118,9 @@ struct TiledBuildJob {
 TiledBuildJob prepareTiledBuild(PreparedMap map, const SkeletonParams& params,
                                 const MapBuildOptions& options);
 
-/// The job's tiles stitched against the exact index of the whole map: buildFromPrepared's
-/// graph, byte for byte apart from meta.timings_s ("load", "index", "stitch", "total"; the
-/// tiles' own builds are not timed here). The result holds a copy of the job's map.
+/// The job's tiles stitched on the map's points (stitchTileGraphs with tilePoints):
+/// buildFromPrepared's graph, byte for byte apart from meta.timings_s ("load", "stitch",
+/// "total"; the tiles' own builds are not timed here). The result holds a copy of the job's map.
 /// Throws std::invalid_argument when there are not job.tiles graphs.
 MapBuildResult finishTiledBuild(const TiledBuildJob& job, const std::vector<SkeletonGraph>& tiles);
 

@@ -9,6 +9,7 @@
 #include "skelgraph/skeleton.hpp"
 
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -80,6 +81,28 @@ BuildResult buildTiled(const PointCloud& cloud, const DistanceMap& whole_map, co
 /// 1..kMaxBuildThreads or workers < 1.
 void checkTiledBuildOptions(const TiledBuildOptions& options, const SkeletonParams& params);
 
+/// The region whose points tile `tile`'s build takes (x and y; the full height of the map):
+/// the tile's box grown by the overlap (within `bounds`), then by max_ray_length. Its points
+/// are also all that the seams and the final check of the tile need.
+Aabb tilePointsRegion(const Aabb& bounds, std::size_t tile, const SkeletonParams& params,
+                      const TileOptions& tiles);
+
+/// The points of `cloud` in tilePointsRegion, in the cloud's order.
+PointCloud tilePoints(const PointCloud& cloud, const Aabb& bounds, std::size_t tile,
+                      const SkeletonParams& params, const TileOptions& tiles);
+
+/// The points of tile `tile` (tilePoints), wherever they come from: a cloud in memory, a file
+/// per tile.
+using TilePointsSource = std::function<PointCloud(std::size_t tile)>;
+
+/// buildTiled with the seams and the final check answered from the tiles' own points (each
+/// tile's exact index, made again when needed: at most a few at a time) instead of an index
+/// of the whole map. The same checks, so the same graph wherever a check's answer lies within
+/// a tile's region (every one, unless a vertex is farther than a tile's reach from every
+/// obstacle and from the bounds' planes; then its clearance is cut to that reach).
+BuildResult buildTiled(const PointCloud& cloud, const Aabb& bounds, const SkeletonParams& params,
+                       const TiledBuildOptions& options);
+
 /// The two halves of buildTiled, for tiles built elsewhere (other processes, other machines):
 /// the graph of tile `tile` (row-major, as tileBoxes numbers them) built as buildTiled builds
 /// it, on the whole `cloud` (only the points near the tile are indexed; give
@@ -89,6 +112,12 @@ void checkTiledBuildOptions(const TiledBuildOptions& options, const SkeletonPara
 SkeletonGraph buildTileGraph(const PointCloud& cloud, const Aabb& bounds, std::size_t tile,
                              const SkeletonParams& params, const TiledBuildOptions& options);
 
+/// buildTileGraph on the tile's points alone (`points`: tilePoints of the map, e.g. read
+/// from a tile file): the same graph. options.build.map_extent (the whole map's box) must be
+/// given. Throws std::invalid_argument without it, and as buildTileGraph does.
+SkeletonGraph buildTileGraphOn(const PointCloud& points, const Aabb& bounds, std::size_t tile,
+                               const SkeletonParams& params, const TiledBuildOptions& options);
+
 /// The tiles' graphs (buildTileGraph of every tile, in tile order, read back from the graph
 /// file format if need be) stitched as buildTiled stitches them: the same graph as
 /// buildTiled's with the same arguments, apart from meta.timings_s ("stitch", "total").
@@ -96,5 +125,11 @@ SkeletonGraph buildTileGraph(const PointCloud& cloud, const Aabb& bounds, std::s
 BuildResult stitchTileGraphs(const std::vector<SkeletonGraph>& tiles, const DistanceMap& whole_map,
                              const Aabb& bounds, const SkeletonParams& params,
                              const TiledBuildOptions& options);
+
+/// stitchTileGraphs with the seams and the final check on the tiles' points, as the
+/// buildTiled without a whole map does: its graph.
+BuildResult stitchTileGraphs(const std::vector<SkeletonGraph>& tiles,
+                             const TilePointsSource& points, const Aabb& bounds,
+                             const SkeletonParams& params, const TiledBuildOptions& options);
 
 }  // namespace skelgraph

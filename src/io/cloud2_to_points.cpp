@@ -10,11 +10,6 @@ namespace skelgraph::io_detail {
 
 namespace {
 
-struct CoordField {
-  std::size_t offset = 0;
-  bool is_double = false;
-};
-
 std::string typeName(std::uint8_t datatype) {
   switch (datatype) {
     case pcl::PCLPointField::INT8:
@@ -99,9 +94,19 @@ PointCloud cloud2ToPoints(const pcl::PCLPointCloud2& blob, std::size_t expected,
   report.points_skipped = 0;
   PointCloud cloud;
   cloud.points.reserve(total);
-  for (std::size_t row = 0; row < height; ++row) {
-    for (std::size_t col = 0; col < width; ++col) {
-      const std::uint8_t* record = blob.data.data() + row * blob.row_step + col * blob.point_step;
+  appendRecords(blob.data.data(), height, width, blob.row_step, blob.point_step, coords, 0, cloud,
+                report);
+  if (cloud.empty()) throw noFinitePoints(total);
+  return cloud;
+}
+
+void appendRecords(const std::uint8_t* data, std::size_t rows, std::size_t columns,
+                   std::size_t row_step, std::size_t point_step,
+                   const std::array<CoordField, 3>& coords, std::size_t first, PointCloud& cloud,
+                   LoadReport& report) {
+  for (std::size_t row = 0; row < rows; ++row) {
+    for (std::size_t col = 0; col < columns; ++col) {
+      const std::uint8_t* record = data + row * row_step + col * point_step;
       const Vec3 p(readCoordinate(record, coords[0]), readCoordinate(record, coords[1]),
                    readCoordinate(record, coords[2]));
       if (!p.allFinite()) {
@@ -110,16 +115,17 @@ PointCloud cloud2ToPoints(const pcl::PCLPointCloud2& blob, std::size_t expected,
       }
       if (p.cwiseAbs().maxCoeff() > kMaxCoordinate) {
         std::ostringstream msg;
-        msg << "coordinate beyond 1e6 m at point " << row * width + col << " (" << p.x() << ", "
-            << p.y() << ", " << p.z() << "): corrupt data or wrong units";
+        msg << "coordinate beyond 1e6 m at point " << first + row * columns + col << " (" << p.x()
+            << ", " << p.y() << ", " << p.z() << "): corrupt data or wrong units";
         throw std::runtime_error(msg.str());
       }
       cloud.points.push_back(p.cast<float>());
     }
   }
-  if (cloud.empty())
-    throw std::runtime_error("no finite points (all " + std::to_string(total) + " are NaN or inf)");
-  return cloud;
+}
+
+std::runtime_error noFinitePoints(std::size_t total) {
+  return std::runtime_error("no finite points (all " + std::to_string(total) + " are NaN or inf)");
 }
 
 }  // namespace skelgraph::io_detail

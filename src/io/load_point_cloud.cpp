@@ -17,9 +17,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <filesystem>
+#include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace skelgraph {
 
@@ -59,6 +63,48 @@ class MappedFile {
   std::size_t size_ = 0;
 };
 
+// The x, y and z fields of a binary PCD when they are plain float32/float64 scalars (nullopt
+// otherwise: PCL's decoding and cloud2ToPoints then say what is wrong).
+std::optional<std::array<CoordField, 3>> plainCoordinates(const PcdHeader& header) {
+  std::array<CoordField, 3> coords;
+  std::array<bool, 3> found{};
+  std::size_t offset = 0;
+  for (const PcdField& f : header.fields) {
+    for (int axis = 0; axis < 3; ++axis) {
+      if (f.name != std::string(1, char('x' + axis))) continue;
+      if (found[axis] || f.type != 'F' || f.count != 1 || (f.size != 4 && f.size != 8))
+        return std::nullopt;
+      found[axis] = true;
+      coords[axis] = {offset, f.size == 8};
+    }
+    offset += f.size * f.count;
+  }
+  if (!found[0] || !found[1] || !found[2]) return std::nullopt;
+  return coords;
+}
+
+PointCloud readBinaryPcd(const std::string& path, const PcdHeader& header,
+                         const std::array<CoordField, 3>& coords, LoadReport& report) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot open the file for reading");
+  in.seekg(std::streamoff(header.data_offset));
+  const std::size_t step = header.pointBytes();
+  constexpr std::size_t kChunkPoints = std::size_t{1} << 20;
+  std::vector<std::uint8_t> chunk(kChunkPoints * step);
+  report.points_read = header.points;
+  report.points_skipped = 0;
+  PointCloud cloud;
+  cloud.points.reserve(header.points);
+  for (std::size_t first = 0; first < header.points; first += kChunkPoints) {
+    const std::size_t count = std::min(kChunkPoints, header.points - first);
+    if (!in.read(reinterpret_cast<char*>(chunk.data()), std::streamsize(count * step)))
+      throw std::runtime_error("corrupt data (the binary body ends early)");
+    appendRecords(chunk.data(), 1, count, 0, step, coords, first, cloud, report);
+  }
+  if (cloud.empty()) throw noFinitePoints(header.points);
+  return cloud;
+}
+
 PointCloud loadPcd(const std::string& path, LoadReport& report) {
   const PcdHeader header = readPcdHeader(path);
   report.format = "pcd-" + header.encoding;
@@ -76,6 +122,12 @@ PointCloud loadPcd(const std::string& path, LoadReport& report) {
   // PCL 1.13's readHeader(file) goes on reading "lines" after the DATA line through the whole
   // binary body (65 ms of the 90 ms load of a 1.09 M point maze), so PCL parses the header
   // text alone here and then decodes the body from the mapped file, as its read() would.
+  // A binary body of plain float coordinates is read in chunks and decoded as it comes: no
+  // copy of the whole body is held, as PCL's blob (and a mapped file's pages) would be.
+  if (header.encoding == "binary") {
+    if (const auto coords = plainCoordinates(header))
+      return readBinaryPcd(path, header, *coords, report);
+  }
   const MappedFile file(path);
   const unsigned char* bytes = file.data();
   std::istringstream head(std::string(bytes, bytes + header.data_offset));

@@ -30,14 +30,22 @@ void addSetupTimings(GraphMeta& meta, double load_s, double index_s) {
     if (name == "total") value = value + index_s + load_s;
 }
 
-// The exact index of the whole map that a tiled build's seams and final check need (no grid
-// over the whole bounds: the tiles index their own points).
-DistanceBackend wholeMapIndex(const TiledBuildJob& job) {
-  DistanceBackend whole =
-      makeDistanceBackend(job.map.cloud, job.bounds, job.params, BackendKind::KdTree,
-                          job.tiled.build.memory_limit_bytes);
-  whole.reason = "the whole map, for the seams and the final check (tiles: their own)";
-  return whole;
+// A tiled build makes no index of the whole map: the seams and the final check use the tiles'
+// own points. What the result says of its backend.
+DistanceBackend tilesBackend(const TiledBuildJob& job) {
+  DistanceBackend tiles;
+  tiles.name = "tiles";
+  tiles.reason = "each tile's own index, for its build, its seams and the final check";
+  tiles.points_indexed = job.map.cloud.size();
+  return tiles;
+}
+
+// "load" before a tiled build's own timings, and into its "total".
+void addLoadTiming(GraphMeta& meta, double load_s) {
+  auto& timings = meta.timings_s;
+  timings.insert(timings.begin(), {"load", load_s});
+  for (auto& [name, value] : timings)
+    if (name == "total") value = value + load_s;
 }
 
 // The ground check and the bounds, as every build of a prepared map starts.
@@ -98,14 +106,18 @@ MapBuildResult finishTiledBuild(const TiledBuildJob& job, const std::vector<Skel
                                 " tiles");
   }
   MapBuildResult out;
-  out.backend = wholeMapIndex(job);
+  out.backend = tilesBackend(job);
   try {
-    static_cast<BuildResult&>(out) =
-        stitchTileGraphs(tiles, *out.backend.map, job.bounds, job.params, job.tiled);
+    static_cast<BuildResult&>(out) = stitchTileGraphs(
+        tiles,
+        [&](std::size_t t) {
+          return tilePoints(job.map.cloud, job.bounds, t, job.params, job.tiled.tiles);
+        },
+        job.bounds, job.params, job.tiled);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(prefixOf(job.map) + e.what());
   }
-  addSetupTimings(out.graph.meta, job.map.load_s, out.backend.index_s);
+  addLoadTiming(out.graph.meta, job.map.load_s);
   out.notes = job.notes;
   out.map = job.map;
   return out;
@@ -119,14 +131,13 @@ MapBuildResult buildFromPrepared(PreparedMap map, const SkeletonParams& given_pa
   if (options.tiles.tile_size > 0) {
     TiledBuildJob job = prepareTiledBuild(std::move(map), given_params, options);
     MapBuildResult out;
-    out.backend = wholeMapIndex(job);
+    out.backend = tilesBackend(job);
     try {
-      static_cast<BuildResult&>(out) =
-          buildTiled(job.map.cloud, *out.backend.map, job.bounds, job.params, job.tiled);
+      static_cast<BuildResult&>(out) = buildTiled(job.map.cloud, job.bounds, job.params, job.tiled);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(prefix + e.what());
     }
-    addSetupTimings(out.graph.meta, job.map.load_s, out.backend.index_s);
+    addLoadTiming(out.graph.meta, job.map.load_s);
     out.notes = std::move(job.notes);
     out.map = std::move(job.map);
     return out;

@@ -167,9 +167,10 @@ Stitching assemble(const std::vector<SkeletonGraph>& graphs, const Selection& se
   return s;
 }
 
-// Pairs (a in tile t, b in a neighbouring tile) within reach of each other and of the other's
-// box, shortest first.
-std::vector<SeamPair> seamPairs(const TileGrid& grid, const Stitching& s, double reach) {
+// Pairs (a in tile t, b in a later neighbouring tile) within reach of each other and of the
+// other's box, shortest first.
+std::vector<SeamPair> seamPairs(const TileGrid& grid, const Stitching& s, std::size_t t,
+                                double reach) {
   std::vector<SeamPair> pairs;
   const auto nearBox = [&](std::size_t tile, std::size_t other) {
     std::vector<std::uint32_t> near;
@@ -178,16 +179,14 @@ std::vector<SeamPair> seamPairs(const TileGrid& grid, const Stitching& s, double
       if (distanceXY(s.position(v), box) <= reach) near.push_back(v);
     return near;
   };
-  for (std::size_t t = 0; t < grid.size(); ++t) {
-    for (std::size_t u = t + 1; u < grid.size(); ++u) {
-      if (!grid.neighbours(t, u)) continue;
-      const std::vector<std::uint32_t> near_t = nearBox(t, u);
-      const std::vector<std::uint32_t> near_u = nearBox(u, t);
-      for (std::uint32_t a : near_t) {
-        for (std::uint32_t b : near_u) {
-          const double length = (s.position(a) - s.position(b)).norm();
-          if (length <= reach) pairs.push_back({length, std::min(a, b), std::max(a, b)});
-        }
+  for (std::size_t u = t + 1; u < grid.size(); ++u) {
+    if (!grid.neighbours(t, u)) continue;
+    const std::vector<std::uint32_t> near_t = nearBox(t, u);
+    const std::vector<std::uint32_t> near_u = nearBox(u, t);
+    for (std::uint32_t a : near_t) {
+      for (std::uint32_t b : near_u) {
+        const double length = (s.position(a) - s.position(b)).norm();
+        if (length <= reach) pairs.push_back({length, std::min(a, b), std::max(a, b)});
       }
     }
   }
@@ -197,9 +196,11 @@ std::vector<SeamPair> seamPairs(const TileGrid& grid, const Stitching& s, double
   return pairs;
 }
 
-// Nearest pairs first, a pair is joined when it connects two pieces of the graph (no seam
-// cuts a connection the tiles' pieces could have) or when neither end crosses a seam yet
-// (so each seam vertex gets its nearest counterpart, and paths need no detour to cross).
+// Tile by tile, the pairs across its seams with later tiles nearest first: a pair is joined
+// when it connects two pieces of the graph (no seam cuts a connection the tiles' pieces could
+// have) or when neither end crosses a seam yet (so each seam vertex gets its nearest
+// counterpart, and paths need no detour to cross). Tile by tile rather than all seams at
+// once, so that the checks go through the map in tile order.
 void joinSeams(const TileGrid& grid, const DistanceMap& map, const StitchSettings& settings,
                Stitching& s, StitchCounts& counts) {
   const std::size_t n = s.graph.vertices.size();
@@ -209,15 +210,17 @@ void joinSeams(const TileGrid& grid, const DistanceMap& map, const StitchSetting
     pieces.unite(a, b);
     if (s.tile_of[a] != s.tile_of[b]) crosses[a] = crosses[b] = true;
   }
-  for (const SeamPair& pair : seamPairs(grid, s, settings.seam_reach)) {
-    const bool joins_pieces = pieces.find(pair.a) != pieces.find(pair.b);
-    if (!joins_pieces && (crosses[pair.a] || crosses[pair.b])) continue;
-    ++counts.seam_checks;
-    if (!segmentClear(map, s.position(pair.a), s.position(pair.b), settings.margin)) continue;
-    s.connect(pair.a, pair.b);
-    pieces.unite(pair.a, pair.b);
-    crosses[pair.a] = crosses[pair.b] = true;
-    ++counts.seam_edges;
+  for (std::size_t t = 0; t < grid.size(); ++t) {
+    for (const SeamPair& pair : seamPairs(grid, s, t, settings.seam_reach)) {
+      const bool joins_pieces = pieces.find(pair.a) != pieces.find(pair.b);
+      if (!joins_pieces && (crosses[pair.a] || crosses[pair.b])) continue;
+      ++counts.seam_checks;
+      if (!segmentClear(map, s.position(pair.a), s.position(pair.b), settings.margin)) continue;
+      s.connect(pair.a, pair.b);
+      pieces.unite(pair.a, pair.b);
+      crosses[pair.a] = crosses[pair.b] = true;
+      ++counts.seam_edges;
+    }
   }
 }
 
@@ -236,24 +239,49 @@ SkeletonGraph stitchTiles(const TileGrid& grid, const std::vector<SkeletonGraph>
 
 FinalCheckCounts finishStitched(SkeletonGraph& graph, const DistanceMap& map, double margin) {
   FinalCheckCounts counts;
+  // One pass in id order (the tiles' order), each vertex measured when it or an edge to it
+  // comes first: the map is gone through tile by tile once.
+  std::vector<char> measured(graph.vertices.size(), 0);
   std::vector<bool> valid(graph.vertices.size(), true);
-  for (std::size_t v = 0; v < graph.vertices.size(); ++v) {
+  const auto measure = [&](std::uint32_t v) {
+    if (measured[v]) return;
+    measured[v] = 1;
     Vertex& vertex = graph.vertices[v];
     vertex.clearance = map.distance(vertex.position);
     if (vertex.clearance < margin) {
       valid[v] = false;
       ++counts.invalid_vertices;
     }
+  };
+  // Each edge checked when the pass reaches its lower end.
+  std::vector<std::size_t> by_lower(graph.edges.size());
+  std::iota(by_lower.begin(), by_lower.end(), std::size_t{0});
+  const auto lower = [&](std::size_t i) {
+    return std::min(graph.edges[i].source, graph.edges[i].target);
+  };
+  std::stable_sort(by_lower.begin(), by_lower.end(),
+                   [&](std::size_t x, std::size_t y) { return lower(x) < lower(y); });
+  std::vector<char> clear(graph.edges.size(), 0);
+  std::size_t next = 0;
+  for (std::uint32_t v = 0; v < graph.vertices.size(); ++v) {
+    measure(v);
+    for (; next < by_lower.size() && lower(by_lower[next]) == v; ++next) {
+      const Edge& e = graph.edges[by_lower[next]];
+      measure(e.source);
+      measure(e.target);
+      clear[by_lower[next]] = valid[e.source] && valid[e.target] &&
+                              segmentClear(map, graph.vertices[e.source].position,
+                                           graph.vertices[e.target].position, margin, 0.0);
+    }
   }
   std::vector<Edge> kept;
   std::vector<std::uint32_t> degree(graph.vertices.size(), 0);
-  for (const Edge& e : graph.edges) {
-    if (!valid[e.source] || !valid[e.target] ||
-        !segmentClear(map, graph.vertices[e.source].position, graph.vertices[e.target].position,
-                      margin, 0.0)) {
+  for (std::size_t i = 0; i < graph.edges.size(); ++i) {
+    if (!clear[i]) {
       ++counts.invalid_edges;
       continue;
     }
+    const Edge& e = graph.edges[i];
     kept.push_back(e);
     ++degree[e.source];
     ++degree[e.target];

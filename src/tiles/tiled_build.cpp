@@ -6,11 +6,13 @@
 
 #include "tiles/tile_build.hpp"
 #include "tiles/tile_grid.hpp"
+#include "tiles/tile_points_map.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -65,7 +67,65 @@ detail::TileBuildSettings settingsFor(const PointCloud& cloud, const Aabb& bound
   return settings;
 }
 
+// Tiles whose indices the stitch holds at once: it goes through the tiles in order, and a
+// check near a tile's side may need the next one's.
+constexpr std::size_t kStitchTilesHeld = 3;
+
+std::unique_ptr<detail::TilePointsMap> tilesMap(const detail::TileGrid& grid, const Aabb& bounds,
+                                                const SkeletonParams& params,
+                                                const TileOptions& tiles, TilePointsSource points) {
+  std::vector<Aabb> regions;
+  regions.reserve(grid.size());
+  for (std::size_t t = 0; t < grid.size(); ++t)
+    regions.push_back(tilePointsRegion(bounds, t, params, tiles));
+  return std::make_unique<detail::TilePointsMap>(grid, std::move(regions), std::move(points),
+                                                 kStitchTilesHeld);
+}
+
 }  // namespace
+
+Aabb tilePointsRegion(const Aabb& bounds, std::size_t tile, const SkeletonParams& params,
+                      const TileOptions& tiles) {
+  const detail::TileGrid grid(bounds, tiles.tile_size);
+  if (tile >= grid.size()) {
+    throw std::invalid_argument("tile " + std::to_string(tile) + ": the grid has " +
+                                std::to_string(grid.size()) + " tiles");
+  }
+  detail::TileBuildSettings settings;
+  settings.bounds = bounds;
+  settings.overlap = tileOverlap(tiles, params);
+  Aabb region = detail::tileBuildBounds(grid.box(tile), settings);
+  const double ray = params.max_ray_length;
+  region.min.x() -= ray;
+  region.min.y() -= ray;
+  region.max.x() += ray;
+  region.max.y() += ray;
+  return region;
+}
+
+PointCloud tilePoints(const PointCloud& cloud, const Aabb& bounds, std::size_t tile,
+                      const SkeletonParams& params, const TileOptions& tiles) {
+  return detail::pointsNear(cloud, tilePointsRegion(bounds, tile, params, tiles), 0.0);
+}
+
+SkeletonGraph buildTileGraphOn(const PointCloud& points, const Aabb& bounds, std::size_t tile,
+                               const SkeletonParams& params, const TiledBuildOptions& options) {
+  params.validate();
+  if (!options.build.map_extent) {
+    throw std::invalid_argument("a tile's build on its own points needs the map's extent");
+  }
+  checkThreads(options);
+  const double overlap = checkedOverlap(options.tiles, params);
+  const detail::TileGrid grid(bounds, options.tiles.tile_size);
+  if (tile >= grid.size()) {
+    throw std::invalid_argument("tile " + std::to_string(tile) + ": the grid has " +
+                                std::to_string(grid.size()) + " tiles");
+  }
+  const detail::TileBuildSettings settings = settingsFor(points, bounds, overlap, options);
+  detail::TileOutcome outcome = detail::buildTile(points, grid.box(tile), params, settings);
+  outcome.graph.meta.backend = outcome.backend;
+  return std::move(outcome.graph);
+}
 
 SkeletonGraph buildTileGraph(const PointCloud& cloud, const Aabb& bounds, std::size_t tile,
                              const SkeletonParams& params, const TiledBuildOptions& options) {
@@ -115,6 +175,27 @@ BuildResult stitchTileGraphs(const std::vector<SkeletonGraph>& tiles, const Dist
   const double stitch_s = since(t0);
   result.graph.meta.timings_s = {{"stitch", stitch_s}, {"total", stitch_s}};
   return result;
+}
+
+BuildResult stitchTileGraphs(const std::vector<SkeletonGraph>& tiles,
+                             const TilePointsSource& points, const Aabb& bounds,
+                             const SkeletonParams& params, const TiledBuildOptions& options) {
+  params.validate();
+  const detail::TileGrid grid(bounds, options.tiles.tile_size);
+  checkedOverlap(options.tiles, params);
+  const auto map = tilesMap(grid, bounds, params, options.tiles, points);
+  return stitchTileGraphs(tiles, *map, bounds, params, options);
+}
+
+BuildResult buildTiled(const PointCloud& cloud, const Aabb& bounds, const SkeletonParams& params,
+                       const TiledBuildOptions& options) {
+  params.validate();
+  checkedOverlap(options.tiles, params);
+  const detail::TileGrid grid(bounds, options.tiles.tile_size);
+  const auto map = tilesMap(grid, bounds, params, options.tiles, [&](std::size_t t) {
+    return tilePoints(cloud, bounds, t, params, options.tiles);
+  });
+  return buildTiled(cloud, *map, bounds, params, options);
 }
 
 BuildResult buildTiled(const PointCloud& cloud, const DistanceMap& whole_map, const Aabb& bounds,
