@@ -4,7 +4,7 @@ include(GoogleTest)
 # The core library's tests always; those of the map loaders, the CLI and the viewer only
 # when those parts are built (each list names the files that need the part).
 set(SKELGRAPH_IO_TESTS test_fuzz_regressions.cpp test_graph_formats.cpp test_io.cpp
-  test_map_loaders.cpp)
+  test_map_loaders.cpp test_tile_store.cpp)
 set(SKELGRAPH_CLI_TESTS test_bad_input.cpp test_cli.cpp test_map_setup.cpp test_real_maps.cpp
   test_render.cpp test_viewer.cpp)
 file(GLOB SKELGRAPH_TEST_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}

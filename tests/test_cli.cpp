@@ -245,6 +245,40 @@ TEST_F(CliTest, BuildInTilesWritesAGraphThatEvalReads) {
   EXPECT_FALSE(fs::exists(out_ / "H.json"));
 }
 
+TEST_F(CliTest, BuildFromAFolderOfTilesIsTheTiledBuild) {
+  const std::string tiles = outPath("tiles");
+  const CliRun cut = runCli({"tile", maze_.string(), "-o", tiles, "--tile-size", "7", "--preset",
+                             "maze", "--tile-overlap", "3"});
+  ASSERT_EQ(cut.status, 0) << cut;
+  EXPECT_TRUE(contains(cut.err, "wrote 4 tiles")) << cut;
+  EXPECT_TRUE(fs::exists(fs::path(tiles) / "tiles.json"));
+  const CliRun from_tiles =
+      runCli({"build", tiles, "-o", outPath("T.json"), "--threads", "2", "--no-timings"});
+  ASSERT_EQ(from_tiles.status, 0) << from_tiles;
+  const CliRun in_memory =
+      build({"--preset", "maze", "--tile-size", "7", "--tile-overlap", "3", "--no-timings"});
+  ASSERT_EQ(in_memory.status, 0) << in_memory;
+  EXPECT_EQ(readFile(outPath("T.json")), readFile(outPath("G.json")));
+  // The next step names the map the tiles came from, not the folder.
+  EXPECT_TRUE(contains(from_tiles.err, "--map " + maze_.string())) << from_tiles;
+
+  // What the cut fixed cannot be changed at build time, and a folder is not overwritten
+  // unless it holds an earlier cut.
+  const CliRun preset = runCli({"build", tiles, "-o", outPath("U.json"), "--preset", "cave"});
+  EXPECT_EQ(preset.status, 2) << preset;
+  EXPECT_TRUE(contains(preset.err, "--preset: a folder of tiles was cut")) << preset;
+  EXPECT_FALSE(fs::exists(out_ / "U.json"));
+  fs::create_directories(out_ / "mine");
+  std::ofstream(out_ / "mine" / "a.txt") << "x";
+  const CliRun refused =
+      runCli({"tile", maze_.string(), "-o", outPath("mine"), "--tile-size", "7"});
+  EXPECT_EQ(refused.status, 2) << refused;
+  EXPECT_TRUE(contains(refused.err, "not empty")) << refused;
+  const CliRun recut = runCli({"tile", maze_.string(), "-o", tiles, "--tile-size", "20"});
+  ASSERT_EQ(recut.status, 0) << recut;
+  EXPECT_TRUE(contains(recut.err, "wrote 1 tile of")) << recut;
+}
+
 TEST_F(CliTest, BuildHonoursBoundsAndStart) {
   // The cloud's own box reaches down to the floor's underside (z = -0.2); these bounds start
   // at z = 0 and stop short of the outer walls, so they cannot be the default.

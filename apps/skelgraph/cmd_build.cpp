@@ -8,6 +8,7 @@
 #include "skelgraph/graph_io.hpp"
 #include "skelgraph/map_pipeline.hpp"
 #include "skelgraph/polyhedron_mesh.hpp"
+#include "skelgraph/tile_store.hpp"
 
 #include <chrono>
 #include <memory>
@@ -53,8 +54,95 @@ void checkOutputs(const BuildArgs& args) {
   }
 }
 
+// Writes the outputs (all or none) and says what was built.
+void reportBuild(const BuildArgs& args, const MapBuildResult& result,
+                 const std::vector<ConvexCorridor>& corridors) {
+  // On an error exit no output file may be left: each write is atomic, and the files
+  // already written are removed again if a later one fails.
+  const GraphFormat format = outputGraphFormat(args.output, args.outputs.format);
+  std::vector<PendingOutput> outputs;
+  if (!args.stats_json.empty()) {
+    outputs.push_back({args.stats_json, [&](const std::string& path) {
+                         writeFileAtomically(path, statsJson(result.graph));
+                       }});
+  }
+  outputs.push_back({args.output, [&](const std::string& path) {
+                       saveGraphAs(result.graph, path, format, !args.no_timings);
+                     }});
+  if (!args.outputs.polyhedra.empty()) {
+    outputs.push_back({args.outputs.polyhedra,
+                       [&](const std::string& path) { savePolyhedra(result.polyhedra, path); }});
+  }
+  if (!args.outputs.corridors.empty()) {
+    outputs.push_back(
+        {args.outputs.corridors, [&](const std::string& path) { saveCorridors(corridors, path); }});
+  }
+  writeAllOrNone(outputs);
+  // After the build: on an error the one stderr line is the error.
+  if (result.map.report.format != "tiles") detail(loadLine(result.map));
+  const FloorCeiling& layers = result.map.layers;
+  const Aabb& bounds = result.graph.meta.bounds;
+  detail("bounds " + formatVec3(bounds.min) + " .. " + formatVec3(bounds.max) +
+         (layers.floor ? "" : " (no floor layer found)") +
+         (layers.ceiling ? "" : " (no ceiling layer found)"));
+  for (const std::string& line : result.notes) note(line);
+  note(backendLine(result.backend));
+  printSummary(result.graph, args.output);
+  if (!args.outputs.polyhedra.empty()) {
+    note("wrote " + args.outputs.polyhedra + " (" + std::to_string(result.polyhedra.size()) +
+         " polyhedra)");
+  }
+  if (!args.outputs.corridors.empty()) {
+    note("wrote " + args.outputs.corridors + " (" + std::to_string(corridors.size()) +
+         " corridors)");
+  }
+  note("next: skelgraph view " + args.output + " --map " + result.map.name +
+       " -o view.html, or skelgraph eval " + args.output + " --map " + result.map.name);
+}
+
+// A folder of tiles (skelgraph tile) was cut with its parameters, bounds and tiles: options
+// that would change them are refused rather than ignored.
+void checkStoreOptions(const BuildArgs& args) {
+  const auto refuse = [](const std::string& what) {
+    throw std::invalid_argument(what +
+                                ": a folder of tiles was cut with its parameters, bounds and "
+                                "tiles (see its tiles.json); cut the map again to change them");
+  };
+  if (!args.params.preset.empty()) refuse("--preset");
+  if (!args.params.config.empty()) refuse("--config");
+  if (!args.params.overrides.empty()) refuse("--set");
+  if (args.max_nodes_option->count() > 0) refuse("--max-nodes");
+  if (args.time_limit_option->count() > 0) refuse("--time-limit");
+  if (!args.bounds.empty()) refuse("--bounds");
+  if (!args.start.empty()) refuse("--start");
+  if (args.tile_size > 0 || args.tile_overlap_option->count() > 0)
+    refuse("--tile-size/--tile-overlap");
+  if (args.map_options.remove_outliers) refuse("--remove-outliers");
+  if (!args.outputs.corridors.empty())
+    throw std::invalid_argument("--corridors: a build from a folder of tiles holds no whole map");
+  if (!args.outputs.polyhedra.empty())
+    throw std::invalid_argument("--polyhedra: a tiled build keeps no polyhedra");
+}
+
+MapBuildResult buildFromStore(const BuildArgs& args) {
+  checkStoreOptions(args);
+  const TileStore store = openTileStore(args.map);
+  StoreBuildOptions options;
+  // Tiles side by side use the threads better than rays cast in parallel within each.
+  options.workers = args.threads;
+  options.backend = args.map_options.backendKind();
+  options.memory_limit_bytes = args.map_options.memoryLimitBytes();
+  detail("building " + std::to_string(store.size()) + " tiles from " + args.map + " (" +
+         std::to_string(store.map_points) + " points of " + store.map + ")");
+  return buildFromTileStore(store, options);
+}
+
 void runBuild(const BuildArgs& args) {
   checkOutputs(args);
+  if (isTileStore(args.map)) {
+    reportBuild(args, buildFromStore(args), {});
+    return;
+  }
   SkeletonParams params = args.params.resolve();
   if (args.max_nodes_option->count() > 0) params.max_nodes = args.max_nodes;
   if (args.time_limit_option->count() > 0) params.time_limit_s = args.time_limit;
@@ -85,47 +173,7 @@ void runBuild(const BuildArgs& args) {
     detail("corridors: " + std::to_string(corridors.size()) + " in " +
            std::to_string(secondsSince(t1)) + " s");
   }
-  // On an error exit no output file may be left: each write is atomic, and the files
-  // already written are removed again if a later one fails.
-  const GraphFormat format = outputGraphFormat(args.output, args.outputs.format);
-  std::vector<PendingOutput> outputs;
-  if (!args.stats_json.empty()) {
-    outputs.push_back({args.stats_json, [&](const std::string& path) {
-                         writeFileAtomically(path, statsJson(result.graph));
-                       }});
-  }
-  outputs.push_back({args.output, [&](const std::string& path) {
-                       saveGraphAs(result.graph, path, format, !args.no_timings);
-                     }});
-  if (!args.outputs.polyhedra.empty()) {
-    outputs.push_back({args.outputs.polyhedra,
-                       [&](const std::string& path) { savePolyhedra(result.polyhedra, path); }});
-  }
-  if (!args.outputs.corridors.empty()) {
-    outputs.push_back(
-        {args.outputs.corridors, [&](const std::string& path) { saveCorridors(corridors, path); }});
-  }
-  writeAllOrNone(outputs);
-  // After the build: on an error the one stderr line is the error.
-  detail(loadLine(result.map));
-  const FloorCeiling& layers = result.map.layers;
-  const Aabb& bounds = result.graph.meta.bounds;
-  detail("bounds " + formatVec3(bounds.min) + " .. " + formatVec3(bounds.max) +
-         (layers.floor ? "" : " (no floor layer found)") +
-         (layers.ceiling ? "" : " (no ceiling layer found)"));
-  for (const std::string& line : result.notes) note(line);
-  note(backendLine(result.backend));
-  printSummary(result.graph, args.output);
-  if (!args.outputs.polyhedra.empty()) {
-    note("wrote " + args.outputs.polyhedra + " (" + std::to_string(result.polyhedra.size()) +
-         " polyhedra)");
-  }
-  if (!args.outputs.corridors.empty()) {
-    note("wrote " + args.outputs.corridors + " (" + std::to_string(corridors.size()) +
-         " corridors)");
-  }
-  note("next: skelgraph view " + args.output + " --map " + args.map +
-       " -o view.html, or skelgraph eval " + args.output + " --map " + args.map);
+  reportBuild(args, result, corridors);
 }
 
 }  // namespace
@@ -142,7 +190,8 @@ void registerBuildCommand(CLI::App& app) {
       "inside_fraction is above 0).\n"
       "Example: skelgraph build maze.pcd -o graph.json --preset maze");
   cmd->add_option("MAP", args->map,
-                  "map file: .pcd, .ply, .obj, .stl, .xyz/.txt, .bt/.ot (OctoMap)")
+                  "map file: .pcd, .ply, .obj, .stl, .xyz/.txt, .bt/.ot (OctoMap), or a "
+                  "folder of tiles written by skelgraph tile")
       ->required();
   cmd->add_option("-o,--output", args->output,
                   "graph file to write: .json, .graphml, .ply or .obj (or see --format)")

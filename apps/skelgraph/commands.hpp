@@ -6,6 +6,7 @@
 namespace skelgraph::cli {
 
 void registerBuildCommand(CLI::App& app);
+void registerTileCommand(CLI::App& app);
 void registerGenCommand(CLI::App& app);
 void registerReplayCommand(CLI::App& app);
 void registerDemoCommand(CLI::App& app);

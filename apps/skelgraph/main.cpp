@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
                              : (verbose ? cli::Verbosity::Verbose : cli::Verbosity::Normal);
   });
   cli::registerBuildCommand(app);
+  cli::registerTileCommand(app);
   cli::registerGenCommand(app);
   cli::registerReplayCommand(app);
   cli::registerDemoCommand(app);

@@ -103,6 +103,14 @@ using TilePointsSource = std::function<PointCloud(std::size_t tile)>;
 BuildResult buildTiled(const PointCloud& cloud, const Aabb& bounds, const SkeletonParams& params,
                        const TiledBuildOptions& options);
 
+/// The same build with each tile's points from `points` (called from the workers at once, so
+/// it must be safe to call from several threads; a tile's points are asked for again by the
+/// stitch): no point of the map need be in memory but those of the tiles at work.
+/// options.build.map_extent (the whole map's box) must be given. Throws as buildTiled does,
+/// and std::invalid_argument without the map's extent.
+BuildResult buildTiledFrom(const TilePointsSource& points, const Aabb& bounds,
+                           const SkeletonParams& params, const TiledBuildOptions& options);
+
 /// The two halves of buildTiled, for tiles built elsewhere (other processes, other machines):
 /// the graph of tile `tile` (row-major, as tileBoxes numbers them) built as buildTiled builds
 /// it, on the whole `cloud` (only the points near the tile are indexed; give

@@ -146,7 +146,7 @@ struct OnlineSkeleton::State {
     for (std::size_t t = 0; t < grid.size(); ++t)
       if (dirty[t]) todo.push_back(t);
     std::vector<detail::TileOutcome> fresh = detail::buildTilesOn(
-        grid, todo, options.workers, params, settings, [&](const Aabb& build_bounds) {
+        grid, todo, options.workers, params, settings, [&](std::size_t, const Aabb& build_bounds) {
           return index.pointsNear(cloud, build_bounds, params.max_ray_length);
         });
     // Tiles that failed stay dirty (the next update tries them again); the first failure in

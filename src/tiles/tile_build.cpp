@@ -59,14 +59,15 @@ void checkThreads(int threads, int workers) {
 std::vector<TileOutcome> buildTilesOn(
     const TileGrid& grid, const std::vector<std::size_t>& tiles, int workers,
     const SkeletonParams& params, const TileBuildSettings& settings,
-    const std::function<PointCloud(const Aabb& build_bounds)>& points_near) {
+    const std::function<PointCloud(std::size_t tile, const Aabb& build_bounds)>& points_near) {
   std::vector<TileOutcome> outcomes(tiles.size());
   std::atomic<std::size_t> next{0};
   const auto work = [&] {
     for (std::size_t k = next++; k < tiles.size(); k = next++) {
       try {
         const Aabb own = grid.box(tiles[k]);
-        outcomes[k] = buildTile(points_near(tileBuildBounds(own, settings)), own, params, settings);
+        outcomes[k] =
+            buildTile(points_near(tiles[k], tileBuildBounds(own, settings)), own, params, settings);
       } catch (...) {
         outcomes[k].error = std::current_exception();
       }

@@ -52,13 +52,13 @@ void checkOverlap(double overlap);
 void checkThreads(int threads, int workers);
 
 /// Builds `tiles` (grid indices) on `workers` threads, each taking the next tile of the
-/// list: outcome k is tiles[k]'s, its build on the points `points_near(build bounds)` gives
-/// (what pointsNear gives for those bounds and max_ray_length). A build's exception is kept
+/// list: outcome k is tiles[k]'s, its build on the points `points_near(tile, build bounds)`
+/// gives (what pointsNear gives for those bounds and max_ray_length). A build's exception is kept
 /// in its outcome's `error`; the threads are joined whatever happens.
 std::vector<TileOutcome> buildTilesOn(
     const TileGrid& grid, const std::vector<std::size_t>& tiles, int workers,
     const SkeletonParams& params, const TileBuildSettings& settings,
-    const std::function<PointCloud(const Aabb& build_bounds)>& points_near);
+    const std::function<PointCloud(std::size_t tile, const Aabb& build_bounds)>& points_near);
 
 /// The tiles' graphs stitched (tiled_build.hpp says how), checked against `whole_map` and
 /// given their meta: map name, backends, bounds, params, start, stats (no timings).

@@ -35,7 +35,7 @@ std::vector<detail::TileOutcome> buildTiles(const PointCloud& cloud, const detai
   for (std::size_t k = 0; k < order.size(); ++k)
     order[k] = tiles.reverse_order ? grid.size() - 1 - k : k;
   std::vector<detail::TileOutcome> built = detail::buildTilesOn(
-      grid, order, tiles.workers, params, settings, [&](const Aabb& build_bounds) {
+      grid, order, tiles.workers, params, settings, [&](std::size_t, const Aabb& build_bounds) {
         return detail::pointsNear(cloud, build_bounds, params.max_ray_length);
       });
   std::vector<detail::TileOutcome> outcomes(grid.size());
@@ -189,13 +189,43 @@ BuildResult stitchTileGraphs(const std::vector<SkeletonGraph>& tiles,
 
 BuildResult buildTiled(const PointCloud& cloud, const Aabb& bounds, const SkeletonParams& params,
                        const TiledBuildOptions& options) {
+  if (cloud.empty()) throw std::invalid_argument("the map has no points");
+  TiledBuildOptions with_extent = options;
+  with_extent.build.map_extent = options.build.map_extent.value_or(boundingBox(cloud));
+  return buildTiledFrom(
+      [&](std::size_t t) { return tilePoints(cloud, bounds, t, params, options.tiles); }, bounds,
+      params, with_extent);
+}
+
+BuildResult buildTiledFrom(const TilePointsSource& points, const Aabb& bounds,
+                           const SkeletonParams& params, const TiledBuildOptions& options) {
   params.validate();
-  checkedOverlap(options.tiles, params);
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!options.build.map_extent) {
+    throw std::invalid_argument("a tiled build on the tiles' own points needs the map's extent");
+  }
+  checkThreads(options);
+  const double overlap = checkedOverlap(options.tiles, params);
   const detail::TileGrid grid(bounds, options.tiles.tile_size);
-  const auto map = tilesMap(grid, bounds, params, options.tiles, [&](std::size_t t) {
-    return tilePoints(cloud, bounds, t, params, options.tiles);
-  });
-  return buildTiled(cloud, *map, bounds, params, options);
+  const detail::TileBuildSettings settings = settingsFor(PointCloud{}, bounds, overlap, options);
+  std::vector<std::size_t> order(grid.size());
+  for (std::size_t k = 0; k < order.size(); ++k)
+    order[k] = options.tiles.reverse_order ? grid.size() - 1 - k : k;
+  std::vector<detail::TileOutcome> built =
+      detail::buildTilesOn(grid, order, options.tiles.workers, params, settings,
+                           [&](std::size_t tile, const Aabb&) { return points(tile); });
+  std::vector<detail::TileOutcome> outcomes(grid.size());
+  for (std::size_t k = 0; k < order.size(); ++k) outcomes[order[k]] = std::move(built[k]);
+  for (const detail::TileOutcome& outcome : outcomes)
+    if (outcome.error) std::rethrow_exception(outcome.error);
+  const double tiles_s = since(t0);
+
+  const auto t1 = std::chrono::steady_clock::now();
+  const auto map = tilesMap(grid, bounds, params, options.tiles, points);
+  BuildResult result = detail::stitchOutcomes(grid, outcomes, *map, params, settings,
+                                              options.tiles.tile_size, options.map_name);
+  result.graph.meta.timings_s = {{"tiles", tiles_s}, {"stitch", since(t1)}, {"total", since(t0)}};
+  return result;
 }
 
 BuildResult buildTiled(const PointCloud& cloud, const DistanceMap& whole_map, const Aabb& bounds,
