@@ -90,6 +90,8 @@ PreparedMap preparedMap(const py::object& points, const SkeletonParams& params,
 
 /// A skelgraph.Graph holding `graph`, planning in `map` (its points).
 py::object graphObject(SkeletonGraph graph, PointCloud map);
+/// A skelgraph.Graph holding `graph` without a map (as one loaded from a file).
+py::object graphObject(SkeletonGraph graph);
 
 void bindParams(py::module_& m);
 void bindGraph(py::module_& m);

@@ -327,6 +327,10 @@ py::object graphObject(SkeletonGraph graph, PointCloud map) {
   return py::cast(makeGraph(std::move(graph), std::move(data)));
 }
 
+py::object graphObject(SkeletonGraph graph) {
+  return py::cast(makeGraph(std::move(graph), nullptr));
+}
+
 void bindGraph(py::module_& m) {
   py::exception<PlanningErrorTag> error_type(m, "PlanningError", PyExc_RuntimeError);
   planningError = error_type.inc_ref().ptr();

@@ -125,3 +125,56 @@ def test_build_distributed_with_a_client(maze, cli_graph):
     assert tiles_s > 0
     assert graph.to_json(timings=False) == skelgraph.build(
         path, preset="maze", tile_size=float(TILE)).to_json(timings=False)
+
+
+@pytest.fixture(scope="module")
+def tiles(maze):
+    folder, path = maze
+    out = folder / "tiles"
+    run_cli("tile", path, "-o", out, "--preset", "maze", "--tile-size", TILE)
+    return out
+
+
+def test_a_folder_of_tiles_gives_the_cli_graph(maze, cli_graph, tiles):
+    folder, path = maze
+    store = skelgraph.TileStore(str(tiles))
+    assert store.tiles > 1
+    assert store.map == str(path)
+    texts = [store.build_tile(t) for t in range(store.tiles)]
+    graph = store.finish(texts)
+    out = folder / "store.json"
+    graph.save(out, timings=False)
+    assert out.read_text() == cli_graph
+    assert store.build(workers=2).to_json(timings=False) == graph.to_json(timings=False)
+    # A worker gets the folder's path and reads the tiles itself.
+    again = pickle.loads(pickle.dumps(store))
+    assert again.folder == store.folder and again.build_tile(1) == texts[1]
+    with pytest.raises(ValueError):
+        store.build_tile(store.tiles)
+    with pytest.raises(ValueError):
+        store.finish(texts[:-1])
+    with pytest.raises(RuntimeError, match="no tiles.json"):
+        skelgraph.TileStore(str(folder))
+
+    # cut_tiles() writes what `skelgraph tile` writes.
+    cut = skelgraph.cut_tiles(str(path), str(folder / "cut"), preset="maze",
+                              tile_size=float(TILE))
+    assert cut.tiles == store.tiles
+    assert (folder / "cut" / "tiles.json").read_text() == (tiles / "tiles.json").read_text()
+    with pytest.raises(RuntimeError, match="not empty"):
+        skelgraph.cut_tiles(str(path), str(folder), preset="maze", tile_size=float(TILE))
+
+
+def test_dask_on_a_folder_of_tiles_gives_the_cli_graph(maze, cli_graph, tiles):
+    folder, _ = maze
+    out = folder / "dask_tiles.json"
+    result = subprocess.run(
+        [sys.executable, "-m", "skelgraph.distributed", str(tiles), "-o", str(out), "--workers",
+         "2", "--no-timings"], capture_output=True, text=True, env=module_env(), timeout=300)
+    assert result.returncode == 0, result.stderr
+    assert out.read_text() == cli_graph
+    refused = subprocess.run(
+        [sys.executable, "-m", "skelgraph.distributed", str(tiles), "-o", str(out), "--workers",
+         "1", "--preset", "cave"], capture_output=True, text=True, env=module_env(), timeout=120)
+    assert refused.returncode == 2
+    assert "--preset: a folder of tiles was cut" in refused.stderr
