@@ -139,6 +139,24 @@ TEST_F(TiledBuildTest, CoversAndPlansAcrossSeamsLikeTheSingleBuild) {
   EXPECT_GE(tiled.coverage, single.coverage - 0.03);
   EXPECT_GE(tiled.success_rate, single.success_rate - 0.03);
   EXPECT_LT(tiled.median_length_ratio, single.median_length_ratio + 0.05);
+
+  // The tiled graph's queries are split by its own seams; those that cross one succeed as
+  // often as the single build's (split by the same seams).
+  ASSERT_EQ(tiled.seam_tile_size, kTileSize);
+  EXPECT_GT(tiled.seam_queries, 10u);
+  EXPECT_LT(tiled.seam_queries, tiled.queries);
+  EXPECT_LE(tiled.seam_queries_found, tiled.seam_queries);
+  EXPECT_EQ(single.seam_tile_size, 0.0);
+  EXPECT_TRUE(std::isnan(single.seam_success_rate));
+  EvalOptions split;
+  split.queries = 100;
+  split.coverage_samples = 1000;
+  split.seam_tile_size = kTileSize;
+  const EvalReport single_split = evaluate(*single_, *map_, split);
+  EXPECT_EQ(single_split.seam_queries, tiled.seam_queries);  // the same pairs, the same seams
+  EXPECT_GE(tiled.seam_success_rate, single_split.seam_success_rate - 0.03);
+  EXPECT_GE(tiled.within_tile_success_rate, single_split.within_tile_success_rate - 0.03);
+  EXPECT_LT(tiled.seam_median_length_ratio, single_split.seam_median_length_ratio + 0.05);
 }
 
 TEST_F(TiledBuildTest, SameBytesForEveryWorkerCountAndTileOrder) {

@@ -32,6 +32,8 @@ struct EvalArgs {
   double clearance_weight = 0;
   bool json = false;
   bool inside = false;
+  double seam_tile_size = 0;
+  CLI::Option* seam_tile_size_option = nullptr;
 };
 
 std::string format(const char* pattern, ...) __attribute__((format(printf, 1, 2)));
@@ -85,6 +87,13 @@ std::string reportText(const EvalReport& r, double max_segment) {
   s += "queries: " + std::to_string(r.queries_found) + "/" + std::to_string(r.queries) +
        " found (" + percent(r.success_rate) + "); length graph/grid median " +
        fixed(r.median_length_ratio, 3) + ", max " + fixed(r.max_length_ratio, 3) + "\n";
+  if (r.seam_tile_size > 0) {
+    s += "  across seams of " + fixed(r.seam_tile_size, 1) +
+         " m tiles: " + std::to_string(r.seam_queries_found) + "/" +
+         std::to_string(r.seam_queries) + " found (" + percent(r.seam_success_rate) +
+         "), length median " + fixed(r.seam_median_length_ratio, 3) + "; within one tile " +
+         percent(r.within_tile_success_rate) + "\n";
+  }
   s += "  median time: graph " + fixed(r.median_query_time_us, 1) + " us, grid " +
        fixed(r.median_grid_query_time_us, 1) + " us\n";
   for (std::size_t i = 0; i < r.worst_queries.size() && i < 3; ++i) {
@@ -121,6 +130,7 @@ void runEval(const EvalArgs& args) {
   options.grid_resolution = args.grid;
   options.clearance_weight = args.clearance_weight;
   options.inside = args.inside;
+  if (args.seam_tile_size_option->count() > 0) options.seam_tile_size = args.seam_tile_size;
   options.map_extent = boundingBox(loaded.cloud);
   options.memory_limit_bytes = args.map_options.memoryLimitBytes();
   const EvalReport report = evaluate(graph, map, options);
@@ -156,6 +166,11 @@ void registerEvalCommand(CLI::App& app) {
   cmd->add_option("--clearance-weight", args->clearance_weight,
                   "clearance weight of the graph planner (see plan)")
       ->check(nonNegativeNumber());
+  args->seam_tile_size_option =
+      cmd->add_option("--seam-tile-size", args->seam_tile_size,
+                      "also count the queries whose shortest path crosses a seam of tiles of "
+                      "M m (default: a tiled graph's own tile size; 0: not)")
+          ->check(nonNegativeNumber());
   cmd->add_flag("--json", args->json, "print the report as JSON");
   cmd->add_flag("--inside", args->inside,
                 "draw coverage and query points only from the free space the map encloses "

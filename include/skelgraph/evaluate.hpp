@@ -45,6 +45,10 @@ struct EvalOptions {
   /// Memory cap (bytes) for the evaluation's grid and its search tables, and for the graph
   /// planner it runs: a grid beyond it throws MemoryLimitError before anything is allocated.
   std::size_t memory_limit_bytes = kDefaultMemoryLimitBytes;
+  /// m: the queries are also counted apart by whether the grid's shortest path crosses a
+  /// seam of tiles of this size over the graph's bounds (as a tiled build cuts them). Unset:
+  /// the graph's own tile size (meta stat tile_size_m) when it was built in tiles; 0: never.
+  std::optional<double> seam_tile_size;
 };
 
 /// A vertex or edge closer to an obstacle than the margin.
@@ -127,6 +131,14 @@ struct EvalReport {
     std::string reason;  ///< toString(PlanStatus)
   };
   std::vector<FailedQuery> failed_queries;
+
+  // --- the queries split by tile seams (EvalOptions::seam_tile_size) ---
+  double seam_tile_size = 0;            ///< m; 0: not split
+  std::size_t seam_queries = 0;         ///< queries whose grid shortest path crosses a seam
+  std::size_t seam_queries_found = 0;   ///< of them, found by the graph planner
+  double seam_success_rate = 0;         ///< NaN without such queries (or not split)
+  double within_tile_success_rate = 0;  ///< the other queries'; NaN without any
+  double seam_median_length_ratio = 0;  ///< of the found seam queries; NaN if none
 
   /// Phase -> seconds (validity, grid, coverage, queries).
   std::vector<std::pair<std::string, double>> timings_s;

@@ -654,10 +654,11 @@ messages), OSError for a map file that cannot be read.
   m.def(
       "evaluate",
       [](PyGraph& g, const py::object& points, std::optional<double> margin, std::size_t queries,
-         std::uint64_t seed, std::size_t samples, double grid, double clearance_weight,
-         bool inside) {
+         std::uint64_t seed, std::size_t samples, double grid, double clearance_weight, bool inside,
+         std::optional<double> seam_tile_size) {
         EvalOptions options;
         options.inside = inside;
+        options.seam_tile_size = seam_tile_size;
         options.margin = margin;
         options.queries = queries;
         options.seed = seed;
@@ -687,12 +688,14 @@ messages), OSError for a map file that cannot be read.
       py::arg("graph"), py::arg("points") = py::none(), py::arg("margin") = py::none(),
       py::arg("queries") = 100, py::arg("seed") = 1, py::kw_only(), py::arg("samples") = 2000,
       py::arg("grid") = 0.0, py::arg("clearance_weight") = 0.0, py::arg("inside") = false,
-      R"doc(
+      py::arg("seam_tile_size") = py::none(), R"doc(
 Quality report of a graph against its map (skelgraph::evaluate), as `skelgraph eval --json`:
 a dict with margin_m, grid_resolution_m, counts, validity, free_space, coverage, queries and
 timings_s (undefined fractions and medians are NaN). points: the map (an (N, 3) array or a map
 file); None uses graph.map. inside: draw coverage and query points only from the free space
-the map encloses, as `skelgraph eval --inside`. The GIL is released while evaluating.
+the map encloses, as `skelgraph eval --inside`. seam_tile_size: as --seam-tile-size (default:
+a tiled graph's own tile size), which adds queries["seams"]. The GIL is released while
+evaluating.
 )doc");
 }
 

@@ -95,6 +95,14 @@ std::string evalReportToJson(const EvalReport& r, int indent) {
                       {"reason", f.reason}});
   }
   j["queries"]["failed"] = std::move(failed);
+  if (r.seam_tile_size > 0) {
+    j["queries"]["seams"] = {{"tile_size_m", r.seam_tile_size},
+                             {"count", r.seam_queries},
+                             {"found", r.seam_queries_found},
+                             {"success_rate", number(r.seam_success_rate)},
+                             {"median_length_ratio", number(r.seam_median_length_ratio)},
+                             {"within_tile_success_rate", number(r.within_tile_success_rate)}};
+  }
   nlohmann::ordered_json timings = nlohmann::ordered_json::object();
   for (const auto& [phase, seconds] : r.timings_s) timings[phase] = seconds;
   j["timings_s"] = std::move(timings);

@@ -3,11 +3,13 @@
 #include "plan/evaluate_internal.hpp"
 #include "plan/grid_plan.hpp"
 #include "skelgraph/planner.hpp"
+#include "tiles/tile_grid.hpp"
 
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <limits>
+#include <optional>
 
 namespace skelgraph::plan {
 namespace {
@@ -19,6 +21,21 @@ static_assert(kEvalBytesPerCell >=
                   OccupancyGrid::kOwnBytesPerCell + 1 + 4 + 4 * kGridLandmarks + 2 * 8,
               "the evaluation's memory estimate must cover the landmark table");
 
+// The tile size the queries are split by: the option, else the graph's own (0: none).
+double seamTileSize(const SkeletonGraph& graph, const EvalOptions& options) {
+  if (options.seam_tile_size) return std::max(0.0, *options.seam_tile_size);
+  for (const auto& [name, value] : graph.meta.stats)
+    if (name == "tile_size_m" && value > 0) return value;
+  return 0;
+}
+
+// Whether a path through `waypoints` (straight between them) leaves the tile it starts in.
+bool crossesSeam(const detail::TileGrid& tiles, const std::vector<Vec3>& waypoints) {
+  for (std::size_t i = 1; i < waypoints.size(); ++i)
+    if (tiles.owner(waypoints[i]) != tiles.owner(waypoints[0])) return true;
+  return false;
+}
+
 }  // namespace
 
 void evaluateQueries(const EvalContext& context, const FreeComponent& free_space,
@@ -27,6 +44,11 @@ void evaluateQueries(const EvalContext& context, const FreeComponent& free_space
   const double nan = std::numeric_limits<double>::quiet_NaN();
   report.success_rate = report.median_length_ratio = report.max_length_ratio = nan;
   report.median_query_time_us = report.median_grid_query_time_us = nan;
+  report.seam_success_rate = report.within_tile_success_rate = nan;
+  report.seam_median_length_ratio = nan;
+  report.seam_tile_size = seamTileSize(*context.graph, options);
+  std::optional<detail::TileGrid> tiles;
+  if (report.seam_tile_size > 0) tiles.emplace(context.graph->meta.bounds, report.seam_tile_size);
 
   GraphPlannerOptions planner_options;
   planner_options.margin = context.margin;
@@ -52,6 +74,7 @@ void evaluateQueries(const EvalContext& context, const FreeComponent& free_space
     Vec3 start;
     Vec3 goal;
     double grid_length;
+    bool crosses_seam;
   };
   std::vector<Pair> pairs;
   std::vector<double> grid_times;
@@ -73,10 +96,13 @@ void evaluateQueries(const EvalContext& context, const FreeComponent& free_space
     // Both ends are in one free component, so the grid finds a path; skip the pair if not.
     if (!grid_result.found || !(grid_result.length_m > 0)) continue;
     grid_times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-    pairs.push_back(Pair{*start, *goal, grid_result.length_m});
+    pairs.push_back(Pair{*start, *goal, grid_result.length_m,
+                         tiles && crossesSeam(*tiles, grid_result.waypoints)});
   }
 
   std::vector<double> ratios;
+  std::vector<double> seam_ratios;
+  std::size_t within_queries = 0, within_found = 0;
   std::vector<double> times;
   std::array<std::size_t, 16> failures{};
   PlanResult graph_result;
@@ -84,9 +110,20 @@ void evaluateQueries(const EvalContext& context, const FreeComponent& free_space
     ++report.queries;
     planner.plan(pair.start, pair.goal, graph_result);
     times.push_back(graph_result.time_us);
+    if (pair.crosses_seam) {
+      ++report.seam_queries;
+    } else {
+      ++within_queries;
+    }
     if (graph_result.found) {
       ++report.queries_found;
       ratios.push_back(graph_result.length_m / pair.grid_length);
+      if (pair.crosses_seam) {
+        ++report.seam_queries_found;
+        seam_ratios.push_back(ratios.back());
+      } else {
+        ++within_found;
+      }
       report.worst_queries.push_back(
           {pair.start, pair.goal, graph_result.length_m, pair.grid_length, ratios.back()});
     } else {
@@ -103,6 +140,12 @@ void evaluateQueries(const EvalContext& context, const FreeComponent& free_space
   if (report.queries > 0) {
     report.success_rate = double(report.queries_found) / double(report.queries);
   }
+  if (tiles && report.seam_queries > 0) {
+    report.seam_success_rate = double(report.seam_queries_found) / double(report.seam_queries);
+    report.seam_median_length_ratio = median(seam_ratios);
+  }
+  if (tiles && within_queries > 0)
+    report.within_tile_success_rate = double(within_found) / double(within_queries);
   // Worst first; ties keep the query order (stable), so the list is deterministic.
   std::stable_sort(report.worst_queries.begin(), report.worst_queries.end(),
                    [](const auto& a, const auto& b) { return a.ratio > b.ratio; });
