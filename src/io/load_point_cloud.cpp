@@ -20,6 +20,7 @@
 #include <array>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -89,17 +90,18 @@ PointCloud readBinaryPcd(const std::string& path, const PcdHeader& header,
   if (!in) throw std::runtime_error("cannot open the file for reading");
   in.seekg(std::streamoff(header.data_offset));
   const std::size_t step = header.pointBytes();
-  constexpr std::size_t kChunkPoints = std::size_t{1} << 20;
-  std::vector<std::uint8_t> chunk(kChunkPoints * step);
+  const std::size_t chunk_points = std::min(header.points, std::size_t{1} << 20);
+  // Not zero-filled: every byte used is read first.
+  const std::unique_ptr<std::uint8_t[]> chunk(new std::uint8_t[chunk_points * step]);
   report.points_read = header.points;
   report.points_skipped = 0;
   PointCloud cloud;
   cloud.points.reserve(header.points);
-  for (std::size_t first = 0; first < header.points; first += kChunkPoints) {
-    const std::size_t count = std::min(kChunkPoints, header.points - first);
-    if (!in.read(reinterpret_cast<char*>(chunk.data()), std::streamsize(count * step)))
+  for (std::size_t first = 0; first < header.points; first += chunk_points) {
+    const std::size_t count = std::min(chunk_points, header.points - first);
+    if (!in.read(reinterpret_cast<char*>(chunk.get()), std::streamsize(count * step)))
       throw std::runtime_error("corrupt data (the binary body ends early)");
-    appendRecords(chunk.data(), 1, count, 0, step, coords, first, cloud, report);
+    appendRecords(chunk.get(), 1, count, 0, step, coords, first, cloud, report);
   }
   if (cloud.empty()) throw noFinitePoints(header.points);
   return cloud;

@@ -149,8 +149,8 @@ BuildResult stitchOutcomes(const TileGrid& grid, const std::vector<TileOutcome>&
   stitch_settings.margin = params.search_margin;
   StitchCounts stitch;
   BuildResult result;
-  result.graph = stitchTiles(grid, graphs, field, stitch_settings, stitch);
-  const FinalCheckCounts final_check = finishStitched(result.graph, field, params.search_margin);
+  FinalCheckCounts final_check;
+  result.graph = stitchTiles(grid, graphs, field, stitch_settings, stitch, final_check);
 
   GraphMeta& meta = result.graph.meta;
   meta.map = map_name;

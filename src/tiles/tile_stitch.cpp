@@ -201,8 +201,9 @@ std::vector<SeamPair> seamPairs(const TileGrid& grid, const Stitching& s, std::s
 // have) or when neither end crosses a seam yet (so each seam vertex gets its nearest
 // counterpart, and paths need no detour to cross). Tile by tile rather than all seams at
 // once, so that the checks go through the map in tile order.
+template <typename TileDone>
 void joinSeams(const TileGrid& grid, const DistanceMap& map, const StitchSettings& settings,
-               Stitching& s, StitchCounts& counts) {
+               Stitching& s, StitchCounts& counts, TileDone&& tile_done) {
   const std::size_t n = s.graph.vertices.size();
   UnionFind pieces(n);
   std::vector<bool> crosses(n, false);
@@ -221,90 +222,112 @@ void joinSeams(const TileGrid& grid, const DistanceMap& map, const StitchSetting
       crosses[pair.a] = crosses[pair.b] = true;
       ++counts.seam_edges;
     }
+    tile_done(t);
   }
 }
+
+// The final pass of a single build, tile by tile as the seams are joined: each tile's vertices
+// measured and the edges from them to later tiles' checked as soon as the joins have added the
+// last of those edges (a join adds an edge from tile t only while tile t's seams are joined),
+// so that the map is gone through once, in tile order.
+class FinalCheck {
+ public:
+  FinalCheck(const Stitching& s, const DistanceMap& map, double margin)
+      : s_(s),
+        map_(map),
+        margin_(margin),
+        measured_(s.graph.vertices.size(), 0),
+        valid_(s.graph.vertices.size(), true),
+        clearance_(s.graph.vertices.size(), 0),
+        by_tile_(s.members.size()) {
+    for (std::size_t i = 0; i < s.edges.size(); ++i)
+      by_tile_[s.tile_of[s.edges[i].first]].push_back(i);
+    seen_ = s.edges.size();
+  }
+
+  // Tile t's vertices and its edges (those whose lower end it holds: ids follow the tiles).
+  void tile(std::size_t t) {
+    for (std::uint32_t v : s_.members[t]) measure(v);
+    for (std::size_t i : by_tile_[t]) check(i);
+    for (; seen_ < s_.edges.size(); ++seen_) check(seen_);
+  }
+
+  // The stitched graph: vertices below the margin, edges not clear and then vertices without
+  // edges dropped, ids renumbered in order; edges sorted.
+  SkeletonGraph finish(FinalCheckCounts& counts) {
+    counts.invalid_vertices = std::size_t(std::count(valid_.begin(), valid_.end(), false));
+    std::vector<std::size_t> order(s_.edges.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t x, std::size_t y) { return s_.edges[x] < s_.edges[y]; });
+    order.erase(
+        std::unique(order.begin(), order.end(),
+                    [&](std::size_t x, std::size_t y) { return s_.edges[x] == s_.edges[y]; }),
+        order.end());
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> kept;
+    std::vector<std::uint32_t> degree(s_.graph.vertices.size(), 0);
+    for (std::size_t i : order) {
+      if (!clear_.at(i)) {
+        ++counts.invalid_edges;
+        continue;
+      }
+      kept.push_back(s_.edges[i]);
+      ++degree[kept.back().first];
+      ++degree[kept.back().second];
+    }
+    // As in a single build, a vertex without edges helps no query; an invalid one goes anyway.
+    SkeletonGraph out;
+    std::vector<std::uint32_t> new_id(s_.graph.vertices.size(), kDropped);
+    const bool keep_lone = s_.graph.vertices.size() == 1 && valid_[0];
+    for (std::size_t v = 0; v < s_.graph.vertices.size(); ++v) {
+      if (valid_[v] && (degree[v] > 0 || keep_lone)) {
+        const Vertex& vertex = s_.graph.vertices[v];
+        new_id[v] = out.addVertex(vertex.kind, vertex.position, clearance_[v]);
+      } else if (valid_[v]) {
+        ++counts.isolated_vertices;
+      }
+    }
+    for (const auto& [a, b] : kept) out.addEdge(new_id[a], new_id[b]);
+    return out;
+  }
+
+ private:
+  void measure(std::uint32_t v) {
+    if (measured_[v]) return;
+    measured_[v] = 1;
+    clearance_[v] = map_.distance(s_.position(v));
+    valid_[v] = clearance_[v] >= margin_;
+  }
+
+  void check(std::size_t i) {
+    const auto [a, b] = s_.edges[i];
+    measure(a);
+    measure(b);
+    if (clear_.size() <= i) clear_.resize(i + 1, 0);
+    clear_[i] =
+        valid_[a] && valid_[b] && segmentClear(map_, s_.position(a), s_.position(b), margin_, 0.0);
+  }
+
+  const Stitching& s_;
+  const DistanceMap& map_;
+  double margin_;
+  std::vector<char> measured_;
+  std::vector<bool> valid_;
+  std::vector<double> clearance_;
+  std::vector<char> clear_;
+  std::vector<std::vector<std::size_t>> by_tile_;  ///< per tile, its edges before the joins
+  std::size_t seen_ = 0;                           ///< edges checked up to here, joins' included
+};
 
 }  // namespace
 
 SkeletonGraph stitchTiles(const TileGrid& grid, const std::vector<SkeletonGraph>& graphs,
                           const DistanceMap& map, const StitchSettings& settings,
-                          StitchCounts& counts) {
+                          StitchCounts& counts, FinalCheckCounts& final_counts) {
   Stitching s = assemble(graphs, selectVertices(grid, graphs, map, settings, counts));
-  joinSeams(grid, map, settings, s, counts);
-  std::sort(s.edges.begin(), s.edges.end());
-  s.edges.erase(std::unique(s.edges.begin(), s.edges.end()), s.edges.end());
-  for (const auto& [a, b] : s.edges) s.graph.addEdge(a, b);
-  return std::move(s.graph);
-}
-
-FinalCheckCounts finishStitched(SkeletonGraph& graph, const DistanceMap& map, double margin) {
-  FinalCheckCounts counts;
-  // One pass in id order (the tiles' order), each vertex measured when it or an edge to it
-  // comes first: the map is gone through tile by tile once.
-  std::vector<char> measured(graph.vertices.size(), 0);
-  std::vector<bool> valid(graph.vertices.size(), true);
-  const auto measure = [&](std::uint32_t v) {
-    if (measured[v]) return;
-    measured[v] = 1;
-    Vertex& vertex = graph.vertices[v];
-    vertex.clearance = map.distance(vertex.position);
-    if (vertex.clearance < margin) {
-      valid[v] = false;
-      ++counts.invalid_vertices;
-    }
-  };
-  // Each edge checked when the pass reaches its lower end.
-  std::vector<std::size_t> by_lower(graph.edges.size());
-  std::iota(by_lower.begin(), by_lower.end(), std::size_t{0});
-  const auto lower = [&](std::size_t i) {
-    return std::min(graph.edges[i].source, graph.edges[i].target);
-  };
-  std::stable_sort(by_lower.begin(), by_lower.end(),
-                   [&](std::size_t x, std::size_t y) { return lower(x) < lower(y); });
-  std::vector<char> clear(graph.edges.size(), 0);
-  std::size_t next = 0;
-  for (std::uint32_t v = 0; v < graph.vertices.size(); ++v) {
-    measure(v);
-    for (; next < by_lower.size() && lower(by_lower[next]) == v; ++next) {
-      const Edge& e = graph.edges[by_lower[next]];
-      measure(e.source);
-      measure(e.target);
-      clear[by_lower[next]] = valid[e.source] && valid[e.target] &&
-                              segmentClear(map, graph.vertices[e.source].position,
-                                           graph.vertices[e.target].position, margin, 0.0);
-    }
-  }
-  std::vector<Edge> kept;
-  std::vector<std::uint32_t> degree(graph.vertices.size(), 0);
-  for (std::size_t i = 0; i < graph.edges.size(); ++i) {
-    if (!clear[i]) {
-      ++counts.invalid_edges;
-      continue;
-    }
-    const Edge& e = graph.edges[i];
-    kept.push_back(e);
-    ++degree[e.source];
-    ++degree[e.target];
-  }
-  // As in a single build, a vertex without edges helps no query; an invalid one goes anyway.
-  std::vector<std::uint32_t> new_id(graph.vertices.size(), kDropped);
-  std::vector<Vertex> vertices;
-  const bool keep_lone = graph.vertices.size() == 1 && valid[0];
-  for (std::size_t v = 0; v < graph.vertices.size(); ++v) {
-    if (valid[v] && (degree[v] > 0 || keep_lone)) {
-      new_id[v] = std::uint32_t(vertices.size());
-      vertices.push_back(graph.vertices[v]);
-    } else if (valid[v]) {
-      ++counts.isolated_vertices;
-    }
-  }
-  for (Edge& e : kept) {
-    e.source = new_id[e.source];
-    e.target = new_id[e.target];
-  }
-  graph.vertices = std::move(vertices);
-  graph.edges = std::move(kept);
-  return counts;
+  FinalCheck check(s, map, settings.margin);
+  joinSeams(grid, map, settings, s, counts, [&](std::size_t t) { check.tile(t); });
+  return check.finish(final_counts);
 }
 
 }  // namespace skelgraph::detail

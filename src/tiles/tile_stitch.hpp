@@ -23,24 +23,23 @@ struct StitchSettings {
   double margin = 0;  ///< required clearance of the new edges
 };
 
-/// One graph from the tiles' graphs (graphs[t] built for grid.box(t) grown by the overlap;
-/// empty for a tile that built nothing): the vertices each tile owns and those it keeps at a
-/// seam, in tile order then by id, the edges between them, the replaced edges and the seam
-/// joins, every new edge clear at the margin in `map`. Edges sorted and unique; no final check
-/// (finishStitched does it).
-SkeletonGraph stitchTiles(const TileGrid& grid, const std::vector<SkeletonGraph>& graphs,
-                          const DistanceMap& map, const StitchSettings& settings,
-                          StitchCounts& counts);
-
-/// The final pass of a single build, on the stitched graph: clearances measured in `map`,
-/// vertices below the margin and edges not clear at it dropped, then vertices without edges
-/// (ids renumbered in order). Returns {vertices dropped as invalid, edges dropped, isolated
-/// vertices dropped}.
+/// What the final pass dropped: vertices below the margin, edges not clear at it, and vertices
+/// left without edges.
 struct FinalCheckCounts {
   std::size_t invalid_vertices = 0;
   std::size_t invalid_edges = 0;
   std::size_t isolated_vertices = 0;
 };
-FinalCheckCounts finishStitched(SkeletonGraph& graph, const DistanceMap& map, double margin);
+
+/// One graph from the tiles' graphs (graphs[t] built for grid.box(t) grown by the overlap;
+/// empty for a tile that built nothing): the vertices each tile owns and those it keeps at a
+/// seam, in tile order then by id, the edges between them, the replaced edges and the seam
+/// joins, every new edge clear at the margin in `map`; then the final pass of a single build:
+/// clearances measured in `map`, vertices below the margin and edges not clear at it dropped,
+/// then vertices without edges (ids renumbered in order, edges sorted). The map is gone
+/// through in tile order: once for the replaced edges, once for the joins and the final pass.
+SkeletonGraph stitchTiles(const TileGrid& grid, const std::vector<SkeletonGraph>& graphs,
+                          const DistanceMap& map, const StitchSettings& settings,
+                          StitchCounts& counts, FinalCheckCounts& final_counts);
 
 }  // namespace skelgraph::detail
