@@ -192,8 +192,9 @@ TEST_F(TiledBuildTest, TileByTileOnTheirOwnPointsGivesTheSameGraph) {
   loaded = 0;
   const BuildResult stitched = stitchTileGraphs(graphs, points, scene_->bounds, params_, options);
   EXPECT_EQ(graphToJson(stitched.graph, false), graphToJson(*tiled_, false));
-  // The stitch goes through the tiles in order: a few loads per tile, not one per check.
-  EXPECT_LE(loaded, 4 * tiles);
+  // The stitch goes through the tiles in order, twice: a few loads per tile, not one per
+  // check.
+  EXPECT_LE(loaded, 3 * tiles) << tiles << " tiles";
   EXPECT_GE(stat(stitched.graph, "tile_seam_checks"), double(tiles));
 
   TiledBuildOptions no_extent = options;
