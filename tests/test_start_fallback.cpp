@@ -1,7 +1,11 @@
 // The automatic start on open ground under a high ceiling: the point of largest clearance
 // lies where no node ray reaches the map, so the build starts at the best point that sees
-// the map in enough directions instead of refusing.
+// the map in enough directions instead of refusing. And open ground whose every node sees
+// only the ground (no frontier: its rays either hit the ground or reach nothing) is covered
+// by re-seeding from its nodes, which sit a margin above the ground.
 
+#include "skelgraph/evaluate.hpp"
+#include "skelgraph/kdtree_map.hpp"
 #include "skelgraph/params.hpp"
 #include "skelgraph/pipeline.hpp"
 
@@ -32,6 +36,35 @@ TEST(StartFallback, OpenGroundUnderAHighCeilingStillBuilds) {
   EXPECT_GT(result.graph.vertices.size(), 10u);
   // Not the corner's point, which no node could grow from.
   EXPECT_GT(result.graph.meta.start.x() + result.graph.meta.start.y(), 2.0);
+}
+
+// Flat ground 40 m square, sampled at 0.1 m, the top of the bounds 9 m above it: a node's
+// rays meet only the ground, so the graph comes from re-seeding alone. It used to stop at the
+// start (the fill that finds the re-seeding's candidates began at the start's grid cell,
+// whose centre is closer than a margin to the ground).
+TEST(StartFallback, OpenGroundWithoutFrontiersIsCoveredByReseeding) {
+  PointCloud cloud;
+  for (int i = 0; i <= 400; ++i)
+    for (int j = 0; j <= 400; ++j) cloud.points.push_back(Vec3f(0.1f * i, 0.1f * j, 0.0f));
+  PipelineOptions options;
+  options.bounds = Aabb{Vec3(0, 0, -0.15), Vec3(40, 40, 9)};
+  options.start = Vec3(20, 20, 0.8);
+  const SkeletonParams params = preset("outdoor");
+  const BuildResult result = buildFromCloud(cloud, params, options);
+  ASSERT_GT(result.graph.vertices.size(), 100u);
+  EXPECT_EQ(result.graph.connectedComponents(), 1u);
+  // Valid, and the queries over the ground find their paths.
+  const KdTreeMap map(cloud);
+  EvalOptions eval;
+  eval.queries = 50;
+  eval.coverage_samples = 500;
+  const EvalReport report = evaluate(result.graph, map, eval);
+  EXPECT_EQ(report.invalid_vertices, 0u);
+  EXPECT_EQ(report.invalid_edges, 0u);
+  EXPECT_GE(report.success_rate, 0.98);
+  // The automatic start finds its way too.
+  options.start.reset();
+  EXPECT_GT(buildFromCloud(cloud, params, options).graph.vertices.size(), 100u);
 }
 
 }  // namespace

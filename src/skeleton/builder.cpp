@@ -546,11 +546,15 @@ BuildResult SkeletonBuilder::run(std::optional<Vec3> start_given) {
   if (!expanded && start_chosen) {
     // The point of largest clearance can lie in open space that no ray of a node reaches
     // across (open ground under a high ceiling): then the best point that sees the map in
-    // enough directions, as a node must.
+    // enough directions, as a node must, and with floor checks within half a ray of the
+    // floor (where the floor fills a wide cone of its rays; higher, over open ground, a
+    // few compass directions may meet the map where too few of the node's rays do).
+    const double floor_reach = 0.5 * params_.max_ray_length;
     const std::optional<Vec3> seeing =
         findStartWhere(map_, field_.bounds(), params_, [&](const Vec3& p) {
           return insideStructure(p) &&
-                 enclosedByMap(field_, p, params_.max_ray_length, kMinBlackRays);
+                 enclosedByMap(field_, p, params_.max_ray_length, kMinBlackRays) &&
+                 (!params_.floor_check || floorHeightBelow(field_, p, floor_reach));
         });
     if (seeing && *seeing != start) {
       start = *seeing;

@@ -15,6 +15,33 @@
 
 namespace skelgraph::detail {
 
+namespace {
+
+// The node's cell, or where its centre is within a margin of the map (a node on open ground
+// sits a margin above it, low in its cell), the free cells around it: the fill must start.
+void addSeedCells(const map_detail::OccupancyGrid& grid, std::size_t cell,
+                  std::vector<std::size_t>& seeds) {
+  if (grid.isFree(cell)) {
+    seeds.push_back(cell);
+    return;
+  }
+  const auto [x, y, z] = grid.coords(cell);
+  const auto& dims = grid.dims();
+  for (std::ptrdiff_t dz = -1; dz <= 1; ++dz)
+    for (std::ptrdiff_t dy = -1; dy <= 1; ++dy)
+      for (std::ptrdiff_t dx = -1; dx <= 1; ++dx) {
+        const auto nx = std::ptrdiff_t(x) + dx, ny = std::ptrdiff_t(y) + dy,
+                   nz = std::ptrdiff_t(z) + dz;
+        if (nx < 0 || ny < 0 || nz < 0 || nx >= std::ptrdiff_t(dims[0]) ||
+            ny >= std::ptrdiff_t(dims[1]) || nz >= std::ptrdiff_t(dims[2]))
+          continue;
+        const std::size_t n = grid.index(std::size_t(nx), std::size_t(ny), std::size_t(nz));
+        if (grid.isFree(n)) seeds.push_back(n);
+      }
+}
+
+}  // namespace
+
 // Candidates are free points connected to the graph through free space: a flood fill over
 // an occupancy grid with cells of one margin, from the cells of the nodes (with the inside
 // restriction, through the enclosed cells only). Cells that small cannot straddle a wall
@@ -38,7 +65,7 @@ bool SkeletonBuilder::reseedUncovered() {
   const map_detail::OccupancyGrid& grid = freeGrid();
   std::vector<std::size_t> seeds;
   for (const NodeRecord& n : nodes_) {
-    if (const auto c = grid.cellOf(n.position)) seeds.push_back(*c);
+    if (const auto c = grid.cellOf(n.position)) addSeedCells(grid, *c, seeds);
   }
   // Only through the enclosed cells, with the restriction on: what lies beyond an open
   // scan's mouth is not seeded.
