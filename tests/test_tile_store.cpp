@@ -94,6 +94,9 @@ TEST_F(TileStoreTest, ACutReplacesAnEarlierOneAndRefusesOtherFolders) {
     files += entry.path().extension() == ".pcd";
   EXPECT_EQ(files, 4u);  // the earlier cut's nine tiles are gone
   EXPECT_EQ(openTileStore(again.string()).size(), 4u);
+  // What a cut that failed half-way leaves (tile files, no index) may be cut into again.
+  fs::remove(again / kTileIndexName);
+  EXPECT_EQ(writeTileStore(prepareTiledBuild(map, params_, options_), again.string()).size(), 9u);
 
   const fs::path other = fs::temp_directory_path() / "skelgraph_tile_store_other";
   fs::remove_all(other);

@@ -118,6 +118,7 @@ void checkStoreOptions(const BuildArgs& args) {
   if (args.tile_size > 0 || args.tile_overlap_option->count() > 0)
     refuse("--tile-size/--tile-overlap");
   if (args.map_options.remove_outliers) refuse("--remove-outliers");
+  if (args.map_options.unknown != "occupied") refuse("--unknown");
   if (!args.outputs.corridors.empty())
     throw std::invalid_argument("--corridors: a build from a folder of tiles holds no whole map");
   if (!args.outputs.polyhedra.empty())

@@ -45,7 +45,8 @@ bool isTileStore(const std::string& path);
 
 /// Cuts the job's map into `folder` (created if need be): each tile's points, then tiles.json
 /// (written last, so a folder whose cut failed half-way has none and is refused). A folder
-/// that exists must be empty or an earlier cut (whose files are replaced). Goes through the
+/// that exists must be empty, an earlier cut (its index and the files it lists are replaced)
+/// or what a failed cut left (tile files without an index). Goes through the
 /// map once per row of tiles, holding one row's points at a time. Throws std::runtime_error
 /// "<folder>: <problem>" for a folder it may not use or cannot write.
 TileStore writeTileStore(const TiledBuildJob& job, const std::string& folder);
@@ -55,7 +56,8 @@ TileStore writeTileStore(const TiledBuildJob& job, const std::string& folder);
 /// tile file that is missing.
 TileStore openTileStore(const std::string& folder);
 
-/// Tile t's points, from its file (memory_limit_bytes caps what reading it allocates).
+/// Tile t's points, from its file. Throws MemoryLimitError when they would need more than
+/// memory_limit_bytes, std::runtime_error for a file that does not hold them.
 PointCloud loadStoreTile(const TileStore& store, std::size_t tile,
                          std::size_t memory_limit_bytes = kDefaultMemoryLimitBytes);
 

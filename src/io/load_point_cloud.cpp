@@ -90,7 +90,9 @@ PointCloud readBinaryPcd(const std::string& path, const PcdHeader& header,
   if (!in) throw std::runtime_error("cannot open the file for reading");
   in.seekg(std::streamoff(header.data_offset));
   const std::size_t step = header.pointBytes();
-  const std::size_t chunk_points = std::min(header.points, std::size_t{1} << 20);
+  // About 12 MB a chunk, however wide a point's record is.
+  const std::size_t chunk_points =
+      std::min(header.points, std::max<std::size_t>(1, (std::size_t{12} << 20) / step));
   // Not zero-filled: every byte used is read first.
   const std::unique_ptr<std::uint8_t[]> chunk(new std::uint8_t[chunk_points * step]);
   report.points_read = header.points;

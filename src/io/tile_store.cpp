@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -99,6 +100,12 @@ TileStore storeFrom(const json& j, const std::string& folder) {
   store.bounds = boxFrom(j.at("bounds"));
   store.tiles.tile_size = j.at("tile_size").get<double>();
   store.tiles.tile_overlap = j.at("tile_overlap").get<double>();
+  if (!(store.tiles.tile_size > 0) || !std::isfinite(store.tiles.tile_size) ||
+      !(*store.tiles.tile_overlap >= 0) || !std::isfinite(*store.tiles.tile_overlap) ||
+      !store.bounds.isValid()) {
+    throw std::runtime_error(std::string(kTileIndexName) +
+                             ": the tile size, overlap or bounds are not valid");
+  }
   const json& layers = j.at("layers");
   store.layers.floor = optionalFrom(layers.at("floor"));
   store.layers.ceiling = optionalFrom(layers.at("ceiling"));
@@ -125,8 +132,9 @@ TileStore storeFrom(const json& j, const std::string& folder) {
   return store;
 }
 
-// A folder a cut may write into: new, empty, or an earlier cut (its files go first, the index
-// before them, so that no reader takes the old index for the new tiles).
+// A folder a cut may write into: new, empty, an earlier cut (its index goes first, then the
+// files it lists, so that no reader takes the old index for the new tiles), or what a cut
+// that failed half-way left (tile files only).
 void clearForCut(const fs::path& folder) {
   std::error_code error;
   if (!fs::exists(folder, error)) {
@@ -135,16 +143,32 @@ void clearForCut(const fs::path& folder) {
     return;
   }
   if (!fs::is_directory(folder)) throw std::runtime_error("exists and is not a folder");
-  if (fs::is_empty(folder)) return;
-  if (!fs::exists(folder / kTileIndexName)) {
-    throw std::runtime_error(
-        "exists, is not empty and holds no earlier cut (tiles.json): name a new folder");
+  const auto is_tile_file = [](const fs::path& path) {
+    return path.filename().string().rfind("tile_", 0) == 0 && path.extension() == ".pcd";
+  };
+  const fs::path index = folder / kTileIndexName;
+  if (fs::exists(index)) {
+    std::vector<std::string> listed;
+    try {
+      std::ifstream in(index);
+      for (const json& tile : json::parse(in).at("tiles"))
+        listed.push_back(tile.at("file").get<std::string>());
+    } catch (const json::exception&) {
+      throw std::runtime_error(std::string(kTileIndexName) +
+                               " is not a tile index: name another folder");
+    }
+    fs::remove(index);
+    for (const std::string& name : listed)
+      if (is_tile_file(name)) fs::remove(folder / name);
   }
-  fs::remove(folder / kTileIndexName);
   for (const fs::directory_entry& entry : fs::directory_iterator(folder)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind("tile_", 0) == 0 && entry.path().extension() == ".pcd") fs::remove(entry.path());
+    if (!is_tile_file(entry.path())) {
+      throw std::runtime_error(
+          "exists, is not empty and holds no earlier cut (tiles.json): name a new folder");
+    }
   }
+  // Tile files without an index: a cut that failed half-way.
+  for (const fs::directory_entry& entry : fs::directory_iterator(folder)) fs::remove(entry.path());
 }
 
 // Columns of the grid: the tiles of its first row share its first tile's lower y.
@@ -213,6 +237,8 @@ TileStore writeTileStore(const TiledBuildJob& job, const std::string& folder) {
     throw failed(e.code().message());
   } catch (const std::runtime_error& e) {
     throw failed(e.what());
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(folder + ": " + e.what());
   }
   return store;
 }
@@ -226,7 +252,8 @@ TileStore openTileStore(const std::string& folder) {
                              " --tile-size T)");
   }
   try {
-    TileStore store = storeFrom(json::parse(in), folder);
+    // Absolute: a store handed to a worker elsewhere (pickled) still finds its files.
+    TileStore store = storeFrom(json::parse(in), fs::absolute(folder).string());
     for (std::size_t t = 0; t < store.size(); ++t)
       if (!fs::exists(store.tilePath(t))) throw std::runtime_error(store.files[t] + " is missing");
     return store;
@@ -243,6 +270,8 @@ PointCloud loadStoreTile(const TileStore& store, std::size_t tile, std::size_t m
                                 std::to_string(store.size()) + " tiles");
   }
   if (store.tile_points[tile] == 0) return {};  // an empty PCD is no map to the loader
+  checkMemoryLimit("tile " + std::to_string(tile) + "'s points",
+                   store.tile_points[tile] * sizeof(Vec3f), memory_limit_bytes);
   LoadOptions load;
   load.memory_limit_bytes = memory_limit_bytes;
   PointCloud points = loadMap(store.tilePath(tile), load);

@@ -546,19 +546,27 @@ BuildResult SkeletonBuilder::run(std::optional<Vec3> start_given) {
   if (!expanded && start_chosen) {
     // The point of largest clearance can lie in open space that no ray of a node reaches
     // across (open ground under a high ceiling): then the best point that sees the map in
-    // enough directions, as a node must, and with floor checks within half a ray of the
-    // floor (where the floor fills a wide cone of its rays; higher, over open ground, a
+    // enough directions, as a node must; with floor checks first one within half a ray of
+    // the floor (where the floor fills a wide cone of its rays; higher, over open ground, a
     // few compass directions may meet the map where too few of the node's rays do).
-    const double floor_reach = 0.5 * params_.max_ray_length;
-    const std::optional<Vec3> seeing =
-        findStartWhere(map_, field_.bounds(), params_, [&](const Vec3& p) {
-          return insideStructure(p) &&
-                 enclosedByMap(field_, p, params_.max_ray_length, kMinBlackRays) &&
-                 (!params_.floor_check || floorHeightBelow(field_, p, floor_reach));
-        });
-    if (seeing && *seeing != start) {
-      start = *seeing;
+    const auto seeing = [&](double floor_reach) {
+      return findStartWhere(map_, field_.bounds(), params_, [&](const Vec3& p) {
+        return insideStructure(p) &&
+               enclosedByMap(field_, p, params_.max_ray_length, kMinBlackRays) &&
+               (floor_reach <= 0 || floorHeightBelow(field_, p, floor_reach));
+      });
+    };
+    std::vector<double> reaches;
+    if (params_.floor_check) reaches.push_back(0.5 * params_.max_ray_length);
+    reaches.push_back(0);
+    std::vector<Vec3> tried{start};
+    for (double reach : reaches) {
+      const std::optional<Vec3> other = seeing(reach);
+      if (!other || std::find(tried.begin(), tried.end(), *other) != tried.end()) continue;
+      tried.push_back(*other);
+      start = *other;
       expanded = expandNode(start, std::nullopt);
+      if (expanded) break;
     }
   }
   if (!expanded) {

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -18,9 +19,14 @@ namespace skelgraph::detail {
 namespace {
 
 // The node's cell, or where its centre is within a margin of the map (a node on open ground
-// sits a margin above it, low in its cell), the free cells around it: the fill must start.
-void addSeedCells(const map_detail::OccupancyGrid& grid, std::size_t cell,
+// sits a margin above it, low in its cell), the free cells around it whose centres are less
+// than two margins from the node: the fill must start, and a surface between two points at
+// least a margin from it puts them two margins apart, so none of these lies behind a wall.
+void addSeedCells(const map_detail::OccupancyGrid& grid, const Vec3& node,
                   std::vector<std::size_t>& seeds) {
+  const std::optional<std::size_t> own = grid.cellOf(node);
+  if (!own) return;
+  const std::size_t cell = *own;
   if (grid.isFree(cell)) {
     seeds.push_back(cell);
     return;
@@ -36,7 +42,8 @@ void addSeedCells(const map_detail::OccupancyGrid& grid, std::size_t cell,
             ny >= std::ptrdiff_t(dims[1]) || nz >= std::ptrdiff_t(dims[2]))
           continue;
         const std::size_t n = grid.index(std::size_t(nx), std::size_t(ny), std::size_t(nz));
-        if (grid.isFree(n)) seeds.push_back(n);
+        if (grid.isFree(n) && (grid.center(n) - node).norm() < 2 * grid.margin())
+          seeds.push_back(n);
       }
 }
 
@@ -65,7 +72,7 @@ bool SkeletonBuilder::reseedUncovered() {
   const map_detail::OccupancyGrid& grid = freeGrid();
   std::vector<std::size_t> seeds;
   for (const NodeRecord& n : nodes_) {
-    if (const auto c = grid.cellOf(n.position)) addSeedCells(grid, *c, seeds);
+    addSeedCells(grid, n.position, seeds);
   }
   // Only through the enclosed cells, with the restriction on: what lies beyond an open
   // scan's mouth is not seeded.

@@ -78,14 +78,18 @@ std::optional<RayContact> TilePointsMap::castSphere(const Vec3& origin, const Ve
                                                     double tolerance) const {
   const Vec3 end = origin + max_t * dir;
   const double needed = radius + tolerance;
-  if (const Index loaded = loadedWithRoom({origin, end}, needed))
-    return loaded->castSphere(origin, dir, max_t, radius, tolerance);
+  // Exact where the tile of either end holds the ray grown by the contact distance, from a
+  // loaded tile that holds it if one does (the same answer); traced otherwise. Which of the
+  // two is decided by the ends alone, never by what happens to be loaded.
+  std::optional<std::size_t> holder;
   for (const Vec3& at : {origin, end}) {
     const std::size_t tile = grid_.owner(at);
-    if (std::min(room(origin, tile), room(end, tile)) >= needed)
-      return index(tile)->castSphere(origin, dir, max_t, radius, tolerance);
+    if (!holder && std::min(room(origin, tile), room(end, tile)) >= needed) holder = tile;
   }
-  return DistanceMap::castSphere(origin, dir, max_t, radius, tolerance);
+  if (!holder) return DistanceMap::castSphere(origin, dir, max_t, radius, tolerance);
+  if (const Index loaded = loadedWithRoom({origin, end}, needed))
+    return loaded->castSphere(origin, dir, max_t, radius, tolerance);
+  return index(*holder)->castSphere(origin, dir, max_t, radius, tolerance);
 }
 
 }  // namespace skelgraph::detail

@@ -35,7 +35,7 @@ class TilePointsMap final : public DistanceMap {
   double distanceUpTo(const Vec3& p, double cap) const override;
   /// Exact when the ray, grown by radius + tolerance, stays within the region of the tile
   /// of either end (every ray of a stitch no longer than a tile's reach); otherwise traced
-  /// with nearest().
+  /// with nearest(), whatever tiles are loaded.
   std::optional<RayContact> castSphere(const Vec3& origin, const Vec3& dir, double max_t,
                                        double radius, double tolerance) const override;
 

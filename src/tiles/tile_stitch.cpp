@@ -258,8 +258,8 @@ class FinalCheck {
     counts.invalid_vertices = std::size_t(std::count(valid_.begin(), valid_.end(), false));
     std::vector<std::size_t> order(s_.edges.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
-    std::sort(order.begin(), order.end(),
-              [&](std::size_t x, std::size_t y) { return s_.edges[x] < s_.edges[y]; });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t x, std::size_t y) { return s_.edges[x] < s_.edges[y]; });
     order.erase(
         std::unique(order.begin(), order.end(),
                     [&](std::size_t x, std::size_t y) { return s_.edges[x] == s_.edges[y]; }),
