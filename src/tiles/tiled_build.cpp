@@ -67,6 +67,13 @@ detail::TileBuildSettings settingsFor(const PointCloud& cloud, const Aabb& bound
   return settings;
 }
 
+void checkTile(const detail::TileGrid& grid, std::size_t tile) {
+  if (tile >= grid.size()) {
+    throw std::invalid_argument("tile " + std::to_string(tile) + ": the grid has " +
+                                std::to_string(grid.size()) + " tiles");
+  }
+}
+
 // Tiles whose indices the stitch holds at once: it goes through the tiles in order, and a
 // check near a tile's side may need the next one's.
 constexpr std::size_t kStitchTilesHeld = 3;
@@ -87,10 +94,7 @@ std::unique_ptr<detail::TilePointsMap> tilesMap(const detail::TileGrid& grid, co
 Aabb tilePointsRegion(const Aabb& bounds, std::size_t tile, const SkeletonParams& params,
                       const TileOptions& tiles) {
   const detail::TileGrid grid(bounds, tiles.tile_size);
-  if (tile >= grid.size()) {
-    throw std::invalid_argument("tile " + std::to_string(tile) + ": the grid has " +
-                                std::to_string(grid.size()) + " tiles");
-  }
+  checkTile(grid, tile);
   detail::TileBuildSettings settings;
   settings.bounds = bounds;
   settings.overlap = tileOverlap(tiles, params);
@@ -117,10 +121,7 @@ SkeletonGraph buildTileGraphOn(const PointCloud& points, const Aabb& bounds, std
   checkThreads(options);
   const double overlap = checkedOverlap(options.tiles, params);
   const detail::TileGrid grid(bounds, options.tiles.tile_size);
-  if (tile >= grid.size()) {
-    throw std::invalid_argument("tile " + std::to_string(tile) + ": the grid has " +
-                                std::to_string(grid.size()) + " tiles");
-  }
+  checkTile(grid, tile);
   const detail::TileBuildSettings settings = settingsFor(points, bounds, overlap, options);
   detail::TileOutcome outcome = detail::buildTile(points, grid.box(tile), params, settings);
   outcome.graph.meta.backend = outcome.backend;
@@ -131,20 +132,10 @@ SkeletonGraph buildTileGraph(const PointCloud& cloud, const Aabb& bounds, std::s
                              const SkeletonParams& params, const TiledBuildOptions& options) {
   params.validate();
   if (cloud.empty()) throw std::invalid_argument("the map has no points");
-  checkThreads(options);
-  const double overlap = checkedOverlap(options.tiles, params);
-  const detail::TileGrid grid(bounds, options.tiles.tile_size);
-  if (tile >= grid.size()) {
-    throw std::invalid_argument("tile " + std::to_string(tile) + ": the grid has " +
-                                std::to_string(grid.size()) + " tiles");
-  }
-  const detail::TileBuildSettings settings = settingsFor(cloud, bounds, overlap, options);
-  const Aabb own = grid.box(tile);
-  const PointCloud near =
-      detail::pointsNear(cloud, detail::tileBuildBounds(own, settings), params.max_ray_length);
-  detail::TileOutcome outcome = detail::buildTile(near, own, params, settings);
-  outcome.graph.meta.backend = outcome.backend;
-  return std::move(outcome.graph);
+  TiledBuildOptions with_extent = options;
+  with_extent.build.map_extent = options.build.map_extent.value_or(boundingBox(cloud));
+  return buildTileGraphOn(tilePoints(cloud, bounds, tile, params, options.tiles), bounds, tile,
+                          params, with_extent);
 }
 
 void checkTiledBuildOptions(const TiledBuildOptions& options, const SkeletonParams& params) {
