@@ -8,6 +8,7 @@
 #include "skelgraph/tile_store.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -19,6 +20,12 @@ namespace {
 using namespace skelgraph;
 namespace fs = std::filesystem;
 
+// Each test runs in a process of its own, several at once (ctest -j): folders per process.
+fs::path scratch(const std::string& name) {
+  return fs::temp_directory_path() /
+         ("skelgraph_tile_store_" + std::to_string(::getpid()) + "_" + name);
+}
+
 class TileStoreTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -28,7 +35,7 @@ class TileStoreTest : public ::testing::Test {
     params_ = preset(scene.preset);
     options_.tiles.tile_size = 9;
     cloud_ = new PointCloud(scene.cloud);
-    folder_ = new fs::path(fs::temp_directory_path() / "skelgraph_tile_store_test");
+    folder_ = new fs::path(scratch("test"));
     fs::remove_all(*folder_);
     const PreparedMap map = prepareMap(*cloud_, params_, {}, "maze24");
     writeTileStore(prepareTiledBuild(map, params_, options_), folder_->string());
@@ -81,7 +88,7 @@ TEST_F(TileStoreTest, BuildFromTheFolderIsTheTiledBuildOfTheMap) {
 }
 
 TEST_F(TileStoreTest, ACutReplacesAnEarlierOneAndRefusesOtherFolders) {
-  const fs::path again = fs::temp_directory_path() / "skelgraph_tile_store_again";
+  const fs::path again = scratch("again");
   fs::remove_all(again);
   fs::copy(*folder_, again);
   const PreparedMap map = prepareMap(*cloud_, params_, {}, "maze24");
@@ -98,7 +105,7 @@ TEST_F(TileStoreTest, ACutReplacesAnEarlierOneAndRefusesOtherFolders) {
   fs::remove(again / kTileIndexName);
   EXPECT_EQ(writeTileStore(prepareTiledBuild(map, params_, options_), again.string()).size(), 9u);
 
-  const fs::path other = fs::temp_directory_path() / "skelgraph_tile_store_other";
+  const fs::path other = scratch("other");
   fs::remove_all(other);
   fs::create_directories(other);
   std::ofstream(other / "notes.txt") << "mine\n";
@@ -122,7 +129,7 @@ TEST_F(TileStoreTest, BrokenFoldersAreRefusedWithAReason) {
     }
     return std::string("(opened)");
   };
-  const fs::path broken = fs::temp_directory_path() / "skelgraph_tile_store_broken";
+  const fs::path broken = scratch("broken");
   fs::remove_all(broken);
   fs::create_directories(broken);
   EXPECT_NE(refusal(broken).find("no tiles.json"), std::string::npos) << refusal(broken);
