@@ -151,7 +151,10 @@ void clearForCut(const fs::path& folder) {
     std::vector<std::string> listed;
     try {
       std::ifstream in(index);
-      for (const json& tile : json::parse(in).at("tiles"))
+      // Parsed into a variable: a range-for over a member of the parsed temporary would
+      // outlive it.
+      const json earlier = json::parse(in);
+      for (const json& tile : earlier.at("tiles"))
         listed.push_back(tile.at("file").get<std::string>());
     } catch (const json::exception&) {
       throw std::runtime_error(std::string(kTileIndexName) +
