@@ -3,6 +3,7 @@
 
 #include "skelgraph/map_pipeline.hpp"
 
+#include "io/tiles_backend.hpp"
 #include "skelgraph/pipeline.hpp"
 
 #include <iomanip>
@@ -28,16 +29,6 @@ void addSetupTimings(GraphMeta& meta, double load_s, double index_s) {
   timings.insert(timings.begin(), {{"load", load_s}, {"index", index_s}});
   for (auto& [name, value] : timings)
     if (name == "total") value = value + index_s + load_s;
-}
-
-// A tiled build makes no index of the whole map: the seams and the final check use the tiles'
-// own points. What the result says of its backend.
-DistanceBackend tilesBackend(const TiledBuildJob& job) {
-  DistanceBackend tiles;
-  tiles.name = "tiles";
-  tiles.reason = "each tile's own index, for its build, its seams and the final check";
-  tiles.points_indexed = job.map.cloud.size();
-  return tiles;
 }
 
 // "load" before a tiled build's own timings, and into its "total".
@@ -106,7 +97,7 @@ MapBuildResult finishTiledBuild(const TiledBuildJob& job, const std::vector<Skel
                                 " tiles");
   }
   MapBuildResult out;
-  out.backend = tilesBackend(job);
+  out.backend = io_detail::tilesBackend(job.map.cloud.size());
   try {
     static_cast<BuildResult&>(out) = stitchTileGraphs(
         tiles,
@@ -131,7 +122,7 @@ MapBuildResult buildFromPrepared(PreparedMap map, const SkeletonParams& given_pa
   if (options.tiles.tile_size > 0) {
     TiledBuildJob job = prepareTiledBuild(std::move(map), given_params, options);
     MapBuildResult out;
-    out.backend = tilesBackend(job);
+    out.backend = io_detail::tilesBackend(job.map.cloud.size());
     try {
       static_cast<BuildResult&>(out) = buildTiled(job.map.cloud, job.bounds, job.params, job.tiled);
     } catch (const std::invalid_argument& e) {

@@ -3,6 +3,8 @@
 
 #include "skelgraph/tile_store.hpp"
 
+#include "io/tiles_backend.hpp"
+
 #include "skelgraph/file_util.hpp"
 #include "skelgraph/io.hpp"
 #include "skelgraph/meta_params.hpp"
@@ -314,28 +316,29 @@ MapBuildResult withStoreMap(BuildResult built, const TileStore& store) {
   out.map.report.points_read = store.map_points;
   out.map.outliers_removed = store.outliers_removed;
   out.map.layers = store.layers;
-  out.backend.name = "tiles";
-  out.backend.reason = "each tile's own index, for its build, its seams and the final check";
-  out.backend.points_indexed = store.map_points;
+  out.backend = io_detail::tilesBackend(store.map_points);
   out.notes = store.notes;
   return out;
+}
+
+// Each tile's points from its file.
+TilePointsSource storePoints(const TileStore& store, const StoreBuildOptions& options) {
+  return [&store, limit = options.memory_limit_bytes](std::size_t t) {
+    return loadStoreTile(store, t, limit);
+  };
 }
 
 }  // namespace
 
 MapBuildResult buildFromTileStore(const TileStore& store, const StoreBuildOptions& options) {
-  const TilePointsSource points = [&](std::size_t t) {
-    return loadStoreTile(store, t, options.memory_limit_bytes);
-  };
+  const TilePointsSource points = storePoints(store, options);
   return withStoreMap(
       buildTiledFrom(points, store.bounds, store.params, tiledOptions(store, options)), store);
 }
 
 MapBuildResult finishTileStore(const TileStore& store, const std::vector<SkeletonGraph>& tiles,
                                const StoreBuildOptions& options) {
-  const TilePointsSource points = [&](std::size_t t) {
-    return loadStoreTile(store, t, options.memory_limit_bytes);
-  };
+  const TilePointsSource points = storePoints(store, options);
   return withStoreMap(
       stitchTileGraphs(tiles, points, store.bounds, store.params, tiledOptions(store, options)),
       store);

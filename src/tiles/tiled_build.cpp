@@ -27,17 +27,17 @@ double since(std::chrono::steady_clock::time_point t0) {
 
 // Every tile, in the options' order; the outcomes back in tile order, and the first failure
 // in tile order thrown, whichever failed first in time.
-std::vector<detail::TileOutcome> buildTiles(const PointCloud& cloud, const detail::TileGrid& grid,
+std::vector<detail::TileOutcome> buildTiles(const TilePointsSource& points,
+                                            const detail::TileGrid& grid,
                                             const SkeletonParams& params,
                                             const detail::TileBuildSettings& settings,
                                             const TileOptions& tiles) {
   std::vector<std::size_t> order(grid.size());
   for (std::size_t k = 0; k < order.size(); ++k)
     order[k] = tiles.reverse_order ? grid.size() - 1 - k : k;
-  std::vector<detail::TileOutcome> built = detail::buildTilesOn(
-      grid, order, tiles.workers, params, settings, [&](std::size_t, const Aabb& build_bounds) {
-        return detail::pointsNear(cloud, build_bounds, params.max_ray_length);
-      });
+  std::vector<detail::TileOutcome> built =
+      detail::buildTilesOn(grid, order, tiles.workers, params, settings,
+                           [&](std::size_t tile, const Aabb&) { return points(tile); });
   std::vector<detail::TileOutcome> outcomes(grid.size());
   for (std::size_t k = 0; k < order.size(); ++k) outcomes[order[k]] = std::move(built[k]);
   for (const detail::TileOutcome& outcome : outcomes)
@@ -199,16 +199,8 @@ BuildResult buildTiledFrom(const TilePointsSource& points, const Aabb& bounds,
   const double overlap = checkedOverlap(options.tiles, params);
   const detail::TileGrid grid(bounds, options.tiles.tile_size);
   const detail::TileBuildSettings settings = settingsFor(PointCloud{}, bounds, overlap, options);
-  std::vector<std::size_t> order(grid.size());
-  for (std::size_t k = 0; k < order.size(); ++k)
-    order[k] = options.tiles.reverse_order ? grid.size() - 1 - k : k;
-  std::vector<detail::TileOutcome> built =
-      detail::buildTilesOn(grid, order, options.tiles.workers, params, settings,
-                           [&](std::size_t tile, const Aabb&) { return points(tile); });
-  std::vector<detail::TileOutcome> outcomes(grid.size());
-  for (std::size_t k = 0; k < order.size(); ++k) outcomes[order[k]] = std::move(built[k]);
-  for (const detail::TileOutcome& outcome : outcomes)
-    if (outcome.error) std::rethrow_exception(outcome.error);
+  const std::vector<detail::TileOutcome> outcomes =
+      buildTiles(points, grid, params, settings, options.tiles);
   const double tiles_s = since(t0);
 
   const auto t1 = std::chrono::steady_clock::now();
@@ -229,7 +221,8 @@ BuildResult buildTiled(const PointCloud& cloud, const DistanceMap& whole_map, co
   const detail::TileGrid grid(bounds, options.tiles.tile_size);
   const detail::TileBuildSettings settings = settingsFor(cloud, bounds, overlap, options);
   const std::vector<detail::TileOutcome> outcomes =
-      buildTiles(cloud, grid, params, settings, options.tiles);
+      buildTiles([&](std::size_t t) { return tilePoints(cloud, bounds, t, params, options.tiles); },
+                 grid, params, settings, options.tiles);
   const double tiles_s = since(t0);
 
   const auto t1 = std::chrono::steady_clock::now();
