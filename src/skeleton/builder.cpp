@@ -550,11 +550,12 @@ BuildResult SkeletonBuilder::run(std::optional<Vec3> start_given) {
     // the floor (where the floor fills a wide cone of its rays; higher, over open ground, a
     // few compass directions may meet the map where too few of the node's rays do).
     const auto seeing = [&](double floor_reach) {
-      return findStartWhere(map_, field_.bounds(), params_, [&](const Vec3& p) {
-        return insideStructure(p) &&
-               enclosedByMap(field_, p, params_.max_ray_length, kMinBlackRays) &&
-               (floor_reach <= 0 || floorHeightBelow(field_, p, floor_reach));
-      });
+      return findStartWhere(
+          map_, field_.bounds(), params_, [&](const Vec3& p) { return insideStructure(p); },
+          [&](const Vec3& p) {
+            return (floor_reach <= 0 || floorHeightBelow(field_, p, floor_reach)) &&
+                   enclosedByMap(field_, p, params_.max_ray_length, kMinBlackRays);
+          });
     };
     std::vector<double> reaches;
     if (params_.floor_check) reaches.push_back(0.5 * params_.max_ray_length);

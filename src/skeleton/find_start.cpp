@@ -60,7 +60,8 @@ bool enclosedByMap(const ObstacleField& field, const Vec3& p, double reach, int 
 // one. The order taken is exactly that of sorting all clearances (about 4x fewer queries).
 std::optional<Vec3> detail::findStartWhere(const DistanceMap& map, const Aabb& bounds,
                                            const SkeletonParams& params,
-                                           const std::function<bool(const Vec3&)>& accept) {
+                                           const std::function<bool(const Vec3&)>& accept,
+                                           const std::function<bool(const Vec3&)>& accept_late) {
   params.validate();
   const detail::ObstacleField field(map, bounds, params);
   const double spacing = std::max(0.5, 2 * params.resolution);
@@ -163,6 +164,7 @@ std::optional<Vec3> detail::findStartWhere(const DistanceMap& map, const Aabb& b
     if (params.floor_check && !detail::floorHeightBelow(field, p, params.max_ray_length)) {
       continue;
     }
+    if (accept_late && !accept_late(p)) continue;
     // Without the inside restriction the start may stand in the open, as the growth may.
     const int min_hits = map_detail::enclosureHitsFor(params.inside_fraction);
     if (min_hits == 0 || detail::enclosedByMap(field, p, params.max_ray_length, min_hits)) return p;

@@ -19,10 +19,14 @@ namespace skelgraph::detail {
 /// the inside restriction's share.
 bool enclosedByMap(const ObstacleField& field, const Vec3& p, double reach, int min_hits);
 
-/// findStart() with an extra test every candidate must pass (empty: none).
+/// findStart() with extra tests every candidate must pass (empty: none). `accept` is asked
+/// of every lattice point before its clearance and should be cheap; `accept_late` only of
+/// the candidates taken in clearance order, until one passes, and may cost rays. Either
+/// way the start is the candidate of largest clearance that passes both.
 std::optional<Vec3> findStartWhere(const DistanceMap& map, const Aabb& bounds,
                                    const SkeletonParams& params,
-                                   const std::function<bool(const Vec3&)>& accept);
+                                   const std::function<bool(const Vec3&)>& accept,
+                                   const std::function<bool(const Vec3&)>& accept_late = {});
 
 /// findStartWhere() restricted to the largest piece of `inside`, the enclosed cells of `grid`
 /// (enclosedCells' layout): the start the build chooses with the inside restriction.

@@ -114,8 +114,9 @@ TileOutcome buildTile(const PointCloud& near, const Aabb& own, const SkeletonPar
   const ObstacleField field(*backend.map, tile_bounds, params);
   std::size_t pieces = 0, starts = 0;
   std::vector<Vec3> refused;
+  UnseenPoints lattice(field, own, params);
   while (pieces < kMaxPieceBuilds && starts < kMaxPieceStarts) {
-    std::vector<Vec3> unseen = unseenPoints(field, own, out.graph, params);
+    std::vector<Vec3> unseen = lattice.update(out.graph);
     std::erase_if(unseen, [&](const Vec3& p) {
       return std::find(refused.begin(), refused.end(), p) != refused.end();
     });

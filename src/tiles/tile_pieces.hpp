@@ -14,10 +14,25 @@
 namespace skelgraph::detail {
 
 /// Points of a lattice over `own` (spacing max(1 m, reseed_spacing)) at least two margins
-/// from every obstacle of `field` that see no vertex of `graph` (a segment clear at the
-/// margin, at most max_ray_length long), largest clearance first (ties: lattice order).
-std::vector<Vec3> unseenPoints(const DistanceMap& field, const Aabb& own,
-                               const SkeletonGraph& graph, const SkeletonParams& params);
+/// from every obstacle of `field`, and which of them see no vertex of a graph (a segment
+/// clear at the margin, at most max_ray_length long). A tile's graph only grows while its
+/// pieces are built, so a point once seen stays seen: each call checks the unseen points
+/// against the vertices added since the last one only.
+class UnseenPoints {
+ public:
+  UnseenPoints(const DistanceMap& field, const Aabb& own, const SkeletonParams& params);
+
+  /// The lattice points that no vertex of `graph` sees, largest clearance first (ties:
+  /// lattice order). `graph` must hold the vertices of the previous call's graph first.
+  std::vector<Vec3> update(const SkeletonGraph& graph);
+
+ private:
+  const DistanceMap& field_;
+  double ray_;
+  double margin_;
+  std::vector<Vec3> unseen_;  ///< largest clearance first
+  std::size_t vertices_checked_ = 0;
+};
 
 /// Appends `piece`'s vertices (ids after those of `into`) and edges to `into`, and adds its
 /// counters (meta.stats) to those of `into` by name.
