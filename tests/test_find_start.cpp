@@ -79,6 +79,37 @@ TEST_P(FindStartTest, ChoosesThePointThatSortingAllClearancesChooses) {
   if (expected) EXPECT_EQ(*found, *expected) << c.scene;
 }
 
+// A test asked only of the candidates taken in clearance order chooses what the same test
+// asked of every lattice point first does: the candidate of largest clearance that passes.
+TEST_P(FindStartTest, ALateTestChoosesWhatAnEarlyOneDoes) {
+  const Case& c = GetParam();
+  SceneOptions options;
+  options.size = c.size;
+  const Scene scene = generateScene(c.scene, options);
+  const KdTreeMap map(scene.cloud);
+  SkeletonParams params = preset(scene.preset);
+  params.artificial_floor = c.artificial_floor;
+  const detail::ObstacleField field(map, scene.bounds, params);
+  // A test that refuses the best candidates: those with fewer than 20 of 26 directions
+  // meeting the map within the ray, and those in the lower half of the bounds in x.
+  const double middle = scene.bounds.center().x();
+  const auto test = [&](const Vec3& p) {
+    return p.x() > middle && detail::enclosedByMap(field, p, params.max_ray_length, 20);
+  };
+  const auto early = detail::findStartWhere(map, scene.bounds, params, test);
+  const auto late = detail::findStartWhere(map, scene.bounds, params, {}, test);
+  const auto split = detail::findStartWhere(
+      map, scene.bounds, params, [&](const Vec3& p) { return p.x() > middle; },
+      [&](const Vec3& p) { return detail::enclosedByMap(field, p, params.max_ray_length, 20); });
+  ASSERT_EQ(late.has_value(), early.has_value());
+  ASSERT_EQ(split.has_value(), early.has_value());
+  if (early) {
+    EXPECT_EQ(*late, *early) << c.scene;
+    EXPECT_EQ(*split, *early) << c.scene;
+    EXPECT_GT(early->x(), middle);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Scenes, FindStartTest,
                          ::testing::Values(Case{"maze", 20, true}, Case{"maze", 20, false},
                                            Case{"office", 0, false}, Case{"cave", 0, false},

@@ -20,9 +20,10 @@ namespace skelgraph::detail {
 bool enclosedByMap(const ObstacleField& field, const Vec3& p, double reach, int min_hits);
 
 /// findStart() with extra tests every candidate must pass (empty: none). `accept` is asked
-/// of every lattice point before its clearance and should be cheap; `accept_late` only of
-/// the candidates taken in clearance order, until one passes, and may cost rays. Either
-/// way the start is the candidate of largest clearance that passes both.
+/// of every lattice point that could be a candidate, before its clearance, and should be
+/// cheap; `accept_late` only of the candidates taken in clearance order, until one passes,
+/// and may cost rays. Either way the start is the candidate of largest clearance that
+/// passes both.
 std::optional<Vec3> findStartWhere(const DistanceMap& map, const Aabb& bounds,
                                    const SkeletonParams& params,
                                    const std::function<bool(const Vec3&)>& accept,

@@ -1,14 +1,14 @@
 #include "tiles/tile_pieces.hpp"
 
+#include "skeleton/vertex_buckets.hpp"
 #include "skelgraph/clearance.hpp"
 
 #include <algorithm>
-#include <array>
+#include <cassert>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <string>
-#include <unordered_map>
 #include <utility>
 
 namespace skelgraph::detail {
@@ -19,59 +19,6 @@ namespace {
 std::size_t stepsAlong(double extent, double spacing) {
   return std::size_t(std::max(1.0, std::floor(extent / spacing)));
 }
-
-// Vertices bucketed in cubes one ray long: those a point can see lie in the 27 cubes
-// around its own.
-class VertexBuckets {
- public:
-  VertexBuckets(const std::vector<Vertex>& vertices, std::size_t first, double cube) : cube_(cube) {
-    for (std::size_t i = first; i < vertices.size(); ++i) {
-      buckets_[key(cellOf(vertices[i].position))].push_back(vertices[i].position);
-    }
-  }
-
-  // The vertices within `reach` of p, nearest first: a near one is likelier to be seen.
-  std::vector<Vec3> near(const Vec3& p, double reach) const {
-    std::vector<std::pair<double, Vec3>> found;
-    const std::array<std::int64_t, 3> c = cellOf(p);
-    for (std::int64_t dz = -1; dz <= 1; ++dz) {
-      for (std::int64_t dy = -1; dy <= 1; ++dy) {
-        for (std::int64_t dx = -1; dx <= 1; ++dx) {
-          const auto it = buckets_.find(key({c[0] + dx, c[1] + dy, c[2] + dz}));
-          if (it == buckets_.end()) continue;
-          for (const Vec3& v : it->second) {
-            const double d = (v - p).norm();
-            if (d <= reach) found.emplace_back(d, v);
-          }
-        }
-      }
-    }
-    std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) {
-      return a.first < b.first ||
-             (a.first == b.first && std::lexicographical_compare(a.second.begin(), a.second.end(),
-                                                                 b.second.begin(), b.second.end()));
-    });
-    std::vector<Vec3> out;
-    out.reserve(found.size());
-    for (const auto& entry : found) out.push_back(entry.second);
-    return out;
-  }
-
- private:
-  std::array<std::int64_t, 3> cellOf(const Vec3& p) const {
-    return {std::int64_t(std::floor(p.x() / cube_)), std::int64_t(std::floor(p.y() / cube_)),
-            std::int64_t(std::floor(p.z() / cube_))};
-  }
-  static std::uint64_t key(const std::array<std::int64_t, 3>& c) {
-    // 21 bits an axis: cubes of a metre or more span any map a tile can come from.
-    constexpr std::uint64_t mask = (std::uint64_t(1) << 21) - 1;
-    return (std::uint64_t(c[0]) & mask) | ((std::uint64_t(c[1]) & mask) << 21) |
-           ((std::uint64_t(c[2]) & mask) << 42);
-  }
-
-  double cube_;
-  std::unordered_map<std::uint64_t, std::vector<Vec3>> buckets_;
-};
 
 }  // namespace
 
@@ -92,7 +39,7 @@ UnseenPoints::UnseenPoints(const DistanceMap& field, const Aabb& own, const Skel
         const Vec3 p =
             own.min + step.cwiseProduct(Vec3(double(i) + 0.5, double(j) + 0.5, double(k) + 0.5));
         const double clearance = field.distance(p);
-        if (clearance >= 2 * params.search_margin) free.emplace_back(clearance, p);
+        if (!(clearance < 2 * params.search_margin)) free.emplace_back(clearance, p);
       }
     }
   }
@@ -103,11 +50,25 @@ UnseenPoints::UnseenPoints(const DistanceMap& field, const Aabb& own, const Skel
 }
 
 std::vector<Vec3> UnseenPoints::update(const SkeletonGraph& graph) {
+  assert(graph.vertices.size() >= vertices_checked_);
   if (graph.vertices.size() > vertices_checked_ && !unseen_.empty()) {
-    const VertexBuckets added(graph.vertices, vertices_checked_, std::max(ray_, 1e-3));
+    // Cubes a little longer than the ray: a vertex exactly a ray away, whose distance rounds
+    // down to the ray, still lies in the 27 cubes around the point.
+    VertexBuckets added(ray_ * (1 + 1e-9));
+    for (std::size_t i = vertices_checked_; i < graph.vertices.size(); ++i) {
+      added.add(graph.vertices[i].position, std::uint32_t(i));
+    }
+    std::vector<std::pair<double, std::uint32_t>> near;
     std::erase_if(unseen_, [&](const Vec3& p) {
-      for (const Vec3& v : added.near(p, ray_)) {
-        if (segmentClear(field_, p, v, margin_)) return true;
+      near.clear();
+      added.forEachNear(p, [&](std::uint32_t id) {
+        const double d = (graph.vertices[id].position - p).norm();
+        if (d <= ray_) near.emplace_back(d, id);
+      });
+      // Nearest first: a near vertex is the likeliest to be seen, and the test stops there.
+      std::sort(near.begin(), near.end());
+      for (const auto& [d, id] : near) {
+        if (segmentClear(field_, p, graph.vertices[id].position, margin_)) return true;
       }
       return false;
     });

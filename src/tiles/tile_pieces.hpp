@@ -17,7 +17,7 @@ namespace skelgraph::detail {
 /// from every obstacle of `field`, and which of them see no vertex of a graph (a segment
 /// clear at the margin, at most max_ray_length long). A tile's graph only grows while its
 /// pieces are built, so a point once seen stays seen: each call checks the unseen points
-/// against the vertices added since the last one only.
+/// against the vertices added since the last one only. Holds `field` by reference.
 class UnseenPoints {
  public:
   UnseenPoints(const DistanceMap& field, const Aabb& own, const SkeletonParams& params);
