@@ -4,8 +4,8 @@
 every step also builds the accumulated map in one batch and evaluates both. Reports, per
 scene, the median and worst update time against the batch time at the same step, the final
 map's quality (coverage, query success, median path ratio, vertices) online and batch, and
-the peak memory (RSS) of a replay without --compare against a `skelgraph build` of the final
-map, as a Markdown table.
+the peak memory (RSS) of a replay with --no-check (the updates alone, no evaluation of each
+step) against a `skelgraph build` of the final map, as a Markdown table.
 
   python3 bench/run_replay.py                          # maze60, office, multistorey, cave
   python3 bench/run_replay.py --scenes maze120 --scans 100 --markdown bench/replay.md
@@ -55,7 +55,7 @@ def bench_scene(cli, name, args, work):
     with open(os.path.join(compared, "report.json")) as f:
         report = json.load(f)
     plain = os.path.join(work, name + "-plain")
-    replay_rss = run([cli, "replay", scans, "-o", plain, "--every", str(args.scans),
+    replay_rss = run([cli, "replay", scans, "-o", plain, "--every", str(args.scans), "--no-check",
                       "--threads", str(args.threads)])
     b = sequence["bounds"]
     bounds = ",".join(str(v) for v in b["min"] + b["max"])

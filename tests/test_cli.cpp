@@ -659,6 +659,18 @@ TEST_F(CliTest, GenScansAndReplayWriteGraphsAndAReport) {
   EXPECT_EQ(readFile(out_ / "rep2" / "graph_0004.json"),
             readFile(out_ / "rep" / "graph_0004.json"));
   EXPECT_EQ(readFile(out_ / "rep2" / "report.json"), readFile(out_ / "rep" / "report.json"));
+
+  // Without the check of each step: the same graphs, no validity in the report.
+  const CliRun unchecked = runCli({"replay", scans, "-o", outPath("rep3"), "--no-check",
+                                   "--no-timings", "--tile-size", "8", "--every", "2"});
+  ASSERT_EQ(unchecked.status, 0) << unchecked;
+  EXPECT_EQ(readFile(out_ / "rep3" / "graph_0004.json"),
+            readFile(out_ / "rep" / "graph_0004.json"));
+  for (const auto& step : loadJson(out_ / "rep3" / "report.json")["steps"])
+    EXPECT_FALSE(step.contains("valid_fraction")) << step;
+  const CliRun both = runCli({"replay", scans, "-o", outPath("rep4"), "--no-check", "--compare"});
+  EXPECT_NE(both.status, 0) << both;
+  EXPECT_TRUE(contains(both.err, "excludes")) << both;
 }
 
 TEST_F(CliTest, ReplayOfAFolderWithoutScansFails) {

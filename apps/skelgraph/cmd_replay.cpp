@@ -51,6 +51,7 @@ struct ReplayArgs {
   double voxel_size = 0.05;
   int threads = 1;
   bool no_timings = false;
+  bool no_check = false;
   bool save_maps = false;
 };
 
@@ -218,7 +219,7 @@ void runReplay(const ReplayArgs& args) {
                        std::to_string(update.tiles_rebuilt) + "/" + std::to_string(update.tiles) +
                        " tiles, " + std::to_string(graph.vertices.size()) + " vertices";
     if (!args.no_timings) line += ", " + seconds(update.total_s) + " s";
-    if (!graph.vertices.empty()) {
+    if (!graph.vertices.empty() && !args.no_check) {
       const KdTreeMap map(online.cloud());
       EvalOptions eval = eval_options;
       eval.map_extent = boundingBox(online.cloud());
@@ -297,6 +298,10 @@ void registerReplayCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--compare", args->compare,
                 "also build the accumulated map in one batch at every step and evaluate both");
+  cmd->add_flag("--no-check", args->no_check,
+                "do not evaluate each step's graph (no valid_fraction in the report): the time "
+                "and memory of the updates alone")
+      ->excludes("--compare");
   cmd->add_flag("--inside", args->inside,
                 "evaluate only inside the scanned structure (as eval --inside)");
   cmd->add_option("--queries", args->queries, "planning queries of each --compare evaluation");
