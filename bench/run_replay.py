@@ -77,7 +77,7 @@ def bench_scene(cli, name, args, work):
         "ratio_median": statistics.median(ratios), "ratio_max": max(ratios),
         "tiles": last["tiles"],
         "rebuilt_median": statistics.median(s["tiles_rebuilt"] for s in steps),
-        "valid": min(s["valid_fraction"] for s in steps),
+        "valid": min((s["valid_fraction"] for s in steps if "valid_fraction" in s), default=None),
         "vertices": last["vertices"], "batch_vertices": last.get("batch_vertices"),
         "coverage": last.get("coverage"), "batch_coverage": last.get("batch_coverage"),
         "success": last.get("success_rate"), "batch_success": last.get("batch_success_rate"),
@@ -103,7 +103,7 @@ def markdown(rows, args):
         f"threads {args.threads}.",
         "",
         "| scene | steps | points (final) | new points per step, median | tiles rebuilt, median "
-        "(of) | update s, median / max | batch s, median | update / batch, median / max "
+        "(of) | update s, median / max | batch s, median | update / batch per step, median / max "
         "| valid, worst step |",
         "|---|---|---|---|---|---|---|---|---|",
     ]

@@ -300,7 +300,7 @@ void registerReplayCommand(CLI::App& app) {
                 "also build the accumulated map in one batch at every step and evaluate both");
   cmd->add_flag("--no-check", args->no_check,
                 "do not evaluate each step's graph (no valid_fraction in the report): the time "
-                "and memory of the updates alone")
+                "and memory of the updates alone (--inside and --seed then do nothing)")
       ->excludes("--compare");
   cmd->add_flag("--inside", args->inside,
                 "evaluate only inside the scanned structure (as eval --inside)");
