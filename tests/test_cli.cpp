@@ -666,7 +666,9 @@ TEST_F(CliTest, GenScansAndReplayWriteGraphsAndAReport) {
   ASSERT_EQ(unchecked.status, 0) << unchecked;
   EXPECT_EQ(readFile(out_ / "rep3" / "graph_0004.json"),
             readFile(out_ / "rep" / "graph_0004.json"));
-  for (const auto& step : loadJson(out_ / "rep3" / "report.json")["steps"])
+  // Parsed into a variable: a range-for over a member of the parsed temporary would outlive it.
+  const nlohmann::json unchecked_report = loadJson(out_ / "rep3" / "report.json");
+  for (const auto& step : unchecked_report["steps"])
     EXPECT_FALSE(step.contains("valid_fraction")) << step;
   const CliRun both = runCli({"replay", scans, "-o", outPath("rep4"), "--no-check", "--compare"});
   EXPECT_NE(both.status, 0) << both;
