@@ -63,16 +63,29 @@ struct Case {
   bool artificial_floor;
 };
 
-class FindStartTest : public ::testing::TestWithParam<Case> {};
+// Each case's scene, its map and its preset's parameters (with the case's floor).
+class FindStartTest : public ::testing::TestWithParam<Case> {
+ protected:
+  void SetUp() override {
+    const Case& c = GetParam();
+    SceneOptions options;
+    options.size = c.size;
+    scene_ = generateScene(c.scene, options);
+    map_.emplace(scene_.cloud);
+    params_ = preset(scene_.preset);
+    params_.artificial_floor = c.artificial_floor;
+  }
+
+  Scene scene_;
+  std::optional<KdTreeMap> map_;
+  SkeletonParams params_;
+};
 
 TEST_P(FindStartTest, ChoosesThePointThatSortingAllClearancesChooses) {
   const Case& c = GetParam();
-  SceneOptions options;
-  options.size = c.size;
-  const Scene scene = generateScene(c.scene, options);
-  const KdTreeMap map(scene.cloud);
-  SkeletonParams params = preset(scene.preset);
-  params.artificial_floor = c.artificial_floor;
+  const Scene& scene = scene_;
+  const KdTreeMap& map = *map_;
+  const SkeletonParams& params = params_;
   const auto expected = startBySortingEverything(map, scene.bounds, params);
   const auto found = findStart(map, scene.bounds, params);
   ASSERT_EQ(found.has_value(), expected.has_value());
@@ -83,12 +96,9 @@ TEST_P(FindStartTest, ChoosesThePointThatSortingAllClearancesChooses) {
 // asked of every lattice point first does: the candidate of largest clearance that passes.
 TEST_P(FindStartTest, ALateTestChoosesWhatAnEarlyOneDoes) {
   const Case& c = GetParam();
-  SceneOptions options;
-  options.size = c.size;
-  const Scene scene = generateScene(c.scene, options);
-  const KdTreeMap map(scene.cloud);
-  SkeletonParams params = preset(scene.preset);
-  params.artificial_floor = c.artificial_floor;
+  const Scene& scene = scene_;
+  const KdTreeMap& map = *map_;
+  const SkeletonParams& params = params_;
   const detail::ObstacleField field(map, scene.bounds, params);
   // A test that refuses the best candidates: those with fewer than 20 of 26 directions
   // meeting the map within the ray, and those in the lower half of the bounds in x.
