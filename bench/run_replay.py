@@ -8,6 +8,7 @@ the peak memory (RSS) of a replay with --no-check (the updates alone, no evaluat
 step) against a `skelgraph build` of the final map, as a Markdown table.
 
   python3 bench/run_replay.py                          # maze60, office, multistorey, cave
+  python3 bench/run_replay.py --engine tiles           # the tile engine instead of the local one
   python3 bench/run_replay.py --scenes maze120 --scans 100 --markdown bench/replay.md
 """
 
@@ -51,12 +52,13 @@ def bench_scene(cli, name, args, work):
         sequence = json.load(f)
     compared = os.path.join(work, name + "-compare")
     run([cli, "replay", scans, "-o", compared, "--compare", "--inside", "--queries",
-         str(args.queries), "--every", str(args.scans), "--threads", str(args.threads)])
+         str(args.queries), "--every", str(args.scans), "--threads", str(args.threads),
+         "--engine", args.engine])
     with open(os.path.join(compared, "report.json")) as f:
         report = json.load(f)
     plain = os.path.join(work, name + "-plain")
     replay_rss = run([cli, "replay", scans, "-o", plain, "--every", str(args.scans), "--no-check",
-                      "--threads", str(args.threads)])
+                      "--threads", str(args.threads), "--engine", args.engine])
     b = sequence["bounds"]
     bounds = ",".join(str(v) for v in b["min"] + b["max"])
     batch_rss = run([cli, "build", os.path.join(plain, "map.pcd"), "-o",
@@ -96,8 +98,13 @@ def num(v, digits=3):
     return "-" if v is None else f"{v:.{digits}f}"
 
 
+def tiles(r):
+    return f"{r['rebuilt_median']:g} ({r['tiles']})" if r["tiles"] else "-"
+
+
 def markdown(rows, args):
     lines = [
+        f"Engine {args.engine}. "
         f"Scans: {args.scans} per scene, sensor range {args.sensor_range} m, seed {args.seed}; "
         f"evaluation inside the scanned structure, {args.queries} queries per step; "
         f"threads {args.threads}.",
@@ -110,9 +117,9 @@ def markdown(rows, args):
     for r in rows:
         lines.append(
             f"| {r['scene']} | {r['steps']} | {r['points']} | {pct(r['median_added'])} | "
-            f"{r['rebuilt_median']:g} ({r['tiles']}) | {num(r['update_median'])} / "
-            f"{num(r['update_max'])} | {num(r['batch_median'])} | {num(r['ratio_median'], 1)} / "
-            f"{num(r['ratio_max'], 1)} | {pct(r['valid'])} |")
+            f"{tiles(r)} | {num(r['update_median'])} / "
+            f"{num(r['update_max'])} | {num(r['batch_median'])} | {num(r['ratio_median'], 2)} / "
+            f"{num(r['ratio_max'], 2)} | {pct(r['valid'])} |")
     lines += [
         "",
         "| scene | vertices, online / batch | coverage, online / batch | success, online / batch "
@@ -138,6 +145,7 @@ def main():
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--queries", type=int, default=200)
     parser.add_argument("--threads", type=int, default=1)
+    parser.add_argument("--engine", choices=["local", "tiles"], default="local")
     parser.add_argument("--markdown", help="also write the table to this file")
     args = parser.parse_args()
     if not os.path.exists(args.cli):

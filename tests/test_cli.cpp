@@ -673,6 +673,26 @@ TEST_F(CliTest, GenScansAndReplayWriteGraphsAndAReport) {
   const CliRun both = runCli({"replay", scans, "-o", outPath("rep4"), "--no-check", "--compare"});
   EXPECT_NE(both.status, 0) << both;
   EXPECT_TRUE(contains(both.err, "excludes")) << both;
+
+  // The local engine: valid at every step, the same bytes at every thread count.
+  const auto local = [&](const std::string& out, const std::string& threads) {
+    return runCli({"replay", scans, "-o", out, "--engine", "local", "--no-timings", "--every", "1",
+                   "--threads", threads});
+  };
+  const CliRun l1 = local(outPath("loc1"), "1");
+  ASSERT_EQ(l1.status, 0) << l1;
+  const nlohmann::json local_report = loadJson(out_ / "loc1" / "report.json");
+  for (const auto& step : local_report["steps"]) {
+    EXPECT_EQ(step["valid_fraction"], 1.0) << step;
+    EXPECT_EQ(step["tiles"], 0) << step;
+  }
+  const CliRun l2 = local(outPath("loc2"), "2");
+  ASSERT_EQ(l2.status, 0) << l2;
+  for (const char* file : {"graph_0001.json", "graph_0004.json", "report.json"})
+    EXPECT_EQ(readFile(out_ / "loc2" / file), readFile(out_ / "loc1" / file)) << file;
+  const CliRun bad = runCli({"replay", scans, "-o", outPath("rep5"), "--engine", "fast"});
+  EXPECT_NE(bad.status, 0) << bad;
+  EXPECT_TRUE(contains(bad.err, "--engine")) << bad;
 }
 
 TEST_F(CliTest, ReplayOfAFolderWithoutScansFails) {

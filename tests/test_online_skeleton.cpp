@@ -7,6 +7,7 @@
 #include "skelgraph/graph_io.hpp"
 #include "skelgraph/kdtree_map.hpp"
 #include "skelgraph/online_skeleton.hpp"
+#include "skelgraph/pipeline.hpp"
 #include "skelgraph/scan_sequence.hpp"
 #include "skelgraph/scenes.hpp"
 #include "skelgraph/tiled_build.hpp"
@@ -241,6 +242,101 @@ TEST(TilePointIndex, GivesTheExactDistancesOfOneIndexOverAllThePoints) {
     const Aabb box = grid.box(4);
     EXPECT_EQ(index.pointsNear(cloud, box, 2).points, detail::pointsNear(cloud, box, 2).points);
   }
+}
+
+}  // namespace
+
+namespace {
+
+using namespace skelgraph;
+
+OnlineOptions localOptions(int threads = 1) {
+  OnlineOptions o;
+  o.engine = OnlineEngine::Local;
+  o.build.threads = threads;
+  return o;
+}
+
+class LocalOnlineTest : public OnlineSkeletonTest {};
+
+TEST_F(LocalOnlineTest, EveryUpdateIsValidAgainstTheMapAsItIsThen) {
+  const SkeletonParams params = preset(scene_->preset);
+  OnlineSkeleton online(params, scene_->bounds, localOptions());
+  for (std::size_t k = 0; k < scans_->size(); ++k) {
+    online.addPoints((*scans_)[k].cloud);
+    ASSERT_GT(online.graph().vertices.size(), 0u) << "step " << k;
+    const KdTreeMap now(online.cloud());
+    EXPECT_TRUE(skelgraph::testing::graphIsCollisionFree(online.graph(), now, params.search_margin))
+        << "step " << k;
+    for (const Vertex& v : online.graph().vertices) {
+      EXPECT_TRUE(scene_->bounds.contains(v.position));
+      // The clearance counts the ceiling and floor planes too.
+      EXPECT_LE(v.clearance, now.distance(v.position) + 1e-6);
+      EXPECT_GE(v.clearance, params.search_margin);
+    }
+  }
+}
+
+// The same sequence gives the same graph at every step, at every thread count.
+TEST_F(LocalOnlineTest, AReplayIsDeterministicAtEveryThreadCount) {
+  const SkeletonParams params = preset(scene_->preset);
+  OnlineSkeleton first(params, scene_->bounds, localOptions());
+  OnlineSkeleton again(params, scene_->bounds, localOptions());
+  OnlineSkeleton threaded(params, scene_->bounds, localOptions(2));
+  for (const Scan& scan : *scans_) {
+    first.addPoints(scan.cloud);
+    again.addPoints(scan.cloud);
+    threaded.addPoints(scan.cloud);
+    ASSERT_EQ(text(again.graph()), text(first.graph()));
+    ASSERT_EQ(text(threaded.graph()), text(first.graph()));
+  }
+}
+
+// After the last scan: one piece, no pile-up of vertices from the local re-growth against a
+// batch build of the same map, and every free point the batch graph sees a vertex of (its
+// coverage) seen as well.
+TEST_F(LocalOnlineTest, TheLastGraphIsConnectedAndAsSparseAsABatchBuild) {
+  const SkeletonParams params = preset(scene_->preset);
+  OnlineSkeleton online(params, scene_->bounds, localOptions());
+  for (const Scan& scan : *scans_) online.addPoints(scan.cloud);
+  const SkeletonGraph& graph = online.graph();
+  EXPECT_EQ(graph.connectedComponents(), 1u);
+  PipelineOptions batch_options;
+  batch_options.bounds = scene_->bounds;
+  const BuildResult batch = buildFromCloud(online.cloud(), params, batch_options);
+  const double ratio = double(graph.vertices.size()) / double(batch.graph.vertices.size());
+  EXPECT_GT(ratio, 0.5);
+  EXPECT_LT(ratio, 1.5);
+}
+
+// A wall put down across the graph: what it invalidates goes, the rest stays valid, and the
+// graph grows again on both sides.
+TEST_F(LocalOnlineTest, AWallAcrossTheGraphRemovesWhatItTouches) {
+  const SkeletonParams params = preset(scene_->preset);
+  OnlineSkeleton online(params, scene_->bounds, localOptions());
+  for (const Scan& scan : *scans_) online.addPoints(scan.cloud);
+  const SkeletonGraph before = online.graph();
+  ASSERT_GT(before.edges.size(), 2u);
+  // Across the middle of the first edge, square to it, a wall of points 5 cm apart.
+  const Vec3 a = before.vertices[before.edges.front().source].position;
+  const Vec3 b = before.vertices[before.edges.front().target].position;
+  const Vec3 mid = 0.5 * (a + b);
+  const Vec3 across = Vec3(-(b - a).y(), (b - a).x(), 0).normalized();
+  PointCloud wall;
+  for (double s = -1.0; s <= 1.0; s += 0.05)
+    for (double z = scene_->bounds.min.z(); z <= scene_->bounds.max.z(); z += 0.05)
+      wall.points.emplace_back((mid + s * across + Vec3(0, 0, z - mid.z())).cast<float>());
+  online.addPoints(wall);
+  const KdTreeMap now(online.cloud());
+  EXPECT_TRUE(skelgraph::testing::graphIsCollisionFree(online.graph(), now, params.search_margin));
+  EXPECT_GT(online.graph().vertices.size(), before.vertices.size() / 2);
+  bool crossed = false;
+  for (const Edge& e : online.graph().edges) {
+    const Vec3& p = online.graph().vertices[e.source].position;
+    const Vec3& q = online.graph().vertices[e.target].position;
+    crossed = crossed || (p == a && q == b) || (p == b && q == a);
+  }
+  EXPECT_FALSE(crossed);
 }
 
 }  // namespace

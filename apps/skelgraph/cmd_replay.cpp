@@ -45,6 +45,7 @@ struct ReplayArgs {
   bool inside = false;
   std::size_t queries = 200;
   std::uint64_t seed = 1;
+  std::string engine = "tiles";
   double tile_size = 0;
   double tile_overlap = 0;
   CLI::Option* tile_overlap_option = nullptr;
@@ -171,6 +172,7 @@ void runReplay(const ReplayArgs& args) {
   }
 
   OnlineOptions options;
+  options.engine = args.engine == "local" ? OnlineEngine::Local : OnlineEngine::Tiles;
   options.tile_size = args.tile_size;
   if (args.tile_overlap_option->count() > 0) options.tile_overlap = args.tile_overlap;
   options.voxel_size = args.voxel_size;
@@ -216,8 +218,10 @@ void runReplay(const ReplayArgs& args) {
     std::string line = "step " + std::to_string(k + 1) + "/" + std::to_string(files.size()) +
                        ": +" + std::to_string(update.points_added) + " points (" +
                        std::to_string(update.points_total) + "), " +
-                       std::to_string(update.tiles_rebuilt) + "/" + std::to_string(update.tiles) +
-                       " tiles, " + std::to_string(graph.vertices.size()) + " vertices";
+                       (update.tiles > 0 ? std::to_string(update.tiles_rebuilt) + "/" +
+                                               std::to_string(update.tiles) + " tiles, "
+                                         : std::string()) +
+                       std::to_string(graph.vertices.size()) + " vertices";
     if (!args.no_timings) line += ", " + seconds(update.total_s) + " s";
     if (!graph.vertices.empty() && !args.no_check) {
       const KdTreeMap map(online.cloud());
@@ -306,6 +310,11 @@ void registerReplayCommand(CLI::App& app) {
                 "evaluate only inside the scanned structure (as eval --inside)");
   cmd->add_option("--queries", args->queries, "planning queries of each --compare evaluation");
   cmd->add_option("--seed", args->seed, "seed of the evaluations' samples");
+  cmd->add_option("--engine", args->engine,
+                  "how an update changes the graph: local (where the new points change it) or "
+                  "tiles (rebuilds the tiles they reach: the graph of one update with all "
+                  "points)")
+      ->check(CLI::IsMember({"local", "tiles"}));
   cmd->add_option("--tile-size", args->tile_size,
                   "m, side of the tiles an update rebuilds (0: twice the sum of the ray length "
                   "and the overlap, at least 8 m)")

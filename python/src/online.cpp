@@ -57,9 +57,15 @@ as it is then.
     graph = online.graph                   # a Graph that plans in the map so far
 )doc");
   cls.def(
-      py::init([](const py::object& params, const py::object& bounds, double tile_size,
-                  std::optional<double> tile_overlap, double voxel_size, int workers, int threads) {
+      py::init([](const py::object& params, const py::object& bounds, const std::string& engine,
+                  double tile_size, std::optional<double> tile_overlap, double voxel_size,
+                  int workers, int threads) {
         OnlineOptions options;
+        if (engine == "local") {
+          options.engine = OnlineEngine::Local;
+        } else if (engine != "tiles") {
+          throw py::value_error("engine must be \"local\" or \"tiles\", not \"" + engine + "\"");
+        }
         options.tile_size = tile_size;
         options.tile_overlap = tile_overlap;
         options.voxel_size = voxel_size;
@@ -68,12 +74,15 @@ as it is then.
         return std::make_unique<PyOnline>(
             OnlineSkeleton(paramsFromObject(params), boundsFromObject(bounds), options));
       }),
-      py::arg("params"), py::arg("bounds"), py::kw_only(), py::arg("tile_size") = 0.0,
-      py::arg("tile_overlap") = py::none(), py::arg("voxel_size") = 0.05, py::arg("workers") = 1,
-      py::arg("threads") = 1,
+      py::arg("params"), py::arg("bounds"), py::kw_only(), py::arg("engine") = "tiles",
+      py::arg("tile_size") = 0.0, py::arg("tile_overlap") = py::none(),
+      py::arg("voxel_size") = 0.05, py::arg("workers") = 1, py::arg("threads") = 1,
       R"doc(
 params: a Params, a preset name or None; bounds: ((xmin, ymin, zmin), (xmax, ymax, zmax)),
-the area the map will cover. tile_size 0: chosen from the ray length; tile_overlap None: 1.5
+the area the map will cover. engine: "tiles" (each update rebuilds the tiles its points reach:
+the graph of one update with all the points) or "local" (one skeleton changed where the new
+points change it: an update costs what it changes, and the graph depends on the order of the
+updates; the tile settings do nothing). tile_size 0: chosen from the ray length; tile_overlap None: 1.5
 max_ray_length; voxel_size: points within a cell of this grid of one already in the map add
 nothing (0 keeps all); workers: tiles rebuilt at once, threads: each tile build's threads
 (the graph is the same for every count). ValueError for invalid values.

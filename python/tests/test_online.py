@@ -49,6 +49,21 @@ def test_every_update_is_valid_and_the_same_as_one_update_with_everything(sequen
     assert path.shape[1] == 3
 
 
+def test_the_local_engine_is_valid_at_every_step_and_deterministic(sequence):
+    online = skelgraph.OnlineSkeleton("maze", sequence["bounds"], engine="local")
+    again = skelgraph.OnlineSkeleton("maze", sequence["bounds"], engine="local", threads=2)
+    for scan in sequence["scans"]:
+        update = online.add_points(scan["points"])
+        again.add_points(scan["points"])
+        assert update["tiles"] == 0
+        graph = online.graph
+        assert len(graph.vertices) > 0
+        report = skelgraph.evaluate(graph, online.points, queries=0, samples=0)
+        assert report["validity"]["valid_vertex_fraction"] == 1.0
+        assert report["validity"]["valid_edge_fraction"] == 1.0
+        assert again.graph.to_json(timings=False) == graph.to_json(timings=False)
+
+
 def test_points_already_in_the_map_add_nothing(sequence):
     online = skelgraph.OnlineSkeleton("maze", sequence["bounds"], tile_size=8.0)
     first = sequence["scans"][0]["points"]
@@ -66,6 +81,8 @@ def test_bad_arguments():
         skelgraph.OnlineSkeleton("maze", bounds, tile_size=-1.0)
     with pytest.raises(ValueError):
         skelgraph.OnlineSkeleton("maze", bounds, workers=0)
+    with pytest.raises(ValueError, match="engine"):
+        skelgraph.OnlineSkeleton("maze", bounds, engine="fast")
     with pytest.raises(ValueError):
         skelgraph.OnlineSkeleton("maze", bounds, threads=1000)
     online = skelgraph.OnlineSkeleton("maze", bounds)

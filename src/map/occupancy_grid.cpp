@@ -184,6 +184,63 @@ void OccupancyGrid::computeOpenMoves() {
   }
 }
 
+std::vector<std::size_t> OccupancyGrid::occupy(const std::vector<Vec3>& points) {
+  std::vector<std::size_t> cells;
+  const double reach = margin_ / resolution_;
+  for (const Vec3& p : points) {
+    if (!p.allFinite()) continue;
+    std::array<std::ptrdiff_t, 3> lo{}, hi{};
+    bool any = true;
+    for (int a = 0; a < 3; ++a) {
+      // Cells whose centre (at index + 0.5) lies within the margin of p along this axis.
+      const double u = (p[a] - bounds_.min[a]) / resolution_ - 0.5;
+      const double l = std::max(0.0, std::ceil(u - reach));
+      const double h = std::min(double(dims_[std::size_t(a)]) - 1, std::floor(u + reach));
+      if (!(l <= h)) {
+        any = false;
+        break;
+      }
+      lo[std::size_t(a)] = std::ptrdiff_t(l);
+      hi[std::size_t(a)] = std::ptrdiff_t(h);
+    }
+    if (!any) continue;
+    for (std::ptrdiff_t z = lo[2]; z <= hi[2]; ++z)
+      for (std::ptrdiff_t y = lo[1]; y <= hi[1]; ++y)
+        for (std::ptrdiff_t x = lo[0]; x <= hi[0]; ++x) {
+          const std::size_t c = index(std::size_t(x), std::size_t(y), std::size_t(z));
+          if (free_[c] == 0 || (center(c) - p).norm() >= margin_) continue;
+          free_[c] = 0;
+          cells.push_back(c);
+        }
+  }
+  std::sort(cells.begin(), cells.end());
+  free_count_ -= cells.size();
+  // Per neighbour offset, the moves that need the cell there free.
+  std::array<std::uint32_t, 27> needing{};
+  for (std::size_t k = 0; k < moves_.size(); ++k)
+    for (std::size_t b = 0; b < 27; ++b)
+      if ((moves_[k].required >> b) & 1u) needing[b] |= std::uint32_t(1) << k;
+  for (const std::size_t c : cells) {
+    open_[c] = 0;
+    const auto at = coords(c);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const std::array<std::ptrdiff_t, 3> n{
+              std::ptrdiff_t(at[0]) + dx, std::ptrdiff_t(at[1]) + dy, std::ptrdiff_t(at[2]) + dz};
+          if ((dx | dy | dz) == 0 || n[0] < 0 || n[1] < 0 || n[2] < 0 ||
+              n[0] >= std::ptrdiff_t(dims_[0]) || n[1] >= std::ptrdiff_t(dims_[1]) ||
+              n[2] >= std::ptrdiff_t(dims_[2])) {
+            continue;
+          }
+          // c seen from the neighbour n sits at offset -(dx, dy, dz).
+          const std::size_t bit = std::size_t((1 - dx) + 3 * (1 - dy) + 9 * (1 - dz));
+          open_[index(std::size_t(n[0]), std::size_t(n[1]), std::size_t(n[2]))] &= ~needing[bit];
+        }
+  }
+  return cells;
+}
+
 std::vector<std::uint64_t> OccupancyGrid::freeBits() const {
   std::vector<std::uint64_t> bits((free_.size() + 63) / 64, 0);
   std::size_t c = 0;

@@ -52,6 +52,11 @@ class OccupancyGrid {
   static constexpr std::size_t kOwnBytesPerCell = 5;
 
   bool isFree(std::size_t cell) const { return free_[cell] != 0; }
+  /// New obstacle points: the free cells whose centre lies closer than the margin to one of
+  /// them lose their clearance (a distance only falls as points are added), so they become
+  /// occupied, and the moves of their neighbours through them close; the grid is then the one
+  /// built over the map with the points. Returns those cells, ascending.
+  std::vector<std::size_t> occupy(const std::vector<Vec3>& points);
   /// The free flags as bits, 64 cells to a word in cell order (bit c % 64 of word c / 64).
   std::vector<std::uint64_t> freeBits() const;
   /// The cell containing p; nullopt outside the grid.

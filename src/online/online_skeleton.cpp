@@ -7,6 +7,7 @@
 
 #include "skelgraph/online_skeleton.hpp"
 
+#include "skeleton/builder.hpp"
 #include "tiles/tile_build.hpp"
 #include "tiles/tile_grid.hpp"
 #include "tiles/tile_point_index.hpp"
@@ -82,6 +83,7 @@ struct OnlineSkeleton::State {
   bool outcomes_changed = false;  ///< a tile was rebuilt since the last stitch
   SkeletonGraph graph;
   std::size_t updates = 0;
+  std::unique_ptr<detail::SkeletonBuilder> local;  ///< OnlineEngine::Local's skeleton
 
   State(const SkeletonParams& p, const Aabb& bounds, OnlineOptions o, double ov, double size)
       : params(p),
@@ -202,6 +204,33 @@ OnlineUpdate OnlineSkeleton::addPoints(const PointCloud& points) {
   update.points_total = s.cloud.points.size();
   s.index.add(s.cloud, first);
   update.index_s = since(t0);
+
+  if (s.options.engine == OnlineEngine::Local) {
+    const auto t1 = std::chrono::steady_clock::now();
+    if (!s.local) {
+      BuildOptions build;
+      build.threads = s.options.build.threads;
+      build.memory_limit_bytes = s.options.build.memory_limit_bytes;
+      s.local =
+          std::make_unique<detail::SkeletonBuilder>(s.index, s.settings.bounds, s.params, build);
+    }
+    std::vector<Vec3> added;
+    added.reserve(update.points_added);
+    for (std::size_t i = first; i < s.cloud.points.size(); ++i)
+      added.push_back(s.cloud.points[i].cast<double>());
+    const bool rooted = s.cloud.empty() || s.local->updateOnline(added);
+    update.tiles_s = since(t1);
+    const auto t2 = std::chrono::steady_clock::now();
+    if (rooted && !s.cloud.empty()) s.graph = s.local->onlineResult().graph;
+    ++s.updates;
+    update.stitch_s = since(t2);
+    update.total_s = since(t0);
+    s.graph.meta.timings_s = {{"index", update.index_s},
+                              {"tiles", update.tiles_s},
+                              {"stitch", update.stitch_s},
+                              {"total", update.total_s}};
+    return update;
+  }
 
   const auto t1 = std::chrono::steady_clock::now();
   for (std::size_t i = first; i < s.cloud.points.size(); ++i) {

@@ -427,7 +427,8 @@ bool SkeletonBuilder::grow() {
     if (limitReached()) return false;
     const auto fid = pending_.front();
     pending_.pop_front();
-    if (frontiers_[fid].gate >= 0) continue;  // consumed by a loop
+    if (frontiers_[fid].gate >= 0) continue;                  // consumed by a loop
+    if (polyhedra_.removed(frontiers_[fid].owner)) continue;  // online: its node went
     auto verified = verifyWithFallbacks(fid);
     const auto before = options_.on_trace ? stats_.named() : decltype(stats_.named()){};
     bool expanded = false;
@@ -436,6 +437,7 @@ bool SkeletonBuilder::grow() {
     } else {
       expanded = expandNode(verified->second, verified->first);
     }
+    if (!expanded && online_) failed_.push_back(fid);
     if (options_.on_trace) trace(fid, verified ? &verified->second : nullptr, expanded, before);
     if (options_.on_progress && ++processed % kProgressEveryFrontiers == 0) {
       const double elapsed =
@@ -446,51 +448,51 @@ bool SkeletonBuilder::grow() {
   return true;
 }
 
-void SkeletonBuilder::finish(BuildResult& result) {
+void SkeletonBuilder::finish(SkeletonGraph& graph, BuildStats& stats, BuildResult& result) const {
   const double m = params_.search_margin;
-  for (auto& v : graph_.vertices) v.clearance = field_.distance(v.position);
+  for (auto& v : graph.vertices) v.clearance = field_.distance(v.position);
   // Every connection was checked when it was made; this final pass guarantees it.
   std::vector<Edge> kept;
-  kept.reserve(graph_.edges.size());
-  for (const Edge& e : graph_.edges) {
-    const Vec3& a = graph_.vertices[e.source].position;
-    const Vec3& b = graph_.vertices[e.target].position;
-    if (graph_.vertices[e.source].clearance < m || graph_.vertices[e.target].clearance < m ||
+  kept.reserve(graph.edges.size());
+  for (const Edge& e : graph.edges) {
+    const Vec3& a = graph.vertices[e.source].position;
+    const Vec3& b = graph.vertices[e.target].position;
+    if (graph.vertices[e.source].clearance < m || graph.vertices[e.target].clearance < m ||
         !segmentClear(field_, a, b, m, 0.0)) {
-      ++stats_.edges_removed_final_check;
+      ++stats.edges_removed_final_check;
       continue;
     }
     kept.push_back(e);
   }
-  graph_.edges = std::move(kept);
+  graph.edges = std::move(kept);
   // A vertex without connections helps no query (a re-seeded root whose growth found
   // nothing and that no clear segment could bridge): drop it and renumber.
-  std::vector<std::uint32_t> degree(graph_.vertices.size(), 0);
-  for (const Edge& e : graph_.edges) {
+  std::vector<std::uint32_t> degree(graph.vertices.size(), 0);
+  for (const Edge& e : graph.edges) {
     ++degree[e.source];
     ++degree[e.target];
   }
-  if (graph_.vertices.size() > 1) {
-    std::vector<std::uint32_t> new_id(graph_.vertices.size());
+  if (graph.vertices.size() > 1) {
+    std::vector<std::uint32_t> new_id(graph.vertices.size());
     std::vector<Vertex> vertices;
-    for (std::uint32_t v = 0; v < graph_.vertices.size(); ++v) {
+    for (std::uint32_t v = 0; v < graph.vertices.size(); ++v) {
       new_id[v] = std::uint32_t(vertices.size());
       if (degree[v] > 0) {
-        vertices.push_back(graph_.vertices[v]);
+        vertices.push_back(graph.vertices[v]);
       } else {
-        ++stats_.isolated_vertices_dropped;
+        ++stats.isolated_vertices_dropped;
       }
     }
-    for (Edge& e : graph_.edges) {
+    for (Edge& e : graph.edges) {
       e.source = new_id[e.source];
       e.target = new_id[e.target];
     }
     std::erase_if(result.polyhedra,
                   [&](const NodePolyhedron& p) { return degree[p.vertex_id] == 0; });
     for (auto& p : result.polyhedra) p.vertex_id = new_id[p.vertex_id];
-    graph_.vertices = std::move(vertices);
+    graph.vertices = std::move(vertices);
   }
-  result.graph = std::move(graph_);
+  result.graph = std::move(graph);
 }
 
 BuildResult SkeletonBuilder::run(std::optional<Vec3> start_given) {
@@ -615,7 +617,7 @@ BuildResult SkeletonBuilder::run(std::optional<Vec3> start_given) {
       result.polyhedra.push_back(NodePolyhedron{nodes_[i].vertex, p.center, p.vertices, p.facets});
     }
   }
-  finish(result);
+  finish(graph_, stats_, result);
   GraphMeta& meta = result.graph.meta;
   meta.bounds = field_.bounds();
   meta.start = start;

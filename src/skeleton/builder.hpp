@@ -3,6 +3,7 @@
 // verification with its fallbacks, gates, checked connections (with repair), cycle
 // formation, limits and statistics.
 
+#include "map/enclosure_tracker.hpp"
 #include "map/occupancy_grid.hpp"
 #include "skeleton/directions.hpp"
 #include "skeleton/grid_voronoi.hpp"
@@ -30,6 +31,17 @@ class SkeletonBuilder {
                   const BuildOptions& options);
 
   BuildResult run(std::optional<Vec3> start);
+
+  /// Online use (builder_online.cpp): the builder kept while the map it was given grows.
+  /// Each call takes the points added to the map since the last one (all of them on the
+  /// first) and brings the skeleton up to date with local work: what the points invalidate
+  /// goes, the frontiers it opens and those that failed near the change grow again, the
+  /// uncovered space of the change is re-seeded and the pieces bridged. The inside test's
+  /// grid follows the map cell by cell, its sides open (the bounds hold space no scan has
+  /// seen yet). False while no start can be expanded (a map too small so far).
+  bool updateOnline(const std::vector<Vec3>& added);
+  /// The graph as it stands, through the final pass (finish) on a copy.
+  BuildResult onlineResult() const;
 
  private:
   struct NodeRecord {
@@ -76,7 +88,9 @@ class SkeletonBuilder {
   void link(std::uint32_t a, std::uint32_t b);
   bool linked(std::uint32_t a, std::uint32_t b) const;
   std::uint32_t viaVertex(std::uint32_t node_id);
-  void finish(BuildResult& result);
+  /// The final pass over `graph` (the builder's, or a copy of it): clearances, the check of
+  /// every edge, isolated vertices dropped (with their polyhedra in result); into result.
+  void finish(SkeletonGraph& graph, BuildStats& stats, BuildResult& result) const;
   /// Runs the breadth-first loop until the queue empties; false if a limit stopped it.
   bool grow();
   /// Ours: seeds growth in uncovered free space, then bridges the new pieces.
@@ -99,6 +113,8 @@ class SkeletonBuilder {
   /// Frontiers processed between two progress reports (BuildOptions::on_progress).
   static constexpr std::size_t kProgressEveryFrontiers = 32;
   void bridgeComponents();
+  /// Its first part: the shortest clear straight segments between pieces.
+  void bridgeStraight();
   /// Ours: the Voronoi partition of the free grid cells among the vertices, for the cycle
   /// closing.
   GridVoronoi gridVoronoi();
@@ -139,6 +155,16 @@ class SkeletonBuilder {
   void trace(std::uint32_t fid, const Vec3* candidate, bool expanded,
              const std::vector<std::pair<std::string, double>>& before) const;
 
+  /// Online: the first call; the points of each later one, as updateOnline says.
+  bool startOnline();
+  void applyNewPoints(const std::vector<Vec3>& added, const std::vector<std::size_t>& entered);
+  /// Re-seeding restricted to the grid cells of `region` (updateOnline's).
+  void reseedRegion(const Aabb& region);
+  /// Drops the vertices flagged in `dead` and the edges flagged in `dropped` (or touching a
+  /// dead vertex), renumbering the rest everywhere they are kept.
+  void compactGraph(const std::vector<std::uint8_t>& dead,
+                    const std::vector<std::uint8_t>& dropped);
+
   const DistanceMap& map_;
   SkeletonParams params_;
   BuildOptions options_;
@@ -161,6 +187,11 @@ class SkeletonBuilder {
   /// BuildOptions::threads; casts the rays of a node in parallel, builds free_grid_ aside.
   WorkerPool pool_;
   std::vector<PolyhedronStore::RayScratch> ray_scratch_;
+  bool online_ = false;                                  ///< updateOnline has been called
+  bool online_rooted_ = false;                           ///< a start node stands
+  std::vector<std::uint32_t> failed_;                    ///< online: frontiers whose growth failed
+  std::optional<map_detail::EnclosureTracker> tracker_;  ///< online: the inside grid's
+  Vec3 online_start_ = Vec3::Zero();
 };
 
 }  // namespace skelgraph::detail

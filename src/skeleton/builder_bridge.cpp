@@ -18,6 +18,11 @@ namespace skelgraph::detail {
 // Joins components pairwise by the shortest clear segment between their vertices (within
 // max_ray_length + max_expansion_ray_length), until no pair can be joined.
 void SkeletonBuilder::bridgeComponents() {
+  bridgeStraight();
+  bridgeAlongGridPaths();
+}
+
+void SkeletonBuilder::bridgeStraight() {
   const double reach = params_.max_ray_length + params_.max_expansion_ray_length;
   std::vector<std::uint32_t> component;
   const std::size_t pieces = graph_.connectedComponents(&component);
@@ -54,7 +59,6 @@ void SkeletonBuilder::bridgeComponents() {
       root[std::max(ra, rz)] = std::min(ra, rz);
     }
   }
-  bridgeAlongGridPaths();
 }
 
 // What straight segments cannot join (a pocket behind two corners) is joined along a path
@@ -68,7 +72,11 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
   constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   std::vector<std::uint32_t> component;
   if (graph_.connectedComponents(&component) <= 1) return;
-  std::uint32_t main = component[nodes_[0].vertex];
+  // The piece of the first node standing (the start, unless a growing map removed it).
+  std::uint32_t first = 0;
+  while (first < nodes_.size() && polyhedra_.removed(first)) ++first;
+  if (first == nodes_.size()) return;
+  std::uint32_t main = component[nodes_[first].vertex];
   // Visited cells, as bits: the search reads these for every neighbour (a cache-resident
   // 70 KB on the 60 m maze). Each visited cell keeps the move that reached it (kSource for
   // a source) in a byte, 0.6 MB where parent indices took 2.3 MB; the bytes of unvisited
@@ -182,7 +190,7 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
     ++stats_.bridges_added;
     ++stats_.grid_bridges_added;
     if (graph_.connectedComponents(&component) <= 1) return;
-    main = component[nodes_[0].vertex];
+    main = component[nodes_[first].vertex];
     add_sources_and_targets();  // the joined piece's cells search on from here
   }
 }

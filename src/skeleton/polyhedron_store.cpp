@@ -237,6 +237,7 @@ std::uint32_t PolyhedronStore::add(Polyhedron polyhedron) {
     for (int y = c0[1]; y <= c1[1]; ++y)
       for (int z = c0[2]; z <= c1[2]; ++z) polyhedron_cells_.append(x, y, z, id);
   polyhedra_.push_back(std::move(polyhedron));
+  if (any_removed_) removed_.push_back(0);
   return id;
 }
 
@@ -296,6 +297,7 @@ void PolyhedronStore::walkTo(RayWalk& w, double reach, RayScratch& scratch) cons
         if (scratch.visit_stamp[tri] == w.stamp_) return;
         scratch.visit_stamp[tri] = w.stamp_;
         const Triangle& t = triangles_[tri];
+        if (removed(t.polyhedron)) return;
         if (auto hit = rayTriangle(w.origin_, w.dir_, t.a, t.b, t.c, best_t)) {
           // Ties go to the older polyhedron, so results never depend on cell order.
           if (!w.best_ || *hit < best_t || (*hit == best_t && t.polyhedron < w.best_->polyhedron)) {
@@ -321,7 +323,8 @@ void PolyhedronStore::walkTo(RayWalk& w, double reach, RayScratch& scratch) cons
 bool PolyhedronStore::near(const Vec3& p, double margin) const {
   const auto home = cellOf(p);
   if (const auto ids = polyhedron_cells_.find(home[0], home[1], home[2])) {
-    if (ids->any([&](std::uint32_t id) { return polyhedra_[id].contains(p); })) return true;
+    if (ids->any([&](std::uint32_t id) { return !removed(id) && polyhedra_[id].contains(p); }))
+      return true;
   }
   const auto c0 = cellOf(p - Vec3::Constant(margin)), c1 = cellOf(p + Vec3::Constant(margin));
   const double margin_sq = margin * margin;
@@ -331,12 +334,31 @@ bool PolyhedronStore::near(const Vec3& p, double margin) const {
         const auto ids = triangle_cells_.find(x, y, z);
         if (ids && ids->any([&](std::uint32_t tri) {
               const Triangle& t = triangles_[tri];
-              return (closestPointOnTriangle(p, t.a, t.b, t.c) - p).squaredNorm() < margin_sq;
+              return !removed(t.polyhedron) &&
+                     (closestPointOnTriangle(p, t.a, t.b, t.c) - p).squaredNorm() < margin_sq;
             })) {
           return true;
         }
       }
   return false;
+}
+
+void PolyhedronStore::remove(std::uint32_t id) {
+  if (removed_.size() < polyhedra_.size()) removed_.resize(polyhedra_.size(), 0);
+  removed_[id] = 1;
+  any_removed_ = true;
+}
+
+std::vector<std::uint32_t> PolyhedronStore::containing(const Vec3& p) const {
+  std::vector<std::uint32_t> out;
+  const auto home = cellOf(p);
+  if (const auto ids = polyhedron_cells_.find(home[0], home[1], home[2])) {
+    ids->forEach([&](std::uint32_t id) {
+      if (!removed(id) && polyhedra_[id].contains(p)) out.push_back(id);
+    });
+  }
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 }  // namespace skelgraph::detail

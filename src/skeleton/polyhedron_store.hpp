@@ -147,6 +147,13 @@ class PolyhedronStore {
   /// True if p is inside some polyhedron or closer than `margin` to a polyhedron surface.
   bool near(const Vec3& p, double margin) const;
 
+  /// Takes polyhedron `id` out: no query sees it any more (a growing map put an obstacle in
+  /// it). Its id stays taken.
+  void remove(std::uint32_t id);
+  bool removed(std::uint32_t id) const { return any_removed_ && removed_[id] != 0; }
+  /// The polyhedra (not removed) that contain p, ascending.
+  std::vector<std::uint32_t> containing(const Vec3& p) const;
+
  private:
   std::array<int, 3> cellOf(const Vec3& p) const;
 
@@ -160,7 +167,9 @@ class PolyhedronStore {
   std::vector<Triangle> triangles_;
   CellTable triangle_cells_;
   CellTable polyhedron_cells_;
-  mutable RayScratch scratch_;  ///< for single-threaded callers
+  mutable RayScratch scratch_;         ///< for single-threaded callers
+  std::vector<std::uint8_t> removed_;  ///< per polyhedron; sized on the first removal
+  bool any_removed_ = false;
 };
 
 }  // namespace skelgraph::detail

@@ -1,0 +1,131 @@
+#include "map/enclosure_tracker.hpp"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+
+namespace skelgraph::map_detail {
+
+namespace {
+
+struct Direction {
+  std::array<int, 3> delta;
+  bool horizontal;
+};
+
+std::array<Direction, kEnclosureDirections> latticeDirections() {
+  std::array<Direction, kEnclosureDirections> out{};
+  std::size_t k = 0;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if (dx != 0 || dy != 0 || dz != 0) out[k++] = Direction{{dx, dy, dz}, dz == 0};
+  return out;
+}
+
+const std::array<Direction, kEnclosureDirections> kDirections = latticeDirections();
+
+constexpr std::uint32_t horizontalBits() {
+  std::uint32_t bits = 0;
+  std::size_t k = 0;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0 && dz == 0) continue;
+        if (dz == 0) bits |= std::uint32_t(1) << k;
+        ++k;
+      }
+  return bits;
+}
+
+constexpr std::uint32_t kHorizontal = horizontalBits();
+
+}  // namespace
+
+EnclosureTracker::EnclosureTracker(const OccupancyGrid& grid, int min_hits, EnclosureFaces faces)
+    : min_hits_(std::min(min_hits, kEnclosureDirections)),
+      min_horizontal_(std::min(kMinHorizontalHits, min_hits)),
+      blocked_(grid.cellCount(), 0),
+      inside_((grid.cellCount() + 63) / 64, 0) {
+  const auto& dims = grid.dims();
+  const auto n = [&](std::size_t a) { return std::ptrdiff_t(dims[a]); };
+  for (std::size_t k = 0; k < kDirections.size(); ++k) {
+    const auto [dx, dy, dz] = kDirections[k].delta;
+    const bool x_side = dx > 0 ? faces.sides[1] : faces.sides[0];
+    const bool y_side = dy > 0 ? faces.sides[3] : faces.sides[2];
+    const bool z_side = dz > 0 ? faces.top : faces.bottom;
+    const std::uint32_t bit = std::uint32_t(1) << k;
+    // blocked(c) = occupied(c + d) or blocked(c + d): c + d is visited first.
+    for (std::ptrdiff_t iz = 0; iz < n(2); ++iz) {
+      const std::ptrdiff_t z = dz > 0 ? n(2) - 1 - iz : iz;
+      for (std::ptrdiff_t iy = 0; iy < n(1); ++iy) {
+        const std::ptrdiff_t y = dy > 0 ? n(1) - 1 - iy : iy;
+        for (std::ptrdiff_t ix = 0; ix < n(0); ++ix) {
+          const std::ptrdiff_t x = dx > 0 ? n(0) - 1 - ix : ix;
+          const std::ptrdiff_t sx = x + dx, sy = y + dy, sz = z + dz;
+          bool hit;
+          // Out through the top, the bottom or a side (z first, then y, then x), as
+          // enclosedCells takes it.
+          if (sz < 0 || sz >= n(2)) {
+            hit = z_side;
+          } else if (sy < 0 || sy >= n(1)) {
+            hit = y_side;
+          } else if (sx < 0 || sx >= n(0)) {
+            hit = x_side;
+          } else {
+            const std::size_t s = grid.index(std::size_t(sx), std::size_t(sy), std::size_t(sz));
+            hit = !grid.isFree(s) || (blocked_[s] & bit) != 0;
+          }
+          if (hit) blocked_[grid.index(std::size_t(x), std::size_t(y), std::size_t(z))] |= bit;
+        }
+      }
+    }
+  }
+  for (std::size_t c = 0; c < grid.cellCount(); ++c)
+    if (enclosed(grid, c)) inside_[c >> 6] |= std::uint64_t(1) << (c & 63);
+}
+
+bool EnclosureTracker::enclosed(const OccupancyGrid& grid, std::size_t cell) const {
+  const std::uint32_t b = blocked_[cell];
+  return grid.isFree(cell) && std::popcount(b) >= min_hits_ &&
+         std::popcount(b & kHorizontal) >= min_horizontal_;
+}
+
+std::vector<std::size_t> EnclosureTracker::occupied(const OccupancyGrid& grid,
+                                                    const std::vector<std::size_t>& cells) {
+  const auto& dims = grid.dims();
+  std::vector<std::size_t> touched;
+  for (const std::size_t c : cells) {
+    inside_[c >> 6] &= ~(std::uint64_t(1) << (c & 63));
+    const auto at = grid.coords(c);
+    for (std::size_t k = 0; k < kDirections.size(); ++k) {
+      const auto [dx, dy, dz] = kDirections[k].delta;
+      const std::uint32_t bit = std::uint32_t(1) << k;
+      std::ptrdiff_t x = std::ptrdiff_t(at[0]) - dx, y = std::ptrdiff_t(at[1]) - dy,
+                     z = std::ptrdiff_t(at[2]) - dz;
+      while (x >= 0 && y >= 0 && z >= 0 && x < std::ptrdiff_t(dims[0]) &&
+             y < std::ptrdiff_t(dims[1]) && z < std::ptrdiff_t(dims[2])) {
+        const std::size_t b = grid.index(std::size_t(x), std::size_t(y), std::size_t(z));
+        if ((blocked_[b] & bit) != 0) break;
+        blocked_[b] |= bit;
+        touched.push_back(b);
+        x -= dx;
+        y -= dy;
+        z -= dz;
+      }
+    }
+  }
+  std::sort(touched.begin(), touched.end());
+  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+  std::vector<std::size_t> entered;
+  for (const std::size_t c : touched) {
+    const std::uint64_t bit = std::uint64_t(1) << (c & 63);
+    if ((inside_[c >> 6] & bit) == 0 && enclosed(grid, c)) {
+      inside_[c >> 6] |= bit;
+      entered.push_back(c);
+    }
+  }
+  return entered;
+}
+
+}  // namespace skelgraph::map_detail

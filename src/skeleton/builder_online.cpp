@@ -1,0 +1,397 @@
+// Ours: the skeleton of a growing map, kept up to date by local work. New points remove what
+// they invalidate: a node whose polyhedron now holds one of them (with its gates and edges),
+// a vertex or an edge they come within the margin of. The frontiers that led to what went,
+// and those whose growth failed near the change (a floor not seen yet, a direction not yet
+// enclosed), grow again; the uncovered space around the change is re-seeded and the pieces
+// bridged by straight segments. The inside test's grid takes the points cell by cell.
+
+#include "map/enclosure.hpp"
+#include "skeleton/builder.hpp"
+#include "skeleton/floor_check.hpp"
+#include "skeleton/vertex_buckets.hpp"
+#include "skelgraph/clearance.hpp"
+#include "skelgraph/kdtree_map.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <set>
+#include <unordered_set>
+
+namespace skelgraph::detail {
+
+namespace {
+
+// Coarse cells of the places that changed: a frontier within one cell's reach of one is
+// tried again.
+class ChangedCells {
+ public:
+  explicit ChangedCells(double side) : side_(side) {}
+  void insert(const Vec3& p) { cells_.insert(pack(key(p))); }
+  bool near(const Vec3& p) const {
+    const auto k = key(p);
+    for (std::int64_t dz = -1; dz <= 1; ++dz)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dx = -1; dx <= 1; ++dx)
+          if (cells_.count(pack({k[0] + dx, k[1] + dy, k[2] + dz}))) return true;
+    return false;
+  }
+
+ private:
+  using Key = std::array<std::int64_t, 3>;
+  Key key(const Vec3& p) const {
+    return {std::int64_t(std::floor(p.x() / side_)), std::int64_t(std::floor(p.y() / side_)),
+            std::int64_t(std::floor(p.z() / side_))};
+  }
+  // 21 bits a coordinate: cells of metres over thousands of kilometres.
+  static std::uint64_t pack(const Key& k) {
+    constexpr std::uint64_t kMask = (std::uint64_t(1) << 21) - 1;
+    return (std::uint64_t(k[0]) & kMask) | (std::uint64_t(k[1]) & kMask) << 21 |
+           (std::uint64_t(k[2]) & kMask) << 42;
+  }
+  struct Hash {
+    std::size_t operator()(std::uint64_t v) const { return std::size_t(v * 0x9E3779B97F4A7C15ull); }
+  };
+  double side_;
+  std::unordered_set<std::uint64_t, Hash> cells_;
+};
+
+}  // namespace
+
+bool SkeletonBuilder::updateOnline(const std::vector<Vec3>& added) {
+  if (!online_) {
+    online_ = true;
+    started_ = std::chrono::steady_clock::now();
+    buildFreeGrid();
+    if (params_.inside_fraction > 0) {
+      const map_detail::EnclosureFaces faces{true, params_.artificial_floor, {}};
+      tracker_.emplace(*free_grid_, map_detail::enclosureHitsFor(params_.inside_fraction), faces);
+      inside_ = tracker_->inside();
+    }
+    return startOnline();
+  }
+  const std::vector<std::size_t> occupied = free_grid_->occupy(added);
+  std::vector<std::size_t> entered;
+  if (tracker_) {
+    entered = tracker_->occupied(*free_grid_, occupied);
+    inside_ = tracker_->inside();
+  }
+  if (!online_rooted_) return startOnline();
+  applyNewPoints(added, entered);
+  return true;
+}
+
+bool SkeletonBuilder::startOnline() {
+  const std::optional<Vec3> start =
+      inside_.empty() ? findStartWhere(map_, field_.bounds(), params_, {})
+                      : findStartInside(map_, field_.bounds(), params_, *free_grid_, inside_);
+  if (!start || !expandNode(*start, std::nullopt)) return false;
+  online_rooted_ = true;
+  online_start_ = *start;
+  grow();
+  if (params_.reseed_spacing > 0) {
+    reseedUncovered();
+    bridgeStraight();
+  }
+  return true;
+}
+
+void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added,
+                                     const std::vector<std::size_t>& entered) {
+  if (added.empty() && entered.empty()) return;
+  const double m = params_.search_margin;
+  std::vector<std::uint8_t> node_dead(nodes_.size(), 0);
+  std::vector<std::uint8_t> vertex_dead(graph_.vertices.size(), 0);
+  std::vector<std::uint8_t> edge_dropped(graph_.edges.size(), 0);
+  // Who keeps each vertex: the node of a node or via vertex, the frontier of a gate.
+  std::vector<std::int64_t> node_of(graph_.vertices.size(), -1);
+  std::vector<std::int64_t> frontier_of(graph_.vertices.size(), -1);
+  for (std::uint32_t n = 0; n < nodes_.size(); ++n) {
+    if (polyhedra_.removed(n)) continue;
+    node_of[nodes_[n].vertex] = n;
+    if (nodes_[n].via_vertex >= 0) node_of[std::size_t(nodes_[n].via_vertex)] = n;
+  }
+  for (std::uint32_t f = 0; f < frontiers_.size(); ++f) {
+    if (frontiers_[f].gate >= 0 && !polyhedra_.removed(frontiers_[f].owner))
+      frontier_of[std::size_t(frontiers_[f].gate)] = f;
+  }
+  std::set<std::uint32_t> reopen;  // ordered: the growth order is deterministic
+  const auto kill_gate_of = [&](std::uint32_t f) {
+    FrontierRecord& fr = frontiers_[f];
+    if (fr.gate < 0) return;
+    vertex_dead[std::size_t(fr.gate)] = 1;
+    fr.gate = -1;
+    if (!polyhedra_.removed(fr.owner) && !node_dead[fr.owner]) reopen.insert(f);
+  };
+  std::vector<std::uint32_t> doomed;
+  const auto doom = [&](std::uint32_t n) {
+    if (!node_dead[n]) {
+      node_dead[n] = 1;
+      doomed.push_back(n);
+    }
+  };
+
+  // Nodes whose polyhedron now holds a point.
+  Aabb box{Vec3::Constant(HUGE_VAL), Vec3::Constant(-HUGE_VAL)};
+  for (const Vec3& p : added) {
+    box.min = box.min.cwiseMin(p);
+    box.max = box.max.cwiseMax(p);
+    for (const std::uint32_t n : polyhedra_.containing(p)) doom(n);
+  }
+  // Vertices and edges the points come within the margin of.
+  if (!added.empty()) {
+    PointCloud cloud;
+    cloud.points.reserve(added.size());
+    for (const Vec3& p : added) cloud.points.push_back(p.cast<float>());
+    const KdTreeMap fresh(std::move(cloud));
+    const Vec3 pad = Vec3::Constant(m);
+    const Aabb reach{box.min - pad, box.max + pad};
+    const auto meets = [&](const Vec3& a, const Vec3& b) {
+      const Vec3 lo = a.cwiseMin(b), hi = a.cwiseMax(b);
+      return (lo.array() <= reach.max.array()).all() && (hi.array() >= reach.min.array()).all();
+    };
+    for (std::uint32_t v = 0; v < graph_.vertices.size(); ++v) {
+      const Vec3& p = graph_.vertices[v].position;
+      if (!meets(p, p) || fresh.distanceUpTo(p, 2 * m) >= m) continue;
+      if (node_of[v] >= 0) {
+        doom(std::uint32_t(node_of[v]));
+      } else if (frontier_of[v] >= 0) {
+        kill_gate_of(std::uint32_t(frontier_of[v]));
+      } else {
+        vertex_dead[v] = 1;
+      }
+    }
+    for (std::size_t e = 0; e < graph_.edges.size(); ++e) {
+      const auto [a, b] = std::pair(graph_.edges[e].source, graph_.edges[e].target);
+      const Vec3& pa = graph_.vertices[a].position;
+      const Vec3& pb = graph_.vertices[b].position;
+      if (!meets(pa, pb) || segmentClear(fresh, pa, pb, m, 0.0)) continue;
+      edge_dropped[e] = 1;
+      // A gate without one of its two links stands for nothing: its frontier grows again.
+      for (const std::uint32_t v : {a, b})
+        if (frontier_of[v] >= 0) kill_gate_of(std::uint32_t(frontier_of[v]));
+    }
+  }
+
+  // The doomed nodes go with their vertices, their polyhedra and the gates on their
+  // frontiers; the frontier each grew from grows again.
+  for (std::size_t i = 0; i < doomed.size(); ++i) {
+    const std::uint32_t n = doomed[i];
+    NodeRecord& node = nodes_[n];
+    polyhedra_.remove(n);
+    vertex_dead[node.vertex] = 1;
+    if (node.via_vertex >= 0) vertex_dead[std::size_t(node.via_vertex)] = 1;
+    for (const std::uint32_t f : node.frontiers) {
+      if (frontiers_[f].gate >= 0) vertex_dead[std::size_t(frontiers_[f].gate)] = 1;
+      frontiers_[f].gate = -1;
+      reopen.erase(f);
+    }
+    if (node.growth_frontier >= 0) kill_gate_of(std::uint32_t(node.growth_frontier));
+  }
+  // Gates left with one link (a loop's, to a node that went) grow again from their frontier.
+  std::vector<std::uint32_t> degree(graph_.vertices.size(), 0);
+  for (std::size_t e = 0; e < graph_.edges.size(); ++e) {
+    const Edge& edge = graph_.edges[e];
+    if (edge_dropped[e] || vertex_dead[edge.source] || vertex_dead[edge.target]) continue;
+    ++degree[edge.source];
+    ++degree[edge.target];
+  }
+  for (std::uint32_t v = 0; v < graph_.vertices.size(); ++v) {
+    if (!vertex_dead[v] && frontier_of[v] >= 0 && degree[v] <= 1)
+      kill_gate_of(std::uint32_t(frontier_of[v]));
+  }
+  compactGraph(vertex_dead, edge_dropped);
+
+  // Frontiers whose growth failed near a change: the new points, the cells newly enclosed.
+  // New points within a ray of a frontier can give its node the floor or the hits it lacked;
+  // newly enclosed cells within a verification ray, the inside its candidate lacked.
+  ChangedCells new_points(0.5 * params_.max_ray_length);
+  for (const Vec3& p : added) new_points.insert(p);
+  ChangedCells new_inside(0.5 * params_.max_expansion_ray_length);
+  for (const std::size_t c : entered) new_inside.insert(free_grid_->center(c));
+  std::vector<std::uint32_t> still_failed;
+  for (const std::uint32_t f : failed_) {
+    const FrontierRecord& fr = frontiers_[f];
+    if (fr.gate >= 0 || polyhedra_.removed(fr.owner)) continue;
+    if (new_points.near(fr.geometry.center) || new_inside.near(fr.geometry.center)) {
+      reopen.insert(f);
+    } else {
+      still_failed.push_back(f);
+    }
+  }
+  failed_ = std::move(still_failed);
+  for (const std::uint32_t f : reopen) pending_.push_back(f);
+  grow();
+
+  if (params_.reseed_spacing > 0 && !added.empty()) {
+    const Vec3 pad = Vec3::Constant(params_.max_ray_length);
+    reseedRegion(Aabb{box.min - pad, box.max + pad});
+    bridgeStraight();
+  }
+  // What straight segments could not join, along grid paths (a search over the grid, so
+  // only while pieces are apart).
+  if (params_.reseed_spacing > 0 && graph_.connectedComponents() > 1) bridgeAlongGridPaths();
+}
+
+void SkeletonBuilder::compactGraph(const std::vector<std::uint8_t>& dead,
+                                   const std::vector<std::uint8_t>& dropped) {
+  constexpr std::uint32_t kGone = 0xffffffffu;
+  std::vector<std::uint32_t> new_id(graph_.vertices.size(), kGone);
+  std::vector<Vertex> vertices;
+  for (std::uint32_t v = 0; v < graph_.vertices.size(); ++v) {
+    if (dead[v]) continue;
+    new_id[v] = std::uint32_t(vertices.size());
+    vertices.push_back(graph_.vertices[v]);
+  }
+  std::vector<Edge> edges;
+  for (std::size_t e = 0; e < graph_.edges.size(); ++e) {
+    Edge edge = graph_.edges[e];
+    if (dropped[e] || dead[edge.source] || dead[edge.target]) continue;
+    edge.source = new_id[edge.source];
+    edge.target = new_id[edge.target];
+    edges.push_back(edge);
+  }
+  graph_.vertices = std::move(vertices);
+  graph_.edges = std::move(edges);
+  adjacency_.assign(graph_.vertices.size(), {});
+  for (const Edge& e : graph_.edges) {
+    adjacency_[e.source].insert(e.target);
+    adjacency_[e.target].insert(e.source);
+  }
+  const auto renumber = [&](std::int64_t& v) {
+    if (v >= 0) v = new_id[std::size_t(v)] == kGone ? -1 : std::int64_t(new_id[std::size_t(v)]);
+  };
+  for (std::uint32_t n = 0; n < nodes_.size(); ++n) {
+    NodeRecord& node = nodes_[n];
+    renumber(node.via_vertex);
+    renumber(node.growth_gate);
+    if (!polyhedra_.removed(n)) node.vertex = new_id[node.vertex];
+  }
+  for (FrontierRecord& fr : frontiers_) renumber(fr.gate);
+}
+
+// The batch re-seeding's first pass over the blocks of `region`: in each, the deepest cells
+// (face steps to the occupied cells, counted within the region) that are enclosed, held by
+// no polyhedron and at least two margins clear, the best of all blocks first.
+void SkeletonBuilder::reseedRegion(const Aabb& region) {
+  const map_detail::OccupancyGrid& grid = *free_grid_;
+  const double m = params_.search_margin;
+  const auto& dims = grid.dims();
+  std::array<std::size_t, 3> lo{}, hi{};
+  for (int a = 0; a < 3; ++a) {
+    const double r = grid.resolution(), origin = grid.bounds().min[a];
+    const auto i = std::size_t(a);
+    lo[i] =
+        std::size_t(std::clamp(std::floor((region.min[a] - origin) / r), 0.0, double(dims[i] - 1)));
+    hi[i] =
+        std::size_t(std::clamp(std::floor((region.max[a] - origin) / r), 0.0, double(dims[i] - 1)));
+  }
+  const std::size_t nx = hi[0] - lo[0] + 1, ny = hi[1] - lo[1] + 1, nz = hi[2] - lo[2] + 1;
+  const auto local = [&](std::size_t x, std::size_t y, std::size_t z) {
+    return (x - lo[0]) + nx * ((y - lo[1]) + ny * (z - lo[2]));
+  };
+  // Face steps to the nearest occupied cell, by two raster passes over the region.
+  std::vector<std::uint8_t> depth(nx * ny * nz, 0);
+  for (int pass = 0; pass < 2; ++pass) {
+    const int s = pass == 0 ? -1 : 1;
+    for (std::size_t iz = 0; iz < nz; ++iz)
+      for (std::size_t iy = 0; iy < ny; ++iy)
+        for (std::size_t ix = 0; ix < nx; ++ix) {
+          const std::size_t x = lo[0] + (pass == 0 ? ix : nx - 1 - ix);
+          const std::size_t y = lo[1] + (pass == 0 ? iy : ny - 1 - iy);
+          const std::size_t z = lo[2] + (pass == 0 ? iz : nz - 1 - iz);
+          std::uint8_t& d = depth[local(x, y, z)];
+          if (!grid.isFree(grid.index(x, y, z))) {
+            d = 0;
+            continue;
+          }
+          unsigned best = pass == 0 ? 255u : d;
+          const std::array<std::ptrdiff_t, 3> c{std::ptrdiff_t(x), std::ptrdiff_t(y),
+                                                std::ptrdiff_t(z)};
+          for (std::size_t a = 0; a < 3; ++a) {
+            std::array<std::ptrdiff_t, 3> n = c;
+            n[a] += s;
+            if (n[a] < std::ptrdiff_t(lo[a]) || n[a] > std::ptrdiff_t(hi[a])) continue;
+            best = std::min(
+                best,
+                unsigned(depth[local(std::size_t(n[0]), std::size_t(n[1]), std::size_t(n[2]))]) +
+                    1u);
+          }
+          d = std::uint8_t(std::min(best, 255u));
+        }
+  }
+  const auto stride = std::size_t(std::max(1.0, std::round(params_.reseed_spacing / m)));
+  std::vector<std::pair<double, Vec3>> candidates;
+  std::vector<std::pair<std::uint8_t, std::size_t>> open;
+  for (std::size_t bz = lo[2] - lo[2] % stride; bz <= hi[2]; bz += stride)
+    for (std::size_t by = lo[1] - lo[1] % stride; by <= hi[1]; by += stride)
+      for (std::size_t bx = lo[0] - lo[0] % stride; bx <= hi[0]; bx += stride) {
+        open.clear();
+        for (std::size_t z = std::max(bz, lo[2]); z < std::min(hi[2] + 1, bz + stride); ++z)
+          for (std::size_t y = std::max(by, lo[1]); y < std::min(hi[1] + 1, by + stride); ++y)
+            for (std::size_t x = std::max(bx, lo[0]); x < std::min(hi[0] + 1, bx + stride); ++x) {
+              const std::size_t cell = grid.index(x, y, z);
+              const std::uint8_t d = depth[local(x, y, z)];
+              if (d >= 2 && (inside_.empty() || map_detail::testCellBit(inside_, cell)))
+                open.emplace_back(d, cell);
+            }
+        const auto tries = std::min(open.size(), kReseedTriesPerBlock);
+        std::partial_sort(open.begin(), open.begin() + std::ptrdiff_t(tries), open.end(),
+                          [](const auto& a, const auto& b) {
+                            return a.first > b.first || (a.first == b.first && a.second < b.second);
+                          });
+        for (std::size_t k = 0; k < tries; ++k) {
+          const Vec3 p = grid.center(open[k].second);
+          if (polyhedra_.near(p, 2 * m)) continue;
+          const double clearance = field_.distanceUpTo(p, params_.max_ray_length);
+          if (clearance < 2 * m || clearance >= params_.max_ray_length) continue;
+          candidates.emplace_back(clearance, p);
+          break;
+        }
+      }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  // Space a vertex already sees is served (the graph grew around it before): only unseen
+  // space is seeded, or every update would add roots beside the graph it keeps.
+  const double reach = params_.max_ray_length;
+  VertexBuckets buckets(reach);
+  std::size_t bucketed = 0;
+  const auto sees_a_vertex = [&](const Vec3& p) {
+    for (; bucketed < graph_.vertices.size(); ++bucketed)
+      buckets.add(graph_.vertices[bucketed].position, std::uint32_t(bucketed));
+    std::vector<std::pair<double, std::uint32_t>> near;
+    buckets.forEachNear(p, [&](std::uint32_t v) {
+      const double d = (graph_.vertices[v].position - p).norm();
+      if (d <= reach) near.emplace_back(d, v);
+    });
+    std::sort(near.begin(), near.end());
+    for (const auto& [d, v] : near)
+      if (segmentClearOfObstacles(p, graph_.vertices[v].position)) return true;
+    return false;
+  };
+  for (const auto& [c, p] : candidates) {
+    if (polyhedra_.near(p, 2 * m) || sees_a_vertex(p)) continue;
+    if (params_.floor_check && !floorHeightBelow(field_, p, params_.max_ray_length)) continue;
+    ++stats_.reseeds_tried;
+    if (!expandNode(p, std::nullopt)) continue;
+    ++stats_.reseeds_grown;
+    grow();
+  }
+}
+
+BuildResult SkeletonBuilder::onlineResult() const {
+  BuildResult result;
+  SkeletonGraph graph = graph_;
+  BuildStats stats = stats_;
+  finish(graph, stats, result);
+  GraphMeta& meta = result.graph.meta;
+  meta.bounds = field_.bounds();
+  meta.start = online_start_;
+  meta.complete = true;
+  meta.params = paramValuesJson(params_);
+  meta.stats = stats.named();
+  return result;
+}
+
+}  // namespace skelgraph::detail
