@@ -68,6 +68,9 @@ def bench_scene(cli, name, args, work):
     steps = report["steps"]
     timed = [s for s in steps if s.get("batch_s")]
     ratios = [s["update_s"] / s["batch_s"] for s in timed]
+    # The speed target's steps: those that add at most 5 % new points (not the first).
+    small = [s["update_s"] / s["batch_s"] for s in timed[1:]
+             if s["points"] and s["points_added"] <= 0.05 * s["points"]]
     last = steps[-1]
     added = [s["points_added"] / s["points"] for s in steps[1:] if s["points"]]
     return {
@@ -77,6 +80,9 @@ def bench_scene(cli, name, args, work):
         "update_max": max(s["update_s"] for s in steps),
         "batch_median": statistics.median(s["batch_s"] for s in timed),
         "ratio_median": statistics.median(ratios), "ratio_max": max(ratios),
+        "small_steps": len(small),
+        "small_median": statistics.median(small) if small else None,
+        "small_max": max(small) if small else None,
         "tiles": last["tiles"],
         "rebuilt_median": statistics.median(s["tiles_rebuilt"] for s in steps),
         "valid": min((s["valid_fraction"] for s in steps if "valid_fraction" in s), default=None),
@@ -111,15 +117,16 @@ def markdown(rows, args):
         "",
         "| scene | steps | points (final) | new points per step, median | tiles rebuilt, median "
         "(of) | update s, median / max | batch s, median | update / batch per step, median / max "
-        "| valid, worst step |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| same, steps adding at most 5 % (count) | valid, worst step |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
             f"| {r['scene']} | {r['steps']} | {r['points']} | {pct(r['median_added'])} | "
             f"{tiles(r)} | {num(r['update_median'])} / "
             f"{num(r['update_max'])} | {num(r['batch_median'])} | {num(r['ratio_median'], 2)} / "
-            f"{num(r['ratio_max'], 2)} | {pct(r['valid'])} |")
+            f"{num(r['ratio_max'], 2)} | {num(r['small_median'], 2)} / {num(r['small_max'], 2)} "
+            f"({r['small_steps']}) | {pct(r['valid'])} |")
     lines += [
         "",
         "| scene | vertices, online / batch | coverage, online / batch | success, online / batch "

@@ -184,6 +184,26 @@ void OccupancyGrid::computeOpenMoves() {
   }
 }
 
+OccupancyGrid OccupancyGrid::crop(const std::array<std::size_t, 3>& lo,
+                                  const std::array<std::size_t, 3>& hi) const {
+  OccupancyGrid out;
+  out.resolution_ = resolution_;
+  out.margin_ = margin_;
+  for (std::size_t a = 0; a < 3; ++a) out.dims_[a] = hi[a] - lo[a] + 1;
+  const Vec3 origin = bounds_.min + resolution_ * Vec3(double(lo[0]), double(lo[1]), double(lo[2]));
+  out.bounds_ = Aabb{origin, origin + resolution_ * Vec3(double(out.dims_[0]), double(out.dims_[1]),
+                                                         double(out.dims_[2]))};
+  out.buildMoves();
+  out.free_.resize(out.dims_[0] * out.dims_[1] * out.dims_[2]);
+  for (std::size_t z = 0; z < out.dims_[2]; ++z)
+    for (std::size_t y = 0; y < out.dims_[1]; ++y)
+      for (std::size_t x = 0; x < out.dims_[0]; ++x)
+        out.free_[out.index(x, y, z)] = free_[index(lo[0] + x, lo[1] + y, lo[2] + z)];
+  out.free_count_ = std::size_t(std::count(out.free_.begin(), out.free_.end(), std::uint8_t{1}));
+  out.computeOpenMoves();
+  return out;
+}
+
 std::vector<std::size_t> OccupancyGrid::occupy(const std::vector<Vec3>& points) {
   std::vector<std::size_t> cells;
   const double reach = margin_ / resolution_;

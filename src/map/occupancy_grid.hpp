@@ -31,6 +31,11 @@ class OccupancyGrid {
                 std::size_t max_cells, std::size_t memory_limit_bytes = kDefaultMemoryLimitBytes,
                 std::size_t bytes_per_cell = 1);
 
+  /// The cells lo..hi (inclusive, each within dims()) of this grid as a grid of their own:
+  /// the same free cells, their moves within the crop (a search over it stays inside).
+  OccupancyGrid crop(const std::array<std::size_t, 3>& lo,
+                     const std::array<std::size_t, 3>& hi) const;
+
   /// The number of cells a grid over `bounds` at `resolution` has (as a double: it may not
   /// fit an integer), for checking a limit before any grid exists.
   static double cellsFor(const Aabb& bounds, double resolution);
@@ -126,13 +131,14 @@ class OccupancyGrid {
     // (dx+1) + 3 (dy+1) + 9 (dz+1)): the target and the cells it passes between.
     std::uint32_t required;
   };
+  OccupancyGrid() = default;  ///< crop()'s start
   void buildMoves();
   void computeOccupancy(const DistanceMap& map);
   void computeOpenMoves();
 
   Aabb bounds_;
-  double resolution_;
-  double margin_;
+  double resolution_ = 0;
+  double margin_ = 0;
   std::array<std::size_t, 3> dims_{};
   std::vector<std::uint8_t> free_;
   // Bit k: moves_[k] from this cell is a step (to a free cell, between free cells). Computed

@@ -7,6 +7,7 @@
 
 #include "skelgraph/online_skeleton.hpp"
 
+#include "map/growing_point_index.hpp"
 #include "skeleton/builder.hpp"
 #include "tiles/tile_build.hpp"
 #include "tiles/tile_grid.hpp"
@@ -75,7 +76,8 @@ struct OnlineSkeleton::State {
   double tile_size = 0;
   detail::TileGrid grid;
   detail::TileBuildSettings settings;
-  detail::TilePointIndex index;
+  detail::TilePointIndex index;           ///< the tile engine's
+  map_detail::GrowingPointIndex growing;  ///< the local engine's
   PointCloud cloud;
   std::unordered_set<VoxelKey, VoxelKeyHash> voxels;
   std::vector<detail::TileOutcome> outcomes;
@@ -202,7 +204,12 @@ OnlineUpdate OnlineSkeleton::addPoints(const PointCloud& points) {
   }
   update.points_added = s.cloud.points.size() - first;
   update.points_total = s.cloud.points.size();
-  s.index.add(s.cloud, first);
+  if (s.options.engine == OnlineEngine::Local) {
+    s.growing.add(
+        std::vector<Vec3f>(s.cloud.points.begin() + std::ptrdiff_t(first), s.cloud.points.end()));
+  } else {
+    s.index.add(s.cloud, first);
+  }
   update.index_s = since(t0);
 
   if (s.options.engine == OnlineEngine::Local) {
@@ -212,7 +219,7 @@ OnlineUpdate OnlineSkeleton::addPoints(const PointCloud& points) {
       build.threads = s.options.build.threads;
       build.memory_limit_bytes = s.options.build.memory_limit_bytes;
       s.local =
-          std::make_unique<detail::SkeletonBuilder>(s.index, s.settings.bounds, s.params, build);
+          std::make_unique<detail::SkeletonBuilder>(s.growing, s.settings.bounds, s.params, build);
     }
     std::vector<Vec3> added;
     added.reserve(update.points_added);
@@ -265,6 +272,7 @@ const PointCloud& OnlineSkeleton::cloud() const {
   return state_->cloud;
 }
 const DistanceMap& OnlineSkeleton::map() const {
+  if (state_->options.engine == OnlineEngine::Local) return state_->growing;
   return state_->index;
 }
 const Aabb& OnlineSkeleton::bounds() const {

@@ -97,7 +97,7 @@ bool SkeletonBuilder::floorOk(const Vec3& p, double reference_floor, double* flo
 }
 
 std::optional<std::pair<SkeletonBuilder::Growth, Vec3>> SkeletonBuilder::verifyWithFallbacks(
-    std::uint32_t frontier_id) {
+    std::uint32_t frontier_id, std::vector<std::uint32_t>* blockers) {
   const FrontierRecord& fr = frontiers_[frontier_id];
   const Polyhedron& poly = polyhedra_[fr.owner];
   const Frontier& g = fr.geometry;
@@ -126,8 +126,8 @@ std::optional<std::pair<SkeletonBuilder::Growth, Vec3>> SkeletonBuilder::verifyW
     // facet's, so half of its tries repeat): skip it.
     const auto same = [&](const auto& t) { return t == tries[i]; };
     if (std::any_of(tries.begin(), tries.begin() + std::ptrdiff_t(i), same)) continue;
-    if (auto candidate =
-            verifyFrontierDirection(field_, polyhedra_, params_, tries[i].first, tries[i].second)) {
+    if (auto candidate = verifyFrontierDirection(field_, polyhedra_, params_, tries[i].first,
+                                                 tries[i].second, blockers)) {
       if (i > (has_open ? 1u : 0u)) ++stats_.frontiers_fallback_used;
       if (has_open && i == 0) ++stats_.frontiers_open_direction_used;
       return std::make_pair(Growth{frontier_id, tries[i].first, tries[i].second}, *candidate);
@@ -429,7 +429,9 @@ bool SkeletonBuilder::grow() {
     pending_.pop_front();
     if (frontiers_[fid].gate >= 0) continue;                  // consumed by a loop
     if (polyhedra_.removed(frontiers_[fid].owner)) continue;  // online: its node went
-    auto verified = verifyWithFallbacks(fid);
+    const BuildStats before_growth = online_ ? stats_ : BuildStats{};
+    std::vector<std::uint32_t> blockers;
+    auto verified = verifyWithFallbacks(fid, online_ ? &blockers : nullptr);
     const auto before = options_.on_trace ? stats_.named() : decltype(stats_.named()){};
     bool expanded = false;
     if (!verified) {
@@ -437,7 +439,11 @@ bool SkeletonBuilder::grow() {
     } else {
       expanded = expandNode(verified->second, verified->first);
     }
-    if (!expanded && online_) failed_.push_back(fid);
+    if (!expanded && online_) {
+      if (auto failed = failedGrowth(fid, verified ? &verified->second : nullptr, before_growth,
+                                     std::move(blockers)))
+        failed_.push_back(*failed);
+    }
     if (options_.on_trace) trace(fid, verified ? &verified->second : nullptr, expanded, before);
     if (options_.on_progress && ++processed % kProgressEveryFrontiers == 0) {
       const double elapsed =
@@ -607,7 +613,7 @@ BuildResult SkeletonBuilder::run(std::optional<Vec3> start_given) {
   if (params_.loop_stretch > 0) {
     const GridVoronoi voronoi = gridVoronoi();
     lap("grid_voronoi");
-    closeGridCycles(voronoi);
+    closeGridCycles(voronoi, *free_grid_);
     lap("close_cycles");
   }
   BuildResult result;

@@ -74,7 +74,9 @@ class SkeletonBuilder {
   };
 
   bool expandNode(const Vec3& origin, const std::optional<Growth>& growth);
-  std::optional<std::pair<Growth, Vec3>> verifyWithFallbacks(std::uint32_t frontier_id);
+  /// With `blockers`, the polyhedra that stopped a try are added to it.
+  std::optional<std::pair<Growth, Vec3>> verifyWithFallbacks(
+      std::uint32_t frontier_id, std::vector<std::uint32_t>* blockers = nullptr);
   bool floorOk(const Vec3& p, double reference_floor, double* floor_out) const;
   bool pointClear(const Vec3& p) const;
   bool segmentClearOfObstacles(const Vec3& a, const Vec3& b) const;
@@ -113,17 +115,22 @@ class SkeletonBuilder {
   /// Frontiers processed between two progress reports (BuildOptions::on_progress).
   static constexpr std::size_t kProgressEveryFrontiers = 32;
   void bridgeComponents();
-  /// Its first part: the shortest clear straight segments between pieces.
-  void bridgeStraight();
+  /// Its first part: the shortest clear straight segments between pieces; only segments
+  /// with an end from `first_new` on (an online update's new vertices).
+  void bridgeStraight(std::uint32_t first_new = 0);
   /// Ours: the Voronoi partition of the free grid cells among the vertices, for the cycle
   /// closing.
   GridVoronoi gridVoronoi();
   /// The chain vertex a -> grid cells -> vertex b of a meeting, for string pulling.
-  std::vector<Vec3> gridChain(const GridVoronoi& voronoi, const GridVoronoi::Meeting& m) const;
+  std::vector<Vec3> gridChain(const GridVoronoi& voronoi, const map_detail::OccupancyGrid& grid,
+                              const GridVoronoi::Meeting& m) const;
   /// Ours: joins the pieces straight bridging left along grid paths.
   void bridgeAlongGridPaths();
   /// Ours: closes cycles along occupancy-grid paths where no straight segment can.
-  void closeGridCycles(const GridVoronoi& voronoi);
+  /// Only meetings with a vertex from `first_new` on (an online update's new ones).
+  /// The partition is over `grid` (free_grid_, or a crop of it).
+  void closeGridCycles(const GridVoronoi& voronoi, const map_detail::OccupancyGrid& grid,
+                       std::uint32_t first_new = 0);
   /// The occupancy grid of one-margin cells, built on first use, or waited for if a worker
   /// is building it (startFreeGrid).
   const map_detail::OccupancyGrid& freeGrid();
@@ -158,8 +165,10 @@ class SkeletonBuilder {
   /// Online: the first call; the points of each later one, as updateOnline says.
   bool startOnline();
   void applyNewPoints(const std::vector<Vec3>& added, const std::vector<std::size_t>& entered);
-  /// Re-seeding restricted to the grid cells of `region` (updateOnline's).
-  void reseedRegion(const Aabb& region);
+  /// Cycle closing along grid paths among the vertices in `region`, through its cells.
+  void closeGridCyclesWithin(const Aabb& region, std::uint32_t first_new);
+  /// Re-seeding restricted to the given blocks of `stride` grid cells (updateOnline's).
+  void reseedBlocks(const std::set<std::array<std::size_t, 3>>& blocks, std::size_t stride);
   /// Drops the vertices flagged in `dead` and the edges flagged in `dropped` (or touching a
   /// dead vertex), renumbering the rest everywhere they are kept.
   void compactGraph(const std::vector<std::uint8_t>& dead,
@@ -187,9 +196,28 @@ class SkeletonBuilder {
   /// BuildOptions::threads; casts the rays of a node in parallel, builds free_grid_ aside.
   WorkerPool pool_;
   std::vector<PolyhedronStore::RayScratch> ray_scratch_;
-  bool online_ = false;                                  ///< updateOnline has been called
-  bool online_rooted_ = false;                           ///< a start node stands
-  std::vector<std::uint32_t> failed_;                    ///< online: frontiers whose growth failed
+  bool online_ = false;         ///< updateOnline has been called
+  bool online_rooted_ = false;  ///< a start node stands
+  /// Online: what a failed growth waits for before it may succeed.
+  enum class Retry : std::uint8_t {
+    Removal,  ///< a polyhedron near it to go (its verification ray or its rays hit one)
+    Inside,   ///< the cells about its candidate to become enclosed
+    Points,   ///< points near its candidate (a floor, the hits a node needs)
+  };
+  struct FailedGrowth {
+    std::uint32_t frontier;
+    Retry retry;
+    Vec3 at;  ///< the candidate, or the frontier's centre where verification failed
+    /// Where verification failed: the polyhedra that stopped it (Removal waits for one of
+    /// these; none: obstacles alone did, and nothing is waited for).
+    std::vector<std::uint32_t> blockers;
+  };
+  /// Why the growth of `frontier` failed, from the counters before and after it; nullopt
+  /// for what nothing can change (a candidate beyond the bounds).
+  std::optional<FailedGrowth> failedGrowth(std::uint32_t frontier, const Vec3* candidate,
+                                           const BuildStats& before,
+                                           std::vector<std::uint32_t> blockers) const;
+  std::vector<FailedGrowth> failed_;  ///< online: growths that failed, for a later retry
   std::optional<map_detail::EnclosureTracker> tracker_;  ///< online: the inside grid's
   Vec3 online_start_ = Vec3::Zero();
 };

@@ -22,7 +22,7 @@ void SkeletonBuilder::bridgeComponents() {
   bridgeAlongGridPaths();
 }
 
-void SkeletonBuilder::bridgeStraight() {
+void SkeletonBuilder::bridgeStraight(std::uint32_t first_new) {
   const double reach = params_.max_ray_length + params_.max_expansion_ray_length;
   std::vector<std::uint32_t> component;
   const std::size_t pieces = graph_.connectedComponents(&component);
@@ -38,7 +38,7 @@ void SkeletonBuilder::bridgeStraight() {
     for (std::uint32_t a = 0; a < component.size(); ++a) {
       const Vec3& pa = graph_.vertices[a].position;
       buckets.forEachNear(pa, [&](std::uint32_t z) {
-        if (z <= a || component[a] == component[z]) return;
+        if (z <= a || z < first_new || component[a] == component[z]) return;
         const double d = (graph_.vertices[z].position - pa).norm();
         if (d <= reach) pairs.emplace_back(d, a, z);
       });

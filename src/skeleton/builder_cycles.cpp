@@ -56,15 +56,17 @@ void SkeletonBuilder::graphDistancesWithin(std::uint32_t source, double limit,
 // worst 1.40 -> 1.32), but their fewer meetings cost coverage on the real maps (hku_hall
 // 90.5 -> 88.3 %, geb079.bt 88.5 -> 87.0 %), and a query that finds no path is worse than
 // a longer one.
-void SkeletonBuilder::closeGridCycles(const GridVoronoi& voronoi) {
+void SkeletonBuilder::closeGridCycles(const GridVoronoi& voronoi,
+                                      const map_detail::OccupancyGrid& grid,
+                                      std::uint32_t first_new) {
   const double stretch = params_.loop_stretch;
   const double min_detour = minimumDetour();
-  const double longest_step = std::sqrt(3.0) * free_grid_->resolution();
+  const double longest_step = std::sqrt(3.0) * grid.resolution();
   std::vector<double> dist;
   std::vector<std::uint32_t> touched;
   for (const GridVoronoi::Meeting& m : voronoi.meetings()) {
     const std::uint32_t a = m.a, b = m.b;
-    if (linked(a, b)) continue;
+    if (std::max(a, b) < first_new || linked(a, b)) continue;
     const Vec3& pa = graph_.vertices[a].position;
     const Vec3& pb = graph_.vertices[b].position;
     // The pulled path is at least |pa - pb| and at most steps * longest_step (plus the
@@ -73,7 +75,7 @@ void SkeletonBuilder::closeGridCycles(const GridVoronoi& voronoi) {
     graphDistancesWithin(a, std::max(stretch * upper, upper + min_detour), dist, touched);
     const double direct = (pa - pb).norm();
     if (dist[b] <= std::max(stretch * direct, direct + min_detour)) continue;
-    const auto route = pullString(gridChain(voronoi, m));
+    const auto route = pullString(gridChain(voronoi, grid, m));
     if (!route) continue;
     double length = 0;
     for (std::size_t k = 1; k < route->size(); ++k)

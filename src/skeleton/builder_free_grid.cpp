@@ -67,8 +67,8 @@ GridVoronoi SkeletonBuilder::gridVoronoi() {
 }
 
 std::vector<Vec3> SkeletonBuilder::gridChain(const GridVoronoi& voronoi,
+                                             const map_detail::OccupancyGrid& grid,
                                              const GridVoronoi::Meeting& m) const {
-  const map_detail::OccupancyGrid& grid = *free_grid_;
   std::vector<Vec3> chain{graph_.vertices[m.a].position};
   const auto to_a = voronoi.pathToSource(m.cell_a);
   for (auto it = to_a.rbegin(); it != to_a.rend(); ++it) chain.push_back(grid.center(*it));

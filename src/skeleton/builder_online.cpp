@@ -82,6 +82,28 @@ bool SkeletonBuilder::updateOnline(const std::vector<Vec3>& added) {
   return true;
 }
 
+std::optional<SkeletonBuilder::FailedGrowth> SkeletonBuilder::failedGrowth(
+    std::uint32_t frontier, const Vec3* candidate, const BuildStats& before,
+    std::vector<std::uint32_t> blockers) const {
+  if (!candidate) {
+    if (blockers.empty()) return std::nullopt;  // obstacles stopped every try: they stay
+    std::sort(blockers.begin(), blockers.end());
+    blockers.erase(std::unique(blockers.begin(), blockers.end()), blockers.end());
+    return FailedGrowth{frontier, Retry::Removal, frontiers_[frontier].geometry.center,
+                        std::move(blockers)};
+  }
+  const auto grew = [&](std::size_t BuildStats::*counter) {
+    return stats_.*counter > before.*counter;
+  };
+  if (grew(&BuildStats::nodes_rejected_bounds)) return std::nullopt;
+  Retry retry = Retry::Removal;  // absorbed, small, hull: rays that met a polyhedron
+  if (grew(&BuildStats::nodes_rejected_outside) || grew(&BuildStats::nodes_rejected_unconnectable))
+    retry = Retry::Inside;
+  if (grew(&BuildStats::nodes_rejected_floor) || grew(&BuildStats::nodes_rejected_few_black))
+    retry = Retry::Points;
+  return FailedGrowth{frontier, retry, *candidate, {}};
+}
+
 bool SkeletonBuilder::startOnline() {
   const std::optional<Vec3> start =
       inside_.empty() ? findStartWhere(map_, field_.bounds(), params_, {})
@@ -139,12 +161,13 @@ void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added,
     box.max = box.max.cwiseMax(p);
     for (const std::uint32_t n : polyhedra_.containing(p)) doom(n);
   }
+  // The new points alone, for what they come near.
+  PointCloud added_cloud;
+  added_cloud.points.reserve(added.size());
+  for (const Vec3& p : added) added_cloud.points.push_back(p.cast<float>());
+  const KdTreeMap fresh(std::move(added_cloud));
   // Vertices and edges the points come within the margin of.
   if (!added.empty()) {
-    PointCloud cloud;
-    cloud.points.reserve(added.size());
-    for (const Vec3& p : added) cloud.points.push_back(p.cast<float>());
-    const KdTreeMap fresh(std::move(cloud));
     const Vec3 pad = Vec3::Constant(m);
     const Aabb reach{box.min - pad, box.max + pad};
     const auto meets = [&](const Vec3& a, const Vec3& b) {
@@ -189,49 +212,151 @@ void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added,
     }
     if (node.growth_frontier >= 0) kill_gate_of(std::uint32_t(node.growth_frontier));
   }
-  // Gates left with one link (a loop's, to a node that went) grow again from their frontier.
-  std::vector<std::uint32_t> degree(graph_.vertices.size(), 0);
-  for (std::size_t e = 0; e < graph_.edges.size(); ++e) {
-    const Edge& edge = graph_.edges[e];
-    if (edge_dropped[e] || vertex_dead[edge.source] || vertex_dead[edge.target]) continue;
-    ++degree[edge.source];
-    ++degree[edge.target];
-  }
-  for (std::uint32_t v = 0; v < graph_.vertices.size(); ++v) {
-    if (!vertex_dead[v] && frontier_of[v] >= 0 && degree[v] <= 1)
-      kill_gate_of(std::uint32_t(frontier_of[v]));
+  // Gates left with one link (a loop's, to a node that went) grow again from their frontier;
+  // the inner vertices of a route (a bridge's, a cycle's) left so go, until none is left.
+  for (bool again = true; again;) {
+    again = false;
+    std::vector<std::uint32_t> degree(graph_.vertices.size(), 0);
+    for (std::size_t e = 0; e < graph_.edges.size(); ++e) {
+      const Edge& edge = graph_.edges[e];
+      if (edge_dropped[e] || vertex_dead[edge.source] || vertex_dead[edge.target]) continue;
+      ++degree[edge.source];
+      ++degree[edge.target];
+    }
+    for (std::uint32_t v = 0; v < graph_.vertices.size(); ++v) {
+      if (vertex_dead[v] || degree[v] > 1) continue;
+      if (frontier_of[v] >= 0) {
+        kill_gate_of(std::uint32_t(frontier_of[v]));
+        again = true;
+      } else if (node_of[v] < 0) {
+        vertex_dead[v] = 1;
+        again = true;
+      }
+    }
   }
   compactGraph(vertex_dead, edge_dropped);
+  const std::size_t kept_vertices = graph_.vertices.size();
 
   // Frontiers whose growth failed near a change: the new points, the cells newly enclosed.
-  // New points within a ray of a frontier can give its node the floor or the hits it lacked;
-  // newly enclosed cells within a verification ray, the inside its candidate lacked.
-  ChangedCells new_points(0.5 * params_.max_ray_length);
-  for (const Vec3& p : added) new_points.insert(p);
-  ChangedCells new_inside(0.5 * params_.max_expansion_ray_length);
+  // Growths that failed near a change of what they lacked: a polyhedron within reach of
+  // their rays gone, enclosed cells beside their candidate, points within a ray of it.
+  const auto near_removed = [&](const Vec3& p) {
+    return std::any_of(doomed.begin(), doomed.end(), [&](std::uint32_t n) {
+      const double reach = polyhedra_[n].outer_radius + params_.max_expansion_ray_length;
+      return (polyhedra_[n].center - p).squaredNorm() <= reach * reach;
+    });
+  };
+  ChangedCells new_inside(2 * free_grid_->resolution());
   for (const std::size_t c : entered) new_inside.insert(free_grid_->center(c));
-  std::vector<std::uint32_t> still_failed;
-  for (const std::uint32_t f : failed_) {
-    const FrontierRecord& fr = frontiers_[f];
+  std::vector<FailedGrowth> still_failed;
+  for (const FailedGrowth& failed : failed_) {
+    const FrontierRecord& fr = frontiers_[failed.frontier];
     if (fr.gate >= 0 || polyhedra_.removed(fr.owner)) continue;
-    if (new_points.near(fr.geometry.center) || new_inside.near(fr.geometry.center)) {
-      reopen.insert(f);
+    const bool changed =
+        (failed.retry == Retry::Removal &&
+         (failed.blockers.empty()
+              ? near_removed(failed.at)
+              : std::any_of(failed.blockers.begin(), failed.blockers.end(),
+                            [&](std::uint32_t n) { return node_dead[n] != 0; }))) ||
+        (failed.retry == Retry::Inside && new_inside.near(failed.at)) ||
+        (failed.retry == Retry::Points && !added.empty() &&
+         fresh.distanceUpTo(failed.at, params_.max_ray_length) < params_.max_ray_length);
+    if (changed) {
+      reopen.insert(failed.frontier);
     } else {
-      still_failed.push_back(f);
+      still_failed.push_back(failed);
     }
   }
   failed_ = std::move(still_failed);
   for (const std::uint32_t f : reopen) pending_.push_back(f);
   grow();
 
-  if (params_.reseed_spacing > 0 && !added.empty()) {
-    const Vec3 pad = Vec3::Constant(params_.max_ray_length);
-    reseedRegion(Aabb{box.min - pad, box.max + pad});
-    bridgeStraight();
+  if (params_.reseed_spacing > 0) {
+    // The blocks of newly enclosed cells (with the inside restriction: the space the points
+    // closed in), else those within a ray of the new points.
+    const map_detail::OccupancyGrid& grid = *free_grid_;
+    const auto stride = std::size_t(std::max(1.0, std::round(params_.reseed_spacing / m)));
+    std::set<std::array<std::size_t, 3>> blocks;
+    if (!inside_.empty()) {
+      for (const std::size_t c : entered) {
+        const auto at = grid.coords(c);
+        blocks.insert({at[0] / stride, at[1] / stride, at[2] / stride});
+      }
+    } else if (!added.empty()) {
+      const Vec3 pad = Vec3::Constant(params_.max_ray_length);
+      const auto clamp = [&](const Vec3& p) {
+        return Vec3(p.cwiseMax(grid.bounds().min).cwiseMin(grid.bounds().max));
+      };
+      const auto first = grid.cellOf(clamp(box.min - pad));
+      const auto last = grid.cellOf(clamp(box.max + pad));
+      if (first && last) {
+        const auto a = grid.coords(*first), b = grid.coords(*last);
+        for (std::size_t z = a[2] / stride; z <= b[2] / stride; ++z)
+          for (std::size_t y = a[1] / stride; y <= b[1] / stride; ++y)
+            for (std::size_t x = a[0] / stride; x <= b[0] / stride; ++x) blocks.insert({x, y, z});
+      }
+    }
+    reseedBlocks(blocks, stride);
+    bridgeStraight(std::uint32_t(kept_vertices));
   }
   // What straight segments could not join, along grid paths (a search over the grid, so
   // only while pieces are apart).
   if (params_.reseed_spacing > 0 && graph_.connectedComponents() > 1) bridgeAlongGridPaths();
+
+  // Cycles along grid paths, among the vertices within a ray of what changed: the new
+  // vertices and the places of the nodes that went.
+  if (params_.loop_stretch > 0) {
+    Aabb changed{Vec3::Constant(HUGE_VAL), Vec3::Constant(-HUGE_VAL)};
+    const auto take = [&](const Vec3& p) {
+      changed.min = changed.min.cwiseMin(p);
+      changed.max = changed.max.cwiseMax(p);
+    };
+    for (std::size_t v = kept_vertices; v < graph_.vertices.size(); ++v)
+      take(graph_.vertices[v].position);
+    for (const std::uint32_t n : doomed) take(nodes_[n].origin);
+    if (changed.isValid() || changed.min == changed.max) {
+      const Vec3 pad = Vec3::Constant(params_.max_ray_length);
+      closeGridCyclesWithin(Aabb{changed.min - pad, changed.max + pad},
+                            std::uint32_t(kept_vertices));
+    }
+  }
+}
+
+void SkeletonBuilder::closeGridCyclesWithin(const Aabb& region, std::uint32_t first_new) {
+  const map_detail::OccupancyGrid& grid = *free_grid_;
+  const auto& dims = grid.dims();
+  std::array<std::size_t, 3> lo{}, hi{};
+  for (int a = 0; a < 3; ++a) {
+    const auto i = std::size_t(a);
+    const double r = grid.resolution(), origin = grid.bounds().min[a];
+    lo[i] =
+        std::size_t(std::clamp(std::floor((region.min[a] - origin) / r), 0.0, double(dims[i] - 1)));
+    hi[i] =
+        std::size_t(std::clamp(std::floor((region.max[a] - origin) / r), 0.0, double(dims[i] - 1)));
+  }
+  // A crop of the grid to the region: the partition's tables follow the region, not the map.
+  const map_detail::OccupancyGrid local = grid.crop(lo, hi);
+  std::vector<std::uint64_t> passable((local.cellCount() + 63) / 64, 0);
+  for (std::size_t z = lo[2]; z <= hi[2]; ++z)
+    for (std::size_t y = lo[1]; y <= hi[1]; ++y)
+      for (std::size_t x = lo[0]; x <= hi[0]; ++x) {
+        const std::size_t c = grid.index(x, y, z);
+        if (inside_.empty() ? !grid.isFree(c) : !map_detail::testCellBit(inside_, c)) continue;
+        const std::size_t l = local.index(x - lo[0], y - lo[1], z - lo[2]);
+        passable[l >> 6] |= std::uint64_t(1) << (l & 63);
+      }
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> sources;
+  for (std::uint32_t v = 0; v < graph_.vertices.size(); ++v) {
+    const auto cell = grid.cellOf(graph_.vertices[v].position);
+    if (!cell) continue;
+    const auto c = grid.coords(*cell);
+    if (c[0] >= lo[0] && c[0] <= hi[0] && c[1] >= lo[1] && c[1] <= hi[1] && c[2] >= lo[2] &&
+        c[2] <= hi[2])
+      sources.emplace_back(std::uint32_t(local.index(c[0] - lo[0], c[1] - lo[1], c[2] - lo[2])), v);
+  }
+  if (sources.size() < 2) return;
+  const GridVoronoi voronoi(local, sources, &pool_, &passable);
+  closeGridCycles(voronoi, local, first_new);
 }
 
 void SkeletonBuilder::compactGraph(const std::vector<std::uint8_t>& dead,
@@ -271,85 +396,86 @@ void SkeletonBuilder::compactGraph(const std::vector<std::uint8_t>& dead,
   for (FrontierRecord& fr : frontiers_) renumber(fr.gate);
 }
 
-// The batch re-seeding's first pass over the blocks of `region`: in each, the deepest cells
-// (face steps to the occupied cells, counted within the region) that are enclosed, held by
-// no polyhedron and at least two margins clear, the best of all blocks first.
-void SkeletonBuilder::reseedRegion(const Aabb& region) {
+// The batch re-seeding's first pass over the given blocks: in each, the deepest cells (face
+// steps to the occupied cells, counted over the block and two cells around it) that are
+// enclosed, held by no polyhedron and at least two margins clear; the best of all blocks
+// first, and only where no vertex is in clear view.
+void SkeletonBuilder::reseedBlocks(const std::set<std::array<std::size_t, 3>>& blocks,
+                                   std::size_t stride) {
   const map_detail::OccupancyGrid& grid = *free_grid_;
   const double m = params_.search_margin;
   const auto& dims = grid.dims();
-  std::array<std::size_t, 3> lo{}, hi{};
-  for (int a = 0; a < 3; ++a) {
-    const double r = grid.resolution(), origin = grid.bounds().min[a];
-    const auto i = std::size_t(a);
-    lo[i] =
-        std::size_t(std::clamp(std::floor((region.min[a] - origin) / r), 0.0, double(dims[i] - 1)));
-    hi[i] =
-        std::size_t(std::clamp(std::floor((region.max[a] - origin) / r), 0.0, double(dims[i] - 1)));
-  }
-  const std::size_t nx = hi[0] - lo[0] + 1, ny = hi[1] - lo[1] + 1, nz = hi[2] - lo[2] + 1;
-  const auto local = [&](std::size_t x, std::size_t y, std::size_t z) {
-    return (x - lo[0]) + nx * ((y - lo[1]) + ny * (z - lo[2]));
-  };
-  // Face steps to the nearest occupied cell, by two raster passes over the region.
-  std::vector<std::uint8_t> depth(nx * ny * nz, 0);
-  for (int pass = 0; pass < 2; ++pass) {
-    const int s = pass == 0 ? -1 : 1;
-    for (std::size_t iz = 0; iz < nz; ++iz)
-      for (std::size_t iy = 0; iy < ny; ++iy)
-        for (std::size_t ix = 0; ix < nx; ++ix) {
-          const std::size_t x = lo[0] + (pass == 0 ? ix : nx - 1 - ix);
-          const std::size_t y = lo[1] + (pass == 0 ? iy : ny - 1 - iy);
-          const std::size_t z = lo[2] + (pass == 0 ? iz : nz - 1 - iz);
-          std::uint8_t& d = depth[local(x, y, z)];
-          if (!grid.isFree(grid.index(x, y, z))) {
-            d = 0;
-            continue;
-          }
-          unsigned best = pass == 0 ? 255u : d;
-          const std::array<std::ptrdiff_t, 3> c{std::ptrdiff_t(x), std::ptrdiff_t(y),
-                                                std::ptrdiff_t(z)};
-          for (std::size_t a = 0; a < 3; ++a) {
-            std::array<std::ptrdiff_t, 3> n = c;
-            n[a] += s;
-            if (n[a] < std::ptrdiff_t(lo[a]) || n[a] > std::ptrdiff_t(hi[a])) continue;
-            best = std::min(
-                best,
-                unsigned(depth[local(std::size_t(n[0]), std::size_t(n[1]), std::size_t(n[2]))]) +
-                    1u);
-          }
-          d = std::uint8_t(std::min(best, 255u));
-        }
-  }
-  const auto stride = std::size_t(std::max(1.0, std::round(params_.reseed_spacing / m)));
+  constexpr std::size_t kPad = 2;
   std::vector<std::pair<double, Vec3>> candidates;
+  std::vector<std::uint8_t> depth;
   std::vector<std::pair<std::uint8_t, std::size_t>> open;
-  for (std::size_t bz = lo[2] - lo[2] % stride; bz <= hi[2]; bz += stride)
-    for (std::size_t by = lo[1] - lo[1] % stride; by <= hi[1]; by += stride)
-      for (std::size_t bx = lo[0] - lo[0] % stride; bx <= hi[0]; bx += stride) {
-        open.clear();
-        for (std::size_t z = std::max(bz, lo[2]); z < std::min(hi[2] + 1, bz + stride); ++z)
-          for (std::size_t y = std::max(by, lo[1]); y < std::min(hi[1] + 1, by + stride); ++y)
-            for (std::size_t x = std::max(bx, lo[0]); x < std::min(hi[0] + 1, bx + stride); ++x) {
-              const std::size_t cell = grid.index(x, y, z);
-              const std::uint8_t d = depth[local(x, y, z)];
-              if (d >= 2 && (inside_.empty() || map_detail::testCellBit(inside_, cell)))
-                open.emplace_back(d, cell);
+  for (const auto& block : blocks) {
+    std::array<std::size_t, 3> lo{}, hi{}, blo{}, bhi{};
+    bool empty = false;
+    for (std::size_t a = 0; a < 3; ++a) {
+      blo[a] = block[a] * stride;
+      if (blo[a] >= dims[a]) empty = true;
+      bhi[a] = std::min(dims[a] - 1, blo[a] + stride - 1);
+      lo[a] = blo[a] >= kPad ? blo[a] - kPad : 0;
+      hi[a] = std::min(dims[a] - 1, bhi[a] + kPad);
+    }
+    if (empty) continue;
+    const std::size_t nx = hi[0] - lo[0] + 1, ny = hi[1] - lo[1] + 1, nz = hi[2] - lo[2] + 1;
+    const auto local = [&](std::size_t x, std::size_t y, std::size_t z) {
+      return (x - lo[0]) + nx * ((y - lo[1]) + ny * (z - lo[2]));
+    };
+    depth.assign(nx * ny * nz, 0);
+    for (int pass = 0; pass < 2; ++pass) {
+      const int s = pass == 0 ? -1 : 1;
+      for (std::size_t iz = 0; iz < nz; ++iz)
+        for (std::size_t iy = 0; iy < ny; ++iy)
+          for (std::size_t ix = 0; ix < nx; ++ix) {
+            const std::size_t x = lo[0] + (pass == 0 ? ix : nx - 1 - ix);
+            const std::size_t y = lo[1] + (pass == 0 ? iy : ny - 1 - iy);
+            const std::size_t z = lo[2] + (pass == 0 ? iz : nz - 1 - iz);
+            std::uint8_t& d = depth[local(x, y, z)];
+            if (!grid.isFree(grid.index(x, y, z))) {
+              d = 0;
+              continue;
             }
-        const auto tries = std::min(open.size(), kReseedTriesPerBlock);
-        std::partial_sort(open.begin(), open.begin() + std::ptrdiff_t(tries), open.end(),
-                          [](const auto& a, const auto& b) {
-                            return a.first > b.first || (a.first == b.first && a.second < b.second);
-                          });
-        for (std::size_t k = 0; k < tries; ++k) {
-          const Vec3 p = grid.center(open[k].second);
-          if (polyhedra_.near(p, 2 * m)) continue;
-          const double clearance = field_.distanceUpTo(p, params_.max_ray_length);
-          if (clearance < 2 * m || clearance >= params_.max_ray_length) continue;
-          candidates.emplace_back(clearance, p);
-          break;
+            unsigned best = pass == 0 ? 255u : d;
+            const std::array<std::ptrdiff_t, 3> c{std::ptrdiff_t(x), std::ptrdiff_t(y),
+                                                  std::ptrdiff_t(z)};
+            for (std::size_t a = 0; a < 3; ++a) {
+              std::array<std::ptrdiff_t, 3> n = c;
+              n[a] += s;
+              if (n[a] < std::ptrdiff_t(lo[a]) || n[a] > std::ptrdiff_t(hi[a])) continue;
+              best = std::min(
+                  best,
+                  unsigned(depth[local(std::size_t(n[0]), std::size_t(n[1]), std::size_t(n[2]))]) +
+                      1u);
+            }
+            d = std::uint8_t(std::min(best, 255u));
+          }
+    }
+    open.clear();
+    for (std::size_t z = blo[2]; z <= bhi[2]; ++z)
+      for (std::size_t y = blo[1]; y <= bhi[1]; ++y)
+        for (std::size_t x = blo[0]; x <= bhi[0]; ++x) {
+          const std::size_t cell = grid.index(x, y, z);
+          const std::uint8_t d = depth[local(x, y, z)];
+          if (d >= 2 && (inside_.empty() || map_detail::testCellBit(inside_, cell)))
+            open.emplace_back(d, cell);
         }
-      }
+    const auto tries = std::min(open.size(), kReseedTriesPerBlock);
+    std::partial_sort(open.begin(), open.begin() + std::ptrdiff_t(tries), open.end(),
+                      [](const auto& a, const auto& b) {
+                        return a.first > b.first || (a.first == b.first && a.second < b.second);
+                      });
+    for (std::size_t k = 0; k < tries; ++k) {
+      const Vec3 p = grid.center(open[k].second);
+      if (polyhedra_.near(p, 2 * m)) continue;
+      const double clearance = field_.distanceUpTo(p, params_.max_ray_length);
+      if (clearance < 2 * m || clearance >= params_.max_ray_length) continue;
+      candidates.emplace_back(clearance, p);
+      break;
+    }
+  }
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const auto& a, const auto& b) { return a.first > b.first; });
   // Space a vertex already sees is served (the graph grew around it before): only unseen

@@ -320,10 +320,14 @@ void PolyhedronStore::walkTo(RayWalk& w, double reach, RayScratch& scratch) cons
   }
 }
 
-bool PolyhedronStore::near(const Vec3& p, double margin) const {
+bool PolyhedronStore::near(const Vec3& p, double margin, std::uint32_t* which) const {
   const auto home = cellOf(p);
   if (const auto ids = polyhedron_cells_.find(home[0], home[1], home[2])) {
-    if (ids->any([&](std::uint32_t id) { return !removed(id) && polyhedra_[id].contains(p); }))
+    if (ids->any([&](std::uint32_t id) {
+          if (removed(id) || !polyhedra_[id].contains(p)) return false;
+          if (which) *which = id;
+          return true;
+        }))
       return true;
   }
   const auto c0 = cellOf(p - Vec3::Constant(margin)), c1 = cellOf(p + Vec3::Constant(margin));
@@ -334,8 +338,11 @@ bool PolyhedronStore::near(const Vec3& p, double margin) const {
         const auto ids = triangle_cells_.find(x, y, z);
         if (ids && ids->any([&](std::uint32_t tri) {
               const Triangle& t = triangles_[tri];
-              return !removed(t.polyhedron) &&
-                     (closestPointOnTriangle(p, t.a, t.b, t.c) - p).squaredNorm() < margin_sq;
+              if (removed(t.polyhedron) ||
+                  (closestPointOnTriangle(p, t.a, t.b, t.c) - p).squaredNorm() >= margin_sq)
+                return false;
+              if (which) *which = t.polyhedron;
+              return true;
             })) {
           return true;
         }

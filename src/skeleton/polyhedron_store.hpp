@@ -144,8 +144,9 @@ class PolyhedronStore {
   /// The scratch castRay uses without one given (single-threaded callers only).
   RayScratch& ownScratch() const { return scratch_; }
 
-  /// True if p is inside some polyhedron or closer than `margin` to a polyhedron surface.
-  bool near(const Vec3& p, double margin) const;
+  /// True if p is inside some polyhedron or closer than `margin` to a polyhedron surface;
+  /// then `which`, if given, is set to one such polyhedron.
+  bool near(const Vec3& p, double margin, std::uint32_t* which = nullptr) const;
 
   /// Takes polyhedron `id` out: no query sees it any more (a growing map put an obstacle in
   /// it). Its id stays taken.

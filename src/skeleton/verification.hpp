@@ -7,6 +7,7 @@
 #include "skelgraph/params.hpp"
 
 #include <optional>
+#include <vector>
 
 namespace skelgraph::detail {
 
@@ -19,6 +20,7 @@ namespace skelgraph::detail {
 std::optional<Vec3> verifyFrontierDirection(const ObstacleField& field,
                                             const PolyhedronStore& polyhedra,
                                             const SkeletonParams& params, const Vec3& origin,
-                                            const Vec3& dir);
+                                            const Vec3& dir,
+                                            std::vector<std::uint32_t>* blockers = nullptr);
 
 }  // namespace skelgraph::detail
