@@ -32,10 +32,11 @@ enum class OnlineEngine {
 
 struct OnlineOptions {
   OnlineEngine engine = OnlineEngine::Tiles;
-  /// m, side of the tiles; 0: twice the sum of max_ray_length and the overlap, at least
+  /// Tiles: m, side of the tiles; 0: twice the sum of max_ray_length and the overlap, at least
   /// 8 m. Smaller tiles rebuild less per update, and spend more of it in the overlaps.
   double tile_size = 0;
-  /// m, how far each tile's build reaches into its neighbours; unset: 1.5 max_ray_length.
+  /// Tiles: m, how far each tile's build reaches into its neighbours; unset: 1.5
+  /// max_ray_length.
   /// Its sides are open for the inside test (the map's box holds space no scan has seen
   /// yet), so its own box keeps this far from them.
   std::optional<double> tile_overlap;
@@ -44,23 +45,25 @@ struct OnlineOptions {
   /// least 0.1 mm.
   double voxel_size = 0.05;
   BackendKind backend = BackendKind::Auto;  ///< each tile's distance backend
-  /// Tiles rebuilt at once; the graph is the same for every count.
+  /// Tiles: tiles rebuilt at once; the graph is the same for every count.
   int workers = 1;
-  /// Each tile's build: its threads (1..kMaxBuildThreads) and memory limit are used, the
-  /// other fields not.
+  /// Each tile's build, or the local skeleton's: its threads (1..kMaxBuildThreads) and
+  /// memory limit are used, the other fields not.
   BuildOptions build;
 };
 
 /// What one update did.
 struct OnlineUpdate {
   std::size_t points_given = 0;
-  std::size_t points_added = 0;  ///< of those, the points new to the map
-  std::size_t points_total = 0;  ///< in the map after the update
-  std::size_t tiles = 0;
-  std::size_t tiles_rebuilt = 0;
-  double index_s = 0;   ///< taking the points into the map's index
-  double tiles_s = 0;   ///< rebuilding the tiles (their distance backends included)
-  double stitch_s = 0;  ///< stitching the tiles and checking the result
+  std::size_t points_added = 0;   ///< of those, the points new to the map
+  std::size_t points_total = 0;   ///< in the map after the update
+  std::size_t tiles = 0;          ///< 0 with the local engine
+  std::size_t tiles_rebuilt = 0;  ///< 0 with the local engine
+  double index_s = 0;             ///< taking the points into the map's index
+  /// Rebuilding the tiles (their distance backends included); local: changing the skeleton.
+  double tiles_s = 0;
+  /// Stitching the tiles and checking the result; local: the final pass on a copy.
+  double stitch_s = 0;
   double total_s = 0;
 };
 

@@ -8,6 +8,7 @@
 #include "skelgraph/online_skeleton.hpp"
 
 #include "map/growing_point_index.hpp"
+#include "online/voxel_set.hpp"
 #include "skeleton/builder.hpp"
 #include "tiles/tile_build.hpp"
 #include "tiles/tile_grid.hpp"
@@ -21,7 +22,6 @@
 #include <exception>
 #include <stdexcept>
 #include <string>
-#include <unordered_set>
 #include <utility>
 
 namespace skelgraph {
@@ -51,22 +51,6 @@ double chooseTileSize(const OnlineOptions& options, const SkeletonParams& params
   return std::max(kLeastTile, 2 * (params.max_ray_length + overlap));
 }
 
-using VoxelKey = std::array<std::int64_t, 3>;
-
-struct VoxelKeyHash {
-  std::size_t operator()(const VoxelKey& k) const {
-    // splitmix64's finaliser over the three cells: well spread for neighbouring cells.
-    std::uint64_t h = 0;
-    for (std::int64_t c : k) {
-      h ^= std::uint64_t(c) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
-      h = (h ^ (h >> 30)) * 0xBF58476D1CE4E5B9ull;
-      h = (h ^ (h >> 27)) * 0x94D049BB133111EBull;
-      h ^= h >> 31;
-    }
-    return std::size_t(h);
-  }
-};
-
 }  // namespace
 
 struct OnlineSkeleton::State {
@@ -79,7 +63,7 @@ struct OnlineSkeleton::State {
   detail::TilePointIndex index;           ///< the tile engine's
   map_detail::GrowingPointIndex growing;  ///< the local engine's
   PointCloud cloud;
-  std::unordered_set<VoxelKey, VoxelKeyHash> voxels;
+  detail::VoxelSet voxels;
   std::vector<detail::TileOutcome> outcomes;
   std::vector<char> dirty;        ///< points within its reach added since the tile was last built
   bool outcomes_changed = false;  ///< a tile was rebuilt since the last stitch
@@ -109,13 +93,13 @@ struct OnlineSkeleton::State {
   bool isNew(const Vec3f& p) {
     if (!(options.voxel_size > 0)) return true;
     constexpr double kLargestCell = 1e15;
-    VoxelKey key{};
+    detail::VoxelSet::Key key{};
     for (int axis = 0; axis < 3; ++axis) {
       const double cell = std::floor(double(p[axis]) / options.voxel_size);
       if (!(std::fabs(cell) < kLargestCell)) return true;
       key[std::size_t(axis)] = std::int64_t(cell);
     }
-    return voxels.insert(key).second;
+    return voxels.insert(key);
   }
 
   // The tiles whose build sees p: p within max_ray_length of their build bounds in x and y.

@@ -127,10 +127,8 @@ class SkeletonBuilder {
   /// Ours: joins the pieces straight bridging left along grid paths.
   void bridgeAlongGridPaths();
   /// Ours: closes cycles along occupancy-grid paths where no straight segment can.
-  /// Only meetings with a vertex from `first_new` on (an online update's new ones).
   /// The partition is over `grid` (free_grid_, or a crop of it).
-  void closeGridCycles(const GridVoronoi& voronoi, const map_detail::OccupancyGrid& grid,
-                       std::uint32_t first_new = 0);
+  void closeGridCycles(const GridVoronoi& voronoi, const map_detail::OccupancyGrid& grid);
   /// The occupancy grid of one-margin cells, built on first use, or waited for if a worker
   /// is building it (startFreeGrid).
   const map_detail::OccupancyGrid& freeGrid();
@@ -166,7 +164,7 @@ class SkeletonBuilder {
   bool startOnline();
   void applyNewPoints(const std::vector<Vec3>& added, const std::vector<std::size_t>& entered);
   /// Cycle closing along grid paths among the vertices in `region`, through its cells.
-  void closeGridCyclesWithin(const Aabb& region, std::uint32_t first_new);
+  void closeGridCyclesWithin(const Aabb& region);
   /// Re-seeding restricted to the given blocks of `stride` grid cells (updateOnline's).
   void reseedBlocks(const std::set<std::array<std::size_t, 3>>& blocks, std::size_t stride);
   /// Drops the vertices flagged in `dead` and the edges flagged in `dropped` (or touching a

@@ -57,8 +57,7 @@ void SkeletonBuilder::graphDistancesWithin(std::uint32_t source, double limit,
 // 90.5 -> 88.3 %, geb079.bt 88.5 -> 87.0 %), and a query that finds no path is worse than
 // a longer one.
 void SkeletonBuilder::closeGridCycles(const GridVoronoi& voronoi,
-                                      const map_detail::OccupancyGrid& grid,
-                                      std::uint32_t first_new) {
+                                      const map_detail::OccupancyGrid& grid) {
   const double stretch = params_.loop_stretch;
   const double min_detour = minimumDetour();
   const double longest_step = std::sqrt(3.0) * grid.resolution();
@@ -66,7 +65,7 @@ void SkeletonBuilder::closeGridCycles(const GridVoronoi& voronoi,
   std::vector<std::uint32_t> touched;
   for (const GridVoronoi::Meeting& m : voronoi.meetings()) {
     const std::uint32_t a = m.a, b = m.b;
-    if (std::max(a, b) < first_new || linked(a, b)) continue;
+    if (linked(a, b)) continue;
     const Vec3& pa = graph_.vertices[a].position;
     const Vec3& pb = graph_.vertices[b].position;
     // The pulled path is at least |pa - pb| and at most steps * longest_step (plus the

@@ -316,13 +316,12 @@ void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added,
     for (const std::uint32_t n : doomed) take(nodes_[n].origin);
     if (changed.isValid() || changed.min == changed.max) {
       const Vec3 pad = Vec3::Constant(params_.max_ray_length);
-      closeGridCyclesWithin(Aabb{changed.min - pad, changed.max + pad},
-                            std::uint32_t(kept_vertices));
+      closeGridCyclesWithin(Aabb{changed.min - pad, changed.max + pad});
     }
   }
 }
 
-void SkeletonBuilder::closeGridCyclesWithin(const Aabb& region, std::uint32_t first_new) {
+void SkeletonBuilder::closeGridCyclesWithin(const Aabb& region) {
   const map_detail::OccupancyGrid& grid = *free_grid_;
   const auto& dims = grid.dims();
   std::array<std::size_t, 3> lo{}, hi{};
@@ -356,7 +355,7 @@ void SkeletonBuilder::closeGridCyclesWithin(const Aabb& region, std::uint32_t fi
   }
   if (sources.size() < 2) return;
   const GridVoronoi voronoi(local, sources, &pool_, &passable);
-  closeGridCycles(voronoi, local, first_new);
+  closeGridCycles(voronoi, local);
 }
 
 void SkeletonBuilder::compactGraph(const std::vector<std::uint8_t>& dead,
