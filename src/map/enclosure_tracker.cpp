@@ -94,37 +94,39 @@ bool EnclosureTracker::enclosed(const OccupancyGrid& grid, std::size_t cell) con
 std::vector<std::size_t> EnclosureTracker::occupied(const OccupancyGrid& grid,
                                                     const std::vector<std::size_t>& cells) {
   const auto& dims = grid.dims();
-  std::vector<std::size_t> touched;
+  const auto nx = std::ptrdiff_t(dims[0]), ny = std::ptrdiff_t(dims[1]),
+             nz = std::ptrdiff_t(dims[2]);
+  std::vector<std::size_t> entered;
+  for (const std::size_t c : cells) inside_[c >> 6] &= ~(std::uint64_t(1) << (c & 63));
   for (const std::size_t c : cells) {
-    inside_[c >> 6] &= ~(std::uint64_t(1) << (c & 63));
     const auto at = grid.coords(c);
     for (std::size_t k = 0; k < kDirections.size(); ++k) {
       const auto [dx, dy, dz] = kDirections[k].delta;
       const std::uint32_t bit = std::uint32_t(1) << k;
+      const std::ptrdiff_t step = dx + nx * (dy + ny * dz);
       std::ptrdiff_t x = std::ptrdiff_t(at[0]) - dx, y = std::ptrdiff_t(at[1]) - dy,
                      z = std::ptrdiff_t(at[2]) - dz;
-      while (x >= 0 && y >= 0 && z >= 0 && x < std::ptrdiff_t(dims[0]) &&
-             y < std::ptrdiff_t(dims[1]) && z < std::ptrdiff_t(dims[2])) {
-        const std::size_t b = grid.index(std::size_t(x), std::size_t(y), std::size_t(z));
-        if ((blocked_[b] & bit) != 0) break;
-        blocked_[b] |= bit;
-        touched.push_back(b);
+      std::ptrdiff_t b = std::ptrdiff_t(c) - step;
+      while (x >= 0 && y >= 0 && z >= 0 && x < nx && y < ny && z < nz) {
+        std::uint32_t& mask = blocked_[std::size_t(b)];
+        if ((mask & bit) != 0) break;
+        mask |= bit;
+        // Directions are only ever added, so a cell enters once, when its count first
+        // reaches the thresholds.
+        const std::size_t cell = std::size_t(b);
+        const std::uint64_t in_bit = std::uint64_t(1) << (cell & 63);
+        if ((inside_[cell >> 6] & in_bit) == 0 && enclosed(grid, cell)) {
+          inside_[cell >> 6] |= in_bit;
+          entered.push_back(cell);
+        }
         x -= dx;
         y -= dy;
         z -= dz;
+        b -= step;
       }
     }
   }
-  std::sort(touched.begin(), touched.end());
-  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
-  std::vector<std::size_t> entered;
-  for (const std::size_t c : touched) {
-    const std::uint64_t bit = std::uint64_t(1) << (c & 63);
-    if ((inside_[c >> 6] & bit) == 0 && enclosed(grid, c)) {
-      inside_[c >> 6] |= bit;
-      entered.push_back(c);
-    }
-  }
+  std::sort(entered.begin(), entered.end());
   return entered;
 }
 

@@ -60,9 +60,10 @@ class ChangedCells {
 }  // namespace
 
 bool SkeletonBuilder::updateOnline(const std::vector<Vec3>& added) {
+  // time_limit_s bounds each update; what a cut update left pending grows in the next.
+  started_ = std::chrono::steady_clock::now();
   if (!online_) {
     online_ = true;
-    started_ = std::chrono::steady_clock::now();
     buildFreeGrid();
     if (params_.inside_fraction > 0) {
       const map_detail::EnclosureFaces faces{true, params_.artificial_floor, {}};
@@ -513,7 +514,7 @@ BuildResult SkeletonBuilder::onlineResult() const {
   GraphMeta& meta = result.graph.meta;
   meta.bounds = field_.bounds();
   meta.start = online_start_;
-  meta.complete = true;
+  meta.complete = pending_.empty();  // a limit cut the last update short otherwise
   meta.params = paramValuesJson(params_);
   meta.stats = stats.named();
   return result;
