@@ -340,3 +340,24 @@ TEST_F(LocalOnlineTest, AWallAcrossTheGraphRemovesWhatItTouches) {
 }
 
 }  // namespace
+
+namespace {
+
+using namespace skelgraph;
+
+// Points far beyond the bounds, and non-finite ones, change nothing the graph stands on.
+TEST_F(LocalOnlineTest, PointsFarOutsideTheBoundsChangeNothing) {
+  const SkeletonParams params = preset(scene_->preset);
+  OnlineSkeleton online(params, scene_->bounds, localOptions());
+  for (const Scan& scan : *scans_) online.addPoints(scan.cloud);
+  const std::string before = text(online.graph());
+  PointCloud far;
+  far.points.emplace_back(1e12f, -1e12f, 3e11f);
+  far.points.emplace_back(float(scene_->bounds.max.x() + 1000), 0.0f, 1.0f);
+  far.points.emplace_back(NAN, 0.0f, 0.0f);
+  const OnlineUpdate update = online.addPoints(far);
+  EXPECT_EQ(update.points_added, 2u);
+  EXPECT_EQ(text(online.graph()), before);
+}
+
+}  // namespace

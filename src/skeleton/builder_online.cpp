@@ -63,13 +63,14 @@ bool SkeletonBuilder::updateOnline(const std::vector<Vec3>& added) {
   // time_limit_s bounds each update; what a cut update left pending grows in the next.
   started_ = std::chrono::steady_clock::now();
   if (!online_) {
-    online_ = true;
+    // Both can throw (too many cells, the memory limit): the next call starts over.
     buildFreeGrid();
     if (params_.inside_fraction > 0) {
       const map_detail::EnclosureFaces faces{true, params_.artificial_floor, {}};
       tracker_.emplace(*free_grid_, map_detail::enclosureHitsFor(params_.inside_fraction), faces);
       inside_ = tracker_->inside();
     }
+    online_ = true;
     return startOnline();
   }
   const std::vector<std::size_t> occupied = free_grid_->occupy(added);
@@ -80,6 +81,11 @@ bool SkeletonBuilder::updateOnline(const std::vector<Vec3>& added) {
   }
   if (!online_rooted_) return startOnline();
   applyNewPoints(added, entered);
+  // Everything went (a scan that filled the space the graph stood in): start again.
+  if (graph_.vertices.empty()) {
+    online_rooted_ = false;
+    return startOnline();
+  }
   return true;
 }
 
@@ -156,8 +162,13 @@ void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added,
   };
 
   // Nodes whose polyhedron now holds a point.
+  // Points beyond the bounds by more than a ray touch no polyhedron and no block of the
+  // grid; they stay out of the box of the change.
+  const Vec3 beyond = Vec3::Constant(params_.max_ray_length + 1);
+  const Aabb reachable{field_.bounds().min - beyond, field_.bounds().max + beyond};
   Aabb box{Vec3::Constant(HUGE_VAL), Vec3::Constant(-HUGE_VAL)};
   for (const Vec3& p : added) {
+    if (!reachable.contains(p)) continue;
     box.min = box.min.cwiseMin(p);
     box.max = box.max.cwiseMax(p);
     for (const std::uint32_t n : polyhedra_.containing(p)) doom(n);
@@ -211,7 +222,11 @@ void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added,
       frontiers_[f].gate = -1;
       reopen.erase(f);
     }
-    if (node.growth_frontier >= 0) kill_gate_of(std::uint32_t(node.growth_frontier));
+    // Only while the frontier's gate is still this node's (a later child or loop may
+    // stand on it since).
+    if (node.growth_frontier >= 0 && node.growth_gate >= 0 &&
+        frontiers_[std::size_t(node.growth_frontier)].gate == node.growth_gate)
+      kill_gate_of(std::uint32_t(node.growth_frontier));
   }
   // Gates left with one link (a loop's, to a node that went) grow again from their frontier;
   // the inner vertices of a route (a bridge's, a cycle's) left so go, until none is left.
@@ -278,18 +293,18 @@ void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added,
     const map_detail::OccupancyGrid& grid = *free_grid_;
     const auto stride = std::size_t(std::max(1.0, std::round(params_.reseed_spacing / m)));
     std::set<std::array<std::size_t, 3>> blocks;
+    const auto clampToGrid = [&](const Vec3& p) {
+      return Vec3(p.cwiseMax(grid.bounds().min).cwiseMin(grid.bounds().max));
+    };
     if (!inside_.empty()) {
       for (const std::size_t c : entered) {
         const auto at = grid.coords(c);
         blocks.insert({at[0] / stride, at[1] / stride, at[2] / stride});
       }
-    } else if (!added.empty()) {
+    } else if ((box.min.array() <= box.max.array()).all()) {
       const Vec3 pad = Vec3::Constant(params_.max_ray_length);
-      const auto clamp = [&](const Vec3& p) {
-        return Vec3(p.cwiseMax(grid.bounds().min).cwiseMin(grid.bounds().max));
-      };
-      const auto first = grid.cellOf(clamp(box.min - pad));
-      const auto last = grid.cellOf(clamp(box.max + pad));
+      const auto first = grid.cellOf(clampToGrid(box.min - pad));
+      const auto last = grid.cellOf(clampToGrid(box.max + pad));
       if (first && last) {
         const auto a = grid.coords(*first), b = grid.coords(*last);
         for (std::size_t z = a[2] / stride; z <= b[2] / stride; ++z)
@@ -302,7 +317,9 @@ void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added,
   }
   // What straight segments could not join, along grid paths (a search over the grid, so
   // only while pieces are apart).
-  if (params_.reseed_spacing > 0 && graph_.connectedComponents() > 1) bridgeAlongGridPaths();
+  const bool graph_changed = !doomed.empty() || graph_.vertices.size() > kept_vertices;
+  if (params_.reseed_spacing > 0 && graph_changed && graph_.connectedComponents() > 1)
+    bridgeAlongGridPaths();
 
   // Cycles along grid paths, among the vertices within a ray of what changed: the new
   // vertices and the places of the nodes that went.
@@ -315,7 +332,7 @@ void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added,
     for (std::size_t v = kept_vertices; v < graph_.vertices.size(); ++v)
       take(graph_.vertices[v].position);
     for (const std::uint32_t n : doomed) take(nodes_[n].origin);
-    if (changed.isValid() || changed.min == changed.max) {
+    if ((changed.min.array() <= changed.max.array()).all()) {
       const Vec3 pad = Vec3::Constant(params_.max_ray_length);
       closeGridCyclesWithin(Aabb{changed.min - pad, changed.max + pad});
     }
@@ -391,6 +408,7 @@ void SkeletonBuilder::compactGraph(const std::vector<std::uint8_t>& dead,
     NodeRecord& node = nodes_[n];
     renumber(node.via_vertex);
     renumber(node.growth_gate);
+    if (node.growth_gate < 0) node.growth_frontier = -1;  // the link to its parent went
     if (!polyhedra_.removed(n)) node.vertex = new_id[node.vertex];
   }
   for (FrontierRecord& fr : frontiers_) renumber(fr.gate);
@@ -502,7 +520,7 @@ void SkeletonBuilder::reseedBlocks(const std::set<std::array<std::size_t, 3>>& b
     ++stats_.reseeds_tried;
     if (!expandNode(p, std::nullopt)) continue;
     ++stats_.reseeds_grown;
-    grow();
+    if (!grow()) return;  // a limit stopped it
   }
 }
 

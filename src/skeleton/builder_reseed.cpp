@@ -71,8 +71,8 @@ bool SkeletonBuilder::reseedUncovered() {
   const double m = params_.search_margin;
   const map_detail::OccupancyGrid& grid = freeGrid();
   std::vector<std::size_t> seeds;
-  for (const NodeRecord& n : nodes_) {
-    addSeedCells(grid, n.position, seeds);
+  for (std::uint32_t i = 0; i < nodes_.size(); ++i) {
+    if (!polyhedra_.removed(i)) addSeedCells(grid, nodes_[i].position, seeds);
   }
   // Only through the enclosed cells, with the restriction on: what lies beyond an open
   // scan's mouth is not seeded.
