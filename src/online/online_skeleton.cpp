@@ -213,34 +213,27 @@ OnlineUpdate OnlineSkeleton::addPoints(const PointCloud& points) {
     update.tiles_s = since(t1);
     const auto t2 = std::chrono::steady_clock::now();
     if (rooted && !s.cloud.empty()) s.graph = s.local->onlineResult().graph;
-    ++s.updates;
     update.stitch_s = since(t2);
-    update.total_s = since(t0);
-    s.graph.meta.timings_s = {{"index", update.index_s},
-                              {"tiles", update.tiles_s},
-                              {"stitch", update.stitch_s},
-                              {"total", update.total_s}};
-    return update;
-  }
+  } else {
+    const auto t1 = std::chrono::steady_clock::now();
+    for (std::size_t i = first; i < s.cloud.points.size(); ++i) {
+      s.markTilesSeeing(s.cloud.points[i]);
+    }
+    update.tiles = s.grid.size();
+    if (!s.cloud.empty()) s.rebuildDirty(update.tiles_rebuilt);
+    update.tiles_s = since(t1);
 
-  const auto t1 = std::chrono::steady_clock::now();
-  for (std::size_t i = first; i < s.cloud.points.size(); ++i) {
-    s.markTilesSeeing(s.cloud.points[i]);
-  }
-  update.tiles = s.grid.size();
-  if (!s.cloud.empty()) s.rebuildDirty(update.tiles_rebuilt);
-  update.tiles_s = since(t1);
-
-  const auto t2 = std::chrono::steady_clock::now();
-  // Tiles unchanged since the last stitch (the new points reach none): the same graph.
-  if (s.outcomes_changed) {
-    BuildResult stitched =
-        detail::stitchOutcomes(s.grid, s.outcomes, s.index, s.params, s.settings, s.tile_size, "");
-    s.graph = std::move(stitched.graph);
-    s.outcomes_changed = false;
+    const auto t2 = std::chrono::steady_clock::now();
+    // Tiles unchanged since the last stitch (the new points reach none): the same graph.
+    if (s.outcomes_changed) {
+      BuildResult stitched = detail::stitchOutcomes(s.grid, s.outcomes, s.index, s.params,
+                                                    s.settings, s.tile_size, "");
+      s.graph = std::move(stitched.graph);
+      s.outcomes_changed = false;
+    }
+    update.stitch_s = since(t2);
   }
   ++s.updates;
-  update.stitch_s = since(t2);
   update.total_s = since(t0);
   s.graph.meta.timings_s = {{"index", update.index_s},
                             {"tiles", update.tiles_s},

@@ -12,6 +12,7 @@
 #include "skeleton/obstacle_field.hpp"
 #include "skeleton/polyhedron_store.hpp"
 #include "skeleton/stats.hpp"
+#include "skeleton/vertex_buckets.hpp"
 #include "skeleton/worker_pool.hpp"
 #include "skelgraph/skeleton.hpp"
 
@@ -101,6 +102,16 @@ class SkeletonBuilder {
   /// face steps from the occupied cells, clearance at least `min_clearance`), tried in order
   /// of decreasing clearance; with `only_unseen`, only where no vertex is in clear view.
   /// False if a limit stopped the growth.
+  /// The vertices so far in buckets of max_ray_length, taken in as the graph grows, for
+  /// seesAVertex.
+  struct VertexView {
+    explicit VertexView(double side) : buckets(side) {}
+    VertexBuckets buckets;
+    std::size_t bucketed = 0;
+  };
+  /// Whether a vertex within max_ray_length is in clear view of p (nearest first): the
+  /// re-seeding's test for space a vertex already serves.
+  bool seesAVertex(VertexView& view, const Vec3& p) const;
   bool reseedPass(const map_detail::OccupancyGrid& grid, const map_detail::CellBytes& reached,
                   const map_detail::CellBytes& depth, std::size_t stride, std::uint8_t min_depth,
                   double min_clearance, bool only_unseen);

@@ -498,24 +498,9 @@ void SkeletonBuilder::reseedBlocks(const std::set<std::array<std::size_t, 3>>& b
                    [](const auto& a, const auto& b) { return a.first > b.first; });
   // Space a vertex already sees is served (the graph grew around it before): only unseen
   // space is seeded, or every update would add roots beside the graph it keeps.
-  const double reach = params_.max_ray_length;
-  VertexBuckets buckets(reach);
-  std::size_t bucketed = 0;
-  const auto sees_a_vertex = [&](const Vec3& p) {
-    for (; bucketed < graph_.vertices.size(); ++bucketed)
-      buckets.add(graph_.vertices[bucketed].position, std::uint32_t(bucketed));
-    std::vector<std::pair<double, std::uint32_t>> near;
-    buckets.forEachNear(p, [&](std::uint32_t v) {
-      const double d = (graph_.vertices[v].position - p).norm();
-      if (d <= reach) near.emplace_back(d, v);
-    });
-    std::sort(near.begin(), near.end());
-    for (const auto& [d, v] : near)
-      if (segmentClearOfObstacles(p, graph_.vertices[v].position)) return true;
-    return false;
-  };
+  VertexView view(params_.max_ray_length);
   for (const auto& [c, p] : candidates) {
-    if (polyhedra_.near(p, 2 * m) || sees_a_vertex(p)) continue;
+    if (polyhedra_.near(p, 2 * m) || seesAVertex(view, p)) continue;
     if (params_.floor_check && !floorHeightBelow(field_, p, params_.max_ray_length)) continue;
     ++stats_.reseeds_tried;
     if (!expandNode(p, std::nullopt)) continue;

@@ -67,6 +67,21 @@ void addSeedCells(const map_detail::OccupancyGrid& grid, const Vec3& node,
 // The first pass skips cells within 2 margins of a polyhedron; the second only those a
 // polyhedron holds: a cranny beside a polyhedron that no vertex sees (behind furniture, up
 // under a cluttered ceiling) is what it is for, and its own view test is the filter.
+bool SkeletonBuilder::seesAVertex(VertexView& view, const Vec3& p) const {
+  for (; view.bucketed < graph_.vertices.size(); ++view.bucketed)
+    view.buckets.add(graph_.vertices[view.bucketed].position, std::uint32_t(view.bucketed));
+  const double reach = params_.max_ray_length;
+  std::vector<std::pair<double, std::uint32_t>> near;
+  view.buckets.forEachNear(p, [&](std::uint32_t v) {
+    const double d = (graph_.vertices[v].position - p).norm();
+    if (d <= reach) near.emplace_back(d, v);
+  });
+  std::sort(near.begin(), near.end());
+  for (const auto& [d, v] : near)
+    if (segmentClearOfObstacles(p, graph_.vertices[v].position)) return true;
+  return false;
+}
+
 bool SkeletonBuilder::reseedUncovered() {
   const double m = params_.search_margin;
   const map_detail::OccupancyGrid& grid = freeGrid();
@@ -94,24 +109,10 @@ bool SkeletonBuilder::reseedPass(const map_detail::OccupancyGrid& grid,
   const auto& dims = grid.dims();
   const double served = only_unseen ? 0.0 : 2 * m;  // distance to a polyhedron that serves
   const std::size_t max_tries = only_unseen ? kNarrowReseedTriesPerBlock : kReseedTriesPerBlock;
-  // Vertices in buckets of max_ray_length, for "a vertex in clear view"; those added by the
-  // pass go in as they come.
-  const double reach = params_.max_ray_length;
-  VertexBuckets buckets(reach);
-  std::size_t bucketed = 0;
-  const auto sees_a_vertex = [&](const Vec3& p) {
-    for (; bucketed < graph_.vertices.size(); ++bucketed)
-      buckets.add(graph_.vertices[bucketed].position, std::uint32_t(bucketed));
-    std::vector<std::pair<double, std::uint32_t>> near;
-    buckets.forEachNear(p, [&](std::uint32_t v) {
-      const double d = (graph_.vertices[v].position - p).norm();
-      if (d <= reach) near.emplace_back(d, v);
-    });
-    std::sort(near.begin(), near.end());
-    for (const auto& [d, v] : near)
-      if (segmentClearOfObstacles(p, graph_.vertices[v].position)) return true;
-    return false;
-  };
+  // Vertices in buckets, for "a vertex in clear view"; those added by the pass go in as
+  // they come.
+  VertexView view(params_.max_ray_length);
+  const auto sees_a_vertex = [&](const Vec3& p) { return seesAVertex(view, p); };
   std::vector<std::pair<double, Vec3>> candidates;
   std::vector<std::pair<std::uint8_t, std::uint32_t>> open;  // (depth, cell) of one block
   for (std::size_t bz = 0; bz < dims[2]; bz += stride) {
