@@ -7,8 +7,10 @@
 namespace skelgraph::map_detail {
 
 namespace {
-// An index merges into the one before it once it holds this fraction of that one's points.
-constexpr std::size_t kMergeRatio = 4;
+// An index merges into the one before it once it holds this fraction of that one's points:
+// at a half, a point is indexed again about log2 times over the map's life, and a query asks
+// about as many indices (at a quarter, merges cost more and queries were no faster).
+constexpr std::size_t kMergeRatio = 2;
 }  // namespace
 
 void GrowingPointIndex::add(const std::vector<Vec3f>& points) {

@@ -1,7 +1,7 @@
 #pragma once
 // The exact distances to the points of a map that grows, for a skeleton that follows it: the
 // points in a few exact indices of falling size, the newest points in the smallest. Each
-// addition is an index of its own, and an index at least a quarter the size of the one
+// addition is an index of its own, and an index at least half the size of the one
 // before it is merged into that one (as a binary counter carries), so a point is indexed
 // again a few times over the map's life and a query asks a few indices. Every answer is
 // the one a single index over all the points gives (the nearest of the indices', a ray's

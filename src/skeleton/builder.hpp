@@ -19,6 +19,7 @@
 #include <chrono>
 #include <deque>
 #include <future>
+#include <map>
 #include <optional>
 #include <set>
 #include <utility>
@@ -176,8 +177,10 @@ class SkeletonBuilder {
   void applyNewPoints(const std::vector<Vec3>& added, const std::vector<std::size_t>& entered);
   /// Cycle closing along grid paths among the vertices in `region`, through its cells.
   void closeGridCyclesWithin(const Aabb& region);
-  /// Re-seeding restricted to the given blocks of `stride` grid cells (updateOnline's).
-  void reseedBlocks(const std::set<std::array<std::size_t, 3>>& blocks, std::size_t stride);
+  /// Re-seeding restricted to the given blocks of `stride` grid cells (updateOnline's), each
+  /// with the cells it may seed at (none listed: all of them).
+  void reseedBlocks(const std::map<std::array<std::size_t, 3>, std::vector<std::size_t>>& blocks,
+                    std::size_t stride);
   /// Drops the vertices flagged in `dead` and the edges flagged in `dropped` (or touching a
   /// dead vertex), renumbering the rest everywhere they are kept.
   void compactGraph(const std::vector<std::uint8_t>& dead,
@@ -227,6 +230,8 @@ class SkeletonBuilder {
                                            const BuildStats& before,
                                            std::vector<std::uint32_t> blockers) const;
   std::vector<FailedGrowth> failed_;  ///< online: growths that failed, for a later retry
+  /// online: re-seeding cells that waited for points (none within a ray, no floor below)
+  std::set<std::size_t> reseed_waiting_;
   std::optional<map_detail::EnclosureTracker> tracker_;  ///< online: the inside grid's
   Vec3 online_start_ = Vec3::Zero();
 };

@@ -16,6 +16,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <set>
 #include <unordered_set>
 
@@ -292,14 +293,29 @@ void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added,
     // closed in), else those within a ray of the new points.
     const map_detail::OccupancyGrid& grid = *free_grid_;
     const auto stride = std::size_t(std::max(1.0, std::round(params_.reseed_spacing / m)));
-    std::set<std::array<std::size_t, 3>> blocks;
+    // Block -> the cells that may seed there: with the inside restriction, its newly
+    // enclosed cells (the rest of the block was offered before, and what stopped it then, a
+    // polyhedron, too little clearance, stays); else every cell (an empty list).
+    std::map<std::array<std::size_t, 3>, std::vector<std::size_t>> blocks;
     const auto clampToGrid = [&](const Vec3& p) {
       return Vec3(p.cwiseMax(grid.bounds().min).cwiseMin(grid.bounds().max));
     };
     if (!inside_.empty()) {
       for (const std::size_t c : entered) {
         const auto at = grid.coords(c);
-        blocks.insert({at[0] / stride, at[1] / stride, at[2] / stride});
+        blocks[{at[0] / stride, at[1] / stride, at[2] / stride}].push_back(c);
+      }
+      // Cells a try left waiting for points (none within a ray yet, no floor seen below)
+      // that now have some near.
+      for (auto it = reseed_waiting_.begin(); it != reseed_waiting_.end();) {
+        if (fresh.distanceUpTo(grid.center(*it), params_.max_ray_length) >=
+            params_.max_ray_length) {
+          ++it;
+          continue;
+        }
+        const auto at = grid.coords(*it);
+        blocks[{at[0] / stride, at[1] / stride, at[2] / stride}].push_back(*it);
+        it = reseed_waiting_.erase(it);
       }
     } else if ((box.min.array() <= box.max.array()).all()) {
       const Vec3 pad = Vec3::Constant(params_.max_ray_length);
@@ -309,7 +325,7 @@ void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added,
         const auto a = grid.coords(*first), b = grid.coords(*last);
         for (std::size_t z = a[2] / stride; z <= b[2] / stride; ++z)
           for (std::size_t y = a[1] / stride; y <= b[1] / stride; ++y)
-            for (std::size_t x = a[0] / stride; x <= b[0] / stride; ++x) blocks.insert({x, y, z});
+            for (std::size_t x = a[0] / stride; x <= b[0] / stride; ++x) blocks[{x, y, z}];
       }
     }
     reseedBlocks(blocks, stride);
@@ -414,20 +430,36 @@ void SkeletonBuilder::compactGraph(const std::vector<std::uint8_t>& dead,
   for (FrontierRecord& fr : frontiers_) renumber(fr.gate);
 }
 
-// The batch re-seeding's first pass over the given blocks: in each, the deepest cells (face
-// steps to the occupied cells, counted over the block and two cells around it) that are
-// enclosed, held by no polyhedron and at least two margins clear; the best of all blocks
-// first, and only where no vertex is in clear view.
-void SkeletonBuilder::reseedBlocks(const std::set<std::array<std::size_t, 3>>& blocks,
-                                   std::size_t stride) {
+// The batch re-seeding's first pass over the given blocks: in each, the deepest of its
+// offered cells (face steps to the occupied cells, counted over the block and two cells
+// around it) that are enclosed, held by no polyhedron and at least two margins clear; the
+// best of all blocks first, and only where no vertex is in clear view.
+void SkeletonBuilder::reseedBlocks(
+    const std::map<std::array<std::size_t, 3>, std::vector<std::size_t>>& blocks,
+    std::size_t stride) {
   const map_detail::OccupancyGrid& grid = *free_grid_;
   const double m = params_.search_margin;
   const auto& dims = grid.dims();
-  constexpr std::size_t kPad = 2;
-  std::vector<std::pair<double, Vec3>> candidates;
+  std::vector<std::pair<double, std::size_t>> candidates;  // (clearance, cell)
+  std::vector<std::pair<std::uint8_t, std::size_t>> open;  // (depth, cell) of one block
   std::vector<std::uint8_t> depth;
-  std::vector<std::pair<std::uint8_t, std::size_t>> open;
-  for (const auto& block : blocks) {
+  std::vector<std::size_t> offered;
+  constexpr std::size_t kPad = 2;
+  // Two steps or more from the occupied cells: the cell and its face neighbours free.
+  const auto deep_enough = [&](std::size_t cell) {
+    if (!grid.isFree(cell) || (!inside_.empty() && !map_detail::testCellBit(inside_, cell)))
+      return false;
+    const auto at = grid.coords(cell);
+    for (std::size_t a = 0; a < 3; ++a)
+      for (const int s : {-1, 1}) {
+        auto n = at;
+        if ((s < 0 && n[a] == 0) || (s > 0 && n[a] + 1 == dims[a])) continue;
+        n[a] = std::size_t(std::ptrdiff_t(n[a]) + s);
+        if (!grid.isFree(grid.index(n[0], n[1], n[2]))) return false;
+      }
+    return true;
+  };
+  for (const auto& [block, cells] : blocks) {
     std::array<std::size_t, 3> lo{}, hi{}, blo{}, bhi{};
     bool empty = false;
     for (std::size_t a = 0; a < 3; ++a) {
@@ -438,48 +470,53 @@ void SkeletonBuilder::reseedBlocks(const std::set<std::array<std::size_t, 3>>& b
       hi[a] = std::min(dims[a] - 1, bhi[a] + kPad);
     }
     if (empty) continue;
-    const std::size_t nx = hi[0] - lo[0] + 1, ny = hi[1] - lo[1] + 1, nz = hi[2] - lo[2] + 1;
-    const auto local = [&](std::size_t x, std::size_t y, std::size_t z) {
-      return (x - lo[0]) + nx * ((y - lo[1]) + ny * (z - lo[2]));
-    };
-    depth.assign(nx * ny * nz, 0);
-    for (int pass = 0; pass < 2; ++pass) {
-      const int s = pass == 0 ? -1 : 1;
-      for (std::size_t iz = 0; iz < nz; ++iz)
-        for (std::size_t iy = 0; iy < ny; ++iy)
-          for (std::size_t ix = 0; ix < nx; ++ix) {
-            const std::size_t x = lo[0] + (pass == 0 ? ix : nx - 1 - ix);
-            const std::size_t y = lo[1] + (pass == 0 ? iy : ny - 1 - iy);
-            const std::size_t z = lo[2] + (pass == 0 ? iz : nz - 1 - iz);
-            std::uint8_t& d = depth[local(x, y, z)];
-            if (!grid.isFree(grid.index(x, y, z))) {
-              d = 0;
-              continue;
-            }
-            unsigned best = pass == 0 ? 255u : d;
-            const std::array<std::ptrdiff_t, 3> c{std::ptrdiff_t(x), std::ptrdiff_t(y),
-                                                  std::ptrdiff_t(z)};
-            for (std::size_t a = 0; a < 3; ++a) {
-              std::array<std::ptrdiff_t, 3> n = c;
-              n[a] += s;
-              if (n[a] < std::ptrdiff_t(lo[a]) || n[a] > std::ptrdiff_t(hi[a])) continue;
-              best = std::min(
-                  best,
-                  unsigned(depth[local(std::size_t(n[0]), std::size_t(n[1]), std::size_t(n[2]))]) +
-                      1u);
-            }
-            d = std::uint8_t(std::min(best, 255u));
-          }
+    offered.clear();
+    if (cells.empty()) {
+      for (std::size_t z = blo[2]; z <= bhi[2]; ++z)
+        for (std::size_t y = blo[1]; y <= bhi[1]; ++y)
+          for (std::size_t x = blo[0]; x <= bhi[0]; ++x) offered.push_back(grid.index(x, y, z));
+    } else {
+      offered = cells;
     }
-    open.clear();
-    for (std::size_t z = blo[2]; z <= bhi[2]; ++z)
-      for (std::size_t y = blo[1]; y <= bhi[1]; ++y)
-        for (std::size_t x = blo[0]; x <= bhi[0]; ++x) {
-          const std::size_t cell = grid.index(x, y, z);
-          const std::uint8_t d = depth[local(x, y, z)];
-          if (d >= 2 && (inside_.empty() || map_detail::testCellBit(inside_, cell)))
-            open.emplace_back(d, cell);
+    std::erase_if(offered, [&](std::size_t c) { return !deep_enough(c); });
+    if (offered.empty()) continue;  // no cell deep enough: no raster needed
+    // The depths over the box, with a frame of one cell that constrains nothing (255): two
+    // sweeps of the city-block distance, each taking the three neighbours it has passed.
+    const std::size_t px = hi[0] - lo[0] + 3, py = hi[1] - lo[1] + 3, pz = hi[2] - lo[2] + 3;
+    const auto pxy = std::ptrdiff_t(px * py);
+    const auto local = [&](std::size_t x, std::size_t y, std::size_t z) {
+      return (x - lo[0] + 1) + px * ((y - lo[1] + 1) + py * (z - lo[2] + 1));
+    };
+    depth.assign(px * py * pz, 255);
+    for (std::size_t z = lo[2]; z <= hi[2]; ++z)
+      for (std::size_t y = lo[1]; y <= hi[1]; ++y) {
+        std::uint8_t* row = depth.data() + local(lo[0], y, z);
+        for (std::size_t x = lo[0]; x <= hi[0]; ++x)
+          if (!grid.isFree(grid.index(x, y, z))) row[x - lo[0]] = 0;
+      }
+    const auto sweep = [&](std::ptrdiff_t step) {
+      const std::array<std::ptrdiff_t, 3> back{-step, -step * std::ptrdiff_t(px), -step * pxy};
+      for (std::size_t iz = 0; iz + 2 < pz; ++iz)
+        for (std::size_t iy = 0; iy + 2 < py; ++iy) {
+          const std::size_t z = step > 0 ? lo[2] + iz : hi[2] - iz;
+          const std::size_t y = step > 0 ? lo[1] + iy : hi[1] - iy;
+          std::uint8_t* d = depth.data() + local(step > 0 ? lo[0] : hi[0], y, z);
+          for (std::size_t ix = 0; ix + 2 < px; ++ix, d += step) {
+            if (*d == 0) continue;
+            unsigned best = *d;
+            for (const std::ptrdiff_t o : back) best = std::min(best, unsigned(d[o]) + 1u);
+            *d = std::uint8_t(std::min(best, 255u));
+          }
         }
+    };
+    sweep(1);
+    sweep(-1);
+    open.clear();
+    for (const std::size_t cell : offered) {
+      const auto at = grid.coords(cell);
+      const std::uint8_t d = depth[local(at[0], at[1], at[2])];
+      if (d >= 2) open.emplace_back(d, cell);
+    }
     const auto tries = std::min(open.size(), kReseedTriesPerBlock);
     std::partial_sort(open.begin(), open.begin() + std::ptrdiff_t(tries), open.end(),
                       [](const auto& a, const auto& b) {
@@ -489,8 +526,10 @@ void SkeletonBuilder::reseedBlocks(const std::set<std::array<std::size_t, 3>>& b
       const Vec3 p = grid.center(open[k].second);
       if (polyhedra_.near(p, 2 * m)) continue;
       const double clearance = field_.distanceUpTo(p, params_.max_ray_length);
+      if (clearance >= params_.max_ray_length && !inside_.empty())
+        reseed_waiting_.insert(open[k].second);
       if (clearance < 2 * m || clearance >= params_.max_ray_length) continue;
-      candidates.emplace_back(clearance, p);
+      candidates.emplace_back(clearance, open[k].second);
       break;
     }
   }
@@ -499,9 +538,13 @@ void SkeletonBuilder::reseedBlocks(const std::set<std::array<std::size_t, 3>>& b
   // Space a vertex already sees is served (the graph grew around it before): only unseen
   // space is seeded, or every update would add roots beside the graph it keeps.
   VertexView view(params_.max_ray_length);
-  for (const auto& [c, p] : candidates) {
+  for (const auto& [c, cell] : candidates) {
+    const Vec3 p = grid.center(cell);
     if (polyhedra_.near(p, 2 * m) || seesAVertex(view, p)) continue;
-    if (params_.floor_check && !floorHeightBelow(field_, p, params_.max_ray_length)) continue;
+    if (params_.floor_check && !floorHeightBelow(field_, p, params_.max_ray_length)) {
+      if (!inside_.empty()) reseed_waiting_.insert(cell);
+      continue;
+    }
     ++stats_.reseeds_tried;
     if (!expandNode(p, std::nullopt)) continue;
     ++stats_.reseeds_grown;
