@@ -57,8 +57,9 @@ const Grids& caveGrids() {
   return grids;
 }
 
-TEST(OccupancyGrid, NeighboursAreExactlyTheAllowedStepsInMoveOrder) {
-  const OccupancyGrid& grid = caveGrids().all;
+// Every free cell's neighbours, steps and face neighbours against stepAllowed; the number of
+// free cells checked.
+std::size_t checkNeighbours(const OccupancyGrid& grid) {
   std::size_t checked = 0;
   for (std::size_t cell = 0; cell < grid.cellCount(); ++cell) {
     if (!grid.isFree(cell)) continue;
@@ -79,12 +80,37 @@ TEST(OccupancyGrid, NeighboursAreExactlyTheAllowedStepsInMoveOrder) {
       EXPECT_NEAR(length, (grid.center(n) - grid.center(cell)).norm(), 1e-9);
     });
     grid.forEachFaceNeighbour(cell, [&](std::size_t n) { got_faces.push_back(n); });
-    ASSERT_EQ(got, expected) << "cell " << cell;
-    ASSERT_EQ(got_steps, expected);
-    ASSERT_EQ(got_faces, expected_faces);
+    EXPECT_EQ(got, expected) << "cell " << cell;
+    EXPECT_EQ(got_steps, expected);
+    EXPECT_EQ(got_faces, expected_faces);
+    if (got != expected || got_steps != expected || got_faces != expected_faces) return checked;
     ++checked;
   }
-  EXPECT_GT(checked, 10000u);
+  return checked;
+}
+
+TEST(OccupancyGrid, NeighboursAreExactlyTheAllowedStepsInMoveOrder) {
+  EXPECT_GT(checkNeighbours(caveGrids().all), 10000u);
+}
+
+// A crop keeps the grid's free cells and takes the moves that stay inside it, as a grid of
+// its own computes them, wherever it cuts (on the grid's edges or inside).
+TEST(OccupancyGrid, ACropHasTheMovesOfItsOwnCells) {
+  const OccupancyGrid& grid = caveGrids().all;
+  const auto& dims = grid.dims();
+  const std::array<std::size_t, 3> lo{dims[0] / 5, dims[1] / 4, 0};
+  const std::array<std::size_t, 3> hi{dims[0] / 2, dims[1] - 1, dims[2] - 2};
+  const OccupancyGrid crop = grid.crop(lo, hi);
+  std::size_t free = 0;
+  for (std::size_t z = lo[2]; z <= hi[2]; ++z)
+    for (std::size_t y = lo[1]; y <= hi[1]; ++y)
+      for (std::size_t x = lo[0]; x <= hi[0]; ++x) {
+        const bool is_free = grid.isFree(grid.index(x, y, z));
+        ASSERT_EQ(crop.isFree(crop.index(x - lo[0], y - lo[1], z - lo[2])), is_free);
+        free += is_free ? 1 : 0;
+      }
+  EXPECT_EQ(crop.freeCount(), free);
+  EXPECT_GT(checkNeighbours(crop), 1000u);
 }
 
 // The scanline fill of reachableFrom reaches the same cells as both searches.

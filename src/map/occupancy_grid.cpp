@@ -194,13 +194,33 @@ OccupancyGrid OccupancyGrid::crop(const std::array<std::size_t, 3>& lo,
   out.bounds_ = Aabb{origin, origin + resolution_ * Vec3(double(out.dims_[0]), double(out.dims_[1]),
                                                          double(out.dims_[2]))};
   out.buildMoves();
-  out.free_.resize(out.dims_[0] * out.dims_[1] * out.dims_[2]);
+  // A move between two cells of the crop needs only cells of the crop (those of the 2x2x2
+  // block it crosses), so a cell's open moves are the grid's, less those that leave the
+  // crop: no new test of the cells.
+  std::array<std::array<std::uint32_t, 2>, 3> leaving{};  // per axis, the moves to -1 / +1
+  for (std::size_t k = 0; k < out.moves_.size(); ++k)
+    for (std::size_t a = 0; a < 3; ++a) {
+      if (out.moves_[k].delta[a] < 0) leaving[a][0] |= std::uint32_t(1) << k;
+      if (out.moves_[k].delta[a] > 0) leaving[a][1] |= std::uint32_t(1) << k;
+    }
+  const std::size_t n = out.dims_[0] * out.dims_[1] * out.dims_[2];
+  out.free_.resize(n);
+  out.open_.resize(n);
+  const std::size_t nx = out.dims_[0];
   for (std::size_t z = 0; z < out.dims_[2]; ++z)
-    for (std::size_t y = 0; y < out.dims_[1]; ++y)
-      for (std::size_t x = 0; x < out.dims_[0]; ++x)
-        out.free_[out.index(x, y, z)] = free_[index(lo[0] + x, lo[1] + y, lo[2] + z)];
+    for (std::size_t y = 0; y < out.dims_[1]; ++y) {
+      std::uint32_t keep = ~std::uint32_t(0);
+      if (y == 0) keep &= ~leaving[1][0];
+      if (y + 1 == out.dims_[1]) keep &= ~leaving[1][1];
+      if (z == 0) keep &= ~leaving[2][0];
+      if (z + 1 == out.dims_[2]) keep &= ~leaving[2][1];
+      const std::size_t from = index(lo[0], lo[1] + y, lo[2] + z), to = out.index(0, y, z);
+      std::copy_n(free_.begin() + std::ptrdiff_t(from), nx, out.free_.begin() + std::ptrdiff_t(to));
+      for (std::size_t x = 0; x < nx; ++x) out.open_[to + x] = open_[from + x] & keep;
+      out.open_[to] &= ~leaving[0][0];
+      out.open_[to + nx - 1] &= ~leaving[0][1];
+    }
   out.free_count_ = std::size_t(std::count(out.free_.begin(), out.free_.end(), std::uint8_t{1}));
-  out.computeOpenMoves();
   return out;
 }
 

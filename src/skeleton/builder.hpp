@@ -27,6 +27,11 @@
 
 namespace skelgraph::detail {
 
+/// The cells a flood fill from a node starts at: its own cell if free, else the free cells
+/// beside it whose centres are within two margins of it (a node low over open ground).
+void addSeedCells(const map_detail::OccupancyGrid& grid, const Vec3& node,
+                  std::vector<std::size_t>& seeds);
+
 class SkeletonBuilder {
  public:
   SkeletonBuilder(const DistanceMap& map, const Aabb& bounds, const SkeletonParams& params,
@@ -175,6 +180,9 @@ class SkeletonBuilder {
   /// Online: the first call; the points of each later one, as updateOnline says.
   bool startOnline();
   void applyNewPoints(const std::vector<Vec3>& added, const std::vector<std::size_t>& entered);
+  /// Extends reached_ from the nodes added since its last call and from the `entered` cells
+  /// beside it (each cell is reached once over the map's life).
+  void extendReached(const std::vector<std::size_t>& entered);
   /// Cycle closing along grid paths among the vertices in `region`, through its cells.
   void closeGridCyclesWithin(const Aabb& region);
   /// Re-seeding restricted to the given blocks of `stride` grid cells (updateOnline's), each
@@ -232,6 +240,10 @@ class SkeletonBuilder {
   std::vector<FailedGrowth> failed_;  ///< online: growths that failed, for a later retry
   /// online: re-seeding cells that waited for points (none within a ray, no floor below)
   std::set<std::size_t> reseed_waiting_;
+  /// online: the cells connected to the graph's nodes through the enclosed cells (the batch
+  /// re-seeding's flood fill, kept up to date), and the nodes it has started from
+  map_detail::CellBytes reached_;
+  std::uint32_t reached_nodes_ = 0;
   std::optional<map_detail::EnclosureTracker> tracker_;  ///< online: the inside grid's
   Vec3 online_start_ = Vec3::Zero();
 };

@@ -123,8 +123,37 @@ bool SkeletonBuilder::startOnline() {
   if (params_.reseed_spacing > 0) {
     reseedUncovered();
     bridgeStraight();
+    reached_.clear();
+    reached_nodes_ = 0;
+    extendReached({});
   }
   return true;
+}
+
+void SkeletonBuilder::extendReached(const std::vector<std::size_t>& entered) {
+  const map_detail::OccupancyGrid& grid = *free_grid_;
+  if (reached_.empty()) reached_.assign(grid.cellCount(), 0);
+  const auto passable = [&](std::size_t c) {
+    return grid.isFree(c) && (inside_.empty() || map_detail::testCellBit(inside_, c));
+  };
+  std::vector<std::size_t> seeds;
+  for (; reached_nodes_ < nodes_.size(); ++reached_nodes_)
+    if (!polyhedra_.removed(reached_nodes_))
+      addSeedCells(grid, nodes_[reached_nodes_].position, seeds);
+  for (const std::size_t c : entered) {
+    bool beside = false;
+    grid.forEachFaceNeighbour(c, [&](std::size_t n) { beside = beside || reached_[n] != 0; });
+    if (beside) seeds.push_back(c);
+  }
+  std::vector<std::size_t> queue;
+  const auto reach = [&](std::size_t c) {
+    if (reached_[c] || !passable(c)) return;
+    reached_[c] = 1;
+    queue.push_back(c);
+  };
+  for (const std::size_t c : seeds) reach(c);
+  for (std::size_t head = 0; head < queue.size(); ++head)
+    grid.forEachFaceNeighbour(queue[head], reach);
 }
 
 void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added,
@@ -328,6 +357,7 @@ void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added,
             for (std::size_t x = a[0] / stride; x <= b[0] / stride; ++x) blocks[{x, y, z}];
       }
     }
+    extendReached(entered);
     reseedBlocks(blocks, stride);
     bridgeStraight(std::uint32_t(kept_vertices));
   }
@@ -445,10 +475,10 @@ void SkeletonBuilder::reseedBlocks(
   std::vector<std::uint8_t> depth;
   std::vector<std::size_t> offered;
   constexpr std::size_t kPad = 2;
-  // Two steps or more from the occupied cells: the cell and its face neighbours free.
+  // Reached from the graph (as the batch re-seeding's flood fill reaches), and two steps or
+  // more from the occupied cells: the cell and its face neighbours free.
   const auto deep_enough = [&](std::size_t cell) {
-    if (!grid.isFree(cell) || (!inside_.empty() && !map_detail::testCellBit(inside_, cell)))
-      return false;
+    if (!reached_[cell]) return false;
     const auto at = grid.coords(cell);
     for (std::size_t a = 0; a < 3; ++a)
       for (const int s : {-1, 1}) {

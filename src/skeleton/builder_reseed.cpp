@@ -16,8 +16,6 @@
 
 namespace skelgraph::detail {
 
-namespace {
-
 // The node's cell, or where its centre is within a margin of the map (a node on open ground
 // sits a margin above it, low in its cell), the free cells around it whose centres are less
 // than two margins from the node: the fill must start, and a surface between two points at
@@ -46,8 +44,6 @@ void addSeedCells(const map_detail::OccupancyGrid& grid, const Vec3& node,
           seeds.push_back(n);
       }
 }
-
-}  // namespace
 
 // Candidates are free points connected to the graph through free space: a flood fill over
 // an occupancy grid with cells of one margin, from the cells of the nodes (with the inside
