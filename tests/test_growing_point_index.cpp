@@ -25,6 +25,8 @@ TEST(GrowingPointIndex, AnswersAsOneIndexOverAllThePoints) {
     const int count = step % 3 == 0 ? 400 : 60;
     for (int i = 0; i < count; ++i) batch.emplace_back(u(rng), u(rng), 0.3f * u(rng));
     growing.add(batch);
+    ASSERT_NE(growing.newest(), nullptr);
+    ASSERT_EQ(growing.newest()->cloud().points, batch);  // the addition alone
     all.points.insert(all.points.end(), batch.begin(), batch.end());
     ASSERT_EQ(growing.size(), all.size());
     most_levels = std::max(most_levels, growing.levels());

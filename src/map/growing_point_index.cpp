@@ -15,10 +15,7 @@ constexpr std::size_t kMergeRatio = 2;
 
 void GrowingPointIndex::add(const std::vector<Vec3f>& points) {
   if (points.empty()) return;
-  PointCloud cloud;
-  cloud.points = points;
-  levels_.emplace_back(std::move(cloud));
-  size_ += points.size();
+  // The merges the last addition calls for, then the new points as a level of their own.
   while (levels_.size() >= 2) {
     const KdTreeMap& young = levels_.back();
     const KdTreeMap& old = levels_[levels_.size() - 2];
@@ -29,6 +26,10 @@ void GrowingPointIndex::add(const std::vector<Vec3f>& points) {
     levels_.pop_back();
     levels_.back() = KdTreeMap(std::move(merged));
   }
+  PointCloud cloud;
+  cloud.points = points;
+  levels_.emplace_back(std::move(cloud));
+  size_ += points.size();
 }
 
 NearestObstacle GrowingPointIndex::nearest(const Vec3& p) const {

@@ -1,11 +1,11 @@
 #pragma once
 // The exact distances to the points of a map that grows, for a skeleton that follows it: the
-// points in a few exact indices of falling size, the newest points in the smallest. Each
-// addition is an index of its own, and an index at least half the size of the one
-// before it is merged into that one (as a binary counter carries), so a point is indexed
-// again a few times over the map's life and a query asks a few indices. Every answer is
-// the one a single index over all the points gives (the nearest of the indices', a ray's
-// first contact among theirs).
+// points in a few exact indices, oldest and largest first. Each addition is an index of its
+// own; when the next comes, an index at least half the size of the one before it is merged
+// into that one (as a binary counter carries), so a point is indexed again a few times over
+// the map's life and a query asks a few indices. Every answer is the one a single index
+// over all the points gives (the nearest of the indices', a ray's first contact among
+// theirs).
 
 #include "skelgraph/distance_map.hpp"
 #include "skelgraph/kdtree_map.hpp"
@@ -19,6 +19,10 @@ class GrowingPointIndex final : public DistanceMap {
  public:
   /// Takes the points in (non-finite ones are the caller's to leave out).
   void add(const std::vector<Vec3f>& points);
+  /// The index of the last addition's points alone (each addition is merged into the older
+  /// ones only when the next comes), so the caller need not index them again; nullptr
+  /// before any.
+  const KdTreeMap* newest() const { return levels_.empty() ? nullptr : &levels_.back(); }
 
   std::size_t size() const { return size_; }
   /// The indices in use, largest first.

@@ -209,7 +209,11 @@ OnlineUpdate OnlineSkeleton::addPoints(const PointCloud& points) {
     added.reserve(update.points_added);
     for (std::size_t i = first; i < s.cloud.points.size(); ++i)
       added.push_back(s.cloud.points[i].cast<double>());
-    const bool rooted = s.cloud.empty() || s.local->updateOnline(added);
+    // The growing index's newest level is the new points alone, the update's own index.
+    std::optional<KdTreeMap> none;
+    if (update.points_added == 0) none.emplace(PointCloud{});
+    const KdTreeMap& fresh = none ? *none : *s.growing.newest();
+    const bool rooted = s.cloud.empty() || s.local->updateOnline(added, fresh);
     update.tiles_s = since(t1);
     const auto t2 = std::chrono::steady_clock::now();
     if (rooted && !s.cloud.empty()) s.graph = s.local->onlineResult().graph;

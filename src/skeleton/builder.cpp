@@ -208,8 +208,16 @@ bool SkeletonBuilder::expandNode(const Vec3& origin, const std::optional<Growth>
   // A root (the start, a re-seed) is kept however small: it stands in free space that no
   // polyhedron covers, and a small node there serves queries that no other vertex sees (the
   // rule is for growth, where a small child adds little beside its parent).
+  // Online, a node refused for its rays' hits waits for a polyhedron they hit to go.
+  const auto note_ray_blockers = [&] {
+    if (!online_) return;
+    ray_blockers_.clear();
+    for (const auto& v : rays.vertices)
+      if (v.black && v.target == HitTarget::Polyhedron) ray_blockers_.push_back(v.polyhedron);
+  };
   if (!root && !has_white && radius < params_.min_node_radius) {
     ++stats_.nodes_rejected_small;
+    note_ray_blockers();
     return false;
   }
   if (!root) {
@@ -226,6 +234,7 @@ bool SkeletonBuilder::expandNode(const Vec3& origin, const std::optional<Growth>
     }
     if (same) {
       ++stats_.nodes_rejected_absorbed;
+      note_ray_blockers();
       return false;
     }
   }

@@ -14,6 +14,7 @@
 #include "skeleton/stats.hpp"
 #include "skeleton/vertex_buckets.hpp"
 #include "skeleton/worker_pool.hpp"
+#include "skelgraph/kdtree_map.hpp"
 #include "skelgraph/skeleton.hpp"
 
 #include <chrono>
@@ -45,8 +46,9 @@ class SkeletonBuilder {
   /// goes, the frontiers it opens and those that failed near the change grow again, the
   /// uncovered space of the change is re-seeded and the pieces bridged. The inside test's
   /// grid follows the map cell by cell, its sides open (the bounds hold space no scan has
-  /// seen yet). False while no start can be expanded (a map too small so far).
-  bool updateOnline(const std::vector<Vec3>& added);
+  /// seen yet). `fresh` indexes the added points alone (empty when none were). False while no
+  /// start can be expanded (a map too small so far).
+  bool updateOnline(const std::vector<Vec3>& added, const KdTreeMap& fresh);
   /// The graph as it stands, through the final pass (finish) on a copy.
   BuildResult onlineResult() const;
 
@@ -179,7 +181,8 @@ class SkeletonBuilder {
 
   /// Online: the first call; the points of each later one, as updateOnline says.
   bool startOnline();
-  void applyNewPoints(const std::vector<Vec3>& added, const std::vector<std::size_t>& entered);
+  void applyNewPoints(const std::vector<Vec3>& added, const KdTreeMap& fresh,
+                      const std::vector<std::size_t>& entered);
   /// Extends reached_ from the nodes added since its last call and from the `entered` cells
   /// beside it (each cell is reached once over the map's life).
   void extendReached(const std::vector<std::size_t>& entered);
@@ -228,8 +231,9 @@ class SkeletonBuilder {
     std::uint32_t frontier;
     Retry retry;
     Vec3 at;  ///< the candidate, or the frontier's centre where verification failed
-    /// Where verification failed: the polyhedra that stopped it (Removal waits for one of
-    /// these; none: obstacles alone did, and nothing is waited for).
+    /// The polyhedra that stopped its verification, or that the rays of a node refused as
+    /// small or absorbed hit: Removal waits for one of these to go (none: a hull that
+    /// failed, which waits for any polyhedron near it).
     std::vector<std::uint32_t> blockers;
   };
   /// Why the growth of `frontier` failed, from the counters before and after it; nullopt
@@ -238,6 +242,8 @@ class SkeletonBuilder {
                                            const BuildStats& before,
                                            std::vector<std::uint32_t> blockers) const;
   std::vector<FailedGrowth> failed_;  ///< online: growths that failed, for a later retry
+  /// online: the polyhedra the rays of the last node refused as small or absorbed hit
+  std::vector<std::uint32_t> ray_blockers_;
   /// online: re-seeding cells that waited for points (none within a ray, no floor below)
   std::set<std::size_t> reseed_waiting_;
   /// online: the cells connected to the graph's nodes through the enclosed cells (the batch

@@ -60,7 +60,7 @@ class ChangedCells {
 
 }  // namespace
 
-bool SkeletonBuilder::updateOnline(const std::vector<Vec3>& added) {
+bool SkeletonBuilder::updateOnline(const std::vector<Vec3>& added, const KdTreeMap& fresh) {
   // time_limit_s bounds each update; what a cut update left pending grows in the next.
   started_ = std::chrono::steady_clock::now();
   if (!online_) {
@@ -81,7 +81,7 @@ bool SkeletonBuilder::updateOnline(const std::vector<Vec3>& added) {
     inside_ = tracker_->inside();
   }
   if (!online_rooted_) return startOnline();
-  applyNewPoints(added, entered);
+  applyNewPoints(added, fresh, entered);
   // Everything went (a scan that filled the space the graph stood in): start again.
   if (graph_.vertices.empty()) {
     online_rooted_ = false;
@@ -104,7 +104,16 @@ std::optional<SkeletonBuilder::FailedGrowth> SkeletonBuilder::failedGrowth(
     return stats_.*counter > before.*counter;
   };
   if (grew(&BuildStats::nodes_rejected_bounds)) return std::nullopt;
-  Retry retry = Retry::Removal;  // absorbed, small, hull: rays that met a polyhedron
+  if (grew(&BuildStats::nodes_rejected_small) || grew(&BuildStats::nodes_rejected_absorbed)) {
+    // Its rays' hits refused it: only the polyhedra they hit (or those that stopped its
+    // verification) going can let them reach farther; hits of the map stay.
+    blockers.insert(blockers.end(), ray_blockers_.begin(), ray_blockers_.end());
+    if (blockers.empty()) return std::nullopt;
+    std::sort(blockers.begin(), blockers.end());
+    blockers.erase(std::unique(blockers.begin(), blockers.end()), blockers.end());
+    return FailedGrowth{frontier, Retry::Removal, *candidate, std::move(blockers)};
+  }
+  Retry retry = Retry::Removal;  // a hull that failed: a polyhedron near it to go
   if (grew(&BuildStats::nodes_rejected_outside) || grew(&BuildStats::nodes_rejected_unconnectable))
     retry = Retry::Inside;
   if (grew(&BuildStats::nodes_rejected_floor) || grew(&BuildStats::nodes_rejected_few_black))
@@ -156,7 +165,7 @@ void SkeletonBuilder::extendReached(const std::vector<std::size_t>& entered) {
     grid.forEachFaceNeighbour(queue[head], reach);
 }
 
-void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added,
+void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added, const KdTreeMap& fresh,
                                      const std::vector<std::size_t>& entered) {
   if (added.empty() && entered.empty()) return;
   const double m = params_.search_margin;
@@ -203,11 +212,6 @@ void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added,
     box.max = box.max.cwiseMax(p);
     for (const std::uint32_t n : polyhedra_.containing(p)) doom(n);
   }
-  // The new points alone, for what they come near.
-  PointCloud added_cloud;
-  added_cloud.points.reserve(added.size());
-  for (const Vec3& p : added) added_cloud.points.push_back(p.cast<float>());
-  const KdTreeMap fresh(std::move(added_cloud));
   // Vertices and edges the points come within the margin of.
   if (!added.empty()) {
     const Vec3 pad = Vec3::Constant(m);
