@@ -390,36 +390,41 @@ void addBoxFaces(const Aabb& box, double step, PointCloud& cloud) {
 }
 
 // A sealed box that a later scan reveals beside the room the graph stands in: its inside is
-// enclosed free space that no path from the graph reaches, which the batch re-seeding never
-// seeds (its flood fill from the nodes does not get there), and neither does an update.
+// free space that no path from the graph reaches, which the batch re-seeding never seeds (its
+// flood fill from the nodes does not get there), and neither does an update; with the inside
+// restriction (the box encloses it) and without.
 TEST(LocalOnline, ASealedBoxSeenLaterIsNotSeeded) {
-  const SkeletonParams params = preset("machine_hall");
-  const Aabb bounds{{0, 0, 0}, {20, 10, 3}};
-  // A room of 10 x 10 m with its floor and walls; beyond it nothing is seen yet.
-  PointCloud room;
-  for (double x = 0; x <= 10; x += 0.1)
-    for (double y = 0; y <= 10; y += 0.1) room.points.emplace_back(float(x), float(y), 0.0f);
-  for (double s = 0; s <= 10; s += 0.1)
-    for (double z = 0; z <= 3; z += 0.1) {
-      room.points.emplace_back(float(s), 0.0f, float(z));
-      room.points.emplace_back(float(s), 10.0f, float(z));
-      room.points.emplace_back(0.0f, float(s), float(z));
-      if (s < 4 || s > 6) room.points.emplace_back(10.0f, float(s), float(z));  // a door
-    }
-  OnlineSkeleton online(params, bounds, localOptions());
-  online.addPoints(room);
-  ASSERT_GT(online.graph().vertices.size(), 0u);
-  const Aabb box{{12.5, 1, 0.05}, {19.5, 9, 2.95}};
-  PointCloud sealed;
-  addBoxFaces(box, 0.05, sealed);
-  online.addPoints(sealed);
-  const SkeletonGraph& graph = online.graph();
-  ASSERT_GT(graph.vertices.size(), 0u);
-  for (const Vertex& v : graph.vertices)
-    EXPECT_FALSE(box.contains(v.position)) << v.position.transpose();
-  EXPECT_EQ(graph.connectedComponents(), 1u);
-  EXPECT_TRUE(skelgraph::testing::graphIsCollisionFree(graph, KdTreeMap(online.cloud()),
-                                                       params.search_margin));
+  for (const double inside_fraction : {0.7, 0.0}) {
+    SCOPED_TRACE(inside_fraction);
+    SkeletonParams params = preset("machine_hall");
+    params.inside_fraction = inside_fraction;
+    const Aabb bounds{{0, 0, 0}, {20, 10, 3}};
+    // A room of 10 x 10 m with its floor and walls; beyond it nothing is seen yet.
+    PointCloud room;
+    for (double x = 0; x <= 10; x += 0.1)
+      for (double y = 0; y <= 10; y += 0.1) room.points.emplace_back(float(x), float(y), 0.0f);
+    for (double s = 0; s <= 10; s += 0.1)
+      for (double z = 0; z <= 3; z += 0.1) {
+        room.points.emplace_back(float(s), 0.0f, float(z));
+        room.points.emplace_back(float(s), 10.0f, float(z));
+        room.points.emplace_back(0.0f, float(s), float(z));
+        if (s < 4 || s > 6) room.points.emplace_back(10.0f, float(s), float(z));  // a door
+      }
+    OnlineSkeleton online(params, bounds, localOptions());
+    online.addPoints(room);
+    ASSERT_GT(online.graph().vertices.size(), 0u);
+    const Aabb box{{12.5, 1, 0.05}, {19.5, 9, 2.95}};
+    PointCloud sealed;
+    addBoxFaces(box, 0.05, sealed);
+    online.addPoints(sealed);
+    const SkeletonGraph& graph = online.graph();
+    ASSERT_GT(graph.vertices.size(), 0u);
+    for (const Vertex& v : graph.vertices)
+      EXPECT_FALSE(box.contains(v.position)) << v.position.transpose();
+    EXPECT_EQ(graph.connectedComponents(), 1u);
+    EXPECT_TRUE(skelgraph::testing::graphIsCollisionFree(graph, KdTreeMap(online.cloud()),
+                                                         params.search_margin));
+  }
 }
 
 }  // namespace

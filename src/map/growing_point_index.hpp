@@ -21,7 +21,7 @@ class GrowingPointIndex final : public DistanceMap {
   void add(const std::vector<Vec3f>& points);
   /// The index of the last addition's points alone (each addition is merged into the older
   /// ones only when the next comes), so the caller need not index them again; nullptr
-  /// before any.
+  /// before any. An empty addition adds no index: this is then the one before's.
   const KdTreeMap* newest() const { return levels_.empty() ? nullptr : &levels_.back(); }
 
   std::size_t size() const { return size_; }

@@ -1,10 +1,11 @@
 #pragma once
 // The cells of a voxel grid that hold a point. A scan's points come in sweeps, one beside
 // the next, so the cells are kept in bricks of 8x8x8, one bit a cell: the brick of the last
-// point asked is remembered, and most points fall in it or in one a cache line away; a set
-// keyed by cell spent most of a small update's time waiting on memory, one miss a point.
+// point asked is remembered, and most points fall in it; a set keyed by cell spent most of a
+// small update's time waiting on memory, one miss a point.
 
 #include <array>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <set>
@@ -52,8 +53,10 @@ class VoxelSet {
            (std::uint64_t(brick[1] + kBrickReach) & kMask) << 21 |
            (std::uint64_t(brick[2] + kBrickReach) & kMask) << 42;
   }
+  // The top bits of the product (Fibonacci hashing): every bit of the key moves them, where
+  // low bits would leave out z (the high third of the key).
   static std::size_t slotOf(std::uint64_t packed, std::size_t mask) {
-    return std::size_t((packed * 0x9E3779B97F4A7C15ull) >> 20) & mask;
+    return std::size_t((packed * 0x9E3779B97F4A7C15ull) >> (64 - std::popcount(mask)));
   }
   // The brick's number, made (all bits clear) if it is not held yet.
   std::size_t brickOf(std::uint64_t packed) {

@@ -183,9 +183,14 @@ class SkeletonBuilder {
   bool startOnline();
   void applyNewPoints(const std::vector<Vec3>& added, const KdTreeMap& fresh,
                       const std::vector<std::size_t>& entered);
-  /// Extends reached_ from the nodes added since its last call and from the `entered` cells
-  /// beside it (each cell is reached once over the map's life).
-  void extendReached(const std::vector<std::size_t>& entered);
+  /// Online re-seeding's reachability, as the batch re-seeding's flood fill from the nodes
+  /// through the free (with the inside restriction, enclosed) cells: forgetReach starts an
+  /// update's answers (the nodes' cells reach), reachesGraph searches from a cell until it
+  /// meets a cell known to reach or has passed its whole piece; the cells passed keep the
+  /// answer for the rest of the update, so a piece is searched about once.
+  void forgetReach();
+  bool reachesGraph(std::size_t cell);
+  bool reachPassable(std::size_t cell) const;
   /// Cycle closing along grid paths among the vertices in `region`, through its cells.
   void closeGridCyclesWithin(const Aabb& region);
   /// Re-seeding restricted to the given blocks of `stride` grid cells (updateOnline's), each
@@ -246,10 +251,10 @@ class SkeletonBuilder {
   std::vector<std::uint32_t> ray_blockers_;
   /// online: re-seeding cells that waited for points (none within a ray, no floor below)
   std::set<std::size_t> reseed_waiting_;
-  /// online: the cells connected to the graph's nodes through the enclosed cells (the batch
-  /// re-seeding's flood fill, kept up to date), and the nodes it has started from
-  map_detail::CellBytes reached_;
-  std::uint32_t reached_nodes_ = 0;
+  /// online: per cell, what this update's reachesGraph knows; the cells it has set
+  static constexpr std::uint8_t kReachUnknown = 0, kReachYes = 1, kReachNo = 2, kReachSearching = 3;
+  std::vector<std::uint8_t> reach_memo_;
+  std::vector<std::uint32_t> reach_touched_;  // the grid's cells fit: see its cell limit
   std::optional<map_detail::EnclosureTracker> tracker_;  ///< online: the inside grid's
   Vec3 online_start_ = Vec3::Zero();
 };

@@ -132,37 +132,52 @@ bool SkeletonBuilder::startOnline() {
   if (params_.reseed_spacing > 0) {
     reseedUncovered();
     bridgeStraight();
-    reached_.clear();
-    reached_nodes_ = 0;
-    extendReached({});
   }
   return true;
 }
 
-void SkeletonBuilder::extendReached(const std::vector<std::size_t>& entered) {
+void SkeletonBuilder::forgetReach() {
   const map_detail::OccupancyGrid& grid = *free_grid_;
-  if (reached_.empty()) reached_.assign(grid.cellCount(), 0);
-  const auto passable = [&](std::size_t c) {
-    return grid.isFree(c) && (inside_.empty() || map_detail::testCellBit(inside_, c));
-  };
+  if (reach_memo_.empty()) reach_memo_.assign(grid.cellCount(), kReachUnknown);
+  for (const std::size_t c : reach_touched_) reach_memo_[c] = kReachUnknown;
+  reach_touched_.clear();
   std::vector<std::size_t> seeds;
-  for (; reached_nodes_ < nodes_.size(); ++reached_nodes_)
-    if (!polyhedra_.removed(reached_nodes_))
-      addSeedCells(grid, nodes_[reached_nodes_].position, seeds);
-  for (const std::size_t c : entered) {
-    bool beside = false;
-    grid.forEachFaceNeighbour(c, [&](std::size_t n) { beside = beside || reached_[n] != 0; });
-    if (beside) seeds.push_back(c);
+  for (std::uint32_t n = 0; n < nodes_.size(); ++n)
+    if (!polyhedra_.removed(n)) addSeedCells(grid, nodes_[n].position, seeds);
+  for (const std::size_t c : seeds) {
+    if (reach_memo_[c] != kReachUnknown || !reachPassable(c)) continue;
+    reach_memo_[c] = kReachYes;
+    reach_touched_.push_back(std::uint32_t(c));
   }
-  std::vector<std::size_t> queue;
-  const auto reach = [&](std::size_t c) {
-    if (reached_[c] || !passable(c)) return;
-    reached_[c] = 1;
-    queue.push_back(c);
-  };
-  for (const std::size_t c : seeds) reach(c);
-  for (std::size_t head = 0; head < queue.size(); ++head)
-    grid.forEachFaceNeighbour(queue[head], reach);
+}
+
+bool SkeletonBuilder::reachPassable(std::size_t cell) const {
+  return free_grid_->isFree(cell) && (inside_.empty() || map_detail::testCellBit(inside_, cell));
+}
+
+bool SkeletonBuilder::reachesGraph(std::size_t cell) {
+  if (reach_memo_[cell] != kReachUnknown) return reach_memo_[cell] == kReachYes;
+  if (!reachPassable(cell)) return false;
+  // Breadth-first until a cell known to reach (a node's), or the whole piece: every cell
+  // passed shares the answer.
+  const std::size_t first = reach_touched_.size();
+  reach_memo_[cell] = kReachSearching;
+  reach_touched_.push_back(std::uint32_t(cell));
+  bool found = false;
+  for (std::size_t head = first; head < reach_touched_.size() && !found; ++head) {
+    free_grid_->forEachFaceNeighbour(reach_touched_[head], [&](std::size_t n) {
+      if (found) return;
+      if (reach_memo_[n] == kReachYes) {
+        found = true;
+      } else if (reach_memo_[n] == kReachUnknown && reachPassable(n)) {
+        reach_memo_[n] = kReachSearching;
+        reach_touched_.push_back(std::uint32_t(n));
+      }
+    });
+  }
+  for (std::size_t k = first; k < reach_touched_.size(); ++k)
+    reach_memo_[reach_touched_[k]] = found ? kReachYes : kReachNo;
+  return found;
 }
 
 void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added, const KdTreeMap& fresh,
@@ -327,8 +342,9 @@ void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added, const KdTre
     const map_detail::OccupancyGrid& grid = *free_grid_;
     const auto stride = std::size_t(std::max(1.0, std::round(params_.reseed_spacing / m)));
     // Block -> the cells that may seed there: with the inside restriction, its newly
-    // enclosed cells (the rest of the block was offered before, and what stopped it then, a
-    // polyhedron, too little clearance, stays); else every cell (an empty list).
+    // enclosed cells (the rest of the block was offered before; too little clearance stays
+    // so, and a polyhedron or a vertex in view mostly stays: one that a later update removes
+    // leaves that space to the frontiers that grow again); else every cell (an empty list).
     std::map<std::array<std::size_t, 3>, std::vector<std::size_t>> blocks;
     const auto clampToGrid = [&](const Vec3& p) {
       return Vec3(p.cwiseMax(grid.bounds().min).cwiseMin(grid.bounds().max));
@@ -361,7 +377,6 @@ void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added, const KdTre
             for (std::size_t x = a[0] / stride; x <= b[0] / stride; ++x) blocks[{x, y, z}];
       }
     }
-    extendReached(entered);
     reseedBlocks(blocks, stride);
     bridgeStraight(std::uint32_t(kept_vertices));
   }
@@ -479,10 +494,12 @@ void SkeletonBuilder::reseedBlocks(
   std::vector<std::uint8_t> depth;
   std::vector<std::size_t> offered;
   constexpr std::size_t kPad = 2;
-  // Reached from the graph (as the batch re-seeding's flood fill reaches), and two steps or
-  // more from the occupied cells: the cell and its face neighbours free.
+  // Free (and enclosed, with the inside restriction) with its face neighbours free, so two
+  // steps or more from the occupied cells, and reached from the graph's nodes through such
+  // cells, as the batch re-seeding's flood fill reaches.
+  forgetReach();
   const auto deep_enough = [&](std::size_t cell) {
-    if (!reached_[cell]) return false;
+    if (!reachPassable(cell)) return false;
     const auto at = grid.coords(cell);
     for (std::size_t a = 0; a < 3; ++a)
       for (const int s : {-1, 1}) {
@@ -491,7 +508,7 @@ void SkeletonBuilder::reseedBlocks(
         n[a] = std::size_t(std::ptrdiff_t(n[a]) + s);
         if (!grid.isFree(grid.index(n[0], n[1], n[2]))) return false;
       }
-    return true;
+    return reachesGraph(cell);
   };
   for (const auto& [block, cells] : blocks) {
     std::array<std::size_t, 3> lo{}, hi{}, blo{}, bhi{};
