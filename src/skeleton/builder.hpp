@@ -120,6 +120,8 @@ class SkeletonBuilder {
   /// Whether a vertex within max_ray_length is in clear view of p (nearest first): the
   /// re-seeding's test for space a vertex already serves.
   bool seesAVertex(VertexView& view, const Vec3& p) const;
+  /// The cells of `grid` the re-seeding's flood fill starts at: those of the nodes standing.
+  std::vector<std::size_t> nodeSeedCells(const map_detail::OccupancyGrid& grid) const;
   bool reseedPass(const map_detail::OccupancyGrid& grid, const map_detail::CellBytes& reached,
                   const map_detail::CellBytes& depth, std::size_t stride, std::uint8_t min_depth,
                   double min_clearance, bool only_unseen);
@@ -254,7 +256,7 @@ class SkeletonBuilder {
   /// online: per cell, what this update's reachesGraph knows; the cells it has set
   static constexpr std::uint8_t kReachUnknown = 0, kReachYes = 1, kReachNo = 2, kReachSearching = 3;
   std::vector<std::uint8_t> reach_memo_;
-  std::vector<std::uint32_t> reach_touched_;  // the grid's cells fit: see its cell limit
+  std::vector<std::uint32_t> reach_touched_;             // the grid's cells fit: see its cell limit
   std::optional<map_detail::EnclosureTracker> tracker_;  ///< online: the inside grid's
   Vec3 online_start_ = Vec3::Zero();
 };

@@ -137,14 +137,10 @@ bool SkeletonBuilder::startOnline() {
 }
 
 void SkeletonBuilder::forgetReach() {
-  const map_detail::OccupancyGrid& grid = *free_grid_;
-  if (reach_memo_.empty()) reach_memo_.assign(grid.cellCount(), kReachUnknown);
+  if (reach_memo_.empty()) reach_memo_.assign(free_grid_->cellCount(), kReachUnknown);
   for (const std::size_t c : reach_touched_) reach_memo_[c] = kReachUnknown;
   reach_touched_.clear();
-  std::vector<std::size_t> seeds;
-  for (std::uint32_t n = 0; n < nodes_.size(); ++n)
-    if (!polyhedra_.removed(n)) addSeedCells(grid, nodes_[n].position, seeds);
-  for (const std::size_t c : seeds) {
+  for (const std::size_t c : nodeSeedCells(*free_grid_)) {
     if (reach_memo_[c] != kReachUnknown || !reachPassable(c)) continue;
     reach_memo_[c] = kReachYes;
     reach_touched_.push_back(std::uint32_t(c));
@@ -562,11 +558,11 @@ void SkeletonBuilder::reseedBlocks(
     };
     sweep(1);
     sweep(-1);
+    // Every offered cell is two steps deep or more (deep_enough): its depth only orders it.
     open.clear();
     for (const std::size_t cell : offered) {
       const auto at = grid.coords(cell);
-      const std::uint8_t d = depth[local(at[0], at[1], at[2])];
-      if (d >= 2) open.emplace_back(d, cell);
+      open.emplace_back(depth[local(at[0], at[1], at[2])], cell);
     }
     const auto tries = std::min(open.size(), kReseedTriesPerBlock);
     std::partial_sort(open.begin(), open.begin() + std::ptrdiff_t(tries), open.end(),

@@ -78,13 +78,19 @@ bool SkeletonBuilder::seesAVertex(VertexView& view, const Vec3& p) const {
   return false;
 }
 
-bool SkeletonBuilder::reseedUncovered() {
-  const double m = params_.search_margin;
-  const map_detail::OccupancyGrid& grid = freeGrid();
+std::vector<std::size_t> SkeletonBuilder::nodeSeedCells(
+    const map_detail::OccupancyGrid& grid) const {
   std::vector<std::size_t> seeds;
   for (std::uint32_t i = 0; i < nodes_.size(); ++i) {
     if (!polyhedra_.removed(i)) addSeedCells(grid, nodes_[i].position, seeds);
   }
+  return seeds;
+}
+
+bool SkeletonBuilder::reseedUncovered() {
+  const double m = params_.search_margin;
+  const map_detail::OccupancyGrid& grid = freeGrid();
+  const std::vector<std::size_t> seeds = nodeSeedCells(grid);
   // Only through the enclosed cells, with the restriction on: what lies beyond an open
   // scan's mouth is not seeded.
   const map_detail::CellBytes reached =
