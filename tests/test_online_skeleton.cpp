@@ -427,4 +427,64 @@ TEST(LocalOnline, ASealedBoxSeenLaterIsNotSeeded) {
   }
 }
 
+// A low duct with a bend, seen after the room it opens from: narrower than two margins, so
+// the first re-seeding pass leaves it, and past the bend no vertex of the room sees it. The
+// batch build's second pass seeds it; an update does once the enclosure around it has
+// stopped changing (the update that closed it in leaves it waiting), and links it to the graph.
+TEST(LocalOnline, ANarrowPieceNoVertexSeesIsSeededOnceItsEnclosureSettles) {
+  SkeletonParams params = preset("machine_hall");
+  const Aabb bounds{{0, 0, 0}, {20, 10, 3}};
+  // A room of 10 x 10 m with its floor and walls, a hole at the foot of one wall.
+  const Aabb hole{{10, 4.7, 0}, {10, 5.5, 0.7}};
+  PointCloud room;
+  for (double x = 0; x <= 10; x += 0.1)
+    for (double y = 0; y <= 10; y += 0.1) room.points.emplace_back(float(x), float(y), 0.0f);
+  for (double s = 0; s <= 10; s += 0.05)
+    for (double z = 0; z <= 3; z += 0.05) {
+      room.points.emplace_back(float(s), 0.0f, float(z));
+      room.points.emplace_back(float(s), 10.0f, float(z));
+      room.points.emplace_back(0.0f, float(s), float(z));
+      if (!(s > hole.min.y() && s < hole.max.y() && z < hole.max.z()))
+        room.points.emplace_back(10.0f, float(s), float(z));
+    }
+  OnlineSkeleton online(params, bounds, localOptions());
+  online.addPoints(room);
+  ASSERT_GT(online.graph().vertices.size(), 0u);
+  // The duct: out of the hole along x, then along y past the bend; its walls are the faces
+  // of the two legs that lie outside the other, less the hole's face.
+  const Aabb along_x{{10, 4.7, 0}, {13.6, 5.5, 0.7}}, along_y{{12.8, 4.7, 0}, {13.6, 9.5, 0.7}};
+  const auto strictly_in = [](const Aabb& box, const Vec3f& p) {
+    return (p.cast<double>().array() > box.min.array()).all() &&
+           (p.cast<double>().array() < box.max.array()).all();
+  };
+  PointCloud leg_x, leg_y, duct;
+  addBoxFaces(along_x, 0.05, leg_x);
+  addBoxFaces(along_y, 0.05, leg_y);
+  for (const Vec3f& p : leg_x.points)
+    if (!strictly_in(along_y, p) && p.x() > along_x.min.x() + 1e-3) duct.points.push_back(p);
+  for (const Vec3f& p : leg_y.points)
+    if (!strictly_in(along_x, p)) duct.points.push_back(p);
+  const Aabb past_bend{{12.8, 6.5, 0}, {13.6, 9.5, 0.7}};
+  const auto vertices_past_bend = [&](const SkeletonGraph& graph) {
+    std::size_t n = 0;
+    for (const Vertex& v : graph.vertices) n += past_bend.contains(v.position) ? 1 : 0;
+    return n;
+  };
+  // The premise: a batch build of the whole map seeds past the bend.
+  PointCloud whole = room;
+  whole.points.insert(whole.points.end(), duct.points.begin(), duct.points.end());
+  PipelineOptions batch_options;
+  batch_options.bounds = bounds;
+  ASSERT_GT(vertices_past_bend(buildFromCloud(whole, params, batch_options).graph), 0u);
+
+  online.addPoints(duct);
+  EXPECT_EQ(vertices_past_bend(online.graph()), 0u) << "seeded while the enclosure changed";
+  online.addPoints(PointCloud{});
+  const SkeletonGraph& graph = online.graph();
+  EXPECT_GT(vertices_past_bend(graph), 0u);
+  EXPECT_EQ(graph.connectedComponents(), 1u);
+  EXPECT_TRUE(skelgraph::testing::graphIsCollisionFree(graph, KdTreeMap(online.cloud()),
+                                                       params.search_margin));
+}
+
 }  // namespace

@@ -106,10 +106,6 @@ class SkeletonBuilder {
   bool grow();
   /// Ours: seeds growth in uncovered free space, then bridges the new pieces.
   bool reseedUncovered();
-  /// One pass of it: a candidate per block of `stride` cells (reached, at least `min_depth`
-  /// face steps from the occupied cells, clearance at least `min_clearance`), tried in order
-  /// of decreasing clearance; with `only_unseen`, only where no vertex is in clear view.
-  /// False if a limit stopped the growth.
   /// The vertices so far in buckets of max_ray_length, taken in as the graph grows, for
   /// seesAVertex.
   struct VertexView {
@@ -122,9 +118,39 @@ class SkeletonBuilder {
   bool seesAVertex(VertexView& view, const Vec3& p) const;
   /// The cells of `grid` the re-seeding's flood fill starts at: those of the nodes standing.
   std::vector<std::size_t> nodeSeedCells(const map_detail::OccupancyGrid& grid) const;
+  /// What a re-seeding pass takes: a cell at least `min_depth` face steps from the occupied
+  /// cells, with clearance at least `min_clearance` (and under max_ray_length), no polyhedron
+  /// within `served` of it, and with `only_unseen` no vertex in clear view; `max_tries` of
+  /// a block's deepest cells are tried.
+  struct ReseedRule {
+    std::uint8_t min_depth;
+    double min_clearance;
+    double served;
+    std::size_t max_tries;
+    bool only_unseen;
+  };
+  /// The two passes: the middle of rooms and corridors (two margins clear, away from the
+  /// polyhedra), then the narrow pieces no vertex sees (down to kNarrowReseedClearance).
+  ReseedRule wideReseedRule() const;
+  ReseedRule narrowReseedRule() const;
+  /// A block's candidate (clearance, cell) among `open`, its (depth, cell) pairs that pass
+  /// the rule's depth, reordered deepest first (ties: the lower cell); cells clear beyond a
+  /// ray go to `waiting` where given (the middle of a hall larger than a node sees).
+  std::optional<std::pair<double, std::size_t>> blockCandidate(
+      const map_detail::OccupancyGrid& grid,
+      std::vector<std::pair<std::uint8_t, std::size_t>>& open, const ReseedRule& rule,
+      VertexView& view, std::set<std::size_t>* waiting) const;
+  /// The candidates grown as roots in order of decreasing clearance, each unless a
+  /// polyhedron grown meanwhile serves it, a vertex sees it (`skip_seen`) or no floor lies
+  /// below it (then it goes to `waiting` where given). False if a limit stopped the growth.
+  bool seedCandidates(const map_detail::OccupancyGrid& grid,
+                      std::vector<std::pair<double, std::size_t>>& candidates,
+                      const ReseedRule& rule, bool skip_seen, VertexView& view,
+                      std::set<std::size_t>* waiting);
+  /// One pass of the batch re-seeding over every block of `stride` cells, through the
+  /// cells `reached` marks. False if a limit stopped the growth.
   bool reseedPass(const map_detail::OccupancyGrid& grid, const map_detail::CellBytes& reached,
-                  const map_detail::CellBytes& depth, std::size_t stride, std::uint8_t min_depth,
-                  double min_clearance, bool only_unseen);
+                  const map_detail::CellBytes& depth, std::size_t stride, const ReseedRule& rule);
   /// The second pass's least clearance, in margins: a little more than the margin, so
   /// that the root's first rays leave the wall.
   static constexpr double kNarrowReseedClearance = 1.05;
@@ -198,7 +224,7 @@ class SkeletonBuilder {
   /// Re-seeding restricted to the given blocks of `stride` grid cells (updateOnline's), each
   /// with the cells it may seed at (none listed: all of them).
   void reseedBlocks(const std::map<std::array<std::size_t, 3>, std::vector<std::size_t>>& blocks,
-                    std::size_t stride);
+                    std::size_t stride, const std::vector<std::size_t>& entered);
   /// Drops the vertices flagged in `dead` and the edges flagged in `dropped` (or touching a
   /// dead vertex), renumbering the rest everywhere they are kept.
   void compactGraph(const std::vector<std::uint8_t>& dead,
@@ -253,6 +279,9 @@ class SkeletonBuilder {
   std::vector<std::uint32_t> ray_blockers_;
   /// online: re-seeding cells that waited for points (none within a ray, no floor below)
   std::set<std::size_t> reseed_waiting_;
+  /// online: the narrow pass's candidates that the last update's points came within a ray
+  /// of (space still being scanned, which growth may yet reach): offered again next update
+  std::set<std::size_t> narrow_unsettled_;
   /// online: per cell, what this update's reachesGraph knows; the cells it has set
   static constexpr std::uint8_t kReachUnknown = 0, kReachYes = 1, kReachNo = 2, kReachSearching = 3;
   std::vector<std::uint8_t> reach_memo_;

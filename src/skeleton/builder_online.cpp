@@ -58,6 +58,71 @@ class ChangedCells {
   std::unordered_set<std::uint64_t, Hash> cells_;
 };
 
+// The (depth, cell) of `cells` in `ranked`, deepest first (ties: the lower cell): depth is
+// face steps to the occupied cells, counted over the box lo..hi of the grid with a frame of
+// one cell that constrains nothing (255). Two cells of box around the cells make depths 1
+// and 2, the re-seeding rules' thresholds, exact; deeper ones only order the cells.
+void rankByDepth(const map_detail::OccupancyGrid& grid, const std::array<std::size_t, 3>& lo,
+                 const std::array<std::size_t, 3>& hi, const std::vector<std::size_t>& cells,
+                 std::vector<std::uint8_t>& depth,
+                 std::vector<std::pair<std::uint8_t, std::size_t>>& ranked) {
+  const auto& dims = grid.dims();
+  const auto face_neighbours_free = [&](std::size_t cell) {
+    const auto at = grid.coords(cell);
+    for (std::size_t a = 0; a < 3; ++a)
+      for (const int s : {-1, 1}) {
+        auto n = at;
+        if ((s < 0 && n[a] == 0) || (s > 0 && n[a] + 1 == dims[a])) continue;
+        n[a] = std::size_t(std::ptrdiff_t(n[a]) + s);
+        if (!grid.isFree(grid.index(n[0], n[1], n[2]))) return false;
+      }
+    return true;
+  };
+  ranked.clear();
+  if (std::none_of(cells.begin(), cells.end(), face_neighbours_free)) {
+    // Every cell is one step from the occupied cells: no raster needed.
+    for (const std::size_t cell : cells) ranked.emplace_back(1, cell);
+  } else {
+    // Two sweeps of the city-block distance, each taking the three neighbours it has passed.
+    const std::size_t px = hi[0] - lo[0] + 3, py = hi[1] - lo[1] + 3, pz = hi[2] - lo[2] + 3;
+    const auto pxy = std::ptrdiff_t(px * py);
+    const auto local = [&](std::size_t x, std::size_t y, std::size_t z) {
+      return (x - lo[0] + 1) + px * ((y - lo[1] + 1) + py * (z - lo[2] + 1));
+    };
+    depth.assign(px * py * pz, 255);
+    for (std::size_t z = lo[2]; z <= hi[2]; ++z)
+      for (std::size_t y = lo[1]; y <= hi[1]; ++y) {
+        std::uint8_t* row = depth.data() + local(lo[0], y, z);
+        for (std::size_t x = lo[0]; x <= hi[0]; ++x)
+          if (!grid.isFree(grid.index(x, y, z))) row[x - lo[0]] = 0;
+      }
+    const auto sweep = [&](std::ptrdiff_t step) {
+      const std::array<std::ptrdiff_t, 3> back{-step, -step * std::ptrdiff_t(px), -step * pxy};
+      for (std::size_t iz = 0; iz + 2 < pz; ++iz)
+        for (std::size_t iy = 0; iy + 2 < py; ++iy) {
+          const std::size_t z = step > 0 ? lo[2] + iz : hi[2] - iz;
+          const std::size_t y = step > 0 ? lo[1] + iy : hi[1] - iy;
+          std::uint8_t* d = depth.data() + local(step > 0 ? lo[0] : hi[0], y, z);
+          for (std::size_t ix = 0; ix + 2 < px; ++ix, d += step) {
+            if (*d == 0) continue;
+            unsigned best = *d;
+            for (const std::ptrdiff_t o : back) best = std::min(best, unsigned(d[o]) + 1u);
+            *d = std::uint8_t(std::min(best, 255u));
+          }
+        }
+    };
+    sweep(1);
+    sweep(-1);
+    for (const std::size_t cell : cells) {
+      const auto at = grid.coords(cell);
+      ranked.emplace_back(depth[local(at[0], at[1], at[2])], cell);
+    }
+  }
+  std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) {
+    return a.first > b.first || (a.first == b.first && a.second < b.second);
+  });
+}
+
 }  // namespace
 
 bool SkeletonBuilder::updateOnline(const std::vector<Vec3>& added, const KdTreeMap& fresh) {
@@ -178,7 +243,8 @@ bool SkeletonBuilder::reachesGraph(std::size_t cell) {
 
 void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added, const KdTreeMap& fresh,
                                      const std::vector<std::size_t>& entered) {
-  if (added.empty() && entered.empty()) return;
+  // An update without news still settles the narrow pieces that waited for the enclosure.
+  if (added.empty() && entered.empty() && narrow_unsettled_.empty()) return;
   const double m = params_.search_margin;
   std::vector<std::uint8_t> node_dead(nodes_.size(), 0);
   std::vector<std::uint8_t> vertex_dead(graph_.vertices.size(), 0);
@@ -362,6 +428,10 @@ void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added, const KdTre
         blocks[{at[0] / stride, at[1] / stride, at[2] / stride}].push_back(*it);
         it = reseed_waiting_.erase(it);
       }
+      for (const std::size_t c : narrow_unsettled_) {
+        const auto at = grid.coords(c);
+        blocks[{at[0] / stride, at[1] / stride, at[2] / stride}].push_back(c);
+      }
     } else if ((box.min.array() <= box.max.array()).all()) {
       const Vec3 pad = Vec3::Constant(params_.max_ray_length);
       const auto first = grid.cellOf(clampToGrid(box.min - pad));
@@ -373,7 +443,7 @@ void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added, const KdTre
             for (std::size_t x = a[0] / stride; x <= b[0] / stride; ++x) blocks[{x, y, z}];
       }
     }
-    reseedBlocks(blocks, stride);
+    reseedBlocks(blocks, stride, entered);
     bridgeStraight(std::uint32_t(kept_vertices));
   }
   // What straight segments could not join, along grid paths (a search over the grid, so
@@ -475,37 +545,25 @@ void SkeletonBuilder::compactGraph(const std::vector<std::uint8_t>& dead,
   for (FrontierRecord& fr : frontiers_) renumber(fr.gate);
 }
 
-// The batch re-seeding's first pass over the given blocks: in each, the deepest of its
-// offered cells (face steps to the occupied cells, counted over the block and two cells
-// around it) that are enclosed, held by no polyhedron and at least two margins clear; the
-// best of all blocks first, and only where no vertex is in clear view.
+// The batch re-seeding's two passes over the given blocks: in each, the deepest of its
+// offered cells that the pass's rule takes, the best of all blocks first; and, as the graph
+// grows around what it keeps, only where no vertex is in clear view.
 void SkeletonBuilder::reseedBlocks(
     const std::map<std::array<std::size_t, 3>, std::vector<std::size_t>>& blocks,
-    std::size_t stride) {
+    std::size_t stride, const std::vector<std::size_t>& entered) {
   const map_detail::OccupancyGrid& grid = *free_grid_;
-  const double m = params_.search_margin;
   const auto& dims = grid.dims();
-  std::vector<std::pair<double, std::size_t>> candidates;  // (clearance, cell)
-  std::vector<std::pair<std::uint8_t, std::size_t>> open;  // (depth, cell) of one block
-  std::vector<std::uint8_t> depth;
+  // Per block, the deepest of its offered cells that are free (and enclosed, with the
+  // inside restriction) and reached from the graph's nodes through such cells, as the batch
+  // re-seeding's flood fill reaches: as many as a pass tries, so that a pass's tries are
+  // those it would take among all the reached cells.
+  std::vector<std::vector<std::pair<std::uint8_t, std::size_t>>> block_cells;
+  const std::size_t most_tries = std::max(kReseedTriesPerBlock, kNarrowReseedTriesPerBlock);
+  constexpr std::size_t kPad = 2;  // cells of box around a block for its depths
   std::vector<std::size_t> offered;
-  constexpr std::size_t kPad = 2;
-  // Free (and enclosed, with the inside restriction) with its face neighbours free, so two
-  // steps or more from the occupied cells, and reached from the graph's nodes through such
-  // cells, as the batch re-seeding's flood fill reaches.
+  std::vector<std::uint8_t> depth;
+  std::vector<std::pair<std::uint8_t, std::size_t>> ranked;
   forgetReach();
-  const auto deep_enough = [&](std::size_t cell) {
-    if (!reachPassable(cell)) return false;
-    const auto at = grid.coords(cell);
-    for (std::size_t a = 0; a < 3; ++a)
-      for (const int s : {-1, 1}) {
-        auto n = at;
-        if ((s < 0 && n[a] == 0) || (s > 0 && n[a] + 1 == dims[a])) continue;
-        n[a] = std::size_t(std::ptrdiff_t(n[a]) + s);
-        if (!grid.isFree(grid.index(n[0], n[1], n[2]))) return false;
-      }
-    return reachesGraph(cell);
-  };
   for (const auto& [block, cells] : blocks) {
     std::array<std::size_t, 3> lo{}, hi{}, blo{}, bhi{};
     bool empty = false;
@@ -525,77 +583,41 @@ void SkeletonBuilder::reseedBlocks(
     } else {
       offered = cells;
     }
-    std::erase_if(offered, [&](std::size_t c) { return !deep_enough(c); });
-    if (offered.empty()) continue;  // no cell deep enough: no raster needed
-    // The depths over the box, with a frame of one cell that constrains nothing (255): two
-    // sweeps of the city-block distance, each taking the three neighbours it has passed.
-    const std::size_t px = hi[0] - lo[0] + 3, py = hi[1] - lo[1] + 3, pz = hi[2] - lo[2] + 3;
-    const auto pxy = std::ptrdiff_t(px * py);
-    const auto local = [&](std::size_t x, std::size_t y, std::size_t z) {
-      return (x - lo[0] + 1) + px * ((y - lo[1] + 1) + py * (z - lo[2] + 1));
-    };
-    depth.assign(px * py * pz, 255);
-    for (std::size_t z = lo[2]; z <= hi[2]; ++z)
-      for (std::size_t y = lo[1]; y <= hi[1]; ++y) {
-        std::uint8_t* row = depth.data() + local(lo[0], y, z);
-        for (std::size_t x = lo[0]; x <= hi[0]; ++x)
-          if (!grid.isFree(grid.index(x, y, z))) row[x - lo[0]] = 0;
-      }
-    const auto sweep = [&](std::ptrdiff_t step) {
-      const std::array<std::ptrdiff_t, 3> back{-step, -step * std::ptrdiff_t(px), -step * pxy};
-      for (std::size_t iz = 0; iz + 2 < pz; ++iz)
-        for (std::size_t iy = 0; iy + 2 < py; ++iy) {
-          const std::size_t z = step > 0 ? lo[2] + iz : hi[2] - iz;
-          const std::size_t y = step > 0 ? lo[1] + iy : hi[1] - iy;
-          std::uint8_t* d = depth.data() + local(step > 0 ? lo[0] : hi[0], y, z);
-          for (std::size_t ix = 0; ix + 2 < px; ++ix, d += step) {
-            if (*d == 0) continue;
-            unsigned best = *d;
-            for (const std::ptrdiff_t o : back) best = std::min(best, unsigned(d[o]) + 1u);
-            *d = std::uint8_t(std::min(best, 255u));
-          }
-        }
-    };
-    sweep(1);
-    sweep(-1);
-    // Every offered cell is two steps deep or more (deep_enough): its depth only orders it.
-    open.clear();
-    for (const std::size_t cell : offered) {
-      const auto at = grid.coords(cell);
-      open.emplace_back(depth[local(at[0], at[1], at[2])], cell);
+    std::erase_if(offered, [&](std::size_t c) { return !reachPassable(c); });
+    if (offered.empty()) continue;
+    rankByDepth(grid, lo, hi, offered, depth, ranked);
+    std::vector<std::pair<std::uint8_t, std::size_t>> kept;
+    for (const auto& entry : ranked) {
+      if (kept.size() == most_tries) break;
+      if (reachesGraph(entry.second)) kept.push_back(entry);
     }
-    const auto tries = std::min(open.size(), kReseedTriesPerBlock);
-    std::partial_sort(open.begin(), open.begin() + std::ptrdiff_t(tries), open.end(),
-                      [](const auto& a, const auto& b) {
-                        return a.first > b.first || (a.first == b.first && a.second < b.second);
-                      });
-    for (std::size_t k = 0; k < tries; ++k) {
-      const Vec3 p = grid.center(open[k].second);
-      if (polyhedra_.near(p, 2 * m)) continue;
-      const double clearance = field_.distanceUpTo(p, params_.max_ray_length);
-      if (clearance >= params_.max_ray_length && !inside_.empty())
-        reseed_waiting_.insert(open[k].second);
-      if (clearance < 2 * m || clearance >= params_.max_ray_length) continue;
-      candidates.emplace_back(clearance, open[k].second);
-      break;
-    }
+    if (!kept.empty()) block_cells.push_back(std::move(kept));
   }
-  std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const auto& a, const auto& b) { return a.first > b.first; });
   // Space a vertex already sees is served (the graph grew around it before): only unseen
   // space is seeded, or every update would add roots beside the graph it keeps.
-  VertexView view(params_.max_ray_length);
-  for (const auto& [c, cell] : candidates) {
-    const Vec3 p = grid.center(cell);
-    if (polyhedra_.near(p, 2 * m) || seesAVertex(view, p)) continue;
-    if (params_.floor_check && !floorHeightBelow(field_, p, params_.max_ray_length)) {
-      if (!inside_.empty()) reseed_waiting_.insert(cell);
-      continue;
+  std::set<std::size_t>* waiting = inside_.empty() ? nullptr : &reseed_waiting_;
+  // A narrow piece beside space still being enclosed is often the edge of a room that the
+  // next scans close and growth reaches: it waits until the enclosure around it settles
+  // (no cell newly enclosed within about a ray).
+  narrow_unsettled_.clear();
+  ChangedCells new_inside(params_.max_ray_length);
+  for (const std::size_t c : entered) new_inside.insert(grid.center(c));
+  std::vector<std::pair<std::uint8_t, std::size_t>> open;
+  std::vector<std::pair<double, std::size_t>> candidates;
+  for (const ReseedRule& rule : {wideReseedRule(), narrowReseedRule()}) {
+    VertexView view(params_.max_ray_length);
+    candidates.clear();
+    for (const auto& cells : block_cells) {
+      open = cells;
+      const auto candidate = blockCandidate(grid, open, rule, view, waiting);
+      if (!candidate) continue;
+      if (rule.only_unseen && waiting && new_inside.near(grid.center(candidate->second))) {
+        narrow_unsettled_.insert(candidate->second);
+        continue;
+      }
+      candidates.push_back(*candidate);
     }
-    ++stats_.reseeds_tried;
-    if (!expandNode(p, std::nullopt)) continue;
-    ++stats_.reseeds_grown;
-    if (!grow()) return;  // a limit stopped it
+    if (!seedCandidates(grid, candidates, rule, true, view, waiting)) return;  // a limit
   }
 }
 

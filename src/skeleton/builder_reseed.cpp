@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <set>
 #include <utility>
 #include <vector>
 
@@ -88,7 +89,6 @@ std::vector<std::size_t> SkeletonBuilder::nodeSeedCells(
 }
 
 bool SkeletonBuilder::reseedUncovered() {
-  const double m = params_.search_margin;
   const map_detail::OccupancyGrid& grid = freeGrid();
   const std::vector<std::size_t> seeds = nodeSeedCells(grid);
   // Only through the enclosed cells, with the restriction on: what lies beyond an open
@@ -98,25 +98,82 @@ bool SkeletonBuilder::reseedUncovered() {
   // Face steps to the occupied cells: one step (a face neighbour is occupied) leaves less
   // than a margin and a half at the centre, two about two margins.
   const map_detail::CellBytes depth = grid.stepsToOccupied();
-  const auto stride = std::size_t(std::max(1.0, std::round(params_.reseed_spacing / m)));
-  if (!reseedPass(grid, reached, depth, stride, 2, 2 * m, false)) return false;
-  return reseedPass(grid, reached, depth, stride, 1, kNarrowReseedClearance * m, true);
+  const auto stride =
+      std::size_t(std::max(1.0, std::round(params_.reseed_spacing / params_.search_margin)));
+  if (!reseedPass(grid, reached, depth, stride, wideReseedRule())) return false;
+  return reseedPass(grid, reached, depth, stride, narrowReseedRule());
+}
+
+SkeletonBuilder::ReseedRule SkeletonBuilder::wideReseedRule() const {
+  const double m = params_.search_margin;
+  return ReseedRule{2, 2 * m, 2 * m, kReseedTriesPerBlock, false};
+}
+
+SkeletonBuilder::ReseedRule SkeletonBuilder::narrowReseedRule() const {
+  const double m = params_.search_margin;
+  return ReseedRule{1, kNarrowReseedClearance * m, 0.0, kNarrowReseedTriesPerBlock, true};
+}
+
+std::optional<std::pair<double, std::size_t>> SkeletonBuilder::blockCandidate(
+    const map_detail::OccupancyGrid& grid, std::vector<std::pair<std::uint8_t, std::size_t>>& open,
+    const ReseedRule& rule, VertexView& view, std::set<std::size_t>* waiting) const {
+  std::erase_if(open, [&](const auto& o) { return o.first < rule.min_depth; });
+  // Deepest first (ties: the lower cell). Most blocks lie in polyhedra already built, and
+  // the tries skip those (the store only grows): a block split by walls (rooms seen
+  // through a door) still seeds the part no polyhedron reached. A few tries per block bound
+  // the cost.
+  const auto tries = std::min(open.size(), rule.max_tries);
+  std::partial_sort(open.begin(), open.begin() + std::ptrdiff_t(tries), open.end(),
+                    [](const auto& a, const auto& b) {
+                      return a.first > b.first || (a.first == b.first && a.second < b.second);
+                    });
+  for (std::size_t k = 0; k < tries; ++k) {
+    const Vec3 p = grid.center(open[k].second);
+    if (polyhedra_.near(p, rule.served)) continue;
+    // Beyond max_ray_length (the middle of a hall larger than a node sees) the next cell of
+    // the block may still do.
+    const double clearance = field_.distanceUpTo(p, params_.max_ray_length);
+    if (clearance >= params_.max_ray_length && waiting) waiting->insert(open[k].second);
+    if (clearance < rule.min_clearance || clearance >= params_.max_ray_length) continue;
+    // The second pass looks on past the cells a vertex sees (a block split by walls into
+    // pieces one of which a vertex serves); the costliest test, so the last.
+    if (rule.only_unseen && seesAVertex(view, p)) continue;
+    return std::make_pair(clearance, open[k].second);
+  }
+  return std::nullopt;
+}
+
+bool SkeletonBuilder::seedCandidates(const map_detail::OccupancyGrid& grid,
+                                     std::vector<std::pair<double, std::size_t>>& candidates,
+                                     const ReseedRule& rule, bool skip_seen, VertexView& view,
+                                     std::set<std::size_t>* waiting) {
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (const auto& [clearance, cell] : candidates) {
+    const Vec3 p = grid.center(cell);
+    if (polyhedra_.near(p, rule.served) || (skip_seen && seesAVertex(view, p))) continue;
+    if (params_.floor_check && !floorHeightBelow(field_, p, params_.max_ray_length)) {
+      if (waiting) waiting->insert(cell);
+      continue;
+    }
+    ++stats_.reseeds_tried;
+    if (!expandNode(p, std::nullopt)) continue;
+    ++stats_.reseeds_grown;
+    if (!grow()) return false;
+  }
+  return true;
 }
 
 bool SkeletonBuilder::reseedPass(const map_detail::OccupancyGrid& grid,
                                  const map_detail::CellBytes& reached,
                                  const map_detail::CellBytes& depth, std::size_t stride,
-                                 std::uint8_t min_depth, double min_clearance, bool only_unseen) {
-  const double m = params_.search_margin;
+                                 const ReseedRule& rule) {
   const auto& dims = grid.dims();
-  const double served = only_unseen ? 0.0 : 2 * m;  // distance to a polyhedron that serves
-  const std::size_t max_tries = only_unseen ? kNarrowReseedTriesPerBlock : kReseedTriesPerBlock;
   // Vertices in buckets, for "a vertex in clear view"; those added by the pass go in as
   // they come.
   VertexView view(params_.max_ray_length);
-  const auto sees_a_vertex = [&](const Vec3& p) { return seesAVertex(view, p); };
-  std::vector<std::pair<double, Vec3>> candidates;
-  std::vector<std::pair<std::uint8_t, std::uint32_t>> open;  // (depth, cell) of one block
+  std::vector<std::pair<double, std::size_t>> candidates;
+  std::vector<std::pair<std::uint8_t, std::size_t>> open;  // (depth, cell) of one block
   for (std::size_t bz = 0; bz < dims[2]; bz += stride) {
     for (std::size_t by = 0; by < dims[1]; by += stride) {
       for (std::size_t bx = 0; bx < dims[0]; bx += stride) {
@@ -125,45 +182,15 @@ bool SkeletonBuilder::reseedPass(const map_detail::OccupancyGrid& grid,
           for (std::size_t y = by; y < std::min(dims[1], by + stride); ++y)
             for (std::size_t x = bx; x < std::min(dims[0], bx + stride); ++x) {
               const std::size_t cell = grid.index(x, y, z);
-              if (depth[cell] >= min_depth && reached[cell]) open.emplace_back(depth[cell], cell);
+              if (depth[cell] >= rule.min_depth && reached[cell])
+                open.emplace_back(depth[cell], cell);
             }
-        // Deepest first (ties: the lower cell). Most blocks lie in polyhedra already built,
-        // and the loop below skips those (the store only grows): a block split by walls
-        // (rooms seen through a door) still seeds the part no polyhedron reached. A few
-        // tries per block bound the cost.
-        const auto tries = std::min(open.size(), max_tries);
-        std::partial_sort(open.begin(), open.begin() + std::ptrdiff_t(tries), open.end(),
-                          [](const auto& a, const auto& b) {
-                            return a.first > b.first || (a.first == b.first && a.second < b.second);
-                          });
-        for (std::size_t k = 0; k < tries; ++k) {
-          const Vec3 p = grid.center(open[k].second);
-          if (polyhedra_.near(p, served)) continue;
-          // The second pass looks on past the cells a vertex sees (a block split by walls
-          // into pieces one of which a vertex serves).
-          if (only_unseen && sees_a_vertex(p)) continue;
-          // Beyond max_ray_length (the middle of a hall larger than a node sees) the next
-          // cell of the block may still do.
-          const double clearance = field_.distanceUpTo(p, params_.max_ray_length);
-          if (clearance < min_clearance || clearance >= params_.max_ray_length) continue;
-          candidates.emplace_back(clearance, p);
-          break;
-        }
+        if (const auto candidate = blockCandidate(grid, open, rule, view, nullptr))
+          candidates.push_back(*candidate);
       }
     }
   }
-  std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const auto& a, const auto& b) { return a.first > b.first; });
-  for (const auto& [c, p] : candidates) {
-    if (polyhedra_.near(p, served)) continue;
-    if (only_unseen && sees_a_vertex(p)) continue;
-    if (params_.floor_check && !floorHeightBelow(field_, p, params_.max_ray_length)) continue;
-    ++stats_.reseeds_tried;
-    if (!expandNode(p, std::nullopt)) continue;
-    ++stats_.reseeds_grown;
-    if (!grow()) return false;
-  }
-  return true;
+  return seedCandidates(grid, candidates, rule, rule.only_unseen, view, nullptr);
 }
 
 }  // namespace skelgraph::detail
