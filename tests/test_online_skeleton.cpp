@@ -428,9 +428,10 @@ TEST(LocalOnline, ASealedBoxSeenLaterIsNotSeeded) {
 }
 
 // A low duct with a bend, seen after the room it opens from: narrower than two margins, so
-// the first re-seeding pass leaves it, and past the bend no vertex of the room sees it. The
-// batch build's second pass seeds it; an update does once the enclosure around it has
-// stopped changing (the update that closed it in leaves it waiting), and links it to the graph.
+// the first re-seeding pass leaves it, and past the bend no vertex sees it (the room's are
+// more than a ray away, the bend hides it from the first leg). The batch build's second
+// pass seeds it; an update does once the enclosure around it has stopped changing (the
+// update that closed it in leaves it waiting), and links it to the graph.
 TEST(LocalOnline, ANarrowPieceNoVertexSeesIsSeededOnceItsEnclosureSettles) {
   SkeletonParams params = preset("machine_hall");
   const Aabb bounds{{0, 0, 0}, {20, 10, 3}};

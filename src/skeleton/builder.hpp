@@ -133,9 +133,10 @@ class SkeletonBuilder {
   /// polyhedra), then the narrow pieces no vertex sees (down to kNarrowReseedClearance).
   ReseedRule wideReseedRule() const;
   ReseedRule narrowReseedRule() const;
-  /// A block's candidate (clearance, cell) among `open`, its (depth, cell) pairs that pass
-  /// the rule's depth, reordered deepest first (ties: the lower cell); cells clear beyond a
-  /// ray go to `waiting` where given (the middle of a hall larger than a node sees).
+  /// A block's candidate (clearance, cell) among `open`, its (depth, cell) pairs (those
+  /// shallower than the rule's depth are dropped, the rest reordered deepest first, ties: the
+  /// lower cell); cells clear beyond a ray go to `waiting` where given (the middle of a hall
+  /// larger than a node sees).
   std::optional<std::pair<double, std::size_t>> blockCandidate(
       const map_detail::OccupancyGrid& grid,
       std::vector<std::pair<std::uint8_t, std::size_t>>& open, const ReseedRule& rule,
@@ -221,8 +222,18 @@ class SkeletonBuilder {
   bool reachPassable(std::size_t cell) const;
   /// Cycle closing along grid paths among the vertices in `region`, through its cells.
   void closeGridCyclesWithin(const Aabb& region);
+  /// Per block (of `stride` cells, with the cells it offers: none listed, all of them), the
+  /// deepest of its offered cells, at least `least_depth` face steps from the occupied cells,
+  /// that are free (and enclosed, with the inside restriction) and reached from the graph's
+  /// nodes through such cells, as the batch re-seeding's flood fill reaches; at most
+  /// `most_tries`, so that a pass's tries are those it would take among all reached cells.
+  /// Depths are counted over the block and two cells around it.
+  std::vector<std::vector<std::pair<std::uint8_t, std::size_t>>> reseedBlockCells(
+      const std::map<std::array<std::size_t, 3>, std::vector<std::size_t>>& blocks,
+      std::size_t stride, std::uint8_t least_depth, std::size_t most_tries);
   /// Re-seeding restricted to the given blocks of `stride` grid cells (updateOnline's), each
-  /// with the cells it may seed at (none listed: all of them).
+  /// with the cells it may seed at (none listed: all of them); `entered`, the cells the update
+  /// enclosed, hold back the second pass's candidates near them.
   void reseedBlocks(const std::map<std::array<std::size_t, 3>, std::vector<std::size_t>>& blocks,
                     std::size_t stride, const std::vector<std::size_t>& entered);
   /// Drops the vertices flagged in `dead` and the edges flagged in `dropped` (or touching a
@@ -279,8 +290,9 @@ class SkeletonBuilder {
   std::vector<std::uint32_t> ray_blockers_;
   /// online: re-seeding cells that waited for points (none within a ray, no floor below)
   std::set<std::size_t> reseed_waiting_;
-  /// online: the narrow pass's candidates that the last update's points came within a ray
-  /// of (space still being scanned, which growth may yet reach): offered again next update
+  /// online, with the inside restriction: the second re-seeding pass's candidates that cells
+  /// newly enclosed near them held back (space still being closed in, which growth may yet
+  /// reach); offered again at the next update, one without new points included
   std::set<std::size_t> narrow_unsettled_;
   /// online: per cell, what this update's reachesGraph knows; the cells it has set
   static constexpr std::uint8_t kReachUnknown = 0, kReachYes = 1, kReachNo = 2, kReachSearching = 3;

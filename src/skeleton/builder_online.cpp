@@ -428,6 +428,7 @@ void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added, const KdTre
         blocks[{at[0] / stride, at[1] / stride, at[2] / stride}].push_back(*it);
         it = reseed_waiting_.erase(it);
       }
+      // The second pass's candidates that the enclosure changing near them held back.
       for (const std::size_t c : narrow_unsettled_) {
         const auto at = grid.coords(c);
         blocks[{at[0] / stride, at[1] / stride, at[2] / stride}].push_back(c);
@@ -545,20 +546,12 @@ void SkeletonBuilder::compactGraph(const std::vector<std::uint8_t>& dead,
   for (FrontierRecord& fr : frontiers_) renumber(fr.gate);
 }
 
-// The batch re-seeding's two passes over the given blocks: in each, the deepest of its
-// offered cells that the pass's rule takes, the best of all blocks first; and, as the graph
-// grows around what it keeps, only where no vertex is in clear view.
-void SkeletonBuilder::reseedBlocks(
+std::vector<std::vector<std::pair<std::uint8_t, std::size_t>>> SkeletonBuilder::reseedBlockCells(
     const std::map<std::array<std::size_t, 3>, std::vector<std::size_t>>& blocks,
-    std::size_t stride, const std::vector<std::size_t>& entered) {
+    std::size_t stride, std::uint8_t least_depth, std::size_t most_tries) {
   const map_detail::OccupancyGrid& grid = *free_grid_;
   const auto& dims = grid.dims();
-  // Per block, the deepest of its offered cells that are free (and enclosed, with the
-  // inside restriction) and reached from the graph's nodes through such cells, as the batch
-  // re-seeding's flood fill reaches: as many as a pass tries, so that a pass's tries are
-  // those it would take among all the reached cells.
   std::vector<std::vector<std::pair<std::uint8_t, std::size_t>>> block_cells;
-  const std::size_t most_tries = std::max(kReseedTriesPerBlock, kNarrowReseedTriesPerBlock);
   constexpr std::size_t kPad = 2;  // cells of box around a block for its depths
   std::vector<std::size_t> offered;
   std::vector<std::uint8_t> depth;
@@ -582,43 +575,74 @@ void SkeletonBuilder::reseedBlocks(
           for (std::size_t x = blo[0]; x <= bhi[0]; ++x) offered.push_back(grid.index(x, y, z));
     } else {
       offered = cells;
+      std::sort(offered.begin(), offered.end());  // a cell may come twice (held back, waiting)
+      offered.erase(std::unique(offered.begin(), offered.end()), offered.end());
     }
     std::erase_if(offered, [&](std::size_t c) { return !reachPassable(c); });
     if (offered.empty()) continue;
     rankByDepth(grid, lo, hi, offered, depth, ranked);
     std::vector<std::pair<std::uint8_t, std::size_t>> kept;
     for (const auto& entry : ranked) {
-      if (kept.size() == most_tries) break;
+      if (kept.size() == most_tries || entry.first < least_depth) break;
       if (reachesGraph(entry.second)) kept.push_back(entry);
     }
     if (!kept.empty()) block_cells.push_back(std::move(kept));
   }
+  return block_cells;
+}
+
+// The batch re-seeding's passes over the given blocks: in each, the deepest of its offered
+// cells that the pass's rule takes, the best of all blocks first; and, as the graph grows
+// around what it keeps, only where no vertex is in clear view.
+void SkeletonBuilder::reseedBlocks(
+    const std::map<std::array<std::size_t, 3>, std::vector<std::size_t>>& blocks,
+    std::size_t stride, const std::vector<std::size_t>& entered) {
+  const map_detail::OccupancyGrid& grid = *free_grid_;
+  // With the inside restriction, the second pass too. A narrow piece beside space still
+  // being enclosed is often the edge of a room that the next scans close and growth reaches:
+  // it waits until the enclosure around it settles (no cell newly enclosed in the coarse
+  // cells of a ray's side around it). Without the restriction every block near the new
+  // points would be tried at every update, and nothing tells a settled piece.
+  const bool inside = !inside_.empty();
+  std::vector<ReseedRule> rules{wideReseedRule()};
+  if (inside) rules.push_back(narrowReseedRule());
+  std::uint8_t least_depth = 255;
+  std::size_t most_tries = 0;
+  for (const ReseedRule& rule : rules) {
+    least_depth = std::min(least_depth, rule.min_depth);
+    most_tries = std::max(most_tries, rule.max_tries);
+  }
+  const auto block_cells = reseedBlockCells(blocks, stride, least_depth, most_tries);
   // Space a vertex already sees is served (the graph grew around it before): only unseen
   // space is seeded, or every update would add roots beside the graph it keeps.
-  std::set<std::size_t>* waiting = inside_.empty() ? nullptr : &reseed_waiting_;
-  // A narrow piece beside space still being enclosed is often the edge of a room that the
-  // next scans close and growth reaches: it waits until the enclosure around it settles
-  // (no cell newly enclosed within about a ray).
-  narrow_unsettled_.clear();
+  std::set<std::size_t>* waiting = inside ? &reseed_waiting_ : nullptr;
+  std::set<std::size_t> unsettled;
   ChangedCells new_inside(params_.max_ray_length);
   for (const std::size_t c : entered) new_inside.insert(grid.center(c));
   std::vector<std::pair<std::uint8_t, std::size_t>> open;
   std::vector<std::pair<double, std::size_t>> candidates;
-  for (const ReseedRule& rule : {wideReseedRule(), narrowReseedRule()}) {
+  for (const ReseedRule& rule : rules) {
     VertexView view(params_.max_ray_length);
     candidates.clear();
     for (const auto& cells : block_cells) {
       open = cells;
       const auto candidate = blockCandidate(grid, open, rule, view, waiting);
       if (!candidate) continue;
-      if (rule.only_unseen && waiting && new_inside.near(grid.center(candidate->second))) {
-        narrow_unsettled_.insert(candidate->second);
+      if (rule.only_unseen && new_inside.near(grid.center(candidate->second))) {
+        unsettled.insert(candidate->second);
         continue;
       }
       candidates.push_back(*candidate);
     }
-    if (!seedCandidates(grid, candidates, rule, true, view, waiting)) return;  // a limit
+    if (!seedCandidates(grid, candidates, rule, true, view, waiting)) {
+      // A limit cut the update: what the second pass had left to try is offered again.
+      if (inside)
+        for (const auto& cells : block_cells)
+          for (const auto& entry : cells) narrow_unsettled_.insert(entry.second);
+      return;
+    }
   }
+  narrow_unsettled_ = std::move(unsettled);
 }
 
 BuildResult SkeletonBuilder::onlineResult() const {
