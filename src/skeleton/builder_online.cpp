@@ -626,7 +626,10 @@ void SkeletonBuilder::reseedBlocks(
     candidates.clear();
     for (const auto& cells : block_cells) {
       open = cells;
-      const auto candidate = blockCandidate(grid, open, rule, view, waiting);
+      // A cell clear beyond a ray waits for points in the first pass only: the second skips
+      // none that the first would take.
+      const auto candidate =
+          blockCandidate(grid, open, rule, view, rule.only_unseen ? nullptr : waiting);
       if (!candidate) continue;
       if (rule.only_unseen && new_inside.near(grid.center(candidate->second))) {
         unsettled.insert(candidate->second);
