@@ -389,6 +389,23 @@ void addBoxFaces(const Aabb& box, double step, PointCloud& cloud) {
     }
 }
 
+// A room of 10 x 10 x 3 m: its floor (points 0.1 m apart) and its walls at x = 0, y = 0,
+// y = 10 and x = 10 (`wall_step` apart), the last less the points (y, z) of `opening`.
+template <class Opening>
+PointCloud roomOpeningAtX10(double wall_step, const Opening& opening) {
+  PointCloud room;
+  for (double x = 0; x <= 10; x += 0.1)
+    for (double y = 0; y <= 10; y += 0.1) room.points.emplace_back(float(x), float(y), 0.0f);
+  for (double s = 0; s <= 10; s += wall_step)
+    for (double z = 0; z <= 3; z += wall_step) {
+      room.points.emplace_back(float(s), 0.0f, float(z));
+      room.points.emplace_back(float(s), 10.0f, float(z));
+      room.points.emplace_back(0.0f, float(s), float(z));
+      if (!opening(s, z)) room.points.emplace_back(10.0f, float(s), float(z));
+    }
+  return room;
+}
+
 // A sealed box that a later scan reveals beside the room the graph stands in: its inside is
 // free space that no path from the graph reaches, which the batch re-seeding never seeds (its
 // flood fill from the nodes does not get there), and neither does an update; with the inside
@@ -399,17 +416,9 @@ TEST(LocalOnline, ASealedBoxSeenLaterIsNotSeeded) {
     SkeletonParams params = preset("machine_hall");
     params.inside_fraction = inside_fraction;
     const Aabb bounds{{0, 0, 0}, {20, 10, 3}};
-    // A room of 10 x 10 m with its floor and walls; beyond it nothing is seen yet.
-    PointCloud room;
-    for (double x = 0; x <= 10; x += 0.1)
-      for (double y = 0; y <= 10; y += 0.1) room.points.emplace_back(float(x), float(y), 0.0f);
-    for (double s = 0; s <= 10; s += 0.1)
-      for (double z = 0; z <= 3; z += 0.1) {
-        room.points.emplace_back(float(s), 0.0f, float(z));
-        room.points.emplace_back(float(s), 10.0f, float(z));
-        room.points.emplace_back(0.0f, float(s), float(z));
-        if (s < 4 || s > 6) room.points.emplace_back(10.0f, float(s), float(z));  // a door
-      }
+    // A room with a door; beyond it nothing is seen yet.
+    const PointCloud room =
+        roomOpeningAtX10(0.1, [](double y, double) { return y >= 4 && y <= 6; });
     OnlineSkeleton online(params, bounds, localOptions());
     online.addPoints(room);
     ASSERT_GT(online.graph().vertices.size(), 0u);
@@ -435,19 +444,9 @@ TEST(LocalOnline, ASealedBoxSeenLaterIsNotSeeded) {
 TEST(LocalOnline, ANarrowPieceNoVertexSeesIsSeededOnceItsEnclosureSettles) {
   SkeletonParams params = preset("machine_hall");
   const Aabb bounds{{0, 0, 0}, {20, 10, 3}};
-  // A room of 10 x 10 m with its floor and walls, a hole at the foot of one wall.
-  const Aabb hole{{10, 4.7, 0}, {10, 5.5, 0.7}};
-  PointCloud room;
-  for (double x = 0; x <= 10; x += 0.1)
-    for (double y = 0; y <= 10; y += 0.1) room.points.emplace_back(float(x), float(y), 0.0f);
-  for (double s = 0; s <= 10; s += 0.05)
-    for (double z = 0; z <= 3; z += 0.05) {
-      room.points.emplace_back(float(s), 0.0f, float(z));
-      room.points.emplace_back(float(s), 10.0f, float(z));
-      room.points.emplace_back(0.0f, float(s), float(z));
-      if (!(s > hole.min.y() && s < hole.max.y() && z < hole.max.z()))
-        room.points.emplace_back(10.0f, float(s), float(z));
-    }
+  // A room with a hole at the foot of one wall.
+  const PointCloud room =
+      roomOpeningAtX10(0.05, [](double y, double z) { return y > 4.7 && y < 5.5 && z < 0.7; });
   OnlineSkeleton online(params, bounds, localOptions());
   online.addPoints(room);
   ASSERT_GT(online.graph().vertices.size(), 0u);

@@ -56,7 +56,7 @@ class VoxelSet {
   // The top bits of the product (Fibonacci hashing): every bit of the key moves them, where
   // low bits would leave out z (the high third of the key).
   static std::size_t slotOf(std::uint64_t packed, std::size_t mask) {
-    return std::size_t((packed * 0x9E3779B97F4A7C15ull) >> (64 - std::popcount(mask)));
+    return std::size_t((packed * 0x9E3779B97F4A7C15ull) >> (64 - std::countr_one(mask)));
   }
   // The brick's number, made (all bits clear) if it is not held yet.
   std::size_t brickOf(std::uint64_t packed) {

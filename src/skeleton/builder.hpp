@@ -219,7 +219,9 @@ class SkeletonBuilder {
   /// answer for the rest of the update, so a piece is searched about once.
   void forgetReach();
   bool reachesGraph(std::size_t cell);
-  bool reachPassable(std::size_t cell) const;
+  /// A free cell of the one-margin grid (enclosed, with the inside restriction): what the
+  /// online reach search and cycle closing pass through.
+  bool passableCell(std::size_t cell) const;
   /// Cycle closing along grid paths among the vertices in `region`, through its cells.
   void closeGridCyclesWithin(const Aabb& region);
   /// Per block (of `stride` cells, with the cells it offers: none listed, all of them), the

@@ -206,19 +206,19 @@ void SkeletonBuilder::forgetReach() {
   for (const std::size_t c : reach_touched_) reach_memo_[c] = kReachUnknown;
   reach_touched_.clear();
   for (const std::size_t c : nodeSeedCells(*free_grid_)) {
-    if (reach_memo_[c] != kReachUnknown || !reachPassable(c)) continue;
+    if (reach_memo_[c] != kReachUnknown || !passableCell(c)) continue;
     reach_memo_[c] = kReachYes;
     reach_touched_.push_back(std::uint32_t(c));
   }
 }
 
-bool SkeletonBuilder::reachPassable(std::size_t cell) const {
+bool SkeletonBuilder::passableCell(std::size_t cell) const {
   return free_grid_->isFree(cell) && (inside_.empty() || map_detail::testCellBit(inside_, cell));
 }
 
 bool SkeletonBuilder::reachesGraph(std::size_t cell) {
   if (reach_memo_[cell] != kReachUnknown) return reach_memo_[cell] == kReachYes;
-  if (!reachPassable(cell)) return false;
+  if (!passableCell(cell)) return false;
   // Breadth-first until a cell known to reach (a node's), or the whole piece: every cell
   // passed shares the answer.
   const std::size_t first = reach_touched_.size();
@@ -230,7 +230,7 @@ bool SkeletonBuilder::reachesGraph(std::size_t cell) {
       if (found) return;
       if (reach_memo_[n] == kReachYes) {
         found = true;
-      } else if (reach_memo_[n] == kReachUnknown && reachPassable(n)) {
+      } else if (reach_memo_[n] == kReachUnknown && passableCell(n)) {
         reach_memo_[n] = kReachSearching;
         reach_touched_.push_back(std::uint32_t(n));
       }
@@ -490,7 +490,7 @@ void SkeletonBuilder::closeGridCyclesWithin(const Aabb& region) {
     for (std::size_t y = lo[1]; y <= hi[1]; ++y)
       for (std::size_t x = lo[0]; x <= hi[0]; ++x) {
         const std::size_t c = grid.index(x, y, z);
-        if (inside_.empty() ? !grid.isFree(c) : !map_detail::testCellBit(inside_, c)) continue;
+        if (!passableCell(c)) continue;
         const std::size_t l = local.index(x - lo[0], y - lo[1], z - lo[2]);
         passable[l >> 6] |= std::uint64_t(1) << (l & 63);
       }
@@ -578,7 +578,7 @@ std::vector<std::vector<std::pair<std::uint8_t, std::size_t>>> SkeletonBuilder::
       std::sort(offered.begin(), offered.end());  // a cell may come twice (held back, waiting)
       offered.erase(std::unique(offered.begin(), offered.end()), offered.end());
     }
-    std::erase_if(offered, [&](std::size_t c) { return !reachPassable(c); });
+    std::erase_if(offered, [&](std::size_t c) { return !passableCell(c); });
     if (offered.empty()) continue;
     rankByDepth(grid, lo, hi, offered, depth, ranked);
     std::vector<std::pair<std::uint8_t, std::size_t>> kept;
