@@ -9,6 +9,26 @@
 
 namespace skelgraph::map_detail {
 
+/// Bits of cells first .. first + count - 1 (count 1..64) in bits of freeBits()' layout, bit
+/// i for cell first + i; the higher bits are zero.
+inline std::uint64_t cellBitsAt(const std::vector<std::uint64_t>& bits, std::size_t first,
+                                std::size_t count) {
+  const std::size_t w = first >> 6, s = first & 63;
+  std::uint64_t out = bits[w] >> s;
+  if (s != 0 && s + count > 64) out |= bits[w + 1] << (64 - s);
+  return count == 64 ? out : out & ((std::uint64_t(1) << count) - 1);
+}
+
+/// Clears the cells first .. first + count - 1 (count 1..64) whose bit is set in `which`
+/// (bit i: cell first + i).
+inline void clearCellBits(std::vector<std::uint64_t>& bits, std::size_t first, std::size_t count,
+                          std::uint64_t which) {
+  if (count < 64) which &= (std::uint64_t(1) << count) - 1;
+  const std::size_t w = first >> 6, s = first & 63;
+  bits[w] &= ~(which << s);
+  if (s != 0 && s + count > 64) bits[w + 1] &= ~(which >> (64 - s));
+}
+
 /// One bit per cell of a grid with `pad` cells of padding on both sides; with pad at least
 /// one z-layer, one row and 64 (nx ny + nx + 64), the 3x3x3 block of any cell can be read
 /// without bounds checks.

@@ -5,6 +5,7 @@
 // enclosed), grow again; the uncovered space around the change is re-seeded and the pieces
 // bridged by straight segments. The inside test's grid takes the points cell by cell.
 
+#include "map/cell_bits.hpp"
 #include "map/enclosure.hpp"
 #include "skeleton/builder.hpp"
 #include "skeleton/floor_check.hpp"
@@ -485,15 +486,21 @@ void SkeletonBuilder::closeGridCyclesWithin(const Aabb& region) {
   }
   // A crop of the grid to the region: the partition's tables follow the region, not the map.
   const map_detail::OccupancyGrid local = grid.crop(lo, hi);
-  std::vector<std::uint64_t> passable((local.cellCount() + 63) / 64, 0);
-  for (std::size_t z = lo[2]; z <= hi[2]; ++z)
-    for (std::size_t y = lo[1]; y <= hi[1]; ++y)
-      for (std::size_t x = lo[0]; x <= hi[0]; ++x) {
-        const std::size_t c = grid.index(x, y, z);
-        if (!passableCell(c)) continue;
-        const std::size_t l = local.index(x - lo[0], y - lo[1], z - lo[2]);
-        passable[l >> 6] |= std::uint64_t(1) << (l & 63);
+  // The passable cells of the crop (passableCell), a row of up to 64 cells at a time.
+  std::vector<std::uint64_t> passable = local.freeBits();
+  if (!inside_.empty()) {
+    const std::size_t row = hi[0] - lo[0] + 1;
+    for (std::size_t z = lo[2]; z <= hi[2]; ++z)
+      for (std::size_t y = lo[1]; y <= hi[1]; ++y) {
+        const std::size_t from = grid.index(lo[0], y, z);
+        const std::size_t to = local.index(0, y - lo[1], z - lo[2]);
+        for (std::size_t x = 0; x < row; x += 64) {
+          const std::size_t count = std::min<std::size_t>(64, row - x);
+          const std::uint64_t outside = ~map_detail::cellBitsAt(inside_, from + x, count);
+          map_detail::clearCellBits(passable, to + x, count, outside);
+        }
       }
+  }
   std::vector<std::pair<std::uint32_t, std::uint32_t>> sources;
   for (std::uint32_t v = 0; v < graph_.vertices.size(); ++v) {
     const auto cell = grid.cellOf(graph_.vertices[v].position);

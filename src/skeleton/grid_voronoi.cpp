@@ -179,6 +179,10 @@ GridVoronoi::GridVoronoi(const map_detail::OccupancyGrid& grid,
     }
     return std::pair<std::size_t, bool>(index, added);
   };
+  // Whether `passable` leaves out all of the `count` cells from `first`.
+  const auto left_out = [passable](std::size_t first, std::size_t count) {
+    return passable != nullptr && map_detail::cellBitsAt(*passable, first, count) == 0;
+  };
   const auto scan = [&](std::size_t begin, std::size_t end, Found& found) {
     std::uint32_t last_a = kNone, last_b = kNone;
     std::size_t last = 0;
@@ -213,6 +217,8 @@ GridVoronoi::GridVoronoi(const map_detail::OccupancyGrid& grid,
     if (forward_count == 13) {
       const __m128i zero = _mm_setzero_si128();
       for (const std::size_t simd_end = std::min(end, bulk_end); cell + 4 <= simd_end; cell += 4) {
+        // Four cells `passable` leaves out meet nothing (no label).
+        if (left_out(cell, 4)) continue;
         const __m128i moves = _mm_loadu_si128(reinterpret_cast<const __m128i*>(open + cell));
         // Four cells without open moves (obstacles, the planes' layers) meet nothing.
         if (_mm_movemask_epi8(_mm_cmpeq_epi32(moves, zero)) == 0xffff) continue;
@@ -239,6 +245,7 @@ GridVoronoi::GridVoronoi(const map_detail::OccupancyGrid& grid,
     }
 #endif
     for (; cell < end; ++cell) {
+      if (left_out(cell, 1)) continue;
       for (std::uint32_t moves = forward & open[cell]; moves != 0; moves &= moves - 1) {
         const auto k = std::size_t(std::countr_zero(moves));
         const std::size_t there = cell + std::size_t(offset[k]);
