@@ -277,6 +277,37 @@ TEST_F(LocalOnlineTest, EveryUpdateIsValidAgainstTheMapAsItIsThen) {
   }
 }
 
+// The local engine keeps more per cell of its grid than a batch build: a limit the batch
+// build fits in refuses it, before the grid is allocated.
+TEST_F(LocalOnlineTest, ItsGridIsHeldToTheMemoryLimitAtWhatTheEngineKeepsPerCell) {
+  const SkeletonParams params = preset(scene_->preset);
+  double cells = 1;
+  for (int a = 0; a < 3; ++a)
+    cells *= std::ceil(scene_->bounds.extent()[a] / params.search_margin - 1e-9);
+  const PointCloud& first = (*scans_)[0].cloud;
+  PipelineOptions batch;
+  batch.bounds = scene_->bounds;
+  batch.build.memory_limit_bytes = std::size_t(cells) * BuildOptions::kReseedBytesPerCell;
+  EXPECT_GT(buildFromCloud(first, params, batch).graph.vertices.size(), 0u);
+  OnlineOptions tight = localOptions();
+  tight.build.memory_limit_bytes = batch.build.memory_limit_bytes;
+  OnlineSkeleton refused(params, scene_->bounds, tight);
+  try {
+    refused.addPoints(first);
+    FAIL() << "expected MemoryLimitError";
+  } catch (const MemoryLimitError& e) {
+    EXPECT_NE(std::string(e.what()).find(std::to_string(BuildOptions::kOnlineBytesPerCell) +
+                                         " bytes per cell"),
+              std::string::npos)
+        << e.what();
+  }
+  OnlineOptions enough = localOptions();
+  enough.build.memory_limit_bytes = std::size_t(cells) * BuildOptions::kOnlineBytesPerCell;
+  OnlineSkeleton online(params, scene_->bounds, enough);
+  online.addPoints(first);
+  EXPECT_GT(online.graph().vertices.size(), 0u);
+}
+
 // The same sequence gives the same graph at every step, at every thread count.
 TEST_F(LocalOnlineTest, AReplayIsDeterministicAtEveryThreadCount) {
   const SkeletonParams params = preset(scene_->preset);

@@ -38,13 +38,19 @@ struct BuildOptions {
   /// byte-identical for every thread count.
   int threads = 1;
   /// Memory cap (bytes) for the build's grids: the re-seeding's occupancy grid (cells of one
-  /// search_margin over the bounds, kReseedBytesPerCell each) throws MemoryLimitError
-  /// before it is allocated (buildFromCloud checks it before the build starts).
+  /// search_margin over the bounds, kReseedBytesPerCell each, kOnlineBytesPerCell for the
+  /// online skeleton's local engine) throws MemoryLimitError before it is allocated
+  /// (buildFromCloud checks it before the build starts).
   std::size_t memory_limit_bytes = kDefaultMemoryLimitBytes;
   /// The most the build's grid searches keep per cell at once: the grid's occupancy byte
   /// and 4-byte open-move mask, and the Voronoi partition's label, depth, queue place,
   /// parent's place and queue entries (4 bytes each) and visited bit.
   static constexpr std::size_t kReseedBytesPerCell = 26;
+  /// The same for the online skeleton's local engine, which keeps besides per cell the
+  /// enclosure's 4-byte direction mask, the reach search's answer byte and 4-byte queue
+  /// entry, and for its cycle closing a crop of the grid (up to the whole grid) with the
+  /// partition's entries and the enclosed and passable bits.
+  static constexpr std::size_t kOnlineBytesPerCell = 41;
   /// The map's bounding box, where known: the sides of the bounds that cut into it are a
   /// crop, and the inside test (inside_fraction) takes them as closed. Unset: every side
   /// is open (the bounds are the scan's own extent, beyond which it saw nothing).

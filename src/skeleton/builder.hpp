@@ -183,7 +183,7 @@ class SkeletonBuilder {
   /// With more than one thread, a worker builds the grid while growth runs: it needs only
   /// the map and the bounds, and growth does not read it.
   void startFreeGrid();
-  void buildFreeGrid();
+  void buildFreeGrid(std::size_t bytes_per_cell = BuildOptions::kReseedBytesPerCell);
   /// Ours: the enclosed cells of the free grid (inside_fraction > 0), into inside_.
   void markInside();
   /// Whether p lies in or beside an enclosed cell of the free grid (inside_fraction); true

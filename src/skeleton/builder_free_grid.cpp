@@ -17,11 +17,16 @@ namespace skelgraph::detail {
 // place (three entries), a queue entry and a visited bit.
 static_assert(BuildOptions::kReseedBytesPerCell >=
               map_detail::OccupancyGrid::kOwnBytesPerCell + 5 * 4 + 1);
+// Online, besides: the tracker's mask, the reach byte and queue entry, the crop (its own
+// bytes, five bits rounded up to a byte: visited, enclosed twice, passable).
+static_assert(BuildOptions::kOnlineBytesPerCell >= BuildOptions::kReseedBytesPerCell + 4 + 1 + 4 +
+                                                       map_detail::OccupancyGrid::kOwnBytesPerCell +
+                                                       1);
 
-void SkeletonBuilder::buildFreeGrid() {
+void SkeletonBuilder::buildFreeGrid(std::size_t bytes_per_cell) {
   const double m = params_.search_margin;
   free_grid_.emplace(field_, field_.bounds(), m, m, std::size_t(1) << 31,
-                     options_.memory_limit_bytes, BuildOptions::kReseedBytesPerCell);
+                     options_.memory_limit_bytes, bytes_per_cell);
 }
 
 void SkeletonBuilder::markInside() {

@@ -131,7 +131,7 @@ bool SkeletonBuilder::updateOnline(const std::vector<Vec3>& added, const KdTreeM
   started_ = std::chrono::steady_clock::now();
   if (!online_) {
     // Both can throw (too many cells, the memory limit): the next call starts over.
-    buildFreeGrid();
+    buildFreeGrid(BuildOptions::kOnlineBytesPerCell);
     if (params_.inside_fraction > 0) {
       const map_detail::EnclosureFaces faces{true, params_.artificial_floor, {}};
       tracker_.emplace(*free_grid_, map_detail::enclosureHitsFor(params_.inside_fraction), faces);
