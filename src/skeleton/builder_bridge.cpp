@@ -132,6 +132,9 @@ void SkeletonBuilder::bridgeAlongGridPaths() {
   std::size_t head = 0;
   const std::uint32_t* open = grid.openMovesData();
   for (;;) {
+    // No piece left to meet (its vertices' cells are not free, or it could not be joined):
+    // the search would pass every cell it reaches for nothing.
+    if (target_at.empty()) return;
     std::uint32_t found = kNone;
     for (; head < queue.size() && found == kNone; ++head) {
       const std::uint32_t cell = queue[head];
