@@ -160,6 +160,10 @@ class SkeletonBuilder {
   /// The same in the second pass, whose cells are mostly one step from a wall (many ties
   /// of depth) and whose test (no vertex in view) rejects most of them.
   static constexpr std::size_t kNarrowReseedTriesPerBlock = 16;
+  /// Online cycle closing looks this many max_ray_length around what changed: the crop's
+  /// partition is most of the update's cycle work and grows with its area, and a new vertex's
+  /// neighbours in the partition lie within about a node's spacing of it.
+  static constexpr double kOnlineCycleReach = 0.5;
   /// Frontiers processed between two progress reports (BuildOptions::on_progress).
   static constexpr std::size_t kProgressEveryFrontiers = 32;
   void bridgeComponents();

@@ -454,8 +454,8 @@ void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added, const KdTre
   if (params_.reseed_spacing > 0 && graph_changed && graph_.connectedComponents() > 1)
     bridgeAlongGridPaths();
 
-  // Cycles along grid paths, among the vertices within a ray of what changed: the new
-  // vertices and the places of the nodes that went.
+  // Cycles along grid paths, among the vertices near what changed: the new vertices and the
+  // places of the nodes that went.
   if (params_.loop_stretch > 0) {
     Aabb changed{Vec3::Constant(HUGE_VAL), Vec3::Constant(-HUGE_VAL)};
     const auto take = [&](const Vec3& p) {
@@ -466,7 +466,7 @@ void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added, const KdTre
       take(graph_.vertices[v].position);
     for (const std::uint32_t n : doomed) take(nodes_[n].origin);
     if ((changed.min.array() <= changed.max.array()).all()) {
-      const Vec3 pad = Vec3::Constant(params_.max_ray_length);
+      const Vec3 pad = Vec3::Constant(kOnlineCycleReach * params_.max_ray_length);
       closeGridCyclesWithin(Aabb{changed.min - pad, changed.max + pad});
     }
   }
