@@ -176,7 +176,12 @@ void runReplay(const ReplayArgs& args) {
   options.tile_size = args.tile_size;
   if (args.tile_overlap_option->count() > 0) options.tile_overlap = args.tile_overlap;
   options.voxel_size = args.voxel_size;
-  options.workers = args.threads;
+  // Tiles: the tiles rebuilt at once; local: the one skeleton's threads.
+  if (options.engine == OnlineEngine::Local) {
+    options.build.threads = args.threads;
+  } else {
+    options.workers = args.threads;
+  }
   OnlineSkeleton online(params, bounds, options);
   fs::create_directories(args.output);
   note("replaying " + std::to_string(files.size()) + " scans of " + args.scans_dir + " in bounds " +
@@ -329,7 +334,8 @@ void registerReplayCommand(CLI::App& app) {
                   "nothing (0: keep every point)")
       ->check(nonNegativeNumber());
   cmd->add_option("--threads", args->threads,
-                  "tiles rebuilt at once (the graphs are the same for every count)")
+                  "tiles rebuilt at once; with --engine local, the skeleton's threads (the graphs "
+                  "are the same for every count)")
       ->check(CLI::Range(1, kMaxBuildThreads));
   cmd->add_flag("--save-maps", args->save_maps,
                 "with each graph, the map as accumulated then (map_NNNN.pcd), to view or "

@@ -107,9 +107,15 @@ OnlineGraphBuilder::OnlineGraphBuilder(const BuildSettings& settings,
     throw std::invalid_argument("the online skeleton needs the area the map will cover (~bounds)");
   }
   OnlineOptions options;
+  options.engine = online.local ? OnlineEngine::Local : OnlineEngine::Tiles;
   options.tile_size = online.tile_size;
   options.voxel_size = online.voxel_size;
-  options.workers = settings.threads;
+  // Tiles: the tiles rebuilt at once; local: the one skeleton's threads.
+  if (online.local) {
+    options.build.threads = settings.threads;
+  } else {
+    options.workers = settings.threads;
+  }
   options.build.memory_limit_bytes = settings.memory_limit_bytes;
   impl_ = std::make_unique<Impl>(
       Impl{settings, OnlineSkeleton(settings.params, *settings.bounds, options)});
@@ -134,8 +140,9 @@ std::shared_ptr<BuiltGraph> OnlineGraphBuilder::add(const PointCloud& increment,
   build.backend.name = "kdtree";
   build.backend.map = std::make_unique<KdTreeMap>(build.map.cloud);
   build.notes.push_back("online update: +" + std::to_string(update.points_added) + " points, " +
-                        std::to_string(update.tiles_rebuilt) + " of " +
-                        std::to_string(update.tiles) + " tiles rebuilt");
+                        (update.tiles > 0 ? std::to_string(update.tiles_rebuilt) + " of " +
+                                                std::to_string(update.tiles) + " tiles rebuilt"
+                                          : std::string("changed where they reach")));
   return withPlanner(std::move(build), impl_->settings);
 }
 

@@ -65,6 +65,9 @@ class BuiltGraph {
 
 /// The online skeleton's settings (~online_tile_size, ~online_voxel_size).
 struct OnlineSettings {
+  /// The local engine (one skeleton changed where the points change it) instead of the
+  /// tile engine (the tiles the points reach rebuilt).
+  bool local = false;
   double tile_size = 0;      ///< m; 0: chosen from the ray length
   double voxel_size = 0.05;  ///< m
 };

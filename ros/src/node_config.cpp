@@ -20,9 +20,9 @@ namespace {
 // The node's own parameters; every name of paramTable() is read as well.
 const std::vector<std::string>& nodeParameterNames() {
   static const std::vector<std::string> names = {
-      "map_file",  "map_topic", "config",           "frame_id",         "preset",   "bounds",
-      "start",     "threads",   "memory_limit_mb",  "clearance_weight", "shortcut", "margin",
-      "save_path", "online",    "online_tile_size", "online_voxel_size"};
+      "map_file",  "map_topic", "config",          "frame_id",         "preset",           "bounds",
+      "start",     "threads",   "memory_limit_mb", "clearance_weight", "shortcut",         "margin",
+      "save_path", "online",    "online_engine",   "online_tile_size", "online_voxel_size"};
   return names;
 }
 
@@ -163,6 +163,12 @@ NodeConfig readNodeConfig(const ros::NodeHandle& nh) {
     config.settings.margin = margin;
   }
   nh.param("online", config.online, false);
+  std::string engine;
+  nh.param("online_engine", engine, std::string("tiles"));
+  if (engine != "tiles" && engine != "local") {
+    throw paramError("online_engine", "must be tiles or local, not '" + engine + "'");
+  }
+  config.online_settings.local = engine == "local";
   nh.param("online_tile_size", config.online_settings.tile_size, 0.0);
   if (!(config.online_settings.tile_size >= 0)) {
     throw paramError("online_tile_size", "must be 0 (chosen) or more");

@@ -3,7 +3,8 @@
 exploration arrive one after another on the map topic as increments of one growing map; the
 node keeps the online skeleton and publishes after the increments the same graph as
 `skelgraph replay` of the same scans (vertex for vertex), plans on the map so far, and refuses
-to start without the area the map will cover (~bounds).
+to start without the area the map will cover (~bounds); with ~online_engine local, the graph
+of `skelgraph replay --engine local`, and a bad engine name is refused.
 """
 
 import json
@@ -102,6 +103,45 @@ def main():
         path = plan(request).plan
         check(len(path.poses) >= 2, "no path between two vertices of the online graph")
         check(node.poll() is None, "the node exited")
+
+        # The local engine (~online_engine local): each scan applied as it arrives (the next
+        # is sent once its graph is out) gives replay --engine local's graph.
+        bad = world.start([ARGS.node, "__name:=skelgraph_badengine", "_online:=true",
+                           "_bounds:=" + bounds, "_online_engine:=fast"], "badengine.log")
+        wait_until(lambda: bad.poll() is not None, 20, "the node with a bad engine to exit")
+        check(bad.returncode != 0, "the node with ~online_engine fast kept running")
+        check("~online_engine" in world.log(bad), "no line naming ~online_engine:\n" +
+              world.log(bad))
+        local_replay = world.path("replay_local")
+        subprocess.run([ARGS.cli, "replay", scans, "-o", local_replay, "--engine", "local",
+                        "--no-timings", "--every", str(SCANS)], check=True,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        with open(os.path.join(local_replay, "graph_%04d.json" % SCANS)) as f:
+            expected_local = json.load(f)
+        with open(os.path.join(local_replay, "report.json")) as f:
+            step_points = [s["points"] for s in json.load(f)["steps"]]
+        world.start([ARGS.node, "__name:=skelgraph_local", "_online:=true", "_preset:=maze",
+                     "_bounds:=" + bounds, "_online_engine:=local", "_map_topic:=/map_local"],
+                    "local.log")
+        local_graphs = []
+        rospy.Subscriber("/skelgraph_local/graph", SkeletonGraph, local_graphs.append)
+        local_pub = rospy.Publisher("/map_local", PointCloud2, queue_size=10)
+        wait_until(lambda: local_pub.get_num_connections() > 0, 20,
+                   "the local node's map subscription")
+        for name, points in zip(files, step_points):
+            local_pub.publish(xyz_cloud(read_pcd_xyz(os.path.join(scans, name)), "map"))
+            wait_until(lambda: local_graphs and local_graphs[-1].stats.map_points == points, 30,
+                       "the local graph of %d points" % points)
+        last = local_graphs[-1]
+        got = vertex_set((v.position.x, v.position.y, v.position.z) for v in last.vertices)
+        want = vertex_set(v["position"] for v in expected_local["vertices"])
+        check(got == want, "the local node's graph (%d vertices) is not replay --engine local's "
+              "(%d)" % (len(got), len(want)))
+        check(len(last.edges) == len(expected_local["edges"]),
+              "%d edges, replay --engine local has %d" % (len(last.edges),
+                                                          len(expected_local["edges"])))
+        print("online, local engine: the last graph has %d vertices and %d edges, as replay's"
+              % (len(got), len(last.edges)))
 
 
 if __name__ == "__main__":
