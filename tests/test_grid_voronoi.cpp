@@ -58,15 +58,23 @@ std::vector<std::size_t> seedSearch(
   return queue;
 }
 
+// With `passable` (freeBits()' layout), only the free cells it holds are searched.
 void checkAgainstReference(const OccupancyGrid& grid,
-                           const std::vector<std::pair<std::uint32_t, std::uint32_t>>& sources) {
+                           const std::vector<std::pair<std::uint32_t, std::uint32_t>>& sources,
+                           const std::vector<std::uint64_t>* passable = nullptr) {
   constexpr std::uint32_t kNone = GridVoronoi::kNone;
+  const auto left_out = [&](std::size_t cell) {
+    return passable != nullptr && ((*passable)[cell >> 6] >> (cell & 63) & 1u) == 0;
+  };
   std::vector<std::uint32_t> label(grid.cellCount(), kNone), depth(grid.cellCount(), 0);
-  std::vector<std::size_t> queue = seedSearch(grid, sources, label);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> kept;
+  for (const auto& source : sources)
+    if (!left_out(source.first)) kept.push_back(source);
+  std::vector<std::size_t> queue = seedSearch(grid, kept, label);
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const std::size_t cell = queue[head];
     grid.forEachNeighbour(cell, [&](std::size_t n) {
-      if (label[n] != kNone) return;
+      if (label[n] != kNone || left_out(n)) return;
       label[n] = label[cell];
       depth[n] = depth[cell] + 1;
       queue.push_back(n);
@@ -76,7 +84,7 @@ void checkAgainstReference(const OccupancyGrid& grid,
   for (std::size_t cell = 0; cell < grid.cellCount(); ++cell) {
     if (label[cell] == kNone) continue;
     grid.forEachNeighbour(cell, [&](std::size_t n) {
-      if (label[n] == label[cell]) return;
+      if (label[n] == label[cell] || label[n] == kNone) return;
       const auto key = std::minmax(label[cell], label[n]);
       const std::uint32_t steps = depth[cell] + depth[n] + 1;
       auto [it, added] = fewest.emplace(key, steps);
@@ -85,7 +93,7 @@ void checkAgainstReference(const OccupancyGrid& grid,
   }
   ASSERT_GT(fewest.size(), 20u) << "too few regions touch for a meaningful test";
 
-  const GridVoronoi voronoi(grid, sources);
+  const GridVoronoi voronoi(grid, sources, nullptr, passable);
   for (std::uint32_t cell = 0; cell < grid.cellCount(); ++cell) {
     ASSERT_EQ(voronoi.label(cell), label[cell]) << "cell " << cell;
     if (label[cell] != kNone) ASSERT_EQ(voronoi.depth(cell), depth[cell]) << "cell " << cell;
@@ -179,6 +187,16 @@ TEST(GridVoronoi, MatchesAPlainSearchInAnOffice) {
 TEST(GridVoronoi, MatchesAPlainSearchInACave) {
   const Fixture f("cave");
   checkAgainstReference(f.grid, spreadSources(f.grid, 700));
+}
+
+// Cells left out in runs (of more than four, which the meeting scan skips at once) and
+// alone; some sources fall in them.
+TEST(GridVoronoi, MatchesAPlainSearchWithinAPassableMask) {
+  const Fixture f("office");
+  std::vector<std::uint64_t> passable = f.grid.freeBits();
+  for (std::size_t c = 0; c < f.grid.cellCount(); ++c)
+    if ((c / 9) % 4 == 0 || c % 13 == 0) passable[c >> 6] &= ~(std::uint64_t(1) << (c & 63));
+  checkAgainstReference(f.grid, spreadSources(f.grid, 2000), &passable);
 }
 
 TEST(GridVoronoi, NoSourcesNoRegions) {

@@ -189,5 +189,31 @@ TEST(CellBits, MatchPlainFlags) {
   EXPECT_FALSE(bits.test(63));
 }
 
+// Runs of 1..64 cells read and cleared against plain flags, at every offset in a word and
+// across word boundaries, up to the last cell.
+TEST(CellBits, RunsOfCellsReadAndClearAsPlainFlags) {
+  constexpr std::size_t kCells = 200;
+  std::mt19937_64 rng(5);
+  std::vector<std::uint64_t> words((kCells + 63) / 64);
+  for (auto& w : words) w = rng();
+  const auto plain = [](const std::vector<std::uint64_t>& bits, std::size_t cell) {
+    return (bits[cell >> 6] >> (cell & 63) & 1u) != 0;
+  };
+  for (std::size_t count = 1; count <= 64; ++count)
+    for (std::size_t first = 0; first + count <= kCells; ++first) {
+      const std::uint64_t got = map_detail::cellBitsAt(words, first, count);
+      for (std::size_t i = 0; i < 64; ++i)
+        ASSERT_EQ((got >> i & 1u) != 0, i < count && plain(words, first + i))
+            << first << " +" << count << " bit " << i;
+      std::vector<std::uint64_t> cleared = words;
+      const std::uint64_t which = rng();
+      map_detail::clearCellBits(cleared, first, count, which);
+      for (std::size_t c = 0; c < kCells; ++c) {
+        const bool in_run = c >= first && c < first + count && (which >> (c - first) & 1u);
+        ASSERT_EQ(plain(cleared, c), plain(words, c) && !in_run) << first << " +" << count;
+      }
+    }
+}
+
 }  // namespace
 }  // namespace skelgraph

@@ -278,7 +278,7 @@ TEST_F(LocalOnlineTest, EveryUpdateIsValidAgainstTheMapAsItIsThen) {
 }
 
 // The local engine keeps more per cell of its grid than a batch build: a limit the batch
-// build fits in refuses it, before the grid is allocated.
+// build fits in refuses it when it is constructed (the grid depends on the bounds alone).
 TEST_F(LocalOnlineTest, ItsGridIsHeldToTheMemoryLimitAtWhatTheEngineKeepsPerCell) {
   const SkeletonParams params = preset(scene_->preset);
   double cells = 1;
@@ -291,9 +291,8 @@ TEST_F(LocalOnlineTest, ItsGridIsHeldToTheMemoryLimitAtWhatTheEngineKeepsPerCell
   EXPECT_GT(buildFromCloud(first, params, batch).graph.vertices.size(), 0u);
   OnlineOptions tight = localOptions();
   tight.build.memory_limit_bytes = batch.build.memory_limit_bytes;
-  OnlineSkeleton refused(params, scene_->bounds, tight);
   try {
-    refused.addPoints(first);
+    OnlineSkeleton refused(params, scene_->bounds, tight);
     FAIL() << "expected MemoryLimitError";
   } catch (const MemoryLimitError& e) {
     EXPECT_NE(std::string(e.what()).find(std::to_string(BuildOptions::kOnlineBytesPerCell) +

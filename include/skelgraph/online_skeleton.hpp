@@ -70,7 +70,9 @@ struct OnlineUpdate {
 class OnlineSkeleton {
  public:
   /// Throws std::invalid_argument for invalid params, bounds, tile size, overlap, voxel size,
-  /// workers or threads.
+  /// workers or threads; with the local engine, MemoryLimitError when its grid (cells of one
+  /// search_margin over the bounds, BuildOptions::kOnlineBytesPerCell each) would exceed
+  /// options.build.memory_limit_bytes.
   OnlineSkeleton(const SkeletonParams& params, const Aabb& bounds, OnlineOptions options = {});
   ~OnlineSkeleton();
   OnlineSkeleton(OnlineSkeleton&&) noexcept;
@@ -80,7 +82,8 @@ class OnlineSkeleton {
   /// date. Throws MemoryLimitError from a tile's build: the points are then in the map,
   /// graph() is the last complete graph, and the tiles that failed are rebuilt by the next
   /// update (which fails again unless the limit was the build's alone to meet; tiles only
-  /// gain points). Not thread-safe: one caller at a time, and none reading meanwhile.
+  /// gain points). The local engine's grid was checked when it was constructed. Not
+  /// thread-safe: one caller at a time, and none reading meanwhile.
   OnlineUpdate addPoints(const PointCloud& points);
 
   /// The graph after the last update (empty before the first); meta as a tiled build's,

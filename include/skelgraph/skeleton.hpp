@@ -48,8 +48,9 @@ struct BuildOptions {
   static constexpr std::size_t kReseedBytesPerCell = 26;
   /// The same for the online skeleton's local engine, which keeps besides per cell the
   /// enclosure's 4-byte direction mask, the reach search's answer byte and 4-byte queue
-  /// entry, and for its cycle closing a crop of the grid (up to the whole grid) with the
-  /// partition's entries and the enclosed and passable bits.
+  /// entry, a crop of the grid (up to the whole grid) for its cycle closing, whose partition
+  /// is the one counted above, and the enclosed and passable bits. An update's lists of
+  /// changed cells (occupied, newly enclosed) are not counted.
   static constexpr std::size_t kOnlineBytesPerCell = 41;
   /// The map's bounding box, where known: the sides of the bounds that cut into it are a
   /// crop, and the inside test (inside_fraction) takes them as closed. Unset: every side

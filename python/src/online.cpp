@@ -84,8 +84,8 @@ the graph of one update with all the points) or "local" (one skeleton changed wh
 points change it: an update costs what it changes, and the graph depends on the order of the
 updates; the tile settings do nothing). tile_size 0: chosen from the ray length; tile_overlap None: 1.5
 max_ray_length; voxel_size: points within a cell of this grid of one already in the map add
-nothing (0 keeps all); workers: tiles rebuilt at once, threads: each tile build's threads
-(the graph is the same for every count). ValueError for invalid values.
+nothing (0 keeps all); workers: tiles rebuilt at once, threads: each tile build's threads, or
+the local skeleton's (the graph is the same for every count). ValueError for invalid values.
 )doc");
   cls.def(
       "add_points",

@@ -99,6 +99,7 @@ std::shared_ptr<BuiltGraph> buildGraphFromPoints(PointCloud cloud, const BuildSe
 struct OnlineGraphBuilder::Impl {
   BuildSettings settings;
   OnlineSkeleton online;
+  bool local;
 };
 
 OnlineGraphBuilder::OnlineGraphBuilder(const BuildSettings& settings,
@@ -118,7 +119,7 @@ OnlineGraphBuilder::OnlineGraphBuilder(const BuildSettings& settings,
   }
   options.build.memory_limit_bytes = settings.memory_limit_bytes;
   impl_ = std::make_unique<Impl>(
-      Impl{settings, OnlineSkeleton(settings.params, *settings.bounds, options)});
+      Impl{settings, OnlineSkeleton(settings.params, *settings.bounds, options), online.local});
 }
 
 OnlineGraphBuilder::~OnlineGraphBuilder() = default;
@@ -140,9 +141,9 @@ std::shared_ptr<BuiltGraph> OnlineGraphBuilder::add(const PointCloud& increment,
   build.backend.name = "kdtree";
   build.backend.map = std::make_unique<KdTreeMap>(build.map.cloud);
   build.notes.push_back("online update: +" + std::to_string(update.points_added) + " points, " +
-                        (update.tiles > 0 ? std::to_string(update.tiles_rebuilt) + " of " +
-                                                std::to_string(update.tiles) + " tiles rebuilt"
-                                          : std::string("changed where they reach")));
+                        (impl_->local ? std::string("local engine")
+                                      : std::to_string(update.tiles_rebuilt) + " of " +
+                                            std::to_string(update.tiles) + " tiles rebuilt"));
   return withPlanner(std::move(build), impl_->settings);
 }
 

@@ -63,7 +63,7 @@ class BuiltGraph {
   std::unique_ptr<Impl> impl_;
 };
 
-/// The online skeleton's settings (~online_tile_size, ~online_voxel_size).
+/// The online skeleton's settings (~online_engine, ~online_tile_size, ~online_voxel_size).
 struct OnlineSettings {
   /// The local engine (one skeleton changed where the points change it) instead of the
   /// tile engine (the tiles the points reach rebuilt).
@@ -76,14 +76,16 @@ struct OnlineSettings {
 /// the points into the map and returns the graph so far with a planner over the map so far.
 class OnlineGraphBuilder {
  public:
-  /// Throws std::invalid_argument without settings.bounds, or for invalid values.
+  /// Throws std::invalid_argument without settings.bounds, or for invalid values;
+  /// MemoryLimitError for a local engine's grid beyond the memory limit.
   OnlineGraphBuilder(const BuildSettings& settings, const OnlineSettings& online);
   ~OnlineGraphBuilder();
   OnlineGraphBuilder(const OnlineGraphBuilder&) = delete;
   OnlineGraphBuilder& operator=(const OnlineGraphBuilder&) = delete;
 
   /// Not thread-safe: one caller (the build queue's thread). Throws MemoryLimitError from a
-  /// tile's build (the points are kept; the failed tiles are tried again by the next add).
+  /// tile's build (the points are kept; the failed tiles are tried again by the next add);
+  /// the local engine's grid was checked by the constructor.
   std::shared_ptr<BuiltGraph> add(const PointCloud& increment, const std::string& name);
   /// A map file's points (read as buildGraphFromFile reads them) as an increment.
   std::shared_ptr<BuiltGraph> addFile(const std::string& path);

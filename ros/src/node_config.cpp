@@ -163,8 +163,10 @@ NodeConfig readNodeConfig(const ros::NodeHandle& nh) {
     config.settings.margin = margin;
   }
   nh.param("online", config.online, false);
-  std::string engine;
-  nh.param("online_engine", engine, std::string("tiles"));
+  std::string engine = "tiles";
+  if (nh.hasParam("online_engine") && !nh.getParam("online_engine", engine)) {
+    throw paramError("online_engine", "expected tiles or local");
+  }
   if (engine != "tiles" && engine != "local") {
     throw paramError("online_engine", "must be tiles or local, not '" + engine + "'");
   }

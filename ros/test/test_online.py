@@ -104,8 +104,6 @@ def main():
         check(len(path.poses) >= 2, "no path between two vertices of the online graph")
         check(node.poll() is None, "the node exited")
 
-        # The local engine (~online_engine local): each scan applied as it arrives (the next
-        # is sent once its graph is out) gives replay --engine local's graph.
         bad = world.start([ARGS.node, "__name:=skelgraph_badengine", "_online:=true",
                            "_bounds:=" + bounds, "_online_engine:=fast"], "badengine.log")
         wait_until(lambda: bad.poll() is not None, 20, "the node with a bad engine to exit")
@@ -120,18 +118,24 @@ def main():
             expected_local = json.load(f)
         with open(os.path.join(local_replay, "report.json")) as f:
             step_points = [s["points"] for s in json.load(f)["steps"]]
-        world.start([ARGS.node, "__name:=skelgraph_local", "_online:=true", "_preset:=maze",
+        # The local engine (~online_engine local): each scan applied on its own (the next is
+        # sent once its graph is out) gives replay --engine local's graph.
+        local_node = world.start([ARGS.node, "__name:=skelgraph_local", "_online:=true", "_preset:=maze",
                      "_bounds:=" + bounds, "_online_engine:=local", "_map_topic:=/map_local"],
-                    "local.log")
+                                 "local.log")
         local_graphs = []
         rospy.Subscriber("/skelgraph_local/graph", SkeletonGraph, local_graphs.append)
         local_pub = rospy.Publisher("/map_local", PointCloud2, queue_size=10)
         wait_until(lambda: local_pub.get_num_connections() > 0, 20,
                    "the local node's map subscription")
         for name, points in zip(files, step_points):
+            # A scan that adds no point still gives a graph: wait for one more graph, not for
+            # the count of points.
+            published = len(local_graphs)
             local_pub.publish(xyz_cloud(read_pcd_xyz(os.path.join(scans, name)), "map"))
-            wait_until(lambda: local_graphs and local_graphs[-1].stats.map_points == points, 30,
-                       "the local graph of %d points" % points)
+            wait_until(lambda: len(local_graphs) > published, 30, "the local graph after %s" % name)
+            check(local_graphs[-1].stats.map_points == points, "%d points after %s, replay has %d"
+                  % (local_graphs[-1].stats.map_points, name, points))
         last = local_graphs[-1]
         got = vertex_set((v.position.x, v.position.y, v.position.z) for v in last.vertices)
         want = vertex_set(v["position"] for v in expected_local["vertices"])
@@ -140,6 +144,10 @@ def main():
         check(len(last.edges) == len(expected_local["edges"]),
               "%d edges, replay --engine local has %d" % (len(last.edges),
                                                           len(expected_local["edges"])))
+        check("unknown parameter" not in world.log(local_node),
+              "the local node warned of a parameter:\n" + world.log(local_node))
+        check("local engine" in world.log(local_node), "the local node's log does not name its "
+              "engine:\n" + world.log(local_node))
         print("online, local engine: the last graph has %d vertices and %d edges, as replay's"
               % (len(got), len(last.edges)))
 

@@ -3,6 +3,7 @@
 // over a grid of 500 k cells keeps them in 64 KB (cache-resident) where a byte or a parent
 // index per cell does not, and reads the flags of three cells in a row at once.
 
+#include <cassert>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -13,6 +14,7 @@ namespace skelgraph::map_detail {
 /// i for cell first + i; the higher bits are zero.
 inline std::uint64_t cellBitsAt(const std::vector<std::uint64_t>& bits, std::size_t first,
                                 std::size_t count) {
+  assert(count >= 1 && count <= 64);
   const std::size_t w = first >> 6, s = first & 63;
   std::uint64_t out = bits[w] >> s;
   if (s != 0 && s + count > 64) out |= bits[w + 1] << (64 - s);
@@ -23,6 +25,7 @@ inline std::uint64_t cellBitsAt(const std::vector<std::uint64_t>& bits, std::siz
 /// (bit i: cell first + i).
 inline void clearCellBits(std::vector<std::uint64_t>& bits, std::size_t first, std::size_t count,
                           std::uint64_t which) {
+  assert(count >= 1 && count <= 64);
   if (count < 64) which &= (std::uint64_t(1) << count) - 1;
   const std::size_t w = first >> 6, s = first & 63;
   bits[w] &= ~(which << s);

@@ -8,6 +8,7 @@
 #include "skelgraph/online_skeleton.hpp"
 
 #include "map/growing_point_index.hpp"
+#include "map/occupancy_grid.hpp"
 #include "online/voxel_set.hpp"
 #include "skeleton/builder.hpp"
 #include "tiles/tile_build.hpp"
@@ -168,6 +169,12 @@ OnlineSkeleton::OnlineSkeleton(const SkeletonParams& params, const Aabb& bounds,
     throw std::invalid_argument("voxel_size must be 0 (keep every point) or at least 0.1 mm");
   }
   detail::checkThreads(options.build.threads, options.workers);
+  if (options.engine == OnlineEngine::Local) {
+    // Its grid depends on the bounds alone: refused once, it would be refused at every update.
+    map_detail::OccupancyGrid::checkMemory("the local engine's occupancy grid", bounds,
+                                           params.search_margin, BuildOptions::kOnlineBytesPerCell,
+                                           options.build.memory_limit_bytes);
+  }
   const double tile_size = chooseTileSize(options, params, overlap);
   state_ = std::make_unique<State>(params, bounds, std::move(options), overlap, tile_size);
 }

@@ -161,8 +161,9 @@ class SkeletonBuilder {
   /// of depth) and whose test (no vertex in view) rejects most of them.
   static constexpr std::size_t kNarrowReseedTriesPerBlock = 16;
   /// Online cycle closing looks this many max_ray_length around what changed: the crop's
-  /// partition is most of the update's cycle work and grows with its area, and a new vertex's
-  /// neighbours in the partition lie within about a node's spacing of it.
+  /// partition is most of the update's cycle work and grows with its cells, and a new
+  /// vertex's neighbours in the partition mostly lie within about a node's spacing of it. A
+  /// trade-off: a cycle to a vertex beyond is missed (paths a little longer).
   static constexpr double kOnlineCycleReach = 0.5;
   /// Frontiers processed between two progress reports (BuildOptions::on_progress).
   static constexpr std::size_t kProgressEveryFrontiers = 32;

@@ -17,8 +17,10 @@ namespace skelgraph::detail {
 // place (three entries), a queue entry and a visited bit.
 static_assert(BuildOptions::kReseedBytesPerCell >=
               map_detail::OccupancyGrid::kOwnBytesPerCell + 5 * 4 + 1);
-// Online, besides: the tracker's mask, the reach byte and queue entry, the crop (its own
-// bytes, five bits rounded up to a byte: visited, enclosed twice, passable).
+// Online, besides: the tracker's mask, the reach byte and queue entry, the crop's own bytes
+// (its partition is counted above: online, only the crop is partitioned), and a byte for
+// the bit sets (the tracker's and the builder's enclosed cells, the crop's passable and
+// free cells).
 static_assert(BuildOptions::kOnlineBytesPerCell >= BuildOptions::kReseedBytesPerCell + 4 + 1 + 4 +
                                                        map_detail::OccupancyGrid::kOwnBytesPerCell +
                                                        1);
