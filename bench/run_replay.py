@@ -50,12 +50,23 @@ def bench_scene(cli, name, args, work):
     run(gen)
     with open(os.path.join(scans, "sequence.json")) as f:
         sequence = json.load(f)
-    compared = os.path.join(work, name + "-compare")
-    run([cli, "replay", scans, "-o", compared, "--compare", "--inside", "--queries",
-         str(args.queries), "--every", str(args.scans), "--threads", str(args.threads),
-         "--engine", args.engine])
-    with open(os.path.join(compared, "report.json")) as f:
-        report = json.load(f)
+    # Each step's update and batch times are the least of --repeat replays (the graphs are the
+    # same every time): a machine shared with others slows single runs by a third at times.
+    report = None
+    for k in range(args.repeat):
+        compared = os.path.join(work, f"{name}-compare-{k}")
+        run([cli, "replay", scans, "-o", compared, "--compare", "--inside", "--queries",
+             str(args.queries), "--every", str(args.scans), "--threads", str(args.threads),
+             "--engine", args.engine])
+        with open(os.path.join(compared, "report.json")) as f:
+            again = json.load(f)
+        if report is None:
+            report = again
+            continue
+        for step, other in zip(report["steps"], again["steps"]):
+            for key in ("update_s", "batch_s"):
+                if step.get(key) is not None and other.get(key) is not None:
+                    step[key] = min(step[key], other[key])
     plain = os.path.join(work, name + "-plain")
     replay_rss = run([cli, "replay", scans, "-o", plain, "--every", str(args.scans), "--no-check",
                       "--threads", str(args.threads), "--engine", args.engine])
@@ -112,6 +123,7 @@ def markdown(rows, args):
     lines = [
         f"Engine {args.engine}. "
         f"Scans: {args.scans} per scene, sensor range {args.sensor_range} m, seed {args.seed}; "
+        f"each step's times the least of {args.repeat} replays; "
         f"evaluation inside the scanned structure, {args.queries} queries per step; "
         f"threads {args.threads}.",
         "",
@@ -153,6 +165,8 @@ def main():
     parser.add_argument("--queries", type=int, default=200)
     parser.add_argument("--threads", type=int, default=1)
     parser.add_argument("--engine", choices=["local", "tiles"], default="local")
+    parser.add_argument("--repeat", type=int, default=3,
+                        help="replays per scene; each step's times are the least of them")
     parser.add_argument("--markdown", help="also write the table to this file")
     args = parser.parse_args()
     if not os.path.exists(args.cli):
