@@ -5,10 +5,11 @@ every step also builds the accumulated map in one batch and evaluates both. Repo
 scene, the median and worst update time against the batch time at the same step, the final
 map's quality (coverage, query success, median path ratio, vertices) online and batch, and
 the peak memory (RSS) of a replay with --no-check (the updates alone, no evaluation of each
-step) against a `skelgraph build` of the final map, as a Markdown table.
+step) against a `skelgraph build` of the final map, as a Markdown table. Each step's update
+and batch times are the least of --repeat replays (default 3).
 
   python3 bench/run_replay.py                          # maze60, office, multistorey, cave
-  python3 bench/run_replay.py --engine tiles           # the tile engine instead of the local one
+  python3 bench/run_replay.py --engine tiles --repeat 1  # the tile engine, one replay a scene
   python3 bench/run_replay.py --scenes maze120 --scans 100 --markdown bench/replay.md
 """
 
