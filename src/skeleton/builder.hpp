@@ -133,6 +133,8 @@ class SkeletonBuilder {
   /// polyhedra), then the narrow pieces no vertex sees (down to kNarrowReseedClearance).
   ReseedRule wideReseedRule() const;
   ReseedRule narrowReseedRule() const;
+  /// Cells of the one-margin grid a re-seeding block has a side (reseed_spacing in margins).
+  std::size_t reseedStride() const;
   /// A block's candidate (clearance, cell) among `open`, its (depth, cell) pairs (those
   /// shallower than the rule's depth are dropped, the rest reordered deepest first, ties: the
   /// lower cell); cells clear beyond a ray go to `waiting` where given (the middle of a hall

@@ -403,7 +403,7 @@ void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added, const KdTre
     // The blocks of newly enclosed cells (with the inside restriction: the space the points
     // closed in), else those within a ray of the new points.
     const map_detail::OccupancyGrid& grid = *free_grid_;
-    const auto stride = std::size_t(std::max(1.0, std::round(params_.reseed_spacing / m)));
+    const std::size_t stride = reseedStride();
     // Block -> the cells that may seed there: with the inside restriction, its newly
     // enclosed cells (the rest of the block was offered before; too little clearance stays
     // so, and a polyhedron or a vertex in view mostly stays: one that a later update removes

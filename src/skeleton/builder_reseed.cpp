@@ -98,10 +98,13 @@ bool SkeletonBuilder::reseedUncovered() {
   // Face steps to the occupied cells: one step (a face neighbour is occupied) leaves less
   // than a margin and a half at the centre, two about two margins.
   const map_detail::CellBytes depth = grid.stepsToOccupied();
-  const auto stride =
-      std::size_t(std::max(1.0, std::round(params_.reseed_spacing / params_.search_margin)));
+  const std::size_t stride = reseedStride();
   if (!reseedPass(grid, reached, depth, stride, wideReseedRule())) return false;
   return reseedPass(grid, reached, depth, stride, narrowReseedRule());
+}
+
+std::size_t SkeletonBuilder::reseedStride() const {
+  return std::size_t(std::max(1.0, std::round(params_.reseed_spacing / params_.search_margin)));
 }
 
 SkeletonBuilder::ReseedRule SkeletonBuilder::wideReseedRule() const {
