@@ -172,16 +172,11 @@ void runReplay(const ReplayArgs& args) {
   }
 
   OnlineOptions options;
-  options.engine = args.engine == "local" ? OnlineEngine::Local : OnlineEngine::Tiles;
+  options.engine = parseOnlineEngine(args.engine);
   options.tile_size = args.tile_size;
   if (args.tile_overlap_option->count() > 0) options.tile_overlap = args.tile_overlap;
   options.voxel_size = args.voxel_size;
-  // Tiles: the tiles rebuilt at once; local: the one skeleton's threads.
-  if (options.engine == OnlineEngine::Local) {
-    options.build.threads = args.threads;
-  } else {
-    options.workers = args.threads;
-  }
+  options.setThreads(args.threads);
   OnlineSkeleton online(params, bounds, options);
   fs::create_directories(args.output);
   note("replaying " + std::to_string(files.size()) + " scans of " + args.scans_dir + " in bounds " +

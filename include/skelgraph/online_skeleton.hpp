@@ -17,6 +17,7 @@
 #include <cstddef>
 #include <memory>
 #include <optional>
+#include <string>
 
 namespace skelgraph {
 
@@ -29,6 +30,9 @@ enum class OnlineEngine {
   /// the graph a single update with all the points would give, byte for byte.
   Tiles,
 };
+
+/// "local" or "tiles"; throws std::invalid_argument otherwise.
+OnlineEngine parseOnlineEngine(const std::string& text);
 
 struct OnlineOptions {
   OnlineEngine engine = OnlineEngine::Tiles;
@@ -50,6 +54,16 @@ struct OnlineOptions {
   /// Each tile's build, or the local skeleton's: its threads (1..kMaxBuildThreads) and
   /// memory limit are used, the other fields not.
   BuildOptions build;
+
+  /// The one thread count a front end takes (replay's --threads, the node's ~threads): the
+  /// tiles rebuilt at once with the tile engine, the skeleton's threads with the local one.
+  void setThreads(int threads) {
+    if (engine == OnlineEngine::Local) {
+      build.threads = threads;
+    } else {
+      workers = threads;
+    }
+  }
 };
 
 /// What one update did.

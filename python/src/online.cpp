@@ -56,28 +56,23 @@ as it is then.
         online.add_points(scan)
     graph = online.graph                   # a Graph that plans in the map so far
 )doc");
-  cls.def(
-      py::init([](const py::object& params, const py::object& bounds, const std::string& engine,
-                  double tile_size, std::optional<double> tile_overlap, double voxel_size,
-                  int workers, int threads) {
-        OnlineOptions options;
-        if (engine == "local") {
-          options.engine = OnlineEngine::Local;
-        } else if (engine != "tiles") {
-          throw py::value_error("engine must be \"local\" or \"tiles\", not \"" + engine + "\"");
-        }
-        options.tile_size = tile_size;
-        options.tile_overlap = tile_overlap;
-        options.voxel_size = voxel_size;
-        options.workers = workers;
-        options.build.threads = threads;
-        return std::make_unique<PyOnline>(
-            OnlineSkeleton(paramsFromObject(params), boundsFromObject(bounds), options));
-      }),
-      py::arg("params"), py::arg("bounds"), py::kw_only(), py::arg("engine") = "tiles",
-      py::arg("tile_size") = 0.0, py::arg("tile_overlap") = py::none(),
-      py::arg("voxel_size") = 0.05, py::arg("workers") = 1, py::arg("threads") = 1,
-      R"doc(
+  cls.def(py::init([](const py::object& params, const py::object& bounds, const std::string& engine,
+                      double tile_size, std::optional<double> tile_overlap, double voxel_size,
+                      int workers, int threads) {
+            OnlineOptions options;
+            options.engine = parseOnlineEngine(engine);  // std::invalid_argument: ValueError
+            options.tile_size = tile_size;
+            options.tile_overlap = tile_overlap;
+            options.voxel_size = voxel_size;
+            options.workers = workers;
+            options.build.threads = threads;
+            return std::make_unique<PyOnline>(
+                OnlineSkeleton(paramsFromObject(params), boundsFromObject(bounds), options));
+          }),
+          py::arg("params"), py::arg("bounds"), py::kw_only(), py::arg("engine") = "tiles",
+          py::arg("tile_size") = 0.0, py::arg("tile_overlap") = py::none(),
+          py::arg("voxel_size") = 0.05, py::arg("workers") = 1, py::arg("threads") = 1,
+          R"doc(
 params: a Params, a preset name or None; bounds: ((xmin, ymin, zmin), (xmax, ymax, zmax)),
 the area the map will cover. engine: "tiles" (each update rebuilds the tiles its points reach:
 the graph of one update with all the points) or "local" (one skeleton changed where the new

@@ -111,12 +111,7 @@ OnlineGraphBuilder::OnlineGraphBuilder(const BuildSettings& settings,
   options.engine = online.local ? OnlineEngine::Local : OnlineEngine::Tiles;
   options.tile_size = online.tile_size;
   options.voxel_size = online.voxel_size;
-  // Tiles: the tiles rebuilt at once; local: the one skeleton's threads.
-  if (online.local) {
-    options.build.threads = settings.threads;
-  } else {
-    options.workers = settings.threads;
-  }
+  options.setThreads(settings.threads);
   options.build.memory_limit_bytes = settings.memory_limit_bytes;
   impl_ = std::make_unique<Impl>(
       Impl{settings, OnlineSkeleton(settings.params, *settings.bounds, options), online.local});

@@ -156,6 +156,12 @@ struct OnlineSkeleton::State {
   }
 };
 
+OnlineEngine parseOnlineEngine(const std::string& text) {
+  if (text == "local") return OnlineEngine::Local;
+  if (text == "tiles") return OnlineEngine::Tiles;
+  throw std::invalid_argument("engine must be local or tiles, got '" + text + "'");
+}
+
 OnlineSkeleton::OnlineSkeleton(const SkeletonParams& params, const Aabb& bounds,
                                OnlineOptions options) {
   params.validate();
