@@ -498,6 +498,60 @@ TEST(Polyhedron, FacetWalkFindsTheCrossedFacet) {
   }
 }
 
+// The walk starts in the direction's own cell of the cube map: the start facet's centroid
+// lies in the cell of every facet centroid's direction, and every cell some facet's centroid
+// falls in has one.
+TEST(Polyhedron, FacetWalkStartsInTheDirectionsCell) {
+  const DirectionMesh mesh = makeDirectionMesh(100);
+  const Vec3 centre(0.3, -1, 2);
+  const Polyhedron poly = starPolyhedron(mesh, centre);
+  const auto cellOfFacet = [&](std::uint32_t f) {
+    const auto& t = poly.facets[f];
+    return Polyhedron::startCell(
+        (poly.vertices[t[0]] + poly.vertices[t[1]] + poly.vertices[t[2]]) / 3.0 - centre);
+  };
+  std::set<std::size_t> cells;
+  for (std::uint32_t f = 0; f < poly.facets.size(); ++f) {
+    const std::size_t cell = cellOfFacet(f);
+    cells.insert(cell);
+    EXPECT_EQ(cellOfFacet(poly.start_facet[cell]), cell) << f;
+  }
+  EXPECT_EQ(cells.size(), poly.start_facet.size());  // 100 facets fill all 54 cells
+  // Opposite directions and the faces of the cube are told apart.
+  EXPECT_NE(Polyhedron::startCell(Vec3(1, 0, 0)), Polyhedron::startCell(Vec3(-1, 0, 0)));
+  EXPECT_NE(Polyhedron::startCell(Vec3(0, 1, 0)), Polyhedron::startCell(Vec3(0, 0, 1)));
+}
+
+// A long, flat polyhedron (a corridor's): its ball holds much that its box does not, and
+// the box's quick refusal agrees with the reference everywhere.
+TEST(Polyhedron, InsideTestOfALongPolyhedronMatchesTheReference) {
+  const DirectionMesh mesh = makeDirectionMesh(100);
+  const Vec3 centre(2, -1, 0.5);
+  Polyhedron poly = starPolyhedron(mesh, centre);
+  for (Vec3& v : poly.vertices) v = centre + Vec3(4, 1, 0.5).cwiseProduct(v - centre);
+  poly.finalize();
+  ASSERT_TRUE(poly.cones_tile);
+  std::mt19937_64 rng(14);
+  int inside = 0, outside_box_in_ball = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const Vec3 p = centre + Vec3(uniform(rng, -8, 8), uniform(rng, -3, 3), uniform(rng, -2, 2));
+    const Vec3 dir = (p - centre).normalized();
+    double surface = 1e9;
+    for (const auto& t : poly.facets)
+      if (auto s = rayTriangle(centre, dir, poly.vertices[t[0]], poly.vertices[t[1]],
+                               poly.vertices[t[2]], 100))
+        surface = std::min(surface, *s);
+    const bool expected = (p - centre).norm() < surface;
+    EXPECT_EQ(poly.contains(p), expected) << trial;
+    inside += expected;
+    outside_box_in_ball += (p - centre).norm() <= poly.outer_radius &&
+                           ((p.array() < poly.box_min.array()).any() ||
+                            (p.array() > poly.box_max.array()).any());
+  }
+  EXPECT_GT(inside, 80);
+  EXPECT_GT(outside_box_in_ball, 500);
+}
+
 // The centre outside the hull of the vertex directions (every vertex above it): the cones
 // overlap, and the inside test keeps the first facet in order that the ray crosses.
 TEST(Polyhedron, OverlappingConesUseTheFirstFacetCrossed) {

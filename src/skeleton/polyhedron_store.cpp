@@ -14,7 +14,12 @@ void Polyhedron::finalize() {
   normals.reserve(facets.size());
   inner_radius = std::numeric_limits<double>::infinity();
   outer_radius = 0;
-  for (const Vec3& v : vertices) outer_radius = std::max(outer_radius, (v - center).norm());
+  box_min = box_max = center;
+  for (const Vec3& v : vertices) {
+    outer_radius = std::max(outer_radius, (v - center).norm());
+    box_min = box_min.cwiseMin(v);
+    box_max = box_max.cwiseMax(v);
+  }
   for (const auto& f : facets) {
     const Vec3& a = vertices[f[0]];
     Vec3 n = (vertices[f[1]] - a).cross(vertices[f[2]] - a);
@@ -38,6 +43,34 @@ void Polyhedron::finalize() {
   // Cones that do not tile leave the centre outside the facets: no ball about it is inside.
   if (!cones_tile) inner_radius = 0;
   across = facetsAcrossEdges(facets);
+  // A walk from facet 0 crosses about the square root of the facets; from a facet in the
+  // direction's own cube-map cell, a few. Any start gives the same facet.
+  start_facet.fill(0);
+  std::array<bool, std::tuple_size_v<decltype(start_facet)>> taken{};
+  for (std::uint32_t f = 0; f < facets.size(); ++f) {
+    const Vec3 centroid =
+        (vertices[facets[f][0]] + vertices[facets[f][1]] + vertices[facets[f][2]]) / 3.0;
+    const Vec3 dir = centroid - center;
+    if (dir.squaredNorm() == 0) continue;
+    const std::size_t cell = startCell(dir);
+    if (!taken[cell]) start_facet[cell] = f;
+    taken[cell] = true;
+  }
+}
+
+std::size_t Polyhedron::startCell(const Vec3& dir) {
+  const Vec3 mag = dir.cwiseAbs();
+  int axis = 0;
+  if (mag[1] > mag[axis]) axis = 1;
+  if (mag[2] > mag[axis]) axis = 2;
+  const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+  const auto bin = [&](int k) {
+    // dir[k] / mag[axis] in [-1, 1] -> 0 .. kStartCells - 1
+    const int b = int((dir[k] / mag[axis] + 1.0) * 0.5 * kStartCells);
+    return std::clamp(b, 0, kStartCells - 1);
+  };
+  const int face = 2 * axis + (dir[axis] < 0 ? 1 : 0);
+  return std::size_t((face * kStartCells + bin(u)) * kStartCells + bin(v));
 }
 
 std::vector<std::array<std::uint32_t, 3>> facetsAcrossEdges(
@@ -99,7 +132,7 @@ std::vector<std::array<std::uint32_t, 3>> facetsAcrossEdges(
 
 std::uint32_t Polyhedron::facetToward(const Vec3& dir) const {
   if (facets.empty()) return kNoFacet;
-  std::uint32_t f = 0;
+  std::uint32_t f = start_facet[startCell(dir)];
   // A walk on a triangulated sphere crosses each facet at most once when it converges;
   // more steps than facets means it does not.
   for (std::size_t step = 0; step <= facets.size(); ++step) {
@@ -172,7 +205,9 @@ bool Polyhedron::contains(const Vec3& p) const {
   const Vec3 u = p - center;
   const double dist = u.norm();
   if (dist < inner_radius) return true;
-  if (dist > outer_radius) return false;
+  if (dist > outer_radius || (p.array() < box_min.array()).any() ||
+      (p.array() > box_max.array()).any())
+    return false;
   const Vec3 dir = u / dist;
   // Where the cones tile, the facet the walk finds is the one facet the ray from center
   // crosses; when the walk fails or the ray slips past that facet's edge (rounding), or

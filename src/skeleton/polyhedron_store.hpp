@@ -24,6 +24,12 @@ struct Polyhedron {
   std::vector<Vec3> normals;  ///< outward unit normal per facet
   double inner_radius = 0;    ///< ball about center that is surely inside (0 unless cones_tile)
   double outer_radius = 0;    ///< ball about center that surely contains it
+  /// Box of the vertices and center: a point inside lies between center and a facet.
+  Vec3 box_min = Vec3::Zero(), box_max = Vec3::Zero();
+  /// Where facetToward's walk starts, per cell of a cube map of directions (kStartCells a
+  /// face side): a facet whose centroid lies in that cell, so that the walk is short.
+  static constexpr int kStartCells = 3;
+  std::array<std::uint32_t, 6 * kStartCells * kStartCells> start_facet{};
   /// Per facet and edge e (corners e, e + 1): the facet across it, or kNoFacet.
   std::vector<std::array<std::uint32_t, 3>> across;
   static constexpr std::uint32_t kNoFacet = 0xffffffffu;
@@ -42,6 +48,8 @@ struct Polyhedron {
   /// edge that separates the current facet from it; kNoFacet if the walk fails (open mesh,
   /// a direction on an edge that rounding bounces between two facets).
   std::uint32_t facetToward(const Vec3& dir) const;
+  /// The cube-map cell of a direction (any length, not zero), an index into start_facet.
+  static std::size_t startCell(const Vec3& dir);
   /// The least distance along unit `dir` from center at which a facet is crossed (the
   /// facets' rayTriangle, up to outer_radius + 1); nullopt if none is. Where the cones tile
   /// only the facets sharing a corner with the one facetToward finds are tried: a facet that
