@@ -2,6 +2,7 @@
 // every update against the map as it is then, the same graph as one update with all the points
 // (and at every thread count), and local: an update rebuilds only the tiles it reaches.
 
+#include "skeleton/obstacle_field.hpp"
 #include "skeleton_checks.hpp"
 
 #include "skelgraph/graph_io.hpp"
@@ -268,10 +269,13 @@ TEST_F(LocalOnlineTest, EveryUpdateIsValidAgainstTheMapAsItIsThen) {
     const KdTreeMap now(online.cloud());
     EXPECT_TRUE(skelgraph::testing::graphIsCollisionFree(online.graph(), now, params.search_margin))
         << "step " << k;
+    // The clearance counts the ceiling and floor planes too. The update keeps each vertex's
+    // clearance as the least of what it was and the new points' distance: it must be the
+    // whole map's.
+    const detail::ObstacleField field(now, scene_->bounds, params);
     for (const Vertex& v : online.graph().vertices) {
       EXPECT_TRUE(scene_->bounds.contains(v.position));
-      // The clearance counts the ceiling and floor planes too.
-      EXPECT_LE(v.clearance, now.distance(v.position) + 1e-6);
+      EXPECT_NEAR(v.clearance, field.distance(v.position), 1e-9) << "step " << k;
       EXPECT_GE(v.clearance, params.search_margin);
     }
   }
@@ -339,6 +343,35 @@ TEST_F(LocalOnlineTest, TheLastGraphIsConnectedAndAsSparseAsABatchBuild) {
   EXPECT_LT(ratio, 1.5);
 }
 
+// A vertex that an update keeps has the clearance of the whole map, although the update asks
+// only the new points: on a longer exploration, scans come within the clearance of vertices
+// they leave standing.
+TEST(LocalOnline, AKeptVertexHasTheClearanceOfTheWholeMap) {
+  SceneOptions scene_options;
+  scene_options.size = 40;
+  const Scene scene = generateScene("maze", scene_options);
+  ScanOptions scan_options;
+  scan_options.scans = 12;
+  scan_options.sensor_range = 8;
+  const SkeletonParams params = preset(scene.preset);
+  OnlineOptions options;
+  options.engine = OnlineEngine::Local;
+  OnlineSkeleton online(params, scene.bounds, options);
+  std::size_t lowered = 0;
+  for (const Scan& scan : simulateScans(scene, scan_options)) {
+    const SkeletonGraph before = online.graph();
+    online.addPoints(scan.cloud);
+    const KdTreeMap now(online.cloud());
+    const detail::ObstacleField field(now, scene.bounds, params);
+    for (const Vertex& v : online.graph().vertices) {
+      EXPECT_NEAR(v.clearance, field.distance(v.position), 1e-9);
+      for (const Vertex& w : before.vertices)
+        lowered += w.position == v.position && v.clearance < w.clearance - 1e-6;
+    }
+  }
+  EXPECT_GT(lowered, 0u);
+}
+
 // A wall put down across the graph: what it invalidates goes, the rest stays valid, and the
 // graph grows again on both sides.
 TEST_F(LocalOnlineTest, AWallAcrossTheGraphRemovesWhatItTouches) {
@@ -360,6 +393,7 @@ TEST_F(LocalOnlineTest, AWallAcrossTheGraphRemovesWhatItTouches) {
   const KdTreeMap now(online.cloud());
   EXPECT_TRUE(skelgraph::testing::graphIsCollisionFree(online.graph(), now, params.search_margin));
   EXPECT_GT(online.graph().vertices.size(), before.vertices.size() / 2);
+
   bool crossed = false;
   for (const Edge& e : online.graph().edges) {
     const Vec3& p = online.graph().vertices[e.source].position;

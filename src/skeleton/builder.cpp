@@ -480,6 +480,11 @@ void SkeletonBuilder::finish(SkeletonGraph& graph, BuildStats& stats, BuildResul
     kept.push_back(e);
   }
   graph.edges = std::move(kept);
+  dropIsolated(graph, stats, result);
+}
+
+void SkeletonBuilder::dropIsolated(SkeletonGraph& graph, BuildStats& stats,
+                                   BuildResult& result) const {
   // A vertex without connections helps no query (a re-seeded root whose growth found
   // nothing and that no clear segment could bridge): drop it and renumber.
   std::vector<std::uint32_t> degree(graph.vertices.size(), 0);

@@ -49,7 +49,8 @@ class SkeletonBuilder {
   /// seen yet). `fresh` indexes the added points alone (empty when none were). False while no
   /// start can be expanded (a map too small so far).
   bool updateOnline(const std::vector<Vec3>& added, const KdTreeMap& fresh);
-  /// The graph as it stands, through the final pass (finish) on a copy.
+  /// The graph as it stands, through the final pass (finish) on a copy, whose checks the
+  /// last update settled (settleFinalChecks).
   BuildResult onlineResult() const;
 
  private:
@@ -102,6 +103,14 @@ class SkeletonBuilder {
   /// The final pass over `graph` (the builder's, or a copy of it): clearances, the check of
   /// every edge, isolated vertices dropped (with their polyhedra in result); into result.
   void finish(SkeletonGraph& graph, BuildStats& stats, BuildResult& result) const;
+  /// The last step of finish: vertices without edges dropped, the graph moved into result.
+  void dropIsolated(SkeletonGraph& graph, BuildStats& stats, BuildResult& result) const;
+  /// Online, at the end of an update: the final pass's clearances and edge checks kept in
+  /// graph_ and edge_fails_, so that a result needs no query of the whole graph. Vertices and
+  /// edges the update added are checked against the whole map; the others only need the new
+  /// points (`fresh`, null when the whole graph is new): a distance over the union is the
+  /// least over its parts, and the update already dropped what the new points block.
+  void settleFinalChecks(const KdTreeMap* fresh);
   /// Runs the breadth-first loop until the queue empties; false if a limit stopped it.
   bool grow();
   /// Ours: seeds growth in uncovered free space, then bridges the new pieces.
@@ -309,6 +318,10 @@ class SkeletonBuilder {
   std::vector<std::uint32_t> reach_touched_;             // the grid's cells fit: see its cell limit
   std::optional<map_detail::EnclosureTracker> tracker_;  ///< online: the inside grid's
   Vec3 online_start_ = Vec3::Zero();
+  /// online: how many of graph_'s first vertices have the clearance of the map as it was at
+  /// the last settleFinalChecks; per edge so far settled, whether the final check drops it
+  std::size_t settled_vertices_ = 0;
+  std::vector<std::uint8_t> edge_fails_;
 };
 
 }  // namespace skelgraph::detail

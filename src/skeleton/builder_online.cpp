@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cmath>
 #include <cstdint>
 #include <map>
@@ -153,7 +154,31 @@ bool SkeletonBuilder::updateOnline(const std::vector<Vec3>& added, const KdTreeM
     online_rooted_ = false;
     return startOnline();
   }
+  settleFinalChecks(&fresh);
   return true;
+}
+
+void SkeletonBuilder::settleFinalChecks(const KdTreeMap* fresh) {
+  const double m = params_.search_margin;
+  if (!fresh) {
+    settled_vertices_ = 0;
+    edge_fails_.clear();
+  }
+  for (std::size_t v = 0; v < graph_.vertices.size(); ++v) {
+    Vertex& vertex = graph_.vertices[v];
+    vertex.clearance = v < settled_vertices_
+                           ? fresh->distanceUpTo(vertex.position, vertex.clearance)
+                           : field_.distance(vertex.position);
+  }
+  settled_vertices_ = graph_.vertices.size();
+  const std::size_t settled_edges = edge_fails_.size();
+  edge_fails_.resize(graph_.edges.size(), 0);
+  for (std::size_t e = 0; e < graph_.edges.size(); ++e) {
+    const Vertex& a = graph_.vertices[graph_.edges[e].source];
+    const Vertex& b = graph_.vertices[graph_.edges[e].target];
+    edge_fails_[e] = a.clearance < m || b.clearance < m ||
+                     (e >= settled_edges && !segmentClear(field_, a.position, b.position, m, 0.0));
+  }
 }
 
 std::optional<SkeletonBuilder::FailedGrowth> SkeletonBuilder::failedGrowth(
@@ -191,7 +216,10 @@ bool SkeletonBuilder::startOnline() {
   const std::optional<Vec3> start =
       inside_.empty() ? findStartWhere(map_, field_.bounds(), params_, {})
                       : findStartInside(map_, field_.bounds(), params_, *free_grid_, inside_);
-  if (!start || !expandNode(*start, std::nullopt)) return false;
+  if (!start || !expandNode(*start, std::nullopt)) {
+    settleFinalChecks(nullptr);
+    return false;
+  }
   online_rooted_ = true;
   online_start_ = *start;
   grow();
@@ -199,6 +227,7 @@ bool SkeletonBuilder::startOnline() {
     reseedUncovered();
     bridgeStraight();
   }
+  settleFinalChecks(nullptr);
   return true;
 }
 
@@ -533,6 +562,17 @@ void SkeletonBuilder::compactGraph(const std::vector<std::uint8_t>& dead,
     edge.target = new_id[edge.target];
     edges.push_back(edge);
   }
+  // The settled prefix keeps its order: what survives of it is settled still.
+  const auto settled_before =
+      std::size_t(std::count(dead.begin(), dead.begin() + std::ptrdiff_t(settled_vertices_), 0));
+  std::vector<std::uint8_t> edge_fails;
+  for (std::size_t e = 0; e < edge_fails_.size(); ++e) {
+    const Edge& edge = graph_.edges[e];
+    if (!(dropped[e] || dead[edge.source] || dead[edge.target]))
+      edge_fails.push_back(edge_fails_[e]);
+  }
+  settled_vertices_ = settled_before;
+  edge_fails_ = std::move(edge_fails);
   graph_.vertices = std::move(vertices);
   graph_.edges = std::move(edges);
   adjacency_.assign(graph_.vertices.size(), {});
@@ -659,7 +699,14 @@ BuildResult SkeletonBuilder::onlineResult() const {
   BuildResult result;
   SkeletonGraph graph = graph_;
   BuildStats stats = stats_;
-  finish(graph, stats, result);
+  // finish's checks, as the last update settled them.
+  assert(edge_fails_.size() == graph.edges.size() && settled_vertices_ == graph.vertices.size());
+  std::erase_if(graph.edges, [&, e = std::size_t(0)](const Edge&) mutable {
+    const bool fails = edge_fails_[e++] != 0;
+    stats.edges_removed_final_check += fails;
+    return fails;
+  });
+  dropIsolated(graph, stats, result);
   GraphMeta& meta = result.graph.meta;
   meta.bounds = field_.bounds();
   meta.start = online_start_;
