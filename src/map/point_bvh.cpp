@@ -24,17 +24,22 @@ std::uint64_t spreadBits(std::uint64_t v) {
   return v;
 }
 
-// LSD radix sort of (code, index) pairs, 16 bits per pass: linear time, and stable, so equal
-// codes keep the input order (determinism).
+// LSD radix sort of (code, index) pairs (63-bit codes): linear time, and stable, so equal
+// codes keep the input order (determinism). A pass costs its buckets plus its points: 16 bits
+// a pass (4 passes) for many points; 11 (6 passes) below 2^17 points, where clearing and
+// summing 65536 counters four times cost more than the points (an online update's levels of
+// a few thousand). The order is the same for any width.
 void radixSort(std::vector<std::uint64_t>& codes, std::vector<std::uint32_t>& index) {
   const std::size_t n = codes.size();
+  const int bits = n < (std::size_t(1) << 17) ? 11 : 16;
+  const std::uint64_t mask = (std::uint64_t(1) << bits) - 1;
   std::vector<std::uint64_t> codes_tmp(n);
   std::vector<std::uint32_t> index_tmp(n);
-  std::vector<std::uint32_t> count(1 << 16);
-  for (int shift = 0; shift < 64; shift += 16) {
+  std::vector<std::uint32_t> count(std::size_t(1) << bits);
+  for (int shift = 0; shift < 63; shift += bits) {
     std::fill(count.begin(), count.end(), 0);
-    for (std::uint64_t c : codes) ++count[(c >> shift) & 0xffff];
-    if (count[codes.empty() ? 0 : (codes[0] >> shift) & 0xffff] == n) continue;  // one bucket
+    for (std::uint64_t c : codes) ++count[(c >> shift) & mask];
+    if (count[codes.empty() ? 0 : (codes[0] >> shift) & mask] == n) continue;  // one bucket
     std::uint32_t sum = 0;
     for (auto& c : count) {
       const std::uint32_t k = c;
@@ -42,7 +47,7 @@ void radixSort(std::vector<std::uint64_t>& codes, std::vector<std::uint32_t>& in
       sum += k;
     }
     for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t slot = count[(codes[i] >> shift) & 0xffff]++;
+      const std::uint32_t slot = count[(codes[i] >> shift) & mask]++;
       codes_tmp[slot] = codes[i];
       index_tmp[slot] = index[i];
     }
