@@ -8,7 +8,6 @@
 // were appended: a polyhedron registers each triangle in every cell its box meets, and a
 // vector per cell spent its time growing (a reallocation and a copy at every doubling).
 
-#include "map/huge_page_allocator.hpp"
 #include "skelgraph/types.hpp"
 
 #include <array>
@@ -139,7 +138,7 @@ class CellTable {
 
   std::array<int, 3> lo_{};
   std::array<std::size_t, 3> dims_{};
-  std::vector<Chunk, map_detail::HugePageAllocator<Chunk>> chunks_;
+  std::vector<Chunk> chunks_;
   std::vector<List> dense_;
   std::unordered_map<std::int64_t, List> hashed_;
 };

@@ -232,14 +232,11 @@ PolyhedronStore::PolyhedronStore(double cell_size, const std::optional<Aabb>& re
     : cell_size_(cell_size),
       triangle_cells_(cell_size, region),
       polyhedron_cells_(cell_size, region) {
-  // Room for the triangles of a mid-sized build (the 60 m maze has 38 k) and their cell
-  // lists: growing from empty copied them five times over, a quarter of adding polyhedra.
-  // Only the pages a build writes are ever touched, and each room is large enough for
-  // huge pages (HugePageAllocator): the store grows for the whole life of an online
-  // skeleton, and in small pages its first writes to each page were a fault apiece.
+  // Room for the triangles of a mid-sized build (the 60 m maze has 38 k): growing from
+  // empty copied them five times over, a quarter of adding polyhedra. Only the pages a
+  // build writes are ever touched, so a small build costs no more memory.
   triangles_.reserve(std::size_t(1) << 16);
-  triangle_cells_.reserve(std::size_t(1) << 20);    // those triangles in ~4 cells each
-  polyhedron_cells_.reserve(std::size_t(1) << 20);  // hundreds of cells a polyhedron
+  triangle_cells_.reserve(std::size_t(1) << 18);  // those triangles in ~4 cells each
 }
 
 std::array<int, 3> PolyhedronStore::cellOf(const Vec3& p) const {

@@ -5,7 +5,6 @@
 // and an inside test for star-shaped polyhedra, through one uniform hash grid over all
 // triangles, so a query costs the same however many polyhedra exist.
 
-#include "map/huge_page_allocator.hpp"
 #include "skeleton/cell_table.hpp"
 #include "skelgraph/types.hpp"
 
@@ -174,7 +173,7 @@ class PolyhedronStore {
 
   double cell_size_;
   std::vector<Polyhedron> polyhedra_;
-  std::vector<Triangle, map_detail::HugePageAllocator<Triangle>> triangles_;
+  std::vector<Triangle> triangles_;
   CellTable triangle_cells_;
   CellTable polyhedron_cells_;
   mutable RayScratch scratch_;         ///< for single-threaded callers
