@@ -357,14 +357,15 @@ TEST(LocalOnline, AKeptVertexHasTheClearanceOfTheWholeMap) {
   OnlineOptions options;
   options.engine = OnlineEngine::Local;
   OnlineSkeleton online(params, scene.bounds, options);
-  std::size_t lowered = 0;
+  std::size_t lowered = 0, scans = 0;
   for (const Scan& scan : simulateScans(scene, scan_options)) {
+    ++scans;
     const SkeletonGraph before = online.graph();
     online.addPoints(scan.cloud);
     const KdTreeMap now(online.cloud());
     const detail::ObstacleField field(now, scene.bounds, params);
     for (const Vertex& v : online.graph().vertices) {
-      EXPECT_NEAR(v.clearance, field.distance(v.position), 1e-9);
+      EXPECT_NEAR(v.clearance, field.distance(v.position), 1e-9) << "scan " << scans;
       for (const Vertex& w : before.vertices)
         lowered += w.position == v.position && v.clearance < w.clearance - 1e-6;
     }
@@ -393,7 +394,6 @@ TEST_F(LocalOnlineTest, AWallAcrossTheGraphRemovesWhatItTouches) {
   const KdTreeMap now(online.cloud());
   EXPECT_TRUE(skelgraph::testing::graphIsCollisionFree(online.graph(), now, params.search_margin));
   EXPECT_GT(online.graph().vertices.size(), before.vertices.size() / 2);
-
   bool crossed = false;
   for (const Edge& e : online.graph().edges) {
     const Vec3& p = online.graph().vertices[e.source].position;

@@ -49,8 +49,8 @@ class SkeletonBuilder {
   /// seen yet). `fresh` indexes the added points alone (empty when none were). False while no
   /// start can be expanded (a map too small so far).
   bool updateOnline(const std::vector<Vec3>& added, const KdTreeMap& fresh);
-  /// The graph as it stands, through the final pass (finish) on a copy, whose checks the
-  /// last update settled (settleFinalChecks).
+  /// The graph as it stands, on a copy: the final pass's checks as the last update settled
+  /// them (settleFinalChecks), the edges they fail and then the isolated vertices dropped.
   BuildResult onlineResult() const;
 
  private:
@@ -100,8 +100,8 @@ class SkeletonBuilder {
   void link(std::uint32_t a, std::uint32_t b);
   bool linked(std::uint32_t a, std::uint32_t b) const;
   std::uint32_t viaVertex(std::uint32_t node_id);
-  /// The final pass over `graph` (the builder's, or a copy of it): clearances, the check of
-  /// every edge, isolated vertices dropped (with their polyhedra in result); into result.
+  /// A batch build's final pass over its graph: clearances, the check of every edge,
+  /// isolated vertices dropped (with their polyhedra in result); into result.
   void finish(SkeletonGraph& graph, BuildStats& stats, BuildResult& result) const;
   /// The last step of finish: vertices without edges dropped, the graph moved into result.
   void dropIsolated(SkeletonGraph& graph, BuildStats& stats, BuildResult& result) const;

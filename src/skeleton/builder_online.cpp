@@ -61,7 +61,6 @@ class ChangedCells {
   std::unordered_set<std::uint64_t, Hash> cells_;
 };
 
-
 }  // namespace
 
 bool SkeletonBuilder::updateOnline(const std::vector<Vec3>& added, const KdTreeMap& fresh) {
@@ -101,20 +100,32 @@ void SkeletonBuilder::settleFinalChecks(const KdTreeMap* fresh) {
     settled_vertices_ = 0;
     edge_fails_.clear();
   }
+  // A kept vertex farther from the new points' box than its clearance keeps it.
+  const Aabb fresh_box = fresh && !fresh->cloud().empty() ? boundingBox(fresh->cloud()) : Aabb{};
+  const auto nearBox = [&](const Vec3& p, double reach) {
+    const Vec3 gap = (fresh_box.min - p).cwiseMax(p - fresh_box.max).cwiseMax(0.0);
+    return gap.squaredNorm() < reach * reach;
+  };
   for (std::size_t v = 0; v < graph_.vertices.size(); ++v) {
     Vertex& vertex = graph_.vertices[v];
-    vertex.clearance = v < settled_vertices_
-                           ? fresh->distanceUpTo(vertex.position, vertex.clearance)
-                           : field_.distance(vertex.position);
+    if (v >= settled_vertices_) {
+      vertex.clearance = field_.distance(vertex.position);
+    } else if (fresh && !fresh->cloud().empty() && nearBox(vertex.position, vertex.clearance)) {
+      vertex.clearance = fresh->distanceUpTo(vertex.position, vertex.clearance);
+    }
   }
   settled_vertices_ = graph_.vertices.size();
+  // A settled edge that failed fails still (the map only grows); the others were checked
+  // against the new points by the update.
   const std::size_t settled_edges = edge_fails_.size();
   edge_fails_.resize(graph_.edges.size(), 0);
   for (std::size_t e = 0; e < graph_.edges.size(); ++e) {
     const Vertex& a = graph_.vertices[graph_.edges[e].source];
     const Vertex& b = graph_.vertices[graph_.edges[e].target];
-    edge_fails_[e] = a.clearance < m || b.clearance < m ||
-                     (e >= settled_edges && !segmentClear(field_, a.position, b.position, m, 0.0));
+    const bool segment_fails = e < settled_edges
+                                   ? edge_fails_[e] != 0
+                                   : !segmentClear(field_, a.position, b.position, m, 0.0);
+    edge_fails_[e] = segment_fails || a.clearance < m || b.clearance < m;
   }
 }
 
