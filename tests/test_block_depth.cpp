@@ -49,7 +49,7 @@ TEST(BlockDepth, RanksCellsByTheLeastCityBlockDistanceToAnOccupiedCellOfTheBox) 
   const auto& dims = grid.dims();
   std::vector<std::uint8_t> scratch;
   std::vector<std::pair<std::uint8_t, std::size_t>> ranked;
-  int few = 0, many = 0, deep = 0, none_occupied = 0;
+  int shells = 0, raster = 0, deep = 0, none_occupied = 0;
   // As a block's cells lie in their box: two cells from its sides, unless at the grid's.
   const auto inner = [](std::size_t v, std::size_t lo, std::size_t hi, std::size_t dim) {
     return (v >= lo + 2 || lo == 0) && (v + 2 <= hi || hi + 1 == dim);
@@ -82,12 +82,16 @@ TEST(BlockDepth, RanksCellsByTheLeastCityBlockDistanceToAnOccupiedCellOfTheBox) 
       return a.first > b.first || (a.first == b.first && a.second < b.second);
     });
     ASSERT_EQ(ranked, want) << trial;
-    (trial % 2 == 0 ? few : many) += 1;
+    // Which way the ranking went: all cells at depth 1 need neither.
+    std::size_t box_cells = 1;
+    for (std::size_t a = 0; a < 3; ++a) box_cells *= hi[a] - lo[a] + 1;
+    if (want.front().first >= 2)
+      (cells.size() * detail::kCellsPerDirectDepth <= box_cells ? shells : raster) += 1;
     deep += want.front().first >= 3 && want.front().first < 255;
     none_occupied += want.front().first == 255;
   }
-  EXPECT_GT(few, 50);
-  EXPECT_GT(many, 50);
+  EXPECT_GT(shells, 50);
+  EXPECT_GT(raster, 50);
   EXPECT_GT(deep, 20);
   EXPECT_GT(none_occupied, 0);
 }

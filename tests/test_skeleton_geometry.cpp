@@ -516,7 +516,7 @@ TEST(Polyhedron, FacetWalkStartsInTheDirectionsCell) {
     cells.insert(cell);
     EXPECT_EQ(cellOfFacet(poly.start_facet[cell]), cell) << f;
   }
-  EXPECT_EQ(cells.size(), poly.start_facet.size());  // 100 facets fill all 54 cells
+  EXPECT_EQ(cells.size(), poly.start_facet.size());  // ~200 facets fill all 54 cells
   // Opposite directions and the faces of the cube are told apart.
   EXPECT_NE(Polyhedron::startCell(Vec3(1, 0, 0)), Polyhedron::startCell(Vec3(-1, 0, 0)));
   EXPECT_NE(Polyhedron::startCell(Vec3(0, 1, 0)), Polyhedron::startCell(Vec3(0, 0, 1)));
@@ -544,9 +544,9 @@ TEST(Polyhedron, InsideTestOfALongPolyhedronMatchesTheReference) {
     const bool expected = (p - centre).norm() < surface;
     EXPECT_EQ(poly.contains(p), expected) << trial;
     inside += expected;
-    outside_box_in_ball += (p - centre).norm() <= poly.outer_radius &&
-                           ((p.array() < poly.box_min.array()).any() ||
-                            (p.array() > poly.box_max.array()).any());
+    outside_box_in_ball +=
+        (p - centre).norm() <= poly.outer_radius &&
+        ((p.array() < poly.box_min.array()).any() || (p.array() > poly.box_max.array()).any());
   }
   EXPECT_GT(inside, 80);
   EXPECT_GT(outside_box_in_ball, 500);

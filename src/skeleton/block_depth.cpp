@@ -7,10 +7,6 @@ namespace skelgraph::detail {
 
 namespace {
 
-// Below this many box cells per cell to rank, a search from each cell beats the raster of
-// the box (three passes over every cell of it).
-constexpr std::size_t kCellsPerDirectDepth = 16;
-
 // The least city-block distance from `cell` to an occupied cell of the box [lo, hi] (255 if
 // none is), by shells of growing distance.
 std::uint8_t cityBlockDepth(const map_detail::OccupancyGrid& grid,

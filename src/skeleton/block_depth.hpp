@@ -12,6 +12,12 @@
 
 namespace skelgraph::detail {
 
+/// Below this many box cells per cell to rank, a search from each cell beats the raster of
+/// the box (three passes over every cell of it) where an occupied cell is a few steps away,
+/// as at the edge of the enclosed space that an online update offers. In a box with no
+/// occupied cell near, each search walks much of the box: rare there.
+inline constexpr std::size_t kCellsPerDirectDepth = 16;
+
 /// The (depth, cell) of `cells` in `ranked`, deepest first (ties: the lower cell): depth is
 /// the least number of face steps to an occupied cell of the box lo..hi of the grid (255 if
 /// it has none), for cells a step or more inside the box (or on the grid's side). Two cells of box

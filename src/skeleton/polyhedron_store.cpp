@@ -44,7 +44,9 @@ void Polyhedron::finalize() {
   if (!cones_tile) inner_radius = 0;
   across = facetsAcrossEdges(facets);
   // A walk from facet 0 crosses about the square root of the facets; from a facet in the
-  // direction's own cube-map cell, a few. Any start gives the same facet.
+  // direction's own cube-map cell, a few. Where the cones tile, the walk ends at the facet
+  // whose cone holds the direction from any start (on an edge between two, either: the inside
+  // test and crossing() answer alike for both, and fall back to every facet if a walk fails).
   start_facet.fill(0);
   std::array<bool, std::tuple_size_v<decltype(start_facet)>> taken{};
   for (std::uint32_t f = 0; f < facets.size(); ++f) {
@@ -63,6 +65,7 @@ std::size_t Polyhedron::startCell(const Vec3& dir) {
   int axis = 0;
   if (mag[1] > mag[axis]) axis = 1;
   if (mag[2] > mag[axis]) axis = 2;
+  if (!(mag[axis] > 0)) return 0;  // a zero or not-a-number direction: any cell will do
   const int u = (axis + 1) % 3, v = (axis + 2) % 3;
   const auto bin = [&](int k) {
     // dir[k] / mag[axis] in [-1, 1] -> 0 .. kStartCells - 1

@@ -48,7 +48,8 @@ struct Polyhedron {
   /// edge that separates the current facet from it; kNoFacet if the walk fails (open mesh,
   /// a direction on an edge that rounding bounces between two facets).
   std::uint32_t facetToward(const Vec3& dir) const;
-  /// The cube-map cell of a direction (any length, not zero), an index into start_facet.
+  /// The cube-map cell of a direction (any length; 0 for a zero one), an index into
+  /// start_facet.
   static std::size_t startCell(const Vec3& dir);
   /// The least distance along unit `dir` from center at which a facet is crossed (the
   /// facets' rayTriangle, up to outer_radius + 1); nullopt if none is. Where the cones tile
