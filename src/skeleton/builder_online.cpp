@@ -221,8 +221,9 @@ bool SkeletonBuilder::reachesGraph(std::size_t cell) {
 
 void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added, const KdTreeMap& fresh,
                                      const std::vector<std::size_t>& entered) {
-  // An update without news still settles the narrow pieces that waited for the enclosure.
-  if (added.empty() && entered.empty() && narrow_unsettled_.empty()) return;
+  // An update without news still settles the narrow pieces that waited for the enclosure,
+  // and grows what a limit left pending.
+  if (added.empty() && entered.empty() && narrow_unsettled_.empty() && pending_.empty()) return;
   const double m = params_.search_margin;
   std::vector<std::uint8_t> node_dead(nodes_.size(), 0);
   std::vector<std::uint8_t> vertex_dead(graph_.vertices.size(), 0);
