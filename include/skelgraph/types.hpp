@@ -22,6 +22,10 @@ struct Aabb {
   bool isValid() const { return (min.array() < max.array()).all(); }
   Vec3 extent() const { return max - min; }
   Vec3 center() const { return 0.5 * (min + max); }
+  /// Euclidean distance from p to the box (0 inside it).
+  double distanceTo(const Vec3& p) const {
+    return (min - p).cwiseMax(p - max).cwiseMax(0.0).norm();
+  }
 };
 
 /// A map given as obstacle points (metres). The points are stored as floats: maps come from

@@ -20,6 +20,7 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <set>
 #include <unordered_set>
 
@@ -101,16 +102,13 @@ void SkeletonBuilder::settleFinalChecks(const KdTreeMap* fresh) {
     edge_fails_.clear();
   }
   // A kept vertex farther from the new points' box than its clearance keeps it.
-  const Aabb fresh_box = fresh && !fresh->cloud().empty() ? boundingBox(fresh->cloud()) : Aabb{};
-  const auto nearBox = [&](const Vec3& p, double reach) {
-    const Vec3 gap = (fresh_box.min - p).cwiseMax(p - fresh_box.max).cwiseMax(0.0);
-    return gap.squaredNorm() < reach * reach;
-  };
+  const std::optional<Aabb> fresh_box =
+      fresh && !fresh->cloud().empty() ? std::optional(boundingBox(fresh->cloud())) : std::nullopt;
   for (std::size_t v = 0; v < graph_.vertices.size(); ++v) {
     Vertex& vertex = graph_.vertices[v];
     if (v >= settled_vertices_) {
       vertex.clearance = field_.distance(vertex.position);
-    } else if (fresh && !fresh->cloud().empty() && nearBox(vertex.position, vertex.clearance)) {
+    } else if (fresh_box && fresh_box->distanceTo(vertex.position) < vertex.clearance) {
       vertex.clearance = fresh->distanceUpTo(vertex.position, vertex.clearance);
     }
   }
@@ -504,23 +502,18 @@ void SkeletonBuilder::compactGraph(const std::vector<std::uint8_t>& dead,
     vertices.push_back(graph_.vertices[v]);
   }
   std::vector<Edge> edges;
+  // The settled edges and vertices keep their order: what survives of them is settled still.
+  std::vector<std::uint8_t> edge_fails;
   for (std::size_t e = 0; e < graph_.edges.size(); ++e) {
     Edge edge = graph_.edges[e];
     if (dropped[e] || dead[edge.source] || dead[edge.target]) continue;
     edge.source = new_id[edge.source];
     edge.target = new_id[edge.target];
     edges.push_back(edge);
+    if (e < edge_fails_.size()) edge_fails.push_back(edge_fails_[e]);
   }
-  // The settled prefix keeps its order: what survives of it is settled still.
-  const auto settled_before =
+  settled_vertices_ =
       std::size_t(std::count(dead.begin(), dead.begin() + std::ptrdiff_t(settled_vertices_), 0));
-  std::vector<std::uint8_t> edge_fails;
-  for (std::size_t e = 0; e < edge_fails_.size(); ++e) {
-    const Edge& edge = graph_.edges[e];
-    if (!(dropped[e] || dead[edge.source] || dead[edge.target]))
-      edge_fails.push_back(edge_fails_[e]);
-  }
-  settled_vertices_ = settled_before;
   edge_fails_ = std::move(edge_fails);
   graph_.vertices = std::move(vertices);
   graph_.edges = std::move(edges);
@@ -650,11 +643,16 @@ BuildResult SkeletonBuilder::onlineResult() const {
   BuildStats stats = stats_;
   // finish's checks, as the last update settled them.
   assert(edge_fails_.size() == graph.edges.size() && settled_vertices_ == graph.vertices.size());
-  std::erase_if(graph.edges, [&, e = std::size_t(0)](const Edge&) mutable {
-    const bool fails = edge_fails_[e++] != 0;
-    stats.edges_removed_final_check += fails;
-    return fails;
-  });
+  std::vector<Edge> kept;
+  kept.reserve(graph.edges.size());
+  for (std::size_t e = 0; e < graph.edges.size(); ++e) {
+    if (edge_fails_[e]) {
+      ++stats.edges_removed_final_check;
+    } else {
+      kept.push_back(graph.edges[e]);
+    }
+  }
+  graph.edges = std::move(kept);
   dropIsolated(graph, stats, result);
   GraphMeta& meta = result.graph.meta;
   meta.bounds = field_.bounds();

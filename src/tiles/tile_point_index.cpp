@@ -6,19 +6,6 @@
 
 namespace skelgraph::detail {
 
-namespace {
-
-double distanceToBox(const Vec3& p, const Aabb& box) {
-  double sum = 0;
-  for (int axis = 0; axis < 3; ++axis) {
-    const double d = std::max({0.0, box.min[axis] - p[axis], p[axis] - box.max[axis]});
-    sum += d * d;
-  }
-  return std::sqrt(sum);
-}
-
-}  // namespace
-
 TilePointIndex::TilePointIndex(const TileGrid& grid, const Aabb& bounds)
     : grid_(grid), bounds_(bounds), buckets_(grid.size()) {
   const Aabb first = grid.box(0);
@@ -77,7 +64,7 @@ template <typename Visit, typename Best>
 void TilePointIndex::search(const Vec3& p, Visit&& visit, Best&& best) const {
   const auto consider = [&](std::size_t t) {
     const Bucket& bucket = buckets_[t];
-    if (bucket.index && distanceToBox(p, bucket.box) < best()) visit(*bucket.index);
+    if (bucket.index && bucket.box.distanceTo(p) < best()) visit(*bucket.index);
   };
   const bool inside = p.x() >= bounds_.min.x() && p.x() <= bounds_.max.x() &&
                       p.y() >= bounds_.min.y() && p.y() <= bounds_.max.y();
