@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 
 namespace skelgraph::map_detail {
 
@@ -39,6 +38,15 @@ constexpr std::uint32_t horizontalBits() {
 }
 
 constexpr std::uint32_t kHorizontal = horizontalBits();
+
+// The bits set in v. x86-64's baseline has no popcount instruction, so std::popcount is a
+// library call there, and an update asks this of every cell whose blocked directions grow.
+constexpr int bitCount(std::uint32_t v) {
+  v = v - ((v >> 1) & 0x55555555u);
+  v = (v & 0x33333333u) + ((v >> 2) & 0x33333333u);
+  return int((((v + (v >> 4)) & 0x0f0f0f0fu) * 0x01010101u) >> 24);
+}
+static_assert(bitCount(0) == 0 && bitCount(0xffffffffu) == 32 && bitCount(0x80000001u) == 2);
 
 }  // namespace
 
@@ -87,8 +95,8 @@ EnclosureTracker::EnclosureTracker(const OccupancyGrid& grid, int min_hits, Encl
 
 bool EnclosureTracker::enclosed(const OccupancyGrid& grid, std::size_t cell) const {
   const std::uint32_t b = blocked_[cell];
-  return grid.isFree(cell) && std::popcount(b) >= min_hits_ &&
-         std::popcount(b & kHorizontal) >= min_horizontal_;
+  return grid.isFree(cell) && bitCount(b) >= min_hits_ &&
+         bitCount(b & kHorizontal) >= min_horizontal_;
 }
 
 std::vector<std::size_t> EnclosureTracker::occupied(const OccupancyGrid& grid,

@@ -368,6 +368,8 @@ bool PolyhedronStore::near(const Vec3& p, double margin, std::uint32_t* which) c
         }))
       return true;
   }
+  // No triangle is closer than 0: near(p, 0) is the inside test alone.
+  if (margin <= 0) return false;
   const auto c0 = cellOf(p - Vec3::Constant(margin)), c1 = cellOf(p + Vec3::Constant(margin));
   const double margin_sq = margin * margin;
   for (int x = c0[0]; x <= c1[0]; ++x)
