@@ -102,19 +102,24 @@ struct OnlineGraphBuilder::Impl {
   bool local;
 };
 
+void checkOnlineEngine(const std::string& name) {
+  parseOnlineEngine(name);
+}
+
 OnlineGraphBuilder::OnlineGraphBuilder(const BuildSettings& settings,
                                        const OnlineSettings& online) {
   if (!settings.bounds) {
     throw std::invalid_argument("the online skeleton needs the area the map will cover (~bounds)");
   }
   OnlineOptions options;
-  options.engine = online.local ? OnlineEngine::Local : OnlineEngine::Tiles;
+  options.engine = parseOnlineEngine(online.engine);
   options.tile_size = online.tile_size;
   options.voxel_size = online.voxel_size;
   options.setThreads(settings.threads);
   options.build.memory_limit_bytes = settings.memory_limit_bytes;
-  impl_ = std::make_unique<Impl>(
-      Impl{settings, OnlineSkeleton(settings.params, *settings.bounds, options), online.local});
+  impl_ = std::make_unique<Impl>(Impl{settings,
+                                      OnlineSkeleton(settings.params, *settings.bounds, options),
+                                      options.engine == OnlineEngine::Local});
 }
 
 OnlineGraphBuilder::~OnlineGraphBuilder() = default;

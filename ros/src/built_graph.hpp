@@ -65,12 +65,16 @@ class BuiltGraph {
 
 /// The online skeleton's settings (~online_engine, ~online_tile_size, ~online_voxel_size).
 struct OnlineSettings {
-  /// The local engine (one skeleton changed where the points change it) instead of the
-  /// tile engine (the tiles the points reach rebuilt).
-  bool local = false;
+  /// As replay's --engine: "tiles" (the tiles the points reach rebuilt) or "local" (one
+  /// skeleton changed where the points change it).
+  std::string engine = "tiles";
   double tile_size = 0;      ///< m; 0: chosen from the ray length
   double voxel_size = 0.05;  ///< m
 };
+
+/// Throws std::invalid_argument (saying which names there are) unless `name` is an online
+/// engine's.
+void checkOnlineEngine(const std::string& name);
 
 /// The online skeleton (OnlineSkeleton) of maps that arrive as increments: each add() takes
 /// the points into the map and returns the graph so far with a planner over the map so far.

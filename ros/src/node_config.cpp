@@ -165,12 +165,14 @@ NodeConfig readNodeConfig(const ros::NodeHandle& nh) {
   nh.param("online", config.online, false);
   std::string engine = "tiles";
   if (nh.hasParam("online_engine") && !nh.getParam("online_engine", engine)) {
-    throw paramError("online_engine", "expected tiles or local");
+    throw paramError("online_engine", "expected an engine's name");
   }
-  if (engine != "tiles" && engine != "local") {
-    throw paramError("online_engine", "must be tiles or local, not '" + engine + "'");
+  try {
+    checkOnlineEngine(engine);
+  } catch (const std::invalid_argument& e) {
+    throw paramError("online_engine", e.what());
   }
-  config.online_settings.local = engine == "local";
+  config.online_settings.engine = engine;
   nh.param("online_tile_size", config.online_settings.tile_size, 0.0);
   if (!(config.online_settings.tile_size >= 0)) {
     throw paramError("online_tile_size", "must be 0 (chosen) or more");

@@ -69,8 +69,7 @@ SkelgraphNode::SkelgraphNode(ros::NodeHandle nh, ros::NodeHandle private_nh, Nod
                   << (config_.preset.empty() ? "(maze defaults)" : config_.preset) << ", maps from "
                   << (config_.map_file.empty() ? "" : config_.map_file + " and ") << "topic "
                   << map_sub_.getTopic()
-                  << (online_ ? std::string(" (online, ") +
-                                    (config_.online_settings.local ? "local" : "tile") +
+                  << (online_ ? std::string(" (online, ") + config_.online_settings.engine +
                                     " engine: each map is an increment of one growing map)"
                               : std::string()));
   if (!config_.map_file.empty()) {
