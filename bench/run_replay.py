@@ -11,6 +11,7 @@ and batch times are the least of --repeat replays (default 3).
   python3 bench/run_replay.py                          # maze60, office, multistorey, cave
   python3 bench/run_replay.py --engine tiles --repeat 1  # the tile engine, one replay a scene
   python3 bench/run_replay.py --scenes maze120 --scans 100 --markdown bench/replay.md
+  python3 bench/run_replay.py --scenes office --scans 240 --step 0.6 --repeat 1  # dense
 """
 
 import argparse
@@ -48,6 +49,8 @@ def bench_scene(cli, name, args, work):
            "--sensor-range", str(args.sensor_range), "--seed", str(args.seed)]
     if size:
         gen += ["--size", str(size)]
+    if args.step:
+        gen += ["--step", str(args.step)]
     run(gen)
     with open(os.path.join(scans, "sequence.json")) as f:
         sequence = json.load(f)
@@ -123,7 +126,9 @@ def tiles(r):
 def markdown(rows, args):
     lines = [
         f"Engine {args.engine}. "
-        f"Scans: {args.scans} per scene, sensor range {args.sensor_range} m, seed {args.seed}; "
+        f"Scans: {args.scans} per scene, sensor range {args.sensor_range} m, "
+        + (f"{args.step} m apart, " if args.step else "")
+        + f"seed {args.seed}; "
         f"each step's times the least of {args.repeat} replays; "
         f"evaluation inside the scanned structure, {args.queries} queries per step; "
         f"threads {args.threads}.",
@@ -163,6 +168,8 @@ def main():
     parser.add_argument("--scans", type=int, default=30)
     parser.add_argument("--sensor-range", type=float, default=8.0)
     parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--step", type=float, default=0,
+                        help="m the sensor moves between scans (0: gen's default, a fifth of the range)")
     parser.add_argument("--queries", type=int, default=200)
     parser.add_argument("--threads", type=int, default=1)
     parser.add_argument("--engine", choices=["local", "tiles"], default="local")
