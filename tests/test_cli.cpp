@@ -624,13 +624,14 @@ TEST_F(CliTest, GenScansAndReplayWriteGraphsAndAReport) {
   }
 
   const auto replay = [&](const std::string& out, const std::string& threads) {
-    return runCli({"replay", scans, "-o", out, "--compare", "--queries", "10", "--no-timings",
-                   "--tile-size", "8", "--every", "2", "--threads", threads});
+    return runCli({"replay", scans, "-o", out, "--engine", "tiles", "--compare", "--queries", "10",
+                   "--no-timings", "--tile-size", "8", "--every", "2", "--threads", threads});
   };
   const CliRun r = replay(outPath("rep"), "1");
   ASSERT_EQ(r.status, 0) << r;
   EXPECT_TRUE(contains(r.err + r.out, "step 4/4")) << r;
   const nlohmann::json report = loadJson(out_ / "rep" / "report.json");
+  EXPECT_EQ(report["engine"], "tiles");
   ASSERT_EQ(report["steps"].size(), 4u);
   std::size_t points = 0;
   for (const auto& step : report["steps"]) {
@@ -661,8 +662,9 @@ TEST_F(CliTest, GenScansAndReplayWriteGraphsAndAReport) {
   EXPECT_EQ(readFile(out_ / "rep2" / "report.json"), readFile(out_ / "rep" / "report.json"));
 
   // Without the check of each step: the same graphs, no validity in the report.
-  const CliRun unchecked = runCli({"replay", scans, "-o", outPath("rep3"), "--no-check",
-                                   "--no-timings", "--tile-size", "8", "--every", "2"});
+  const CliRun unchecked =
+      runCli({"replay", scans, "-o", outPath("rep3"), "--engine", "tiles", "--no-check",
+              "--no-timings", "--tile-size", "8", "--every", "2"});
   ASSERT_EQ(unchecked.status, 0) << unchecked;
   EXPECT_EQ(readFile(out_ / "rep3" / "graph_0004.json"),
             readFile(out_ / "rep" / "graph_0004.json"));
@@ -674,14 +676,15 @@ TEST_F(CliTest, GenScansAndReplayWriteGraphsAndAReport) {
   EXPECT_NE(both.status, 0) << both;
   EXPECT_TRUE(contains(both.err, "excludes")) << both;
 
-  // The local engine: valid at every step, the same bytes at every thread count.
+  // The local engine (the default): valid at every step, the same bytes at every thread count.
   const auto local = [&](const std::string& out, const std::string& threads) {
-    return runCli({"replay", scans, "-o", out, "--engine", "local", "--no-timings", "--every", "1",
-                   "--threads", threads});
+    return runCli(
+        {"replay", scans, "-o", out, "--no-timings", "--every", "1", "--threads", threads});
   };
   const CliRun l1 = local(outPath("loc1"), "1");
   ASSERT_EQ(l1.status, 0) << l1;
   const nlohmann::json local_report = loadJson(out_ / "loc1" / "report.json");
+  EXPECT_EQ(local_report["engine"], "local");
   for (const auto& step : local_report["steps"]) {
     EXPECT_EQ(step["valid_fraction"], 1.0) << step;
     EXPECT_EQ(step["tiles"], 0) << step;

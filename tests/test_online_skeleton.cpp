@@ -46,6 +46,7 @@ class OnlineSkeletonTest : public ::testing::Test {
 
   static OnlineOptions options(int workers = 1, int threads = 1) {
     OnlineOptions o;
+    o.engine = OnlineEngine::Tiles;
     o.tile_size = kTileSize;
     o.workers = workers;
     o.build.threads = threads;
@@ -180,6 +181,7 @@ TEST(OnlineSkeleton, APointExactlyAtTheReachOfATileMarksIt) {
   Aabb bounds;
   bounds.max = Vec3(40, 40, 3);
   OnlineOptions options;
+  options.engine = OnlineEngine::Tiles;
   options.tile_size = 8;
   options.tile_overlap = 6.75;
   OnlineSkeleton online(params, bounds, options);
@@ -303,6 +305,8 @@ TEST_F(LocalOnlineTest, ItsGridIsHeldToTheMemoryLimitAtWhatTheEngineKeepsPerCell
                                          " bytes per cell"),
               std::string::npos)
         << e.what();
+    // The way out for bounds too large: the tile engine.
+    EXPECT_NE(std::string(e.what()).find("engine tiles"), std::string::npos) << e.what();
   }
   OnlineOptions enough = localOptions();
   enough.build.memory_limit_bytes = std::size_t(cells) * BuildOptions::kOnlineBytesPerCell;

@@ -45,7 +45,7 @@ struct ReplayArgs {
   bool inside = false;
   std::size_t queries = 200;
   std::uint64_t seed = 1;
-  std::string engine = "tiles";
+  std::string engine = "local";
   double tile_size = 0;
   double tile_overlap = 0;
   CLI::Option* tile_overlap_option = nullptr;
@@ -180,11 +180,14 @@ void runReplay(const ReplayArgs& args) {
   OnlineSkeleton online(params, bounds, options);
   fs::create_directories(args.output);
   note("replaying " + std::to_string(files.size()) + " scans of " + args.scans_dir + " in bounds " +
-       formatVec3(bounds.min) + " .. " + formatVec3(bounds.max) + " (" + bounds_from +
-       "), tiles of " + seconds(online.tileSize()) + " m");
+       formatVec3(bounds.min) + " .. " + formatVec3(bounds.max) + " (" + bounds_from + "), " +
+       (options.engine == OnlineEngine::Local
+            ? std::string("local engine")
+            : "tile engine, tiles of " + seconds(online.tileSize()) + " m"));
 
   Json report;
   report["scans_dir"] = args.scans_dir;
+  report["engine"] = args.engine;
   report["bounds"] = {{"min", {bounds.min.x(), bounds.min.y(), bounds.min.z()}},
                       {"max", {bounds.max.x(), bounds.max.y(), bounds.max.z()}}};
   report["tile_size_m"] = online.tileSize();
@@ -311,25 +314,25 @@ void registerReplayCommand(CLI::App& app) {
   cmd->add_option("--queries", args->queries, "planning queries of each --compare evaluation");
   cmd->add_option("--seed", args->seed, "seed of the evaluations' samples");
   cmd->add_option("--engine", args->engine,
-                  "how an update changes the graph: local (where the new points change it) or "
-                  "tiles (rebuilds the tiles they reach: the graph of one update with all "
-                  "points)")
+                  "how an update changes the graph: local (the default: where the new points "
+                  "change it, a fraction of a batch build) or tiles (rebuilds the tiles they "
+                  "reach: the graph of one update with all points)")
       ->check(CLI::IsMember({"local", "tiles"}));
   cmd->add_option("--tile-size", args->tile_size,
-                  "m, side of the tiles an update rebuilds (0: twice the sum of the ray length "
-                  "and the overlap, at least 8 m)")
+                  "m, with --engine tiles, side of the tiles an update rebuilds (0: twice the sum "
+                  "of the ray length and the overlap, at least 8 m)")
       ->check(nonNegativeNumber());
   args->tile_overlap_option =
       cmd->add_option("--tile-overlap", args->tile_overlap,
-                      "m, how far a tile's build reaches into its neighbours (default: 1.5 "
-                      "max_ray_length)")
+                      "m, with --engine tiles, how far a tile's build reaches into its neighbours "
+                      "(default: 1.5 max_ray_length)")
           ->check(nonNegativeNumber());
   cmd->add_option("--voxel-size", args->voxel_size,
                   "m, points within one cell of this grid of a point already in the map add "
                   "nothing (0: keep every point)")
       ->check(nonNegativeNumber());
   cmd->add_option("--threads", args->threads,
-                  "tiles rebuilt at once; with --engine local, the skeleton's threads (the graphs "
+                  "the skeleton's threads; with --engine tiles, tiles rebuilt at once (the graphs "
                   "are the same for every count)")
       ->check(CLI::Range(1, kMaxBuildThreads));
   cmd->add_flag("--save-maps", args->save_maps,

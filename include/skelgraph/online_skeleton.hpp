@@ -1,14 +1,16 @@
 #pragma once
 // The skeleton of a map that grows, update by update, in one of two ways (OnlineEngine).
-// Tiles: the bounds are cut into tiles as a tiled build cuts them (tiled_build.hpp); an
-// update rebuilds only the tiles whose input the new points change (the points within reach
-// of the tile's build) and stitches the tiles again. So after every update the graph is the
-// one that a single update with all the points so far would give, byte for byte apart from
-// meta.timings_s (unless a time limit, time_limit_s, cut a tile's build short). Local: one
-// skeleton over the bounds, changed where the new points change it (docs/algorithm.md,
-// "Online updates"); its graph depends on the order of the updates. Either way each vertex
-// and edge keeps the margin against the map as it is after the update, and the same
-// sequence of updates gives the same graph at every worker and thread count.
+// Local, the default: one skeleton over the bounds, changed where the new points change it
+// (docs/algorithm.md, "Online updates"), so that an update costs a fraction of a batch
+// build; its graph depends on the order of the updates. Tiles: the bounds are cut into tiles
+// as a tiled build cuts them (tiled_build.hpp); an update rebuilds only the tiles whose input
+// the new points change (the points within reach of the tile's build) and stitches the tiles
+// again. So after every update the graph is the one that a single update with all the points
+// so far would give, byte for byte apart from meta.timings_s (unless a time limit,
+// time_limit_s, cut a tile's build short), at the cost of rebuilding whole tiles (more than
+// a batch build of a partly explored map). Either way each vertex and edge keeps the margin
+// against the map as it is after the update, and the same sequence of updates gives the same
+// graph at every worker and thread count.
 
 #include "skelgraph/distance_map.hpp"
 #include "skelgraph/map_backend.hpp"
@@ -24,7 +26,7 @@ namespace skelgraph {
 /// How an update brings the graph up to date.
 enum class OnlineEngine {
   /// One skeleton over the bounds, changed where the new points change it (see
-  /// OnlineSkeleton): the cost of an update follows the change, not the map.
+  /// OnlineSkeleton): the cost of an update follows the change, not the map. The default.
   Local,
   /// The tiles of a tiled build, each rebuilt whole when points within its reach arrive:
   /// the graph a single update with all the points would give, byte for byte.
@@ -35,7 +37,7 @@ enum class OnlineEngine {
 OnlineEngine parseOnlineEngine(const std::string& text);
 
 struct OnlineOptions {
-  OnlineEngine engine = OnlineEngine::Tiles;
+  OnlineEngine engine = OnlineEngine::Local;
   /// Tiles: m, side of the tiles; 0: twice the sum of max_ray_length and the overlap, at least
   /// 8 m. Smaller tiles rebuild less per update, and spend more of it in the overlaps.
   double tile_size = 0;

@@ -46,10 +46,11 @@ struct PyOnline {
 void bindOnline(py::module_& m) {
   py::class_<PyOnline> cls(m, "OnlineSkeleton", R"doc(
 The skeleton of a map that grows, update by update (the library's OnlineSkeleton, which
-`skelgraph replay` drives). The bounds are cut into tiles; add_points() takes new points into
-the map and rebuilds only the tiles they reach, so that after every update the graph is the
-one a single update with all the points so far gives, its vertices and edges clear of the map
-as it is then.
+`skelgraph replay` drives). add_points() takes new points into the map and changes the
+skeleton where they change it (the local engine, the default: an update costs a fraction of
+a batch build), or rebuilds the tiles they reach (engine="tiles": after every update the
+graph a single update with all the points so far gives). Either way the vertices and edges
+are clear of the map as it is after the update.
 
     online = skelgraph.OnlineSkeleton("maze", bounds)
     for scan in scans:                     # (N, 3) arrays in the map frame
@@ -69,15 +70,15 @@ as it is then.
             return std::make_unique<PyOnline>(
                 OnlineSkeleton(paramsFromObject(params), boundsFromObject(bounds), options));
           }),
-          py::arg("params"), py::arg("bounds"), py::kw_only(), py::arg("engine") = "tiles",
+          py::arg("params"), py::arg("bounds"), py::kw_only(), py::arg("engine") = "local",
           py::arg("tile_size") = 0.0, py::arg("tile_overlap") = py::none(),
           py::arg("voxel_size") = 0.05, py::arg("workers") = 1, py::arg("threads") = 1,
           R"doc(
 params: a Params, a preset name or None; bounds: ((xmin, ymin, zmin), (xmax, ymax, zmax)),
-the area the map will cover. engine: "tiles" (each update rebuilds the tiles its points reach:
-the graph of one update with all the points) or "local" (one skeleton changed where the new
-points change it: an update costs what it changes, and the graph depends on the order of the
-updates; the tile settings do nothing). tile_size 0: chosen from the ray length; tile_overlap None: 1.5
+the area the map will cover. engine: "local" (the default: one skeleton changed where the new
+points change it; an update costs what it changes, and the graph depends on the order of the
+updates; the tile settings do nothing) or "tiles" (each update rebuilds the tiles its points
+reach: the graph of one update with all the points). tile_size 0: chosen from the ray length; tile_overlap None: 1.5
 max_ray_length; voxel_size: points within a cell of this grid of one already in the map add
 nothing (0 keeps all); workers: tiles rebuilt at once, threads: each tile build's threads, or
 the local skeleton's (the graph is the same for every count). ValueError for invalid values.

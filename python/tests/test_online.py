@@ -26,7 +26,7 @@ def test_scans_come_from_a_clear_path(sequence):
 
 
 def test_every_update_is_valid_and_the_same_as_one_update_with_everything(sequence):
-    online = skelgraph.OnlineSkeleton("maze", sequence["bounds"], tile_size=8.0)
+    online = skelgraph.OnlineSkeleton("maze", sequence["bounds"], engine="tiles", tile_size=8.0)
     assert online.tile_size == 8.0
     assert online.tile_overlap == pytest.approx(1.5 * 4.5)
     total = 0
@@ -40,7 +40,8 @@ def test_every_update_is_valid_and_the_same_as_one_update_with_everything(sequen
         report = skelgraph.evaluate(graph, online.points, queries=0, samples=0)
         assert report["validity"]["valid_vertex_fraction"] == 1.0
         assert report["validity"]["valid_edge_fraction"] == 1.0
-    at_once = skelgraph.OnlineSkeleton("maze", sequence["bounds"], tile_size=8.0, workers=2)
+    at_once = skelgraph.OnlineSkeleton("maze", sequence["bounds"], engine="tiles", tile_size=8.0,
+                                       workers=2)
     at_once.add_points(online.points)
     assert at_once.graph.to_json(timings=False) == online.graph.to_json(timings=False)
     # The graph plans in the map so far.
@@ -49,8 +50,8 @@ def test_every_update_is_valid_and_the_same_as_one_update_with_everything(sequen
     assert path.shape[1] == 3
 
 
-def test_the_local_engine_is_valid_at_every_step_and_deterministic(sequence):
-    online = skelgraph.OnlineSkeleton("maze", sequence["bounds"], engine="local")
+def test_the_local_engine_is_the_default_valid_at_every_step_and_deterministic(sequence):
+    online = skelgraph.OnlineSkeleton("maze", sequence["bounds"])
     again = skelgraph.OnlineSkeleton("maze", sequence["bounds"], engine="local", threads=2)
     for scan in sequence["scans"]:
         update = online.add_points(scan["points"])
@@ -65,7 +66,7 @@ def test_the_local_engine_is_valid_at_every_step_and_deterministic(sequence):
 
 
 def test_points_already_in_the_map_add_nothing(sequence):
-    online = skelgraph.OnlineSkeleton("maze", sequence["bounds"], tile_size=8.0)
+    online = skelgraph.OnlineSkeleton("maze", sequence["bounds"], engine="tiles", tile_size=8.0)
     first = sequence["scans"][0]["points"]
     online.add_points(first)
     again = online.add_points(first)

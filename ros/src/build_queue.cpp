@@ -4,35 +4,41 @@
 
 namespace skelgraph::ros_node {
 
-BuildQueue::BuildQueue(std::function<void(MapRequest)> build, bool increments)
-    : build_(std::move(build)), increments_(increments), worker_([this] { run(); }) {}
+BuildQueue::BuildQueue(std::function<void(MapRequest)> build, Waiting waiting)
+    : build_(std::move(build)), how_(waiting), worker_([this] { run(); }) {}
 
 BuildQueue::~BuildQueue() {
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     stopping_ = true;
-    waiting_.reset();
+    waiting_.clear();
   }
   wake_.notify_all();
   worker_.join();
 }
 
-bool BuildQueue::submit(MapRequest request) {
-  bool replaced = false;
+std::size_t BuildQueue::submit(MapRequest request) {
+  std::size_t ahead = 0;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
-    replaced = waiting_.has_value();
-    if (replaced && increments_ && waiting_->file.empty() && request.file.empty()) {
-      auto& points = waiting_->cloud.points;
-      points.insert(points.end(), request.cloud.points.begin(), request.cloud.points.end());
-      waiting_->skipped_points += request.skipped_points;
-      waiting_->frame_id = request.frame_id;
+    ahead = waiting_.size();
+    if (how_ == Waiting::Newest) {
+      waiting_.clear();
+      waiting_.push_back(std::move(request));
+    } else if (how_ == Waiting::Merged && ahead > 0 && waiting_.back().file.empty() &&
+               request.file.empty()) {
+      MapRequest& last = waiting_.back();
+      last.cloud.points.insert(last.cloud.points.end(), request.cloud.points.begin(),
+                               request.cloud.points.end());
+      last.skipped_points += request.skipped_points;
+      last.frame_id = request.frame_id;
     } else {
-      waiting_ = std::move(request);
+      // An increment behind a map file still waiting: after it, not in its place.
+      waiting_.push_back(std::move(request));
     }
   }
   wake_.notify_one();
-  return replaced;
+  return ahead;
 }
 
 void BuildQueue::run() {
@@ -40,10 +46,10 @@ void BuildQueue::run() {
     MapRequest request;
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [this] { return stopping_ || waiting_.has_value(); });
+      wake_.wait(lock, [this] { return stopping_ || !waiting_.empty(); });
       if (stopping_) return;
-      request = std::move(*waiting_);
-      waiting_.reset();
+      request = std::move(waiting_.front());
+      waiting_.pop_front();
     }
     build_(std::move(request));
   }

@@ -1,15 +1,14 @@
 #pragma once
-// Builds maps one after another on a worker thread. A map that arrives during a build waits;
-// one that arrives while another waits replaces it, as only the newest map matters, or, for
-// maps that are increments of one map, is appended to it (one update with both gives the
-// same graph as two).
+// Builds maps one after another on a worker thread. A map that arrives during a build waits.
+// What one that arrives while another waits does depends on what the maps are (Waiting).
 
 #include "skelgraph/types.hpp"
 
 #include <condition_variable>
+#include <cstddef>
+#include <deque>
 #include <functional>
 #include <mutex>
-#include <optional>
 #include <string>
 #include <thread>
 
@@ -24,27 +23,38 @@ struct MapRequest {
   std::size_t skipped_points = 0;  ///< non-finite points left out of `cloud`
 };
 
+/// How requests that arrive while others wait are kept.
+enum class Waiting {
+  /// Whole maps: the newest replaces the one waiting, as only the newest map matters.
+  Newest,
+  /// Increments of one map whose graph does not depend on how they are grouped (the tile
+  /// engine's): appended to the one waiting, one update with both.
+  Merged,
+  /// Increments of one map whose graph depends on the grouping (the local engine's): each
+  /// waits its turn, so that the graphs are those of the increments one by one, in order.
+  InTurn,
+};
+
 class BuildQueue {
  public:
-  /// Starts the worker, which calls `build` for each request taken. `increments`: requests
-  /// waiting together are merged (points appended) instead of the newest replacing.
-  explicit BuildQueue(std::function<void(MapRequest)> build, bool increments = false);
-  /// Lets a running build finish, drops a waiting one, joins the worker.
+  /// Starts the worker, which calls `build` for each request taken.
+  explicit BuildQueue(std::function<void(MapRequest)> build, Waiting waiting = Waiting::Newest);
+  /// Lets a running build finish, drops those waiting, joins the worker.
   ~BuildQueue();
   BuildQueue(const BuildQueue&) = delete;
   BuildQueue& operator=(const BuildQueue&) = delete;
 
-  /// Queues `request`; returns true when one was still waiting (and was replaced or merged).
-  bool submit(MapRequest request);
+  /// Queues `request`; returns how many were still waiting (replaced, merged or ahead of it).
+  std::size_t submit(MapRequest request);
 
  private:
   void run();
 
   std::function<void(MapRequest)> build_;
-  bool increments_ = false;
+  Waiting how_;
   std::mutex mutex_;
   std::condition_variable wake_;
-  std::optional<MapRequest> waiting_;
+  std::deque<MapRequest> waiting_;
   bool stopping_ = false;
   std::thread worker_;  // last: starts once everything above exists
 };

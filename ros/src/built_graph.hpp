@@ -65,9 +65,9 @@ class BuiltGraph {
 
 /// The online skeleton's settings (~online_engine, ~online_tile_size, ~online_voxel_size).
 struct OnlineSettings {
-  /// As replay's --engine: "tiles" (the tiles the points reach rebuilt) or "local" (one
-  /// skeleton changed where the points change it).
-  std::string engine = "tiles";
+  /// As replay's --engine: "local" (one skeleton changed where the points change it) or
+  /// "tiles" (the tiles the points reach rebuilt).
+  std::string engine = "local";
   double tile_size = 0;      ///< m; 0: chosen from the ray length
   double voxel_size = 0.05;  ///< m
 };

@@ -163,7 +163,7 @@ NodeConfig readNodeConfig(const ros::NodeHandle& nh) {
     config.settings.margin = margin;
   }
   nh.param("online", config.online, false);
-  std::string engine = "tiles";
+  std::string engine = "local";
   if (nh.hasParam("online_engine") && !nh.getParam("online_engine", engine)) {
     throw paramError("online_engine", "expected an engine's name");
   }

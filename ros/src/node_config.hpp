@@ -22,7 +22,7 @@ struct NodeConfig {
   BuildSettings settings;
   /// ~online: each map on the topic (and the map file) is an increment of one growing map,
   /// kept by the online skeleton (needs ~bounds), instead of a whole map that replaces the
-  /// last; ~online_engine (tiles or local), ~online_tile_size, ~online_voxel_size.
+  /// last; ~online_engine (local or tiles), ~online_tile_size, ~online_voxel_size.
   bool online = false;
   OnlineSettings online_settings;
 };

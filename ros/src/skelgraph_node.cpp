@@ -5,6 +5,7 @@
 
 #include "skelgraph/memory_limit.hpp"
 
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -48,6 +49,13 @@ std::string buildSummary(const CurrentGraph& current) {
   return buffer;
 }
 
+// The tile engine's graph does not depend on how the increments are grouped, the local
+// engine's does: its increments go one by one, as replay applies scans.
+Waiting waitingFor(const NodeConfig& config) {
+  if (!config.online) return Waiting::Newest;
+  return config.online_settings.engine == "tiles" ? Waiting::Merged : Waiting::InTurn;
+}
+
 }  // namespace
 
 SkelgraphNode::SkelgraphNode(ros::NodeHandle nh, ros::NodeHandle private_nh, NodeConfig config)
@@ -57,14 +65,18 @@ SkelgraphNode::SkelgraphNode(ros::NodeHandle nh, ros::NodeHandle private_nh, Nod
       online_(config_.online
                   ? std::make_unique<OnlineGraphBuilder>(config_.settings, config_.online_settings)
                   : nullptr),
-      queue_([this](MapRequest request) { build(std::move(request)); }, config_.online) {
+      queue_([this](MapRequest request) { build(std::move(request)); }, waitingFor(config_)) {
   // Latched: RViz or a planner started later still gets the last graph.
   graph_pub_ = private_nh_.advertise<skelgraph_msgs::SkeletonGraph>("graph", 1, true);
   markers_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
   path_pub_ = private_nh_.advertise<nav_msgs::Path>("path", 1, true);
   plan_srv_ = private_nh_.advertiseService("plan", &SkelgraphNode::onPlan, this);
   save_srv_ = private_nh_.advertiseService("save", &SkelgraphNode::onSave, this);
-  map_sub_ = nh_.subscribe(config_.map_topic, 1, &SkelgraphNode::onMap, this);
+  // Whole maps: only the newest matters. Increments: each one is part of the map, none may
+  // be dropped while the callbacks catch up.
+  constexpr std::uint32_t kIncrementsQueued = 1000;
+  map_sub_ = nh_.subscribe(config_.map_topic, config_.online ? kIncrementsQueued : 1,
+                           &SkelgraphNode::onMap, this);
   ROS_INFO_STREAM("skelgraph: preset "
                   << (config_.preset.empty() ? "(maze defaults)" : config_.preset) << ", maps from "
                   << (config_.map_file.empty() ? "" : config_.map_file + " and ") << "topic "
@@ -102,9 +114,18 @@ void SkelgraphNode::onMap(const sensor_msgs::PointCloud2ConstPtr& msg) {
   request.source = topic;
   ROS_INFO_STREAM("skelgraph: map on " << topic << " (" << request.cloud.size() << " points), "
                                        << (online_ ? "updating" : "building"));
-  if (queue_.submit(std::move(request))) {
-    ROS_INFO(online_ ? "skelgraph: the increment joins one still waiting to be added"
-                     : "skelgraph: a newer map replaced one still waiting to be built");
+  const std::size_t ahead = queue_.submit(std::move(request));
+  if (ahead == 0) return;
+  switch (waitingFor(config_)) {
+    case Waiting::Newest:
+      ROS_INFO("skelgraph: a newer map replaced one still waiting to be built");
+      break;
+    case Waiting::Merged:
+      ROS_INFO("skelgraph: the increment joins one still waiting to be added");
+      break;
+    case Waiting::InTurn:
+      ROS_INFO_STREAM("skelgraph: the increment waits behind " << ahead);
+      break;
   }
 }
 

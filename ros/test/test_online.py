@@ -2,9 +2,12 @@
 """The skelgraph node in online mode (~online) against a real master: the scans of a simulated
 exploration arrive one after another on the map topic as increments of one growing map; the
 node keeps the online skeleton and publishes after the increments the same graph as
-`skelgraph replay` of the same scans (vertex for vertex), plans on the map so far, and refuses
-to start without the area the map will cover (~bounds); with ~online_engine local, the graph
-of `skelgraph replay --engine local`, and a bad engine name is refused.
+`skelgraph replay` of the same scans (vertex for vertex). With ~online_engine tiles,
+increments that arrive during an update are added together by the next (the tile engine's
+graph does not depend on the grouping); with the local engine, the default, each increment
+is applied in turn however fast they come, each giving its graph. The node plans on the map
+so far, refuses to start without the area the map will cover (~bounds), and refuses a bad
+engine name.
 """
 
 import json
@@ -46,8 +49,8 @@ def main():
                         "--sensor-range", "6", "-o", scans], check=True,
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         replay = world.path("replay")
-        subprocess.run([ARGS.cli, "replay", scans, "-o", replay, "--tile-size", TILE,
-                        "--no-timings", "--every", str(SCANS)], check=True,
+        subprocess.run([ARGS.cli, "replay", scans, "-o", replay, "--engine", "tiles",
+                        "--tile-size", TILE, "--no-timings", "--every", str(SCANS)], check=True,
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         with open(os.path.join(replay, "graph_%04d.json" % SCANS)) as f:
             expected = json.load(f)
@@ -65,7 +68,8 @@ def main():
         check("~bounds" in world.log(refused), "no line naming ~bounds:\n" + world.log(refused))
 
         node = world.start([ARGS.node, "__name:=skelgraph", "_online:=true", "_preset:=maze",
-                            "_bounds:=" + bounds, "_online_tile_size:=" + TILE], "node.log")
+                            "_bounds:=" + bounds, "_online_engine:=tiles",
+                            "_online_tile_size:=" + TILE], "node.log")
         rospy.init_node("skelgraph_online_test", anonymous=True, disable_signals=True)
         graphs = []
         rospy.Subscriber("/skelgraph/graph", SkeletonGraph, graphs.append)
@@ -93,8 +97,8 @@ def main():
         check(len(last.edges) == len(expected["edges"]),
               "%d edges, replay has %d" % (len(last.edges), len(expected["edges"])))
         check("online update" in world.log(node), "no update line in the node's log")
-        print("online: %d graphs for %d scans, the last with %d vertices and %d edges, as replay's"
-              % (len(graphs), SCANS, len(got), len(last.edges)))
+        print("online, tile engine: %d graphs for %d scans, the last with %d vertices and %d "
+              "edges, as replay's" % (len(graphs), SCANS, len(got), len(last.edges)))
 
         rospy.wait_for_service("/skelgraph/plan", timeout=10)
         plan = rospy.ServiceProxy("/skelgraph/plan", GetPlan)
@@ -111,31 +115,35 @@ def main():
         check("~online_engine" in world.log(bad), "no line naming ~online_engine:\n" +
               world.log(bad))
         local_replay = world.path("replay_local")
-        subprocess.run([ARGS.cli, "replay", scans, "-o", local_replay, "--engine", "local",
-                        "--no-timings", "--every", str(SCANS)], check=True,
+        subprocess.run([ARGS.cli, "replay", scans, "-o", local_replay, "--no-timings",
+                        "--every", str(SCANS)], check=True,
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         with open(os.path.join(local_replay, "graph_%04d.json" % SCANS)) as f:
             expected_local = json.load(f)
         with open(os.path.join(local_replay, "report.json")) as f:
             step_points = [s["points"] for s in json.load(f)["steps"]]
-        # The local engine (~online_engine local): each scan applied on its own (the next is
-        # sent once its graph is out) gives replay --engine local's graph.
-        local_node = world.start([ARGS.node, "__name:=skelgraph_local", "_online:=true", "_preset:=maze",
-                     "_bounds:=" + bounds, "_online_engine:=local", "_map_topic:=/map_local"],
+        # The local engine (the default): the scans sent without waiting are applied one by
+        # one, in order, each giving its graph, and the last is replay's.
+        local_node = world.start([ARGS.node, "__name:=skelgraph_local", "_online:=true",
+                                  "_preset:=maze", "_bounds:=" + bounds, "_map_topic:=/map_local"],
                                  "local.log")
         local_graphs = []
         rospy.Subscriber("/skelgraph_local/graph", SkeletonGraph, local_graphs.append)
         local_pub = rospy.Publisher("/map_local", PointCloud2, queue_size=10)
         wait_until(lambda: local_pub.get_num_connections() > 0, 20,
                    "the local node's map subscription")
-        for name, points in zip(files, step_points):
-            # A scan that adds no point still gives a graph: wait for one more graph, not for
-            # the count of points.
-            published = len(local_graphs)
-            local_pub.publish(xyz_cloud(read_pcd_xyz(os.path.join(scans, name)), "map"))
-            wait_until(lambda: len(local_graphs) > published, 30, "the local graph after %s" % name)
-            check(local_graphs[-1].stats.map_points == points, "%d points after %s, replay has %d"
-                  % (local_graphs[-1].stats.map_points, name, points))
+        clouds = [xyz_cloud(read_pcd_xyz(os.path.join(scans, name)), "map") for name in files]
+        for cloud in clouds:
+            local_pub.publish(cloud)
+        # A scan that adds no point still gives a graph: wait for one graph per scan, not for
+        # the count of points.
+        wait_until(lambda: len(local_graphs) >= SCANS, 60, "a local graph for each scan")
+        time.sleep(0.5)  # a graph beyond one per scan would have come by now
+        check(len(local_graphs) == SCANS, "%d local graphs for %d scans" % (len(local_graphs),
+                                                                          SCANS))
+        got_points = [g.stats.map_points for g in local_graphs]
+        check(got_points == step_points, "points after each scan %s, replay has %s"
+              % (got_points, step_points))
         last = local_graphs[-1]
         got = vertex_set((v.position.x, v.position.y, v.position.z) for v in last.vertices)
         want = vertex_set(v["position"] for v in expected_local["vertices"])
