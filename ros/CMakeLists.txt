@@ -37,6 +37,16 @@ endforeach()
 if(SKELGRAPH_BUILD_TESTS AND SKELGRAPH_SANITIZE)
   message(STATUS "ROS node tests: not registered in the sanitizer build")
 elseif(SKELGRAPH_BUILD_TESTS)
+  # The build queue needs no master: a plain gtest.
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_executable(skelgraph_ros_unit_tests test/test_build_queue.cpp src/build_queue.cpp)
+  target_link_libraries(skelgraph_ros_unit_tests PRIVATE skelgraph GTest::gtest_main)
+  set_target_properties(skelgraph_ros_unit_tests PROPERTIES CXX_STANDARD 17)
+  skelgraph_set_warnings(skelgraph_ros_unit_tests)
+  gtest_discover_tests(skelgraph_ros_unit_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 60 LABELS ros)
+
   find_program(SKELGRAPH_ROSMASTER rosmaster)
   execute_process(COMMAND ${Python_EXECUTABLE} -c "import rospy, sensor_msgs.msg, nav_msgs.srv"
     RESULT_VARIABLE SKELGRAPH_ROSPY_MISSING OUTPUT_QUIET ERROR_QUIET)

@@ -198,10 +198,12 @@ TEST(OnlineSkeleton, RefusesBadSettings) {
   EXPECT_THROW(OnlineSkeleton(params, flat), std::invalid_argument);
   Aabb bounds;
   bounds.max = Vec3(10, 10, 3);
-  OnlineOptions bad;
+  OnlineOptions tiles;
+  tiles.engine = OnlineEngine::Tiles;
+  OnlineOptions bad = tiles;
   bad.tile_size = -1;
   EXPECT_THROW(OnlineSkeleton(params, bounds, bad), std::invalid_argument);
-  bad = {};
+  bad = tiles;
   bad.tile_overlap = NAN;
   EXPECT_THROW(OnlineSkeleton(params, bounds, bad), std::invalid_argument);
   for (double voxel : {-0.1, 1e-9, double(NAN)}) {
@@ -212,12 +214,19 @@ TEST(OnlineSkeleton, RefusesBadSettings) {
   bad = {};
   bad.build.threads = 0;
   EXPECT_THROW(OnlineSkeleton(params, bounds, bad), std::invalid_argument);
-  bad = {};
+  bad = tiles;
   bad.workers = 0;
   EXPECT_THROW(OnlineSkeleton(params, bounds, bad), std::invalid_argument);
-  OnlineSkeleton fine(params, bounds);
+  OnlineSkeleton fine(params, bounds, tiles);
   EXPECT_GE(fine.tileSize(), 8);
   EXPECT_EQ(fine.tileOverlap(), 1.5 * params.max_ray_length);
+  // The default engine changes the skeleton where the points change it: no tiles.
+  OnlineSkeleton local(params, bounds);
+  PointCloud wall;
+  for (int k = 0; k < 20; ++k) wall.points.push_back(Vec3f(5.0f, 0.5f * float(k), 1.0f));
+  const OnlineUpdate update = local.addPoints(wall);
+  EXPECT_EQ(update.tiles, 0u);
+  EXPECT_EQ(update.points_added, 20u);
 }
 
 TEST(TilePointIndex, GivesTheExactDistancesOfOneIndexOverAllThePoints) {

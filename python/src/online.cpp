@@ -78,10 +78,11 @@ params: a Params, a preset name or None; bounds: ((xmin, ymin, zmin), (xmax, yma
 the area the map will cover. engine: "local" (the default: one skeleton changed where the new
 points change it; an update costs what it changes, and the graph depends on the order of the
 updates; the tile settings do nothing) or "tiles" (each update rebuilds the tiles its points
-reach: the graph of one update with all the points). tile_size 0: chosen from the ray length; tile_overlap None: 1.5
-max_ray_length; voxel_size: points within a cell of this grid of one already in the map add
-nothing (0 keeps all); workers: tiles rebuilt at once, threads: each tile build's threads, or
-the local skeleton's (the graph is the same for every count). ValueError for invalid values.
+reach: the graph of one update with all the points). voxel_size: points within a cell of
+this grid of one already in the map add nothing (0 keeps all); threads: the local skeleton's
+threads, or each tile build's (the graph is the same for every count). With "tiles":
+tile_size 0: chosen from the ray length; tile_overlap None: 1.5 max_ray_length; workers:
+tiles rebuilt at once. ValueError for invalid values.
 )doc");
   cls.def(
       "add_points",

@@ -79,9 +79,9 @@ def test_bad_arguments():
     with pytest.raises(ValueError):
         skelgraph.OnlineSkeleton("maze", ((0, 0, 0), (10, 10, 0)))
     with pytest.raises(ValueError):
-        skelgraph.OnlineSkeleton("maze", bounds, tile_size=-1.0)
+        skelgraph.OnlineSkeleton("maze", bounds, engine="tiles", tile_size=-1.0)
     with pytest.raises(ValueError):
-        skelgraph.OnlineSkeleton("maze", bounds, workers=0)
+        skelgraph.OnlineSkeleton("maze", bounds, engine="tiles", workers=0)
     with pytest.raises(ValueError, match="engine"):
         skelgraph.OnlineSkeleton("maze", bounds, engine="fast")
     with pytest.raises(ValueError):

@@ -4,8 +4,8 @@
 
 namespace skelgraph::ros_node {
 
-BuildQueue::BuildQueue(std::function<void(MapRequest)> build, Waiting waiting)
-    : build_(std::move(build)), how_(waiting), worker_([this] { run(); }) {}
+BuildQueue::BuildQueue(std::function<void(MapRequest)> build, Waiting mode)
+    : build_(std::move(build)), mode_(mode), worker_([this] { run(); }) {}
 
 BuildQueue::~BuildQueue() {
   {
@@ -17,28 +17,29 @@ BuildQueue::~BuildQueue() {
   worker_.join();
 }
 
-std::size_t BuildQueue::submit(MapRequest request) {
-  std::size_t ahead = 0;
+Submitted BuildQueue::submit(MapRequest request) {
+  Submitted done;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
-    ahead = waiting_.size();
-    if (how_ == Waiting::Newest) {
-      waiting_.clear();
-      waiting_.push_back(std::move(request));
-    } else if (how_ == Waiting::Merged && ahead > 0 && waiting_.back().file.empty() &&
+    done.ahead = waiting_.size();
+    if (mode_ == Waiting::Newest && !waiting_.empty()) {
+      waiting_.back() = std::move(request);
+      done.action = Submitted::Action::Replaced;
+    } else if (mode_ == Waiting::Merged && !waiting_.empty() && waiting_.back().file.empty() &&
                request.file.empty()) {
       MapRequest& last = waiting_.back();
       last.cloud.points.insert(last.cloud.points.end(), request.cloud.points.begin(),
                                request.cloud.points.end());
       last.skipped_points += request.skipped_points;
       last.frame_id = request.frame_id;
+      done.action = Submitted::Action::Merged;
     } else {
-      // An increment behind a map file still waiting: after it, not in its place.
+      // InTurn, or nothing to merge into (none waiting, or a map file, read in its turn).
       waiting_.push_back(std::move(request));
     }
   }
   wake_.notify_one();
-  return ahead;
+  return done;
 }
 
 void BuildQueue::run() {

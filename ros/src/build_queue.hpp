@@ -23,7 +23,7 @@ struct MapRequest {
   std::size_t skipped_points = 0;  ///< non-finite points left out of `cloud`
 };
 
-/// How requests that arrive while others wait are kept.
+/// How requests that arrive while others wait are kept (BuildQueue's mode).
 enum class Waiting {
   /// Whole maps: the newest replaces the one waiting, as only the newest map matters.
   Newest,
@@ -35,23 +35,33 @@ enum class Waiting {
   InTurn,
 };
 
+/// What submit did with a request.
+struct Submitted {
+  enum class Action {
+    Queued,    ///< none was waiting, or it waits behind those that were (InTurn, a map file)
+    Replaced,  ///< it took the place of the one waiting (Newest)
+    Merged,    ///< its points were appended to the increment waiting (Merged)
+  };
+  Action action = Action::Queued;
+  std::size_t ahead = 0;  ///< requests waiting before it came
+};
+
 class BuildQueue {
  public:
   /// Starts the worker, which calls `build` for each request taken.
-  explicit BuildQueue(std::function<void(MapRequest)> build, Waiting waiting = Waiting::Newest);
+  explicit BuildQueue(std::function<void(MapRequest)> build, Waiting mode = Waiting::Newest);
   /// Lets a running build finish, drops those waiting, joins the worker.
   ~BuildQueue();
   BuildQueue(const BuildQueue&) = delete;
   BuildQueue& operator=(const BuildQueue&) = delete;
 
-  /// Queues `request`; returns how many were still waiting (replaced, merged or ahead of it).
-  std::size_t submit(MapRequest request);
+  Submitted submit(MapRequest request);
 
  private:
   void run();
 
   std::function<void(MapRequest)> build_;
-  Waiting how_;
+  const Waiting mode_;
   std::mutex mutex_;
   std::condition_variable wake_;
   std::deque<MapRequest> waiting_;

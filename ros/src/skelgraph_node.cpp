@@ -66,8 +66,12 @@ SkelgraphNode::SkelgraphNode(ros::NodeHandle nh, ros::NodeHandle private_nh, Nod
                   ? std::make_unique<OnlineGraphBuilder>(config_.settings, config_.online_settings)
                   : nullptr),
       queue_([this](MapRequest request) { build(std::move(request)); }, waitingFor(config_)) {
-  // Latched: RViz or a planner started later still gets the last graph.
-  graph_pub_ = private_nh_.advertise<skelgraph_msgs::SkeletonGraph>("graph", 1, true);
+  // Latched: RViz or a planner started later still gets the last graph. Online, each
+  // increment's graph goes out, so a subscriber slower than the updates still gets them all
+  // (up to this many behind).
+  constexpr std::uint32_t kGraphsQueued = 100;
+  graph_pub_ = private_nh_.advertise<skelgraph_msgs::SkeletonGraph>(
+      "graph", config_.online ? kGraphsQueued : 1, true);
   markers_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
   path_pub_ = private_nh_.advertise<nav_msgs::Path>("path", 1, true);
   plan_srv_ = private_nh_.advertiseService("plan", &SkelgraphNode::onPlan, this);
@@ -114,17 +118,16 @@ void SkelgraphNode::onMap(const sensor_msgs::PointCloud2ConstPtr& msg) {
   request.source = topic;
   ROS_INFO_STREAM("skelgraph: map on " << topic << " (" << request.cloud.size() << " points), "
                                        << (online_ ? "updating" : "building"));
-  const std::size_t ahead = queue_.submit(std::move(request));
-  if (ahead == 0) return;
-  switch (waitingFor(config_)) {
-    case Waiting::Newest:
+  const Submitted done = queue_.submit(std::move(request));
+  switch (done.action) {
+    case Submitted::Action::Replaced:
       ROS_INFO("skelgraph: a newer map replaced one still waiting to be built");
       break;
-    case Waiting::Merged:
+    case Submitted::Action::Merged:
       ROS_INFO("skelgraph: the increment joins one still waiting to be added");
       break;
-    case Waiting::InTurn:
-      ROS_INFO_STREAM("skelgraph: the increment waits behind " << ahead);
+    case Submitted::Action::Queued:
+      if (done.ahead > 0) ROS_INFO_STREAM("skelgraph: the increment waits behind " << done.ahead);
       break;
   }
 }

@@ -128,10 +128,14 @@ def main():
                                   "_preset:=maze", "_bounds:=" + bounds, "_map_topic:=/map_local"],
                                  "local.log")
         local_graphs = []
-        rospy.Subscriber("/skelgraph_local/graph", SkeletonGraph, local_graphs.append)
+        graph_sub = rospy.Subscriber("/skelgraph_local/graph", SkeletonGraph, local_graphs.append)
         local_pub = rospy.Publisher("/map_local", PointCloud2, queue_size=10)
         wait_until(lambda: local_pub.get_num_connections() > 0, 20,
                    "the local node's map subscription")
+        # Connected before the scans go out: a latched topic gives a late subscriber only
+        # the newest graph.
+        wait_until(lambda: graph_sub.get_num_connections() > 0, 20,
+                   "the subscription to the local node's graph")
         clouds = [xyz_cloud(read_pcd_xyz(os.path.join(scans, name)), "map") for name in files]
         for cloud in clouds:
             local_pub.publish(cloud)

@@ -179,10 +179,8 @@ OnlineSkeleton::OnlineSkeleton(const SkeletonParams& params, const Aabb& bounds,
     // Its grid depends on the bounds alone: refused once, it would be refused at every update.
     // The tile engine needs a tile's grids at a time: the way out for bounds this large.
     map_detail::OccupancyGrid::checkMemory(
-        "the local engine (the default; engine tiles holds a "
-        "tile's grids at a time) for its occupancy grid",
-        bounds, params.search_margin, BuildOptions::kOnlineBytesPerCell,
-        options.build.memory_limit_bytes);
+        "the local engine's occupancy grid (engine tiles holds one tile's grids at a time)", bounds,
+        params.search_margin, BuildOptions::kOnlineBytesPerCell, options.build.memory_limit_bytes);
   }
   const double tile_size = chooseTileSize(options, params, overlap);
   state_ = std::make_unique<State>(params, bounds, std::move(options), overlap, tile_size);
