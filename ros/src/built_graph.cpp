@@ -124,6 +124,10 @@ OnlineGraphBuilder::OnlineGraphBuilder(const BuildSettings& settings,
 
 OnlineGraphBuilder::~OnlineGraphBuilder() = default;
 
+bool OnlineGraphBuilder::local() const {
+  return impl_->local;
+}
+
 std::shared_ptr<BuiltGraph> OnlineGraphBuilder::addFile(const std::string& path) {
   MapSetupOptions setup;
   setup.memory_limit_bytes = impl_->settings.memory_limit_bytes;

@@ -93,6 +93,9 @@ class OnlineGraphBuilder {
   std::shared_ptr<BuiltGraph> add(const PointCloud& increment, const std::string& name);
   /// A map file's points (read as buildGraphFromFile reads them) as an increment.
   std::shared_ptr<BuiltGraph> addFile(const std::string& path);
+  /// Whether the local engine keeps the skeleton: its graph depends on how the increments
+  /// are grouped into updates, the tile engine's does not.
+  bool local() const;
 
  private:
   struct Impl;

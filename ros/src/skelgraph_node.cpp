@@ -49,11 +49,11 @@ std::string buildSummary(const CurrentGraph& current) {
   return buffer;
 }
 
-// The tile engine's graph does not depend on how the increments are grouped, the local
-// engine's does: its increments go one by one, as replay applies scans.
-Waiting waitingFor(const NodeConfig& config) {
-  if (!config.online) return Waiting::Newest;
-  return config.online_settings.engine == "tiles" ? Waiting::Merged : Waiting::InTurn;
+// The local engine's increments go one by one, as replay applies scans: its graph depends on
+// how they are grouped.
+Waiting waitingFor(const OnlineGraphBuilder* online) {
+  if (!online) return Waiting::Newest;
+  return online->local() ? Waiting::InTurn : Waiting::Merged;
 }
 
 }  // namespace
@@ -65,7 +65,7 @@ SkelgraphNode::SkelgraphNode(ros::NodeHandle nh, ros::NodeHandle private_nh, Nod
       online_(config_.online
                   ? std::make_unique<OnlineGraphBuilder>(config_.settings, config_.online_settings)
                   : nullptr),
-      queue_([this](MapRequest request) { build(std::move(request)); }, waitingFor(config_)) {
+      queue_([this](MapRequest request) { build(std::move(request)); }, waitingFor(online_.get())) {
   // Latched: RViz or a planner started later still gets the last graph. Online, each
   // increment's graph goes out, so a subscriber slower than the updates still gets them all
   // (up to this many behind).
