@@ -483,6 +483,53 @@ PointCloud roomOpeningAtX10(double wall_step, const Opening& opening) {
   return room;
 }
 
+// A room whose inside a later update fills with points: every vertex goes and no root finds
+// room to expand again. The graph is then empty, not the last one, which the new points
+// block everywhere.
+TEST(LocalOnline, AnUpdateThatLeavesNoRoomForARootLeavesNoGraph) {
+  const SkeletonParams params = preset("maze");
+  const Aabb bounds{{-0.5, -0.5, -0.5}, {10.5, 10.5, 3.5}};
+  OnlineSkeleton online(params, bounds, localOptions());
+  PointCloud room;
+  addBoxFaces(Aabb{{0, 0, 0}, {10, 10, 3}}, 0.1, room);
+  online.addPoints(room);
+  ASSERT_GT(online.graph().vertices.size(), 0u);
+  // A lattice 0.24 m apart: no point of the room is a margin (0.25 m) from all of its points.
+  PointCloud fill;
+  for (double x = 0.12; x < 10; x += 0.24)
+    for (double y = 0.12; y < 10; y += 0.24)
+      for (double z = 0.12; z < 3; z += 0.24)
+        fill.points.emplace_back(float(x), float(y), float(z));
+  online.addPoints(fill);
+  EXPECT_EQ(online.graph().vertices.size(), 0u);
+  EXPECT_EQ(online.graph().edges.size(), 0u);
+}
+
+// max_nodes counts the nodes standing, not every node an update ever grew: with a limit a
+// little above the nodes of the last graph, a replay whose updates removed nodes is the
+// same, and complete at every step.
+TEST_F(LocalOnlineTest, TheNodeLimitCountsTheNodesStanding) {
+  SkeletonParams params = preset(scene_->preset);
+  OnlineSkeleton unlimited(params, scene_->bounds, localOptions());
+  for (const Scan& scan : *scans_) unlimited.addPoints(scan.cloud);
+  double removed = 0;
+  for (const auto& [name, value] : unlimited.graph().meta.stats)
+    if (name == "nodes_removed") removed = value;
+  ASSERT_GT(removed, 2.0) << "the premise: updates removed nodes";
+  std::size_t standing = 0;
+  for (const Vertex& v : unlimited.graph().vertices) standing += v.kind == VertexKind::Node;
+  params.max_nodes = int(standing) + 2;
+  OnlineSkeleton limited(params, scene_->bounds, localOptions());
+  for (std::size_t k = 0; k < scans_->size(); ++k) {
+    limited.addPoints((*scans_)[k].cloud);
+    EXPECT_TRUE(limited.graph().meta.complete) << "step " << k;
+  }
+  SkeletonGraph a = unlimited.graph(), b = limited.graph();
+  a.meta = GraphMeta{};
+  b.meta = GraphMeta{};
+  EXPECT_EQ(text(a), text(b));
+}
+
 // A sealed box that a later scan reveals beside the room the graph stands in: its inside is
 // free space that no path from the graph reaches, which the batch re-seeding never seeds (its
 // flood fill from the nodes does not get there), and neither does an update; with the inside

@@ -98,11 +98,14 @@ class OnlineSkeleton {
   /// date. Throws MemoryLimitError from a tile's build: the points are then in the map,
   /// graph() is the last complete graph, and the tiles that failed are rebuilt by the next
   /// update (which fails again unless the limit was the build's alone to meet; tiles only
-  /// gain points). The local engine's grid was checked when it was constructed. Not
+  /// gain points). The local engine's grid was checked when it was constructed; should its
+  /// update throw all the same (std::bad_alloc), the points are in the map, graph() is
+  /// empty, and the next update builds the skeleton again from all of them. Not
   /// thread-safe: one caller at a time, and none reading meanwhile.
   OnlineUpdate addPoints(const PointCloud& points);
 
-  /// The graph after the last update (empty before the first); meta as a tiled build's,
+  /// The graph after the last update (empty before the first, and with the local engine
+  /// while no root expands in the map so far); meta as a tiled build's,
   /// timings of the last update ("index", "tiles", "stitch", "total").
   const SkeletonGraph& graph() const;
   /// Every point the map holds, in the order they were added.

@@ -227,10 +227,23 @@ OnlineUpdate OnlineSkeleton::addPoints(const PointCloud& points) {
     std::optional<KdTreeMap> none;
     if (update.points_added == 0) none.emplace(PointCloud{});
     const KdTreeMap& fresh = none ? *none : *s.growing.newest();
-    const bool rooted = s.cloud.empty() || s.local->updateOnline(added, fresh);
+    bool rooted = false;
+    try {
+      rooted = s.cloud.empty() || s.local->updateOnline(added, fresh);
+    } catch (...) {
+      // The skeleton stopped part-way, and these points will not be offered to it again:
+      // the next update starts it over from every point of the map, and until then there
+      // is no graph (the last one was not checked against them).
+      s.local.reset();
+      s.graph = SkeletonGraph{};
+      throw;
+    }
     update.tiles_s = since(t1);
     const auto t2 = std::chrono::steady_clock::now();
-    if (rooted && !s.cloud.empty()) s.graph = s.local->onlineResult().graph;
+    // Without a root (no start expands in the map so far, or the points removed every vertex
+    // and none expands again) the graph is empty, not the last one: that one was not checked
+    // against these points.
+    if (!s.cloud.empty()) s.graph = rooted ? s.local->onlineResult().graph : SkeletonGraph{};
     update.stitch_s = since(t2);
   } else {
     const auto t1 = std::chrono::steady_clock::now();

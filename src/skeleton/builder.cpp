@@ -423,10 +423,40 @@ void SkeletonBuilder::trace(std::uint32_t fid, const Vec3* candidate, bool expan
   options_.on_trace(s.str());
 }
 
+bool SkeletonBuilder::expandChosenStart(Vec3& start) {
+  if (expandNode(start, std::nullopt)) return true;
+  // The point of largest clearance can lie in open space that no ray of a node reaches
+  // across (open ground under a high ceiling): then the best point that sees the map in
+  // enough directions, as a node must; with floor checks first one within half a ray of
+  // the floor (where the floor fills a wide cone of its rays; higher, over open ground, a
+  // few compass directions may meet the map where too few of the node's rays do).
+  const auto seeing = [&](double floor_reach) {
+    return findStartWhere(
+        map_, field_.bounds(), params_, [&](const Vec3& p) { return insideStructure(p); },
+        [&](const Vec3& p) {
+          return (floor_reach <= 0 || floorHeightBelow(field_, p, floor_reach)) &&
+                 enclosedByMap(field_, p, params_.max_ray_length, kMinBlackRays);
+        });
+  };
+  std::vector<double> reaches;
+  if (params_.floor_check) reaches.push_back(0.5 * params_.max_ray_length);
+  reaches.push_back(0);
+  std::vector<Vec3> tried{start};
+  for (double reach : reaches) {
+    const std::optional<Vec3> other = seeing(reach);
+    if (!other || std::find(tried.begin(), tried.end(), *other) != tried.end()) continue;
+    tried.push_back(*other);
+    start = *other;
+    if (expandNode(start, std::nullopt)) return true;
+  }
+  return false;
+}
+
 bool SkeletonBuilder::limitReached() const {
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
-  return nodes_.size() >= std::size_t(params_.max_nodes) ||
+  // Online, the records of removed nodes stay: only the standing ones count.
+  return nodes_.size() - stats_.nodes_removed >= std::size_t(params_.max_nodes) ||
          (params_.time_limit_s > 0 && elapsed > params_.time_limit_s);
 }
 
@@ -564,34 +594,7 @@ BuildResult SkeletonBuilder::run(std::optional<Vec3> start_given) {
       << "grow in all free space";
     throw std::invalid_argument(s.str());
   }
-  bool expanded = expandNode(start, std::nullopt);
-  if (!expanded && start_chosen) {
-    // The point of largest clearance can lie in open space that no ray of a node reaches
-    // across (open ground under a high ceiling): then the best point that sees the map in
-    // enough directions, as a node must; with floor checks first one within half a ray of
-    // the floor (where the floor fills a wide cone of its rays; higher, over open ground, a
-    // few compass directions may meet the map where too few of the node's rays do).
-    const auto seeing = [&](double floor_reach) {
-      return findStartWhere(
-          map_, field_.bounds(), params_, [&](const Vec3& p) { return insideStructure(p); },
-          [&](const Vec3& p) {
-            return (floor_reach <= 0 || floorHeightBelow(field_, p, floor_reach)) &&
-                   enclosedByMap(field_, p, params_.max_ray_length, kMinBlackRays);
-          });
-    };
-    std::vector<double> reaches;
-    if (params_.floor_check) reaches.push_back(0.5 * params_.max_ray_length);
-    reaches.push_back(0);
-    std::vector<Vec3> tried{start};
-    for (double reach : reaches) {
-      const std::optional<Vec3> other = seeing(reach);
-      if (!other || std::find(tried.begin(), tried.end(), *other) != tried.end()) continue;
-      tried.push_back(*other);
-      start = *other;
-      expanded = expandNode(start, std::nullopt);
-      if (expanded) break;
-    }
-  }
+  const bool expanded = start_chosen ? expandChosenStart(start) : expandNode(start, std::nullopt);
   if (!expanded) {
     // Each reason with the parameter that helps (a root is never refused as small or
     // absorbed).

@@ -221,6 +221,9 @@ class SkeletonBuilder {
   /// Adds the route's inner points as gates and links the chain from `from` to `to`.
   void addRoute(std::uint32_t from, const std::vector<Vec3>& route, std::uint32_t to);
   bool limitReached() const;
+  /// Expands a root at `start`, the start search's choice, or else at the best point that
+  /// sees the map in enough directions; `start` is left at the last point tried.
+  bool expandChosenStart(Vec3& start);
   void trace(std::uint32_t fid, const Vec3* candidate, bool expanded,
              const std::vector<std::pair<std::string, double>>& before) const;
 

@@ -86,10 +86,15 @@ std::vector<Vec3> SkeletonBuilder::gridChain(const GridVoronoi& voronoi,
 
 std::optional<std::vector<Vec3>> SkeletonBuilder::pullString(const std::vector<Vec3>& chain) const {
   std::vector<Vec3> route{chain.front()};
+  // A corner becomes a vertex: it must lie in the bounds, which the centre of a grid's last
+  // cell along an axis can overhang when the extent is no multiple of the cell.
+  const auto corner_in_bounds = [&](std::size_t j) {
+    return j + 1 == chain.size() || field_.bounds().contains(chain[j]);
+  };
   for (std::size_t i = 0; i + 1 < chain.size();) {
     std::size_t j = chain.size() - 1;
-    while (j > i + 1 && !connectionAllowed(route.back(), chain[j])) --j;
-    if (!connectionAllowed(route.back(), chain[j]) ||
+    while (j > i + 1 && !(corner_in_bounds(j) && connectionAllowed(route.back(), chain[j]))) --j;
+    if (!corner_in_bounds(j) || !connectionAllowed(route.back(), chain[j]) ||
         (j + 1 < chain.size() && !pointClear(chain[j]))) {
       return std::nullopt;
     }

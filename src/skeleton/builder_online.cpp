@@ -159,10 +159,10 @@ std::optional<SkeletonBuilder::FailedGrowth> SkeletonBuilder::failedGrowth(
 }
 
 bool SkeletonBuilder::startOnline() {
-  const std::optional<Vec3> start =
+  std::optional<Vec3> start =
       inside_.empty() ? findStartWhere(map_, field_.bounds(), params_, {})
                       : findStartInside(map_, field_.bounds(), params_, *free_grid_, inside_);
-  if (!start || !expandNode(*start, std::nullopt)) {
+  if (!start || !expandChosenStart(*start)) {
     settleFinalChecks(nullptr);
     return false;
   }
@@ -303,6 +303,7 @@ void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added, const KdTre
     const std::uint32_t n = doomed[i];
     NodeRecord& node = nodes_[n];
     polyhedra_.remove(n);
+    ++stats_.nodes_removed;
     vertex_dead[node.vertex] = 1;
     if (node.via_vertex >= 0) vertex_dead[std::size_t(node.via_vertex)] = 1;
     for (const std::uint32_t f : node.frontiers) {

@@ -38,6 +38,7 @@ struct BuildStats {
   std::size_t grid_cycles_added =
       0;  ///< grid paths closing cycles no segment closes (loop_stretch)
   std::size_t isolated_vertices_dropped = 0;  ///< vertices left without any connection
+  std::size_t nodes_removed = 0;  ///< online: nodes whose polyhedron or vertex new points blocked
 
   std::vector<std::pair<std::string, double>> named() const {
     return {{"frontiers_created", double(frontiers_created)},
@@ -66,7 +67,8 @@ struct BuildStats {
             {"bridges_added", double(bridges_added)},
             {"grid_bridges_added", double(grid_bridges_added)},
             {"grid_cycles_added", double(grid_cycles_added)},
-            {"isolated_vertices_dropped", double(isolated_vertices_dropped)}};
+            {"isolated_vertices_dropped", double(isolated_vertices_dropped)},
+            {"nodes_removed", double(nodes_removed)}};
   }
 };
 
