@@ -294,6 +294,9 @@ void SkeletonBuilder::applyNewPoints(const std::vector<Vec3>& added, const KdTre
       // A gate without one of its two links stands for nothing: its frontier grows again.
       for (const std::uint32_t v : {a, b})
         if (frontier_of[v] >= 0) kill_gate_of(std::uint32_t(frontier_of[v]));
+      // A node's link to its via vertex (its children's links start there): without it the
+      // children hang off a vertex the node no longer reaches, so the node goes.
+      if (node_of[a] >= 0 && node_of[a] == node_of[b]) doom(std::uint32_t(node_of[a]));
     }
   }
 
