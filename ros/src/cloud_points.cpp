@@ -1,14 +1,19 @@
 #include "cloud_points.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
 namespace skelgraph::ros_node {
 
 namespace {
+
+// The library's loaders refuse coordinates beyond this (m) too (src/io/cloud2_to_points.hpp).
+constexpr double kMaxCoordinate = 1e6;
 
 struct CoordinateField {
   std::size_t offset = 0;
@@ -79,6 +84,13 @@ CloudPoints cloudPoints(const sensor_msgs::PointCloud2& msg) {
       if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) {
         ++result.skipped;
         continue;
+      }
+      // As the library's loaders: beyond this a float64 value would not even fit a float.
+      if (std::max({std::fabs(x), std::fabs(y), std::fabs(z)}) > kMaxCoordinate) {
+        std::ostringstream message;
+        message << "coordinate beyond 1e6 m at point " << row * width + column << " (" << x << ", "
+                << y << ", " << z << "): corrupt data or wrong units";
+        throw std::invalid_argument(message.str());
       }
       result.cloud.points.emplace_back(float(x), float(y), float(z));
     }

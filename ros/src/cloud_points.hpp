@@ -17,8 +17,8 @@ struct CloudPoints {
 /// The x, y, z of every point of `msg`, in any field layout (float32 or float64 fields at any
 /// offset, padded rows, organised or not), without the points that have a non-finite
 /// coordinate. Throws std::invalid_argument for a cloud without float x, y and z fields,
-/// with fields beyond the point step, of the other byte order, or with less data than its
-/// dimensions need.
+/// with fields beyond the point step, of the other byte order, with less data than its
+/// dimensions need, or with a coordinate beyond 1e6 m (as the library's loaders).
 CloudPoints cloudPoints(const sensor_msgs::PointCloud2& msg);
 
 }  // namespace skelgraph::ros_node

@@ -30,6 +30,27 @@ std::invalid_argument paramError(const std::string& name, const std::string& pro
   return std::invalid_argument("~" + name + ": " + problem);
 }
 
+// The parameter into `value` if it is set; one of another type is refused (nh.param would
+// quietly keep the default: a margin given as text none). roscpp reads an integer as a
+// double too, but rounds a double to an integer: integers are read below.
+template <class T>
+void readTyped(const ros::NodeHandle& nh, const std::string& name, T& value, const char* expected) {
+  if (nh.hasParam(name) && !nh.getParam(name, value)) {
+    throw paramError(name, std::string("expected ") + expected);
+  }
+}
+
+template <>
+void readTyped(const ros::NodeHandle& nh, const std::string& name, int& value,
+               const char* expected) {
+  XmlRpc::XmlRpcValue raw;
+  if (!nh.getParam(name, raw)) return;
+  if (raw.getType() != XmlRpc::XmlRpcValue::TypeInt) {
+    throw paramError(name, std::string("expected ") + expected);
+  }
+  value = static_cast<int>(raw);
+}
+
 double toDouble(XmlRpc::XmlRpcValue& value, const std::string& name) {
   switch (value.getType()) {
     case XmlRpc::XmlRpcValue::TypeDouble:
@@ -101,7 +122,8 @@ SkeletonParams readSkeletonParams(const ros::NodeHandle& nh, const std::string& 
     throw paramError("preset", e.what());
   }
   std::string config_file;
-  if (nh.getParam("config", config_file) && !config_file.empty()) {
+  readTyped(nh, "config", config_file, "a path");
+  if (!config_file.empty()) {
     try {
       loadParamsFile(params, config_file);
     } catch (const std::exception& e) {
@@ -125,10 +147,10 @@ SkeletonParams readSkeletonParams(const ros::NodeHandle& nh, const std::string& 
 
 NodeConfig readNodeConfig(const ros::NodeHandle& nh) {
   NodeConfig config;
-  nh.param("map_file", config.map_file, config.map_file);
-  nh.param("map_topic", config.map_topic, config.map_topic);
-  nh.param("frame_id", config.frame_id, config.frame_id);
-  nh.param("preset", config.preset, config.preset);
+  readTyped(nh, "map_file", config.map_file, "a path");
+  readTyped(nh, "map_topic", config.map_topic, "a topic name");
+  readTyped(nh, "frame_id", config.frame_id, "a frame name");
+  readTyped(nh, "preset", config.preset, "a preset's name");
   config.settings.params = readSkeletonParams(nh, config.preset);
 
   if (nh.hasParam("bounds")) {
@@ -142,27 +164,27 @@ NodeConfig readNodeConfig(const ros::NodeHandle& nh) {
     config.settings.start = Vec3(s[0], s[1], s[2]);
   }
   int threads = 1;
-  nh.param("threads", threads, threads);
+  readTyped(nh, "threads", threads, "an integer");
   // The upper limit is the build's to check (skeleton.hpp, kMaxBuildThreads).
   if (threads < 1) throw paramError("threads", "must be 1 or more");
   config.settings.threads = threads;
   double memory_limit_mb = double(kDefaultMemoryLimitBytes >> 20);
-  nh.param("memory_limit_mb", memory_limit_mb, memory_limit_mb);
+  readTyped(nh, "memory_limit_mb", memory_limit_mb, "a number");
   if (!(memory_limit_mb > 0)) throw paramError("memory_limit_mb", "must be positive");
   config.settings.memory_limit_bytes = megabytesToBytes(memory_limit_mb);
 
-  nh.param("clearance_weight", config.settings.clearance_weight, 0.0);
+  readTyped(nh, "clearance_weight", config.settings.clearance_weight, "a number");
   if (!(config.settings.clearance_weight >= 0)) {
     throw paramError("clearance_weight", "must be 0 or more");
   }
-  nh.param("shortcut", config.settings.shortcut, true);
+  readTyped(nh, "shortcut", config.settings.shortcut, "true or false");
   if (nh.hasParam("margin")) {
     double margin = 0;
-    nh.getParam("margin", margin);
+    readTyped(nh, "margin", margin, "a number");
     if (!(margin >= 0)) throw paramError("margin", "must be 0 or more");
     config.settings.margin = margin;
   }
-  nh.param("online", config.online, false);
+  readTyped(nh, "online", config.online, "true or false");
   std::string engine = "local";
   if (nh.hasParam("online_engine") && !nh.getParam("online_engine", engine)) {
     throw paramError("online_engine", "expected an engine's name");
@@ -173,11 +195,11 @@ NodeConfig readNodeConfig(const ros::NodeHandle& nh) {
     throw paramError("online_engine", e.what());
   }
   config.online_settings.engine = engine;
-  nh.param("online_tile_size", config.online_settings.tile_size, 0.0);
+  readTyped(nh, "online_tile_size", config.online_settings.tile_size, "a number");
   if (!(config.online_settings.tile_size >= 0)) {
     throw paramError("online_tile_size", "must be 0 (chosen) or more");
   }
-  nh.param("online_voxel_size", config.online_settings.voxel_size, 0.05);
+  readTyped(nh, "online_voxel_size", config.online_settings.voxel_size, "a number");
   if (!(config.online_settings.voxel_size >= 0)) {
     throw paramError("online_voxel_size", "must be 0 or more");
   }

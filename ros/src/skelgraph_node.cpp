@@ -88,7 +88,13 @@ SkelgraphNode::SkelgraphNode(ros::NodeHandle nh, ros::NodeHandle private_nh, Nod
                   << (online_ ? std::string(" (online, ") + config_.online_settings.engine +
                                     " engine: each map is an increment of one growing map)"
                               : std::string()));
+  if (online_ && config_.settings.start) {
+    ROS_WARN(
+        "skelgraph: ~start is not used online: the online skeleton chooses its root as "
+        "replay does");
+  }
   if (!config_.map_file.empty()) {
+    if (online_) online_frame_ = config_.frame_id;
     MapRequest request;
     request.file = config_.map_file;
     request.frame_id = config_.frame_id;
@@ -116,6 +122,17 @@ void SkelgraphNode::onMap(const sensor_msgs::PointCloud2ConstPtr& msg) {
   request.skipped_points = points.skipped;
   request.frame_id = msg->header.frame_id.empty() ? config_.frame_id : msg->header.frame_id;
   request.source = topic;
+  if (online_) {
+    // One growing map, in one frame: the node does not transform.
+    if (online_frame_.empty()) online_frame_ = request.frame_id;
+    if (request.frame_id != online_frame_) {
+      ROS_ERROR_STREAM("skelgraph: increment on " << topic << " refused: it is in frame '"
+                                                  << request.frame_id << "', the growing map in '"
+                                                  << online_frame_
+                                                  << "' (the node does not transform)");
+      return;
+    }
+  }
   ROS_INFO_STREAM("skelgraph: map on " << topic << " (" << request.cloud.size() << " points), "
                                        << (online_ ? "updating" : "building"));
   const Submitted done = queue_.submit(std::move(request));
@@ -220,9 +237,13 @@ bool SkelgraphNode::onPlan(nav_msgs::GetPlan::Request& request,
 bool SkelgraphNode::onSave(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response) {
   // Read at each call, so that `rosparam set ~save_path ...` picks the next file.
   std::string path = "skelgraph_graph.json";
-  private_nh_.param("save_path", path, path);
+  const bool path_read =
+      !private_nh_.hasParam("save_path") || private_nh_.getParam("save_path", path);
   const std::shared_ptr<const CurrentGraph> state = currentGraph();
-  if (!state) {
+  if (!path_read) {
+    response.success = false;
+    response.message = "~save_path: expected a path";
+  } else if (!state) {
     response.success = false;
     response.message = "no graph yet";
   } else {

@@ -15,6 +15,7 @@
 
 #include <memory>
 #include <mutex>
+#include <string>
 
 namespace skelgraph::ros_node {
 
@@ -44,6 +45,9 @@ class SkelgraphNode {
 
   /// ~online: the growing map's skeleton, used on the build queue's thread only.
   std::unique_ptr<OnlineGraphBuilder> online_;
+  /// ~online: the frame of the growing map, its first increment's (or the map file's). Only
+  /// onMap reads it after construction; roscpp runs a subscription's callbacks one at a time.
+  std::string online_frame_;
   mutable std::mutex graph_mutex_;
   std::shared_ptr<const CurrentGraph> graph_;  ///< the last complete build; null before one
   /// Last member: destroyed first, so that a running build finishes while the rest exists.

@@ -288,6 +288,12 @@ def bad_clouds(world, node, map_pub, graphs, plan, start, goal):
         ("all NaN",
          organised_cloud([(float("nan"),) * 3] * 200, "map"),
          "refused: the map has no points ("),
+        # float64 beyond float32's range: refused as the library's loaders refuse it, not
+        # cast to inf.
+        ("a float64 coordinate of 1e39 m",
+         cloud([PointField(name, 8 * i, PointField.FLOAT64, 1) for i, name in enumerate("xyz")],
+               struct.pack("<%dd" % 6, 1.0, 2.0, 1.0, 1e39, 2.0, 1.0), 2, 24),
+         "refused: coordinate beyond 1e6 m at point 1"),
     ]
     for name, msg, line in cases:
         count = len(graphs)
@@ -300,7 +306,8 @@ def bad_clouds(world, node, map_pub, graphs, plan, start, goal):
         check(len(graphs) == count, "a graph was published for a cloud with %s" % name)
         print("refused a cloud with %s: %s" % (name, log_line(world, node, line)))
     nan_line = log_line(world, node, "the map has no points (")
-    nan_cells = len(cases[-1][1].data) // cases[-1][1].point_step
+    nan_cloud = next(msg for name, msg, _ in cases if name == "all NaN")
+    nan_cells = len(nan_cloud.data) // nan_cloud.point_step
     check("(%d non-finite skipped)" % nan_cells in nan_line,
           "the %d NaN points are not counted: %s" % (nan_cells, nan_line))
 
@@ -455,6 +462,15 @@ def main():
         check(len(path.poses) == 0 and "no graph yet" in world.log(limited), "plan without graph")
         check(limited.poll() is None, "the node with no graph exited")
         print("limited: " + log_line(world, limited, "refused"))
+
+        # A parameter of the wrong type (a number with a fraction for the thread count) stops
+        # the node with a line naming it, where it used to fall back to the default.
+        typo = world.start([ARGS.node, "__name:=typo", "_threads:=2.5", "_map_topic:=unused"],
+                           "typo.log")
+        wait_until(lambda: typo.poll() is not None, 20, "the node with ~threads 2.5 to exit")
+        check(typo.returncode != 0 and "~threads: expected an integer" in world.log(typo),
+              "~threads 2.5 accepted:\n" + world.log(typo))
+        print("wrong type: " + log_line(world, typo, "~threads"))
 
         # A node that has had no map at all: plans answered (empty, the reason logged), ~save
         # refused, the node running.

@@ -6,8 +6,9 @@ node keeps the online skeleton and publishes after the increments the same graph
 increments that arrive during an update are added together by the next (the tile engine's
 graph does not depend on the grouping); with the local engine, the default, each increment
 is applied in turn however fast they come, each giving its graph. The node plans on the map
-so far, refuses to start without the area the map will cover (~bounds), and refuses a bad
-engine name.
+so far, refuses to start without the area the map will cover (~bounds), refuses a bad
+engine name and an increment in another frame than the map's, and says that ~start is not
+used online.
 """
 
 import json
@@ -125,8 +126,8 @@ def main():
         # The local engine (the default): the scans sent without waiting are applied one by
         # one, in order, each giving its graph, and the last is replay's.
         local_node = world.start([ARGS.node, "__name:=skelgraph_local", "_online:=true",
-                                  "_preset:=maze", "_bounds:=" + bounds, "_map_topic:=/map_local"],
-                                 "local.log")
+                                  "_preset:=maze", "_bounds:=" + bounds, "_map_topic:=/map_local",
+                                  "_start:=1,1,1"], "local.log")
         local_graphs = []
         graph_sub = rospy.Subscriber("/skelgraph_local/graph", SkeletonGraph, local_graphs.append)
         local_pub = rospy.Publisher("/map_local", PointCloud2, queue_size=10)
@@ -160,6 +161,16 @@ def main():
               "the local node warned of a parameter:\n" + world.log(local_node))
         check("local engine" in world.log(local_node), "the local node's log does not name its "
               "engine:\n" + world.log(local_node))
+        check("~start is not used online" in world.log(local_node),
+              "no warning that ~start is not used online:\n" + world.log(local_node))
+        # An increment in another frame: refused with a line saying so, no graph (the node
+        # does not transform, and one map holds one frame).
+        count = len(local_graphs)
+        local_pub.publish(xyz_cloud(read_pcd_xyz(os.path.join(scans, files[0])), "odom"))
+        line = "refused: it is in frame 'odom', the growing map in 'map'"
+        wait_until(lambda: line in world.log(local_node), 10, "the refusal of a frame")
+        time.sleep(0.5)
+        check(len(local_graphs) == count, "a graph after an increment in another frame")
         print("online, local engine: the last graph has %d vertices and %d edges, as replay's"
               % (len(got), len(last.edges)))
 
