@@ -11,6 +11,7 @@
 #include "skelgraph/kdtree_map.hpp"
 #include "skelgraph/map_pipeline.hpp"
 #include "skelgraph/memory_limit.hpp"
+#include "skelgraph/meta_params.hpp"
 #include "skelgraph/planner.hpp"
 
 #include <pybind11/stl.h>
@@ -65,10 +66,17 @@ const KdTreeMap& indexOf(MapData& map) {
   return *map.index;
 }
 
-std::shared_ptr<MapData> mapFromObject(const py::handle& value) {
+// A map file is read as the CLI's eval and plan read it for this graph: meshes sampled at
+// the spacing of the graph's parameters, an OctoMap's unknown space occupied.
+std::shared_ptr<MapData> mapFromObject(const py::handle& value, const SkeletonGraph& graph) {
   auto data = std::make_shared<MapData>();
   std::string path;
-  data->cloud = asPath(value, path) ? loadMap(path) : cloudFromArray(value, "map");
+  if (asPath(value, path)) {
+    const SkeletonParams params = paramsFromMeta(graph.meta.params).params;
+    data->cloud = python::loadMap(path, loadOptionsFor(params, MapSetupOptions{}));
+  } else {
+    data->cloud = cloudFromArray(value, "map");
+  }
   if (data->cloud.empty()) throw py::value_error("map: the map has no points");
   return data;
 }
@@ -176,7 +184,8 @@ std::unique_ptr<PyGraph> loadGraphFile(const std::string& path, const py::object
     py::gil_scoped_release release;
     graph = loadGraph(path);
   });
-  return makeGraph(std::move(graph), map.is_none() ? nullptr : mapFromObject(map));
+  std::shared_ptr<MapData> data = map.is_none() ? nullptr : mapFromObject(map, graph);
+  return makeGraph(std::move(graph), std::move(data));
 }
 
 py::array cachedArray(py::object& slot, const std::function<py::array()>& make) {
@@ -437,7 +446,7 @@ between nodes); KIND_NAMES[k] is the name used in the graph file.
             return cloudView(map->cloud, owner);
           },
           [](PyGraph& g, const py::object& value) {
-            setMap(g, value.is_none() ? nullptr : mapFromObject(value));
+            setMap(g, value.is_none() ? nullptr : mapFromObject(value, g.graph));
           },
           "The map points used for collision checks, (N, 3) float32 read-only, or None. Set it "
           "to points (any (N, 3) array) or a map file path.")
@@ -455,7 +464,7 @@ between nodes); KIND_NAMES[k] is the name used in the graph file.
           "plan",
           [](PyGraph& g, const py::object& start, const py::object& goal, bool shortcut,
              std::optional<double> margin, double clearance_weight, const py::object& map) {
-            if (!map.is_none()) setMap(g, mapFromObject(map));
+            if (!map.is_none()) setMap(g, mapFromObject(map, g.graph));
             const Vec3 s = vec3FromObject(start, "start", false);
             const Vec3 t = vec3FromObject(goal, "goal", false);
             const PlanResult r = planOnce(g, s, t, {shortcut, margin, clearance_weight});
@@ -532,7 +541,8 @@ planner's message, ValueError for invalid points or options, RuntimeError withou
           "from_json",
           [](const std::string& text, const py::object& map) {
             SkeletonGraph graph = graphFromJson(text);
-            return makeGraph(std::move(graph), map.is_none() ? nullptr : mapFromObject(map));
+            std::shared_ptr<MapData> data = map.is_none() ? nullptr : mapFromObject(map, graph);
+            return makeGraph(std::move(graph), std::move(data));
           },
           py::arg("text"), py::kw_only(), py::arg("map") = py::none(),
           "Parses graph file text (RuntimeError saying what is wrong).")
@@ -553,7 +563,7 @@ Needs networkx (ImportError otherwise).
           const std::lock_guard<std::mutex> lock(g.mutex);
           data = g.map;
         } else {
-          data = mapFromObject(map);
+          data = mapFromObject(map, g.graph);
         }
         if (!data) throwNoMap();
         CorridorOptions options;
@@ -666,8 +676,10 @@ messages), OSError for a map file that cannot be read.
         options.grid_resolution = grid;
         options.clearance_weight = clearance_weight;
         std::shared_ptr<MapData> own;
-        if (!points.is_none()) own = mapFromObject(points);
+        if (!points.is_none()) own = mapFromObject(points, g.graph);
         {
+          // Not waiting on a plan in another thread with the GIL held: every thread would.
+          py::gil_scoped_release release;
           const std::lock_guard<std::mutex> lock(g.mutex);
           const MapData* data = own ? own.get() : g.map.get();
           if (data && !data->cloud.empty()) options.map_extent = boundingBox(data->cloud);

@@ -170,3 +170,21 @@ def test_build_options_match_the_cli_flags(maps, workdir):
         skelgraph.build(path, preset, backend="fast")
     with pytest.raises(ValueError, match="params or preset, not both"):
         skelgraph.build(path, preset, preset=preset)
+
+
+def test_a_map_file_given_to_a_graph_is_read_for_the_graph_s_parameters(maps, workdir):
+    """Graph.load(map=FILE) and graph.map = FILE read a mesh as the CLI's eval and plan read
+    it for that graph: sampled at the spacing of the graph's parameters."""
+    path, preset = maps["obj"]
+    params = skelgraph.Params(preset)
+    params.search_margin = 0.1  # samples 0.05 m apart
+    graph = skelgraph.build(path, params)
+    saved = workdir / "fine_room.json"
+    graph.save(saved)
+    expected = skelgraph.load_map(path, params)
+    assert len(expected) != len(skelgraph.load_map(path))  # the premise: the spacing matters
+    loaded = skelgraph.Graph.load(saved, map=path)
+    assert np.array_equal(loaded.map, expected)
+    loaded.map = None
+    loaded.map = path
+    assert np.array_equal(loaded.map, expected)
