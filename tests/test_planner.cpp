@@ -450,6 +450,42 @@ TEST(GraphPlanner, ShortcutSegmentsKeepTheClearance) {
   }
 }
 
+// A margin above the graph's: its edges were checked at the graph's own, so those closer
+// than the planner's must not carry a path (a path keeps the margin it reports, every segment
+// of it).
+TEST(GraphPlanner, AMarginAboveTheGraphsKeepsEverySegmentOfThePath) {
+  PillarField field;
+  const KdTreeMap map(field.cloud);
+  field.buildLattice(map);
+  const double margin = field.margin + 0.15;
+  std::size_t closer_edges = 0;
+  for (const Edge& e : field.graph.edges) {
+    closer_edges += !segmentClear(map, field.graph.vertices[e.source].position,
+                                  field.graph.vertices[e.target].position, margin, 0.0);
+  }
+  ASSERT_GT(closer_edges, 10u) << "the premise: edges closer than the planner's margin";
+  for (const bool shortcut : {false, true}) {
+    GraphPlannerOptions options;
+    options.margin = margin;
+    options.shortcut = shortcut;
+    GraphPlanner planner(field.graph, map, options);
+    std::mt19937_64 rng(5);
+    int found = 0;
+    for (int q = 0; q < 100; ++q) {
+      const Vec3 start = field.randomFree(rng, map);
+      const Vec3 goal = field.randomFree(rng, map);
+      const PlanResult r = planner.plan(start, goal);
+      if (!r.found) continue;
+      ++found;
+      for (std::size_t i = 1; i < r.waypoints.size(); ++i) {
+        const double c = segmentClearance(map, r.waypoints[i - 1], r.waypoints[i], 0.005);
+        EXPECT_GE(c, margin - 1e-3) << "segment " << i << " of query " << q;
+      }
+    }
+    EXPECT_GT(found, 10) << "shortcut " << shortcut;
+  }
+}
+
 TEST(GraphPlanner, ShortcutShortensAndCanBeTurnedOff) {
   PillarField field;
   const KdTreeMap map(field.cloud);

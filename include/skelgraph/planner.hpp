@@ -54,7 +54,8 @@ std::optional<double> graphParam(const SkeletonGraph& graph, std::string_view na
 
 struct GraphPlannerOptions {
   /// Required clearance (m) of the start, the goal and every segment the planner adds.
-  /// Unset: graphSearchMargin(graph).
+  /// Unset: graphSearchMargin(graph). Above that, the graph's edges are checked at it too when
+  /// the planner is made, and those closer are not used.
   std::optional<double> margin;
   /// w (m) in the edge cost  length * (1 + w / clearance_edge), where clearance_edge is the
   /// smaller of the two endpoints' distances to the nearest obstacle (measured in the

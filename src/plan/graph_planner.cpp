@@ -7,6 +7,7 @@
 #include "plan/pair_cache.hpp"
 #include "plan/shortcut.hpp"
 #include "plan/vertex_index.hpp"
+#include "skelgraph/clearance.hpp"
 #include "skelgraph/kdtree_map.hpp"
 #include "skelgraph/planner.hpp"
 
@@ -14,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -83,6 +85,24 @@ double validatedMargin(const SkeletonGraph& graph, const GraphPlannerOptions& op
     throw std::invalid_argument("GraphPlanner: clearance field resolution must be finite");
   }
   return margin;
+}
+
+// The graph's edges keep the margin it was built with. Asked for more, the planner keeps only
+// the edges clear at its own margin, so that a path's every segment keeps it; an edge closer
+// (or with an end closer) is left out, and a query it alone served finds no path.
+// Nullopt: the graph as it is.
+std::optional<SkeletonGraph> edgesClearAt(const SkeletonGraph& graph, const DistanceMap& map,
+                                          const GraphPlannerOptions& options) {
+  const double margin = validatedMargin(graph, options);
+  if (!(margin > graphSearchMargin(graph))) return std::nullopt;
+  SkeletonGraph kept = graph;
+  kept.edges.clear();
+  for (const Edge& e : graph.edges) {
+    if (segmentClear(map, graph.vertices[e.source].position, graph.vertices[e.target].position,
+                     margin, 0.0))
+      kept.edges.push_back(e);
+  }
+  return kept;
 }
 
 // The clearance field over the graph's bounds, or null (none asked for, no usable bounds).
@@ -288,8 +308,10 @@ struct GraphPlanner::Impl {
 };
 
 GraphPlanner::GraphPlanner(const SkeletonGraph& graph, const DistanceMap& map,
-                           const GraphPlannerOptions& options)
-    : impl_(std::make_unique<Impl>(graph, map, options)) {}
+                           const GraphPlannerOptions& options) {
+  const std::optional<SkeletonGraph> stricter = edgesClearAt(graph, map, options);
+  impl_ = std::make_unique<Impl>(stricter ? *stricter : graph, map, options);
+}
 GraphPlanner::~GraphPlanner() = default;
 GraphPlanner::GraphPlanner(GraphPlanner&&) noexcept = default;
 GraphPlanner& GraphPlanner::operator=(GraphPlanner&&) noexcept = default;
