@@ -916,6 +916,15 @@ TEST(GridPlanner, ReportsBlockedEndsAndUnreachableGoals) {
   EXPECT_EQ(grid.plan(Vec3(0.5, 0.5, 0.5), Vec3(3.6, 2.5, 0.5)).reason, PlanStatus::GoalInObstacle);
   EXPECT_EQ(grid.plan(Vec3(0.5, 0.5, 0.5), Vec3(8, 0.5, 0.5)).reason,
             PlanStatus::GoalOutsideBounds);
+  // A start in a free cell (its centre 0.64 m from a point in the cell's corner) but 0.14 m
+  // from that point.
+  PointCloud corner;
+  corner.points.emplace_back(0.05f, 0.05f, 0.5f);
+  const KdTreeMap corner_map(corner);
+  GridPlanner corner_grid(corner_map, Aabb{Vec3(0, 0, 0), Vec3(7, 5, 1)}, 1.0, 0.5);
+  const PlanResult near = corner_grid.plan(Vec3(0.15, 0.15, 0.5), Vec3(6.5, 0.5, 0.5));
+  EXPECT_EQ(near.reason, PlanStatus::StartInObstacle) << near.message;
+  EXPECT_TRUE(corner_grid.plan(Vec3(0.5, 0.5, 0.5), Vec3(6.5, 0.5, 0.5)).found);
   const PlanResult same = grid.plan(Vec3(0.5, 0.5, 0.5), Vec3(0.5, 0.5, 0.5));
   EXPECT_TRUE(same.found);
   EXPECT_EQ(same.waypoints.size(), 1u);

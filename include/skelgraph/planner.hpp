@@ -24,7 +24,7 @@ enum class PlanStatus : std::uint8_t {
   InvalidPoint,        ///< start or goal has a NaN or infinite coordinate
   StartOutsideBounds,  ///< start outside the graph's (or grid's) bounds
   GoalOutsideBounds,
-  StartInObstacle,  ///< start closer than the margin to an obstacle (grid: its cell is blocked)
+  StartInObstacle,  ///< start closer than the margin to an obstacle (grid: or its cell blocked)
   GoalInObstacle,
   StartNotConnected,  ///< no collision-free segment from the start to any nearby vertex
   GoalNotConnected,
@@ -164,7 +164,9 @@ struct GridPlannerOptions {
 /// at its centre is at least the margin; steps cost their Euclidean length; the heuristic is
 /// the 3D octile distance. A diagonal step also needs the cells it passes between to be free,
 /// so a path never slips between two blocked cells. Waypoints are the start, the cell centres
-/// where the path turns, and the goal.
+/// where the path turns, and the goal. The start and the goal keep the margin themselves; the
+/// segments between centres are not checked (it is the plain voxel-grid baseline): where the
+/// cells are larger than the margin, a path can pass closer than it between two free centres.
 ///
 /// Keeps a reference to `map` (for the start/goal checks), which must outlive the planner.
 class GridPlanner {

@@ -44,9 +44,10 @@ std::optional<std::size_t> endCell(const OccupancyGrid& grid, const DistanceMap&
                      core::formatPoint(grid.bounds().max);
     return std::nullopt;
   }
-  if (!grid.isFree(*cell)) {
+  // The point itself keeps the margin, not only its cell's centre: the path starts there.
+  const double clearance = map.distance(p);
+  if (!grid.isFree(*cell) || clearance < grid.margin()) {
     result.reason = is_start ? PlanStatus::StartInObstacle : PlanStatus::GoalInObstacle;
-    const double clearance = map.distance(p);
     result.message = clearance < grid.margin()
                          ? name + core::formatPoint(p) + " is " + core::formatMetres(clearance) +
                                " from an obstacle, closer than the margin " +
