@@ -2,7 +2,8 @@
 // each one builds with `skelgraph build MAP --preset P` and nothing else, one preset per
 // map family, and `skelgraph eval --inside` (coverage and queries drawn from the space the
 // scan encloses) finds every vertex and edge valid, the vertices inside the structure, nearly
-// all of the graph in one piece, and most of the enclosed free space covered and joined. Floors sit
+// all of the graph in one piece, and most of the enclosed free space covered and joined; the
+// open scans in tiles too. Floors sit
 // a little under what was measured (BENCHMARK.md); skipped where the maps are absent.
 
 #include "sample_maps.hpp"
@@ -27,10 +28,12 @@ namespace {
 struct RealMap {
   const char* file;
   const char* preset;
-  double min_coverage;  ///< fraction of sampled enclosed free points that see a vertex
-  double min_success;   ///< fraction of random queries between them that the graph answers
-  int max_vertices;     ///< sparse: no pile-up of vertices (an open scan's outside would add thousands)
-  bool slow;            ///< over 10 s on one core: runs only with SKELGRAPH_SLOW_TESTS=1
+  double min_coverage;   ///< fraction of sampled enclosed free points that see a vertex
+  double min_success;    ///< fraction of random queries between them that the graph answers
+  int max_vertices;      ///< sparse: no pile-up of vertices (an open scan's outside would add
+                         ///< thousands)
+  bool slow;             ///< over 10 s on one core: runs only with SKELGRAPH_SLOW_TESTS=1
+  double tile_size = 0;  ///< m, built in tiles of this side (--tile-size); 0: one build
 };
 
 class RealMapTest : public ::testing::TestWithParam<RealMap> {
@@ -54,8 +57,10 @@ TEST_P(RealMapTest, BuildsAValidConnectedGraphWithThePresetAlone) {
   const fs::path graph = dir_ / (std::string(GetParam().file) + ".json");
   const fs::path log = dir_ / "log.txt";
   const std::string cli = shellQuote(SKELGRAPH_CLI);
+  const std::string tiles =
+      GetParam().tile_size > 0 ? " --tile-size " + std::to_string(GetParam().tile_size) : "";
   ASSERT_EQ(runShell(cli + " build " + shellQuote(map.string()) + " -o " +
-                         shellQuote(graph.string()) + " --preset " + GetParam().preset,
+                         shellQuote(graph.string()) + " --preset " + GetParam().preset + tiles,
                      log),
             0)
       << readFile(log);
@@ -97,9 +102,14 @@ INSTANTIATE_TEST_SUITE_P(
                       RealMap{"hku_hall.pcd", "multi_floor_hall", 0.96, 0.93, 1200, false},
                       RealMap{"mine_ramp_crop.pcd", "cave", 0.96, 0.93, 1500, false},
                       RealMap{"willow_office.stl", "machine_hall", 0.96, 0.93, 1500, false},
-                      RealMap{"espeleo_cave.ply", "cave", 0.96, 0.93, 1000, false}),
+                      RealMap{"espeleo_cave.ply", "cave", 0.96, 0.93, 1000, false},
+                      // In tiles: the open scans' empty boxes cut by the tiles' sides (which
+                      // must not close them in) and the seams.
+                      RealMap{"mine_ramp_crop.pcd", "cave", 0.96, 0.93, 1500, false, 30},
+                      RealMap{"espeleo_cave.ply", "cave", 0.96, 0.93, 1000, false, 20}),
     [](const ::testing::TestParamInfo<RealMap>& info) {
       std::string name = info.param.file;
+      if (info.param.tile_size > 0) name += "_tiles_" + std::to_string(int(info.param.tile_size));
       for (char& c : name)
         if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
       return name;

@@ -82,7 +82,6 @@ struct OnlineSkeleton::State {
         outcomes(grid.size()),
         dirty(grid.size(), 0) {
     settings.bounds = bounds;
-    settings.open_sides = true;
     settings.overlap = overlap;
     settings.backend = options.backend;
     settings.threads = options.build.threads;

@@ -95,8 +95,16 @@ TileOutcome buildTile(const PointCloud& near, const Aabb& own, const SkeletonPar
   TileOutcome out;
   if (near.empty()) return out;
   const Aabb tile_bounds = tileBuildBounds(own, settings);
-  // An extent no larger than the bounds: no side cuts into it.
-  const Aabb map_extent = settings.open_sides ? tile_bounds : settings.map_extent;
+  // A tile's sides are open for the inside test, as a single build's beyond the map are: a
+  // side that cuts into the map's box counted as blocking, and around an open scan (a
+  // tunnel through an empty box) it closed in the space outside the scan near every seam,
+  // which the tile then filled. What lies beyond a side within the overlap still counts.
+  // The bottom blocks where the bounds crop the map in z, as in a single build.
+  Aabb map_extent = tile_bounds;
+  if (settings.map_extent) {
+    map_extent.min.z() = std::min(map_extent.min.z(), settings.map_extent->min.z());
+    map_extent.max.z() = std::max(map_extent.max.z(), settings.map_extent->max.z());
+  }
   const DistanceBackend backend =
       makeDistanceBackend(near, tile_bounds, params, settings.backend, settings.memory_limit_bytes);
   PipelineOptions pipeline;

@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <exception>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,12 +24,11 @@ struct TileOutcome {
 
 /// The build settings every tile shares.
 struct TileBuildSettings {
-  Aabb bounds;      ///< of the whole tiled build
-  Aabb map_extent;  ///< the whole map's box: which sides of a tile's bounds cut into it
-  /// Take every side of a tile's bounds as open for the inside test (as a single build takes
-  /// the sides of bounds beyond the map), not those that cut into map_extent as closed: for
-  /// a map still being explored, whose box holds space no scan has seen yet.
-  bool open_sides = false;
+  Aabb bounds;  ///< of the whole tiled build
+  /// The whole map's box, whose bottom the bounds may crop (the inside test's bottom face
+  /// then blocks, as in a single build). Unset (a map still being explored): the tiles'
+  /// bounds. A tile's sides are open either way (tile_build.cpp).
+  std::optional<Aabb> map_extent;
   double overlap = 0;
   BackendKind backend = BackendKind::Auto;
   int threads = 1;
