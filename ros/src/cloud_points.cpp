@@ -14,6 +14,7 @@ namespace {
 
 // The library's loaders refuse coordinates beyond this (m) too (src/io/cloud2_to_points.hpp).
 constexpr double kMaxCoordinate = 1e6;
+constexpr const char* kOriginHint = "; a georeferenced map (UTM) needs its origin subtracted first";
 
 struct CoordinateField {
   std::size_t offset = 0;
@@ -89,7 +90,7 @@ CloudPoints cloudPoints(const sensor_msgs::PointCloud2& msg) {
       if (std::max({std::fabs(x), std::fabs(y), std::fabs(z)}) > kMaxCoordinate) {
         std::ostringstream message;
         message << "coordinate beyond 1e6 m at point " << row * width + column << " (" << x << ", "
-                << y << ", " << z << "): corrupt data or wrong units";
+                << y << ", " << z << "): corrupt data or wrong units" << kOriginHint;
         throw std::invalid_argument(message.str());
       }
       result.cloud.points.emplace_back(float(x), float(y), float(z));

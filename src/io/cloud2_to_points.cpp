@@ -116,7 +116,7 @@ void appendRecords(const std::uint8_t* data, std::size_t rows, std::size_t colum
       if (p.cwiseAbs().maxCoeff() > kMaxCoordinate) {
         std::ostringstream msg;
         msg << "coordinate beyond 1e6 m at point " << first + row * columns + col << " (" << p.x()
-            << ", " << p.y() << ", " << p.z() << "): corrupt data or wrong units";
+            << ", " << p.y() << ", " << p.z() << "): corrupt data or wrong units" << kOriginHint;
         throw std::runtime_error(msg.str());
       }
       cloud.points.push_back(p.cast<float>());

@@ -16,6 +16,8 @@ namespace skelgraph::io_detail {
 
 /// Coordinates beyond this (m) are refused: they are corrupt data or unconverted units.
 constexpr double kMaxCoordinate = 1e6;
+/// Said with a refused coordinate: the usual reason, a georeferenced map.
+constexpr const char* kOriginHint = "; a georeferenced map (UTM) needs its origin subtracted first";
 
 /// Where a coordinate lies in a point's record.
 struct CoordField {

@@ -23,7 +23,7 @@ Vec3f checkedVertex(double x, double y, double z, const std::string& where) {
   if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
     throw std::runtime_error(where + ": vertex coordinates are not finite");
   if (std::abs(x) > kMaxCoordinate || std::abs(y) > kMaxCoordinate || std::abs(z) > kMaxCoordinate)
-    throw std::runtime_error(where + ": vertex coordinate beyond 1e6 m");
+    throw std::runtime_error(where + ": vertex coordinate beyond 1e6 m" + io_detail::kOriginHint);
   return {float(x), float(y), float(z)};
 }
 

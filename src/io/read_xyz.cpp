@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <stdexcept>
+#include <string>
 
 namespace skelgraph::io_detail {
 
@@ -56,7 +57,8 @@ PointCloud readXyz(const std::string& path, LoadReport& report) {
     for (double v : xyz)
       if (std::abs(v) > kMaxCoordinate)
         throw std::runtime_error("line " + std::to_string(line_no) +
-                                 ": coordinate beyond 1e6 m (corrupt data or unconverted units)");
+                                 ": coordinate beyond 1e6 m (corrupt data or unconverted units)" +
+                                 std::string(io_detail::kOriginHint));
     cloud.points.emplace_back(float(xyz[0]), float(xyz[1]), float(xyz[2]));
   }
   if (report.points_read == 0) throw std::runtime_error("no points (no line holds x y z)");
