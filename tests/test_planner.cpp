@@ -422,6 +422,27 @@ struct PillarField {
   }
 };
 
+// Plans `queries` random queries in the field; every path found has the expected shape and
+// every segment at least `min_clearance` from the map (dense sampling, independent of
+// segmentClear's stepping). Returns the count found.
+int pathsKeepingClearance(GraphPlanner& planner, const PillarField& field, const KdTreeMap& map,
+                          std::mt19937_64& rng, int queries, double min_clearance) {
+  int found = 0;
+  for (int q = 0; q < queries; ++q) {
+    const Vec3 start = field.randomFree(rng, map);
+    const Vec3 goal = field.randomFree(rng, map);
+    const PlanResult r = planner.plan(start, goal);
+    if (!r.found) continue;
+    ++found;
+    expectPathShape(r, start, goal);
+    for (std::size_t i = 1; i < r.waypoints.size(); ++i) {
+      const double c = segmentClearance(map, r.waypoints[i - 1], r.waypoints[i], 0.005);
+      EXPECT_GE(c, min_clearance) << "segment " << i << " of query " << q;
+    }
+  }
+  return found;
+}
+
 TEST(GraphPlanner, ShortcutSegmentsKeepTheClearance) {
   PillarField field;
   const KdTreeMap map(field.cloud);
@@ -432,21 +453,8 @@ TEST(GraphPlanner, ShortcutSegmentsKeepTheClearance) {
     GraphPlannerOptions options;
     options.shortcut_window = window;
     GraphPlanner planner(field.graph, map, options);
-    int found = 0;
-    for (int q = 0; q < 150; ++q) {
-      const Vec3 start = field.randomFree(rng, map);
-      const Vec3 goal = field.randomFree(rng, map);
-      const PlanResult r = planner.plan(start, goal);
-      if (!r.found) continue;
-      ++found;
-      expectPathShape(r, start, goal);
-      for (std::size_t i = 1; i < r.waypoints.size(); ++i) {
-        // Dense sampling, independent of segmentClear's stepping.
-        const double c = segmentClearance(map, r.waypoints[i - 1], r.waypoints[i], 0.005);
-        EXPECT_GE(c, field.margin) << "segment " << i << " of query " << q;
-      }
-    }
-    EXPECT_GT(found, 130) << "window " << window;
+    EXPECT_GT(pathsKeepingClearance(planner, field, map, rng, 150, field.margin), 130)
+        << "window " << window;
   }
 }
 
@@ -470,19 +478,8 @@ TEST(GraphPlanner, AMarginAboveTheGraphsKeepsEverySegmentOfThePath) {
     options.shortcut = shortcut;
     GraphPlanner planner(field.graph, map, options);
     std::mt19937_64 rng(5);
-    int found = 0;
-    for (int q = 0; q < 100; ++q) {
-      const Vec3 start = field.randomFree(rng, map);
-      const Vec3 goal = field.randomFree(rng, map);
-      const PlanResult r = planner.plan(start, goal);
-      if (!r.found) continue;
-      ++found;
-      for (std::size_t i = 1; i < r.waypoints.size(); ++i) {
-        const double c = segmentClearance(map, r.waypoints[i - 1], r.waypoints[i], 0.005);
-        EXPECT_GE(c, margin - 1e-3) << "segment " << i << " of query " << q;
-      }
-    }
-    EXPECT_GT(found, 10) << "shortcut " << shortcut;
+    EXPECT_GT(pathsKeepingClearance(planner, field, map, rng, 100, margin - 1e-3), 10)
+        << "shortcut " << shortcut;
   }
 }
 

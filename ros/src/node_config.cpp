@@ -186,9 +186,7 @@ NodeConfig readNodeConfig(const ros::NodeHandle& nh) {
   }
   readTyped(nh, "online", config.online, "true or false");
   std::string engine = "local";
-  if (nh.hasParam("online_engine") && !nh.getParam("online_engine", engine)) {
-    throw paramError("online_engine", "expected an engine's name");
-  }
+  readTyped(nh, "online_engine", engine, "an engine's name");
   try {
     checkOnlineEngine(engine);
   } catch (const std::invalid_argument& e) {
