@@ -12,6 +12,10 @@ and batch times are the least of --repeat replays (default 3).
   python3 bench/run_replay.py --engine tiles --repeat 1  # the tile engine, one replay a scene
   python3 bench/run_replay.py --scenes maze120 --scans 100 --markdown bench/replay.md
   python3 bench/run_replay.py --scenes office --scans 240 --step 0.6 --repeat 1  # dense
+  python3 bench/run_replay.py --observed   # kept to the space the rays saw (replay --observed)
+
+With --observed the batch build at each step keeps to the same seen space (replay --compare
+does that); the peak-memory batch build is `skelgraph build` of the final map without it.
 """
 
 import argparse
@@ -54,6 +58,7 @@ def bench_scene(cli, name, args, work):
     run(gen)
     with open(os.path.join(scans, "sequence.json")) as f:
         sequence = json.load(f)
+    observed = ["--observed"] if args.observed else []
     # Each step's update and batch times are the least of --repeat replays (the graphs are the
     # same every time): a machine shared with others slows single runs by a third at times.
     report = None
@@ -61,7 +66,7 @@ def bench_scene(cli, name, args, work):
         compared = os.path.join(work, f"{name}-compare-{k}")
         run([cli, "replay", scans, "-o", compared, "--compare", "--inside", "--queries",
              str(args.queries), "--every", str(args.scans), "--threads", str(args.threads),
-             "--engine", args.engine])
+             "--engine", args.engine] + observed)
         with open(os.path.join(compared, "report.json")) as f:
             again = json.load(f)
         if report is None:
@@ -73,7 +78,7 @@ def bench_scene(cli, name, args, work):
                     step[key] = min(step[key], other[key])
     plain = os.path.join(work, name + "-plain")
     replay_rss = run([cli, "replay", scans, "-o", plain, "--every", str(args.scans), "--no-check",
-                      "--threads", str(args.threads), "--engine", args.engine])
+                      "--threads", str(args.threads), "--engine", args.engine] + observed)
     b = sequence["bounds"]
     bounds = ",".join(str(v) for v in b["min"] + b["max"])
     batch_rss = run([cli, "build", os.path.join(plain, "map.pcd"), "-o",
@@ -101,6 +106,8 @@ def bench_scene(cli, name, args, work):
         "tiles": last["tiles"],
         "rebuilt_median": statistics.median(s["tiles_rebuilt"] for s in steps),
         "valid": min((s["valid_fraction"] for s in steps if "valid_fraction" in s), default=None),
+        "outside_seen": max((s["outside_seen"] for s in steps if "outside_seen" in s),
+                            default=None),
         "vertices": last["vertices"], "batch_vertices": last.get("batch_vertices"),
         "coverage": last.get("coverage"), "batch_coverage": last.get("batch_coverage"),
         "success": last.get("success_rate"), "batch_success": last.get("batch_success_rate"),
@@ -123,9 +130,15 @@ def tiles(r):
     return f"{r['rebuilt_median']:g} ({r['tiles']})" if r["tiles"] else "-"
 
 
+def valid(r):
+    if r["outside_seen"] is None:
+        return pct(r["valid"])
+    return f"{pct(r['valid'])}, {r['outside_seen']} outside the seen space"
+
+
 def markdown(rows, args):
     lines = [
-        f"Engine {args.engine}. "
+        f"Engine {args.engine}" + (", observed space" if args.observed else "") + ". "
         f"Scans: {args.scans} per scene, sensor range {args.sensor_range} m, "
         + (f"{args.step} m apart, " if args.step else "")
         + f"seed {args.seed}; "
@@ -144,7 +157,7 @@ def markdown(rows, args):
             f"{tiles(r)} | {num(r['update_median'])} / "
             f"{num(r['update_max'])} | {num(r['batch_median'])} | {num(r['ratio_median'], 2)} / "
             f"{num(r['ratio_max'], 2)} | {num(r['small_median'], 2)} / {num(r['small_max'], 2)} "
-            f"({r['small_steps']}) | {pct(r['valid'])} |")
+            f"({r['small_steps']}) | {valid(r)} |")
     lines += [
         "",
         "| scene | vertices, online / batch | coverage, online / batch | success, online / batch "
@@ -175,6 +188,8 @@ def main():
     parser.add_argument("--engine", choices=["local", "tiles"], default="local")
     parser.add_argument("--repeat", type=int, default=3,
                         help="replays per scene; each step's times are the least of them")
+    parser.add_argument("--observed", action="store_true",
+                        help="replay --observed: the graph kept to the space the rays saw free")
     parser.add_argument("--markdown", help="also write the table to this file")
     args = parser.parse_args()
     if not os.path.exists(args.cli):

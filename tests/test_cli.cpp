@@ -698,6 +698,40 @@ TEST_F(CliTest, GenScansAndReplayWriteGraphsAndAReport) {
   EXPECT_TRUE(contains(bad.err, "--engine")) << bad;
 }
 
+// --observed: the sensor positions of sequence.json; the graph, and the batch build it is
+// compared with, keep to the space the rays saw.
+TEST_F(CliTest, ReplayObservedKeepsToTheSeenSpaceAndNeedsTheSensors) {
+  const std::string scans = outPath("scans");
+  ASSERT_EQ(
+      runCli({"gen", "maze", "--size", "16", "--scans", "4", "--sensor-range", "5", "-o", scans})
+          .status,
+      0);
+  const CliRun r = runCli({"replay", scans, "-o", outPath("obs"), "--observed", "--compare",
+                           "--inside", "--queries", "10", "--no-timings"});
+  ASSERT_EQ(r.status, 0) << r;
+  EXPECT_TRUE(contains(r.err, "saw free")) << r;
+  const nlohmann::json report = loadJson(out_ / "obs" / "report.json");
+  EXPECT_EQ(report["observed_space"], true);
+  for (const auto& step : report["steps"]) {
+    EXPECT_GT(step["vertices"].get<int>(), 0) << step;
+    EXPECT_EQ(step["outside_seen"], 0) << step;
+    EXPECT_EQ(step["valid_fraction"], 1.0) << step;
+    EXPECT_EQ(step["batch_valid_fraction"], 1.0) << step;
+    EXPECT_GT(step["batch_vertices"].get<int>(), 1) << step;
+  }
+  // Without the sensor positions (a folder of scans alone) it says what is missing.
+  fs::create_directories(out_ / "bare");
+  fs::copy_file(fs::path(scans) / "scan_0000.pcd", out_ / "bare" / "scan_0000.pcd");
+  const CliRun bare =
+      runCli({"replay", (out_ / "bare").string(), "-o", outPath("obs2"), "--observed"});
+  EXPECT_EQ(bare.status, 2) << bare;
+  EXPECT_TRUE(contains(bare.err, "sensor position")) << bare;
+  const CliRun tiles =
+      runCli({"replay", scans, "-o", outPath("obs3"), "--observed", "--engine", "tiles"});
+  EXPECT_NE(tiles.status, 0) << tiles;
+  EXPECT_TRUE(contains(tiles.err, "local engine")) << tiles;
+}
+
 TEST_F(CliTest, ReplayOfAFolderWithoutScansFails) {
   fs::create_directories(out_ / "empty");
   const CliRun r = runCli({"replay", (out_ / "empty").string(), "-o", outPath("rep")});

@@ -54,6 +54,7 @@ struct ReplayArgs {
   bool no_timings = false;
   bool no_check = false;
   bool save_maps = false;
+  bool observed = false;
 };
 
 // One scan to apply: its file, and whether sequence.json says it holds no points (a sensor
@@ -61,6 +62,7 @@ struct ReplayArgs {
 struct ScanFile {
   fs::path path;
   bool empty = false;
+  std::optional<Vec3> sensor;  ///< where sequence.json gives it
 };
 
 // The scans of the folder: those sequence.json lists, in its order, where there is one; else
@@ -70,18 +72,25 @@ std::vector<ScanFile> scanFiles(const std::string& dir, const std::optional<Json
   if (sequence && sequence->contains("scans")) {
     try {
       for (const Json& scan : sequence->at("scans")) {
-        files.push_back({fs::path(dir) / scan.at("file").get<std::string>(),
-                         scan.value("points", std::size_t(1)) == 0});
+        ScanFile& file = files.emplace_back();
+        file.path = fs::path(dir) / scan.at("file").get<std::string>();
+        file.empty = scan.value("points", std::size_t(1)) == 0;
+        if (scan.contains("sensor")) {
+          const Json& v = scan.at("sensor");
+          file.sensor = Vec3(v.at(0).get<double>(), v.at(1).get<double>(), v.at(2).get<double>());
+        }
       }
     } catch (const Json::exception&) {
       throw std::invalid_argument((fs::path(dir) / "sequence.json").string() +
-                                  ": \"scans\" must be a list of {\"file\": name, ...}");
+                                  ": \"scans\" must be a list of {\"file\": name, \"sensor\": "
+                                  "[x,y,z] (optional), ...}");
     }
   } else {
     for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
       if (!entry.is_regular_file()) continue;
       const std::string ext = lowercaseExtension(entry.path().string());
-      if (ext == ".pcd" || ext == ".ply" || ext == ".xyz") files.push_back({entry.path()});
+      if (ext == ".pcd" || ext == ".ply" || ext == ".xyz")
+        files.push_back({entry.path(), false, std::nullopt});
     }
     std::sort(files.begin(), files.end(),
               [](const ScanFile& a, const ScanFile& b) { return a.path < b.path; });
@@ -139,6 +148,14 @@ void runReplay(const ReplayArgs& args) {
   }
   const std::optional<Json> sequence = readSequence(args.scans_dir);
   const std::vector<ScanFile> files = scanFiles(args.scans_dir, sequence);
+  if (args.observed) {
+    for (const ScanFile& file : files)
+      if (!file.sensor)
+        throw std::invalid_argument(
+            "--observed needs each scan's sensor position (sequence.json's \"sensor\", as "
+            "skelgraph gen --scans writes it); " +
+            file.path.filename().string() + " has none");
+  }
   ParamOptions param_options = args.params;
   if (param_options.preset.empty() && sequence && sequence->contains("preset"))
     param_options.preset = sequence->at("preset").get<std::string>();
@@ -177,17 +194,20 @@ void runReplay(const ReplayArgs& args) {
   if (args.tile_overlap_option->count() > 0) options.tile_overlap = args.tile_overlap;
   options.voxel_size = args.voxel_size;
   options.setThreads(args.threads);
+  options.observed_space = args.observed;
   OnlineSkeleton online(params, bounds, options);
   fs::create_directories(args.output);
   note("replaying " + std::to_string(files.size()) + " scans of " + args.scans_dir + " in bounds " +
        formatVec3(bounds.min) + " .. " + formatVec3(bounds.max) + " (" + bounds_from + "), " +
        (options.engine == OnlineEngine::Local
             ? std::string("local engine")
-            : "tile engine, tiles of " + seconds(online.tileSize()) + " m"));
+            : "tile engine, tiles of " + seconds(online.tileSize()) + " m") +
+       (args.observed ? ", the graph kept to the space the scans' rays saw free" : ""));
 
   Json report;
   report["scans_dir"] = args.scans_dir;
   report["engine"] = args.engine;
+  report["observed_space"] = args.observed;
   report["bounds"] = {{"min", {bounds.min.x(), bounds.min.y(), bounds.min.z()}},
                       {"max", {bounds.max.x(), bounds.max.y(), bounds.max.z()}}};
   report["tile_size_m"] = online.tileSize();
@@ -199,8 +219,9 @@ void runReplay(const ReplayArgs& args) {
   eval_options.inside = args.inside;
   eval_options.seed = args.seed;
   for (std::size_t k = 0; k < files.size(); ++k) {
+    PointCloud scan = preloaded.empty() ? loadScan(k) : std::move(preloaded[k]);
     const OnlineUpdate update =
-        online.addPoints(preloaded.empty() ? loadScan(k) : std::move(preloaded[k]));
+        args.observed ? online.addScan(scan, *files[k].sensor) : online.addPoints(scan);
     const SkeletonGraph& graph = online.graph();
     Json step;
     step["step"] = k + 1;
@@ -230,6 +251,7 @@ void runReplay(const ReplayArgs& args) {
       const KdTreeMap map(online.cloud());
       EvalOptions eval = eval_options;
       eval.map_extent = boundingBox(online.cloud());
+      if (args.observed) eval.seen_free = [&online](const Vec3& p) { return online.seenFree(p); };
       if (args.compare) {
         eval.queries = args.queries;
       } else {
@@ -238,10 +260,17 @@ void runReplay(const ReplayArgs& args) {
       }
       const EvalReport online_eval = evaluate(graph, map, eval);
       step["valid_fraction"] = validFraction(online_eval);
+      if (args.observed) step["outside_seen"] = online.outsideSeenSpace(graph);
       if (args.compare) {
         PipelineOptions batch_options;
         batch_options.bounds = bounds;
         batch_options.build.threads = args.threads;
+        if (args.observed) {
+          // The same space, grown from where the online skeleton started (the robot's first
+          // place): elsewhere the seen space can be a sliver a doorway let the rays into.
+          batch_options.build.seen_free = eval.seen_free;
+          batch_options.start = graph.meta.start;
+        }
         const auto t0 = std::chrono::steady_clock::now();
         std::optional<BuildResult> batch;
         try {
@@ -335,6 +364,10 @@ void registerReplayCommand(CLI::App& app) {
                   "the skeleton's threads; with --engine tiles, tiles rebuilt at once (the graphs "
                   "are the same for every count)")
       ->check(CLI::Range(1, kMaxBuildThreads));
+  cmd->add_flag("--observed", args->observed,
+                "keep the graph to the space the scans' rays saw free (each scan's sensor "
+                "position from sequence.json), not the space the points enclose; with "
+                "--compare the batch build keeps to the same space (local engine only)");
   cmd->add_flag("--save-maps", args->save_maps,
                 "with each graph, the map as accumulated then (map_NNNN.pcd), to view or "
                 "render the graph on it");

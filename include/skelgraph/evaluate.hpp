@@ -9,6 +9,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -42,6 +43,11 @@ struct EvalOptions {
   /// The map's bounding box, where known: sides of the graph's bounds that cut into it
   /// are closed for the enclosure test, as the build takes them (BuildOptions::map_extent).
   std::optional<Aabb> map_extent;
+  /// The space a sensor saw free (OnlineSkeleton::seenFree), where the map knows it: set,
+  /// "inside" is the cells of one build margin over the graph's bounds whose centre it calls
+  /// seen, in place of the space the map encloses (for inside mode and vertices_outside),
+  /// as the graph of an online skeleton with observed space keeps to it.
+  std::function<bool(const Vec3&)> seen_free;
   /// Memory cap (bytes) for the evaluation's grid and its search tables, and for the graph
   /// planner it runs: a grid beyond it throws MemoryLimitError before anything is allocated.
   std::size_t memory_limit_bytes = kDefaultMemoryLimitBytes;

@@ -23,6 +23,10 @@
 
 namespace skelgraph {
 
+namespace detail {
+struct SeenFree;
+}
+
 /// How an update brings the graph up to date.
 enum class OnlineEngine {
   /// One skeleton over the bounds, changed where the new points change it (see
@@ -53,6 +57,12 @@ struct OnlineOptions {
   BackendKind backend = BackendKind::Auto;  ///< each tile's distance backend
   /// Tiles: tiles rebuilt at once; the graph is the same for every count.
   int workers = 1;
+  /// Local engine: keep the graph to the space the sensor has seen free, as addScan's rays
+  /// and addObserved's free voxels (an OctoMap's) tell it, in place of the space the points
+  /// enclose (inside_fraction is then not used): a vertex stands in or beside a cell of the
+  /// grid (one search_margin) seen free, and an edge passes only such cells. Space no ray has
+  /// crossed holds no vertex, however open it is. Off: the map is its points alone.
+  bool observed_space = false;
   /// Each tile's build, or the local skeleton's: its threads (1..kMaxBuildThreads) and
   /// memory limit are used, the other fields not.
   BuildOptions build;
@@ -103,6 +113,25 @@ class OnlineSkeleton {
   /// empty, and the next update builds the skeleton again from all of them. Not
   /// thread-safe: one caller at a time, and none reading meanwhile.
   OnlineUpdate addPoints(const PointCloud& points);
+  /// Observed space (OnlineOptions::observed_space): one scan taken from `sensor` (map frame).
+  /// Its points are taken as addPoints takes them, and the space along each ray from the
+  /// sensor to one of them is seen free (the cell of the point left out). Throws
+  /// std::invalid_argument without observed_space or for a sensor not finite.
+  OnlineUpdate addScan(const PointCloud& points, const Vec3& sensor);
+  /// Observed space, OctoMap-style: the points of the occupied voxels newly observed, taken as
+  /// addPoints takes them, and the free voxels newly observed (an OctoMap's free leaves, as
+  /// boxes): the cells whose centre one holds are seen free. Throws std::invalid_argument
+  /// without observed_space.
+  OnlineUpdate addObserved(const PointCloud& occupied, const std::vector<Aabb>& free);
+  /// Observed space: whether the cell of the skeleton's grid (one search_margin) holding p
+  /// was seen free. False outside the bounds, before the first update and without
+  /// observed_space.
+  bool seenFree(const Vec3& p) const;
+  /// Observed space: the vertices and edges of `graph` outside the space seen free, as the
+  /// skeleton keeps to it (a vertex in no seen cell and none beside it, an edge with a point
+  /// so at steps of half a cell); 0 for the graph() of every update. Without observed_space,
+  /// every vertex and edge.
+  std::size_t outsideSeenSpace(const SkeletonGraph& graph) const;
 
   /// The graph after the last update (empty before the first, and with the local engine
   /// while no root expands in the map so far); meta as a tiled build's,
@@ -120,6 +149,9 @@ class OnlineSkeleton {
   double tileOverlap() const;
 
  private:
+  OnlineUpdate update(const PointCloud& points, detail::SeenFree&& seen);
+  void requireObservedSpace(const char* call) const;
+
   struct State;
   std::unique_ptr<State> state_;
 };

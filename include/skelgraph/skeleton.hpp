@@ -56,6 +56,12 @@ struct BuildOptions {
   /// crop, and the inside test (inside_fraction) takes them as closed. Unset: every side
   /// is open (the bounds are the scan's own extent, beyond which it saw nothing).
   std::optional<Aabb> map_extent;
+  /// The space a sensor saw free (an online skeleton's, OnlineSkeleton::seenFree), where the
+  /// map knows it: set, the graph keeps to the cells of the build's grid (one search_margin)
+  /// whose centre it calls seen, as the online skeleton with observed space does, in place
+  /// of the space the points enclose (inside_fraction is then not used). Called once per
+  /// cell, from one thread.
+  std::function<bool(const Vec3&)> seen_free;
 };
 
 inline constexpr int kMaxBuildThreads = 256;

@@ -59,8 +59,9 @@ are clear of the map as it is after the update.
 )doc");
   cls.def(py::init([](const py::object& params, const py::object& bounds, const std::string& engine,
                       double tile_size, std::optional<double> tile_overlap, double voxel_size,
-                      int workers, int threads) {
+                      int workers, int threads, bool observed_space) {
             OnlineOptions options;
+            options.observed_space = observed_space;
             options.engine = parseOnlineEngine(engine);  // std::invalid_argument: ValueError
             options.tile_size = tile_size;
             options.tile_overlap = tile_overlap;
@@ -73,7 +74,7 @@ are clear of the map as it is after the update.
           py::arg("params"), py::arg("bounds"), py::kw_only(), py::arg("engine") = "local",
           py::arg("tile_size") = 0.0, py::arg("tile_overlap") = py::none(),
           py::arg("voxel_size") = 0.05, py::arg("workers") = 1, py::arg("threads") = 1,
-          R"doc(
+          py::arg("observed_space") = false, R"doc(
 params: a Params, a preset name or None; bounds: ((xmin, ymin, zmin), (xmax, ymax, zmax)),
 the area the map will cover. engine: "local" (the default: one skeleton changed where the new
 points change it; an update costs what it changes, and the graph depends on the order of the
@@ -82,7 +83,9 @@ reach: the graph of one update with all the points). voxel_size: points within a
 this grid of one already in the map add nothing (0 keeps all); threads: the local skeleton's
 threads, or each tile build's (the graph is the same for every count). With "tiles":
 tile_size 0: chosen from the ray length; tile_overlap None: 1.5 max_ray_length; workers:
-tiles rebuilt at once. ValueError for invalid values.
+tiles rebuilt at once. observed_space (local engine): the graph keeps to the space the
+sensor saw free, as add_scan()'s rays and add_observed()'s free voxels tell it, in place of
+the space the points enclose. ValueError for invalid values.
 )doc");
   cls.def(
       "add_points",
@@ -102,6 +105,72 @@ and brings the graph up to date, with the GIL released (other threads reading th
 wait for the update). Returns what the update did: points_given, points_added (new to the
 map), points_total, tiles, tiles_rebuilt, and index_s, tiles_s, stitch_s, total_s (seconds).
 )doc");
+  cls.def(
+      "add_scan",
+      [](PyOnline& self, const py::object& points, const py::object& sensor) {
+        const PointCloud cloud = cloudFromArray(points, "points");
+        const Vec3 origin = vec3FromObject(sensor, "sensor");
+        OnlineUpdate update;
+        {
+          py::gil_scoped_release release;
+          const std::lock_guard<std::mutex> lock(self.mutex);
+          update = self.online.addScan(cloud, origin);
+        }
+        return updateDict(update);
+      },
+      py::arg("points"), py::arg("sensor"), R"doc(
+With observed_space: one scan, an (N, 3) array of points, taken from `sensor` (x, y, z), both
+in the map frame. The points are taken as add_points() takes them, and the space along each
+ray from the sensor to a point is seen free. ValueError without observed_space. Returns what
+add_points() returns.
+)doc");
+  cls.def(
+      "add_observed",
+      [](PyOnline& self, const py::object& occupied, const py::object& free_min,
+         const py::object& free_max) {
+        const PointCloud cloud = cloudFromArray(occupied, "occupied");
+        const PointCloud lo = cloudFromArray(free_min, "free_min");
+        const PointCloud hi = cloudFromArray(free_max, "free_max");
+        if (lo.size() != hi.size())
+          throw py::value_error("free_min and free_max must have the same number of rows");
+        std::vector<Aabb> boxes;
+        boxes.reserve(lo.size());
+        for (std::size_t i = 0; i < lo.size(); ++i)
+          boxes.push_back(Aabb{lo.points[i].cast<double>(), hi.points[i].cast<double>()});
+        OnlineUpdate update;
+        {
+          py::gil_scoped_release release;
+          const std::lock_guard<std::mutex> lock(self.mutex);
+          update = self.online.addObserved(cloud, boxes);
+        }
+        return updateDict(update);
+      },
+      py::arg("occupied"), py::arg("free_min"), py::arg("free_max"), R"doc(
+With observed_space, OctoMap-style: the points of the occupied voxels newly observed (an
+(N, 3) array, taken as add_points() takes them) and the free voxels newly observed, as two
+(M, 3) arrays of their lower and upper corners (an OctoMap's free leaves): the cells of the
+skeleton's grid whose centre one holds are seen free. ValueError without observed_space.
+)doc");
+  cls.def(
+      "seen_free",
+      [](PyOnline& self, const py::object& point) {
+        const Vec3 p = vec3FromObject(point, "point");
+        py::gil_scoped_release release;
+        const std::lock_guard<std::mutex> lock(self.mutex);
+        return self.online.seenFree(p);
+      },
+      py::arg("point"),
+      "With observed_space: whether the cell of the skeleton's grid (one search_margin) holding "
+      "point was seen free.");
+  cls.def(
+      "outside_seen_space",
+      [](PyOnline& self) {
+        py::gil_scoped_release release;
+        const std::lock_guard<std::mutex> lock(self.mutex);
+        return self.online.outsideSeenSpace(self.online.graph());
+      },
+      "With observed_space: the vertices and edges of the graph outside the space seen free "
+      "(0 after every update).");
   cls.def_property_readonly(
       "graph",
       [](PyOnline& self) {

@@ -91,3 +91,47 @@ def test_bad_arguments():
         online.add_points(np.zeros((5, 2)))
     with pytest.raises(ValueError):
         skelgraph.simulate_scans("maze", sensor_range=0.0)
+
+
+def test_observed_space_keeps_the_graph_to_what_the_rays_saw(sequence):
+    online = skelgraph.OnlineSkeleton("maze", sequence["bounds"], observed_space=True)
+    points_only = skelgraph.OnlineSkeleton("maze", sequence["bounds"])
+    for scan in sequence["scans"]:
+        online.add_scan(scan["points"], scan["sensor"])
+        points_only.add_points(scan["points"])
+        assert online.seen_free(scan["sensor"])
+        assert online.outside_seen_space() == 0
+        graph = online.graph
+        assert len(graph.vertices) > 0
+        report = skelgraph.evaluate(graph, online.points, queries=0, samples=0)
+        assert report["validity"]["valid_vertex_fraction"] == 1.0
+        assert report["validity"]["valid_edge_fraction"] == 1.0
+    assert np.array_equal(online.points, points_only.points)
+    # The points alone let vertices stand where no ray has been.
+    unseen = [v for v in points_only.graph.vertices if not online.seen_free(v)]
+    seen = [v for v in online.graph.vertices if not online.seen_free(v)]
+    assert len(unseen) > len(seen)
+
+
+def test_observed_free_voxels_open_space_to_the_graph():
+    # A closed room 10 x 10 x 3 m; its free voxels come half by half.
+    step = np.arange(0, 10.05, 0.1)
+    u, v = np.meshgrid(step, step)
+    floor = np.stack([u.ravel(), v.ravel(), np.zeros(u.size)], axis=1)
+    s, w = np.meshgrid(step, np.arange(0, 3.05, 0.1))
+    s, w = s.ravel(), w.ravel()
+    walls = [np.stack(c, axis=1) for c in ((s, 0 * s, w), (s, 0 * s + 10, w),
+                                           (0 * s, s, w), (0 * s + 10, s, w))]
+    room = np.concatenate([floor, floor + [0, 0, 3]] + walls)
+    online = skelgraph.OnlineSkeleton("machine_hall", ((-0.5, -0.5, -0.5), (10.5, 10.5, 3.5)),
+                                      observed_space=True)
+    online.add_observed(room, np.array([[0, 0, 0]]), np.array([[5, 10, 3]]))
+    assert 0 < len(online.graph.vertices)
+    assert online.graph.vertices[:, 0].max() < 6
+    online.add_observed(np.zeros((0, 3)), np.array([[5, 0, 0]]), np.array([[10, 10, 3]]))
+    assert online.graph.vertices[:, 0].max() > 7
+    assert online.outside_seen_space() == 0
+    with pytest.raises(ValueError):
+        online.add_observed(room, np.zeros((2, 3)), np.zeros((1, 3)))
+    with pytest.raises(ValueError, match="observed"):
+        skelgraph.OnlineSkeleton("maze", ((0, 0, 0), (10, 10, 3))).add_scan(room, (1, 1, 1))

@@ -71,6 +71,8 @@ struct OnlineSkeleton::State {
   SkeletonGraph graph;
   std::size_t updates = 0;
   std::unique_ptr<detail::SkeletonBuilder> local;  ///< OnlineEngine::Local's skeleton
+  detail::SeenFree seen_before_points;         ///< observed space given while the map had no point
+  std::vector<std::uint64_t> seen_cells_kept;  ///< a failed skeleton's seen cells, for the next
 
   State(const SkeletonParams& p, const Aabb& bounds, OnlineOptions o, double ov, double size)
       : params(p),
@@ -174,6 +176,11 @@ OnlineSkeleton::OnlineSkeleton(const SkeletonParams& params, const Aabb& bounds,
     throw std::invalid_argument("voxel_size must be 0 (keep every point) or at least 0.1 mm");
   }
   detail::checkThreads(options.build.threads, options.workers);
+  if (options.observed_space && options.engine != OnlineEngine::Local) {
+    throw std::invalid_argument(
+        "observed space needs the local engine: a tile's rebuild would need every ray that "
+        "crossed it");
+  }
   if (options.engine == OnlineEngine::Local) {
     // Its grid depends on the bounds alone: refused once, it would be refused at every update.
     // The tile engine needs a tile's grids at a time: the way out for bounds this large.
@@ -190,6 +197,48 @@ OnlineSkeleton::OnlineSkeleton(OnlineSkeleton&&) noexcept = default;
 OnlineSkeleton& OnlineSkeleton::operator=(OnlineSkeleton&&) noexcept = default;
 
 OnlineUpdate OnlineSkeleton::addPoints(const PointCloud& points) {
+  return update(points, detail::SeenFree{});
+}
+
+OnlineUpdate OnlineSkeleton::addScan(const PointCloud& points, const Vec3& sensor) {
+  requireObservedSpace("addScan");
+  if (!sensor.allFinite())
+    throw std::invalid_argument("addScan: the sensor position is not finite");
+  detail::SeenFree seen;
+  detail::SeenFree::Rays& rays = seen.scans.emplace_back();
+  rays.sensor = sensor;
+  rays.ends.reserve(points.points.size());
+  for (const Vec3f& p : points.points)
+    if (p.allFinite()) rays.ends.push_back(p.cast<double>());
+  return update(points, std::move(seen));
+}
+
+OnlineUpdate OnlineSkeleton::addObserved(const PointCloud& occupied,
+                                         const std::vector<Aabb>& free) {
+  requireObservedSpace("addObserved");
+  detail::SeenFree seen;
+  seen.boxes = free;
+  return update(occupied, std::move(seen));
+}
+
+bool OnlineSkeleton::seenFree(const Vec3& p) const {
+  return state_->local && state_->local->cellSeen(p);
+}
+
+std::size_t OnlineSkeleton::outsideSeenSpace(const SkeletonGraph& graph) const {
+  if (!state_->local) return graph.vertices.size() + graph.edges.size();
+  return state_->local->outsideSeenSpace(graph);
+}
+
+void OnlineSkeleton::requireObservedSpace(const char* call) const {
+  if (!state_->options.observed_space) {
+    throw std::invalid_argument(std::string(call) +
+                                " needs observed space (OnlineOptions::observed_space); "
+                                "addPoints takes points alone");
+  }
+}
+
+OnlineUpdate OnlineSkeleton::update(const PointCloud& points, detail::SeenFree&& seen) {
   State& s = *state_;
   const auto t0 = std::chrono::steady_clock::now();
   OnlineUpdate update;
@@ -217,6 +266,7 @@ OnlineUpdate OnlineSkeleton::addPoints(const PointCloud& points) {
       build.memory_limit_bytes = s.options.build.memory_limit_bytes;
       s.local =
           std::make_unique<detail::SkeletonBuilder>(s.growing, s.settings.bounds, s.params, build);
+      if (s.options.observed_space) s.local->keepToSeenSpace(std::move(s.seen_cells_kept));
     }
     std::vector<Vec3> added;
     added.reserve(update.points_added);
@@ -228,11 +278,19 @@ OnlineUpdate OnlineSkeleton::addPoints(const PointCloud& points) {
     const KdTreeMap& fresh = none ? *none : *s.growing.newest();
     bool rooted = false;
     try {
-      rooted = s.cloud.empty() || s.local->updateOnline(added, fresh);
+      // Space seen before the map has a point waits for the first one, which starts the
+      // skeleton (its grid and the distances need a map).
+      s.seen_before_points.append(std::move(seen));
+      if (!s.cloud.empty()) {
+        rooted = s.local->updateOnline(added, fresh, s.seen_before_points);
+        s.seen_before_points = {};
+      }
     } catch (...) {
       // The skeleton stopped part-way, and these points will not be offered to it again:
       // the next update starts it over from every point of the map, and until then there
       // is no graph (the last one was not checked against them).
+      // The space seen so far stays seen: the next skeleton's grid has the same cells.
+      if (s.options.observed_space) s.seen_cells_kept = s.local->seenCells();
       s.local.reset();
       s.graph = SkeletonGraph{};
       throw;

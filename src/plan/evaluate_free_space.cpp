@@ -32,10 +32,19 @@ FreeComponent findFreeComponent(const EvalContext& context) {
   out.enclosure_grid.emplace(*context.map, graph.meta.bounds, build_margin, build_margin,
                              context.options->max_grid_cells, context.options->memory_limit_bytes,
                              kEvalBytesPerCell);
-  out.enclosed = map_detail::enclosedCells(
-      *out.enclosure_grid, map_detail::enclosureHitsFor(context.inside_fraction),
-      map_detail::EnclosureFaces::ofBuild(graph.meta.bounds, floor_plane,
-                                          context.options->map_extent, build_margin));
+  if (const auto& seen_free = context.options->seen_free) {
+    // The space a sensor saw free, on the cells the build kept to.
+    const std::size_t cells = out.enclosure_grid->cellCount();
+    out.enclosed.assign((cells + 63) / 64, 0);
+    for (std::size_t c = 0; c < cells; ++c)
+      if (seen_free(out.enclosure_grid->center(c)))
+        out.enclosed[c >> 6] |= std::uint64_t(1) << (c & 63);
+  } else {
+    out.enclosed = map_detail::enclosedCells(
+        *out.enclosure_grid, map_detail::enclosureHitsFor(context.inside_fraction),
+        map_detail::EnclosureFaces::ofBuild(graph.meta.bounds, floor_plane,
+                                            context.options->map_extent, build_margin));
+  }
   out.inside = out.grid.freeBits();
   for (std::size_t cell = 0; cell < out.grid.cellCount(); ++cell) {
     if (map_detail::testCellBit(out.inside, cell) &&

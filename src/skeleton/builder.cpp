@@ -146,11 +146,11 @@ std::optional<SkeletonBuilder::LinkPlan> SkeletonBuilder::planLink(const NodeRec
   for (const auto& [gate, is_moved] : gates) {
     if (!field_.bounds().contains(gate) || !insideStructure(gate) || !pointClear(gate)) continue;
     if (params_.floor_check && !floorHeightBelow(field_, gate, params_.max_ray_length)) continue;
-    if (!segmentClearOfObstacles(gate, child)) continue;
-    if (segmentClearOfObstacles(parent.position, gate)) return LinkPlan{gate, false, is_moved};
+    if (!growthLinkAllowed(gate, child)) continue;
+    if (growthLinkAllowed(parent.position, gate)) return LinkPlan{gate, false, is_moved};
     if ((parent.position - parent.origin).norm() > 1e-9 &&
-        segmentClearOfObstacles(parent.position, parent.origin) &&
-        segmentClearOfObstacles(parent.origin, gate)) {
+        growthLinkAllowed(parent.position, parent.origin) &&
+        growthLinkAllowed(parent.origin, gate)) {
       return LinkPlan{gate, true, is_moved};
     }
   }
@@ -244,7 +244,7 @@ bool SkeletonBuilder::expandNode(const Vec3& origin, const std::optional<Growth>
   Vec3 position = centre;
   bool kept_at_origin = false;
   if (!field_.bounds().contains(centre) || !insideStructure(centre) || !pointClear(centre) ||
-      polyhedra_.near(centre, 0.0)) {
+      polyhedra_.near(centre, 0.0) || (seenSpace() && !segmentInside(centre, origin))) {
     position = origin;
     kept_at_origin = true;
   }
@@ -549,11 +549,15 @@ BuildResult SkeletonBuilder::run(std::optional<Vec3> start_given) {
   started_ = std::chrono::steady_clock::now();
   const double m = params_.search_margin;
   double inside_s = -1;
-  if (params_.inside_fraction > 0) {
+  if (options_.seen_free || params_.inside_fraction > 0) {
     // Growth asks at every node whether it is inside, and the start search too: the grid
     // comes first.
     const auto t0 = std::chrono::steady_clock::now();
-    markInside();
+    if (options_.seen_free) {
+      markSeenByOption();
+    } else {
+      markInside();
+    }
     inside_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   double start_search_s = -1;
@@ -569,7 +573,9 @@ BuildResult SkeletonBuilder::run(std::optional<Vec3> start_given) {
       s << "no free start point found: no point of the bounds has clearance above "
            "search_margin "
         << m << " m" << (params_.floor_check ? " with a floor below it" : "")
-        << (inside_.empty() ? "" : " inside the space the map encloses")
+        << (inside_.empty()      ? ""
+            : options_.seen_free ? " in the space seen free"
+                                 : " inside the space the map encloses")
         << "; give one with a start position";
       throw std::invalid_argument(s.str());
     }
@@ -583,6 +589,10 @@ BuildResult SkeletonBuilder::run(std::optional<Vec3> start_given) {
     s << "start " << formatPoint(start) << " is inside an obstacle: clearance "
       << field_.distance(start) << " m is below search_margin " << m << " m";
     throw std::invalid_argument(s.str());
+  }
+  if (!insideStructure(start) && options_.seen_free) {
+    throw std::invalid_argument("start " + formatPoint(start) +
+                                " is not in the space seen free (BuildOptions::seen_free)");
   }
   if (!insideStructure(start)) {
     std::ostringstream s;

@@ -33,6 +33,23 @@ namespace skelgraph::detail {
 void addSeedCells(const map_detail::OccupancyGrid& grid, const Vec3& node,
                   std::vector<std::size_t>& seeds);
 
+/// Space a sensor saw free, given with an online update (SkeletonBuilder::keepToSeenSpace).
+struct SeenFree {
+  /// The rays of a scan: from the sensor to each end.
+  struct Rays {
+    Vec3 sensor;
+    std::vector<Vec3> ends;
+  };
+  std::vector<Rays> scans;
+  std::vector<Aabb> boxes;  ///< free voxels (an OctoMap's leaves)
+
+  bool empty() const { return scans.empty() && boxes.empty(); }
+  void append(SeenFree&& more) {
+    for (Rays& r : more.scans) scans.push_back(std::move(r));
+    boxes.insert(boxes.end(), more.boxes.begin(), more.boxes.end());
+  }
+};
+
 class SkeletonBuilder {
  public:
   SkeletonBuilder(const DistanceMap& map, const Aabb& bounds, const SkeletonParams& params,
@@ -46,9 +63,28 @@ class SkeletonBuilder {
   /// goes, the frontiers it opens and those that failed near the change grow again, the
   /// uncovered space of the change is re-seeded and the pieces bridged. The inside test's
   /// grid follows the map cell by cell, its sides open (the bounds hold space no scan has
-  /// seen yet). `fresh` indexes the added points alone (empty when none were). False while no
-  /// start can be expanded (a map too small so far).
-  bool updateOnline(const std::vector<Vec3>& added, const KdTreeMap& fresh);
+  /// seen yet); with seen space (keepToSeenSpace) the cells `seen` saw free join the space
+  /// the graph keeps to instead. `fresh` indexes the added points alone (empty when none
+  /// were). False while no start can be expanded (a map too small so far).
+  bool updateOnline(const std::vector<Vec3>& added, const KdTreeMap& fresh,
+                    const SeenFree& seen = {});
+  /// Online, before the first update: the graph keeps to the cells seen free (given with
+  /// each update) in place of those the points enclose (inside_fraction is then not used),
+  /// starting from `seen` (seenCells() of a builder over the same bounds and params) where
+  /// given.
+  void keepToSeenSpace(std::vector<std::uint64_t> seen = {}) {
+    seen_space_ = true;
+    seen_initial_ = std::move(seen);
+  }
+  /// Online, seen space: the cells seen free so far, in freeBits()' layout (empty before the
+  /// first update).
+  const std::vector<std::uint64_t>& seenCells() const { return inside_; }
+  /// Online, seen space: whether the cell of the grid holding p was seen free (false before
+  /// the first update and outside the grid).
+  bool cellSeen(const Vec3& p) const;
+  /// Online, seen space: the vertices and edges of `graph` outside the seen cells as the
+  /// restriction takes them (insideStructure, segmentInside); all of them without seen space.
+  std::size_t outsideSeenSpace(const SkeletonGraph& graph) const;
   /// The graph as it stands, on a copy: the final pass's checks as the last update settled
   /// them (settleFinalChecks), the edges they fail and then the isolated vertices dropped.
   BuildResult onlineResult() const;
@@ -202,6 +238,11 @@ class SkeletonBuilder {
   void buildFreeGrid(std::size_t bytes_per_cell = BuildOptions::kReseedBytesPerCell);
   /// Ours: the enclosed cells of the free grid (inside_fraction > 0), into inside_.
   void markInside();
+  /// Ours: the cells whose centre BuildOptions::seen_free calls seen, into inside_.
+  void markSeenByOption();
+  /// Online, seen space: marks what `seen` saw in inside_; returns the free cells newly
+  /// seen, ascending.
+  std::vector<std::size_t> markSeen(const SeenFree& seen);
   /// Whether p lies in or beside an enclosed cell of the free grid (inside_fraction); true
   /// when the restriction is off.
   bool insideStructure(const Vec3& p) const;
@@ -210,6 +251,12 @@ class SkeletonBuilder {
   bool segmentInside(const Vec3& a, const Vec3& b) const;
   /// segmentClearOfObstacles and segmentInside.
   bool connectionAllowed(const Vec3& a, const Vec3& b) const;
+  /// The links of growth (parent, gate, child; a node's centre to its origin): clear of
+  /// obstacles and, with seen space, in it (a sensor's unknown space is no place for an
+  /// edge). The enclosure's inside test leaves them alone, as the paper's growth does.
+  bool growthLinkAllowed(const Vec3& a, const Vec3& b) const;
+  /// The restriction is to the space seen free (BuildOptions::seen_free, keepToSeenSpace).
+  bool seenSpace() const { return seen_space_ || bool(options_.seen_free); }
   double minimumDetour() const;
   /// Graph distances from `source` up to `limit` into dist (touched: entries set).
   void graphDistancesWithin(std::uint32_t source, double limit, std::vector<double>& dist,
@@ -279,7 +326,8 @@ class SkeletonBuilder {
   std::optional<map_detail::OccupancyGrid> free_grid_;
   std::future<void> free_grid_ready_;  ///< valid while a worker builds free_grid_
   /// The enclosed cells of free_grid_ (map_detail::enclosedCells), in freeBits()' layout; empty
-  /// when inside_fraction is 0. Computed before growth, which it restricts.
+  /// when inside_fraction is 0. Computed before growth, which it restricts. With seen space
+  /// (BuildOptions::seen_free, keepToSeenSpace) the cells seen free instead.
   std::vector<std::uint64_t> inside_;
   /// BuildOptions::threads; casts the rays of a node in parallel, builds free_grid_ aside.
   WorkerPool pool_;
@@ -320,6 +368,8 @@ class SkeletonBuilder {
   std::vector<std::uint8_t> reach_memo_;
   std::vector<std::uint32_t> reach_touched_;             // the grid's cells fit: see its cell limit
   std::optional<map_detail::EnclosureTracker> tracker_;  ///< online: the inside grid's
+  bool seen_space_ = false;  ///< online: inside_ holds the cells seen free (keepToSeenSpace)
+  std::vector<std::uint64_t> seen_initial_;  ///< online: keepToSeenSpace's, for the first update
   Vec3 online_start_ = Vec3::Zero();
   /// online: how many of graph_'s first vertices have the clearance of the map as it was at
   /// the last settleFinalChecks; per edge so far settled, whether the final check drops it

@@ -7,7 +7,10 @@
 
 #include "map/enclosure.hpp"
 #include "map/occupancy_grid.hpp"
+#include "map/seen_cells.hpp"
 
+#include <algorithm>
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -38,12 +41,51 @@ void SkeletonBuilder::markInside() {
                                           options_.map_extent, params_.search_margin));
 }
 
+void SkeletonBuilder::markSeenByOption() {
+  const map_detail::OccupancyGrid& grid = freeGrid();
+  inside_.assign((grid.cellCount() + 63) / 64, 0);
+  for (std::size_t c = 0; c < grid.cellCount(); ++c)
+    if (options_.seen_free(grid.center(c))) inside_[c >> 6] |= std::uint64_t(1) << (c & 63);
+}
+
+std::vector<std::size_t> SkeletonBuilder::markSeen(const SeenFree& seen) {
+  const map_detail::OccupancyGrid& grid = *free_grid_;
+  std::vector<std::size_t> newly;
+  for (const SeenFree::Rays& rays : seen.scans)
+    map_detail::markSeenAlongRays(grid, rays.sensor, rays.ends, inside_, newly);
+  map_detail::markSeenInBoxes(grid, seen.boxes, inside_, newly);
+  std::erase_if(newly, [&](std::size_t c) { return !grid.isFree(c); });
+  std::sort(newly.begin(), newly.end());
+  return newly;
+}
+
+bool SkeletonBuilder::cellSeen(const Vec3& p) const {
+  return seen_space_ && free_grid_ && map_detail::testPointBit(*free_grid_, inside_, p);
+}
+
+std::size_t SkeletonBuilder::outsideSeenSpace(const SkeletonGraph& graph) const {
+  if (!seen_space_ || !free_grid_) return graph.vertices.size() + graph.edges.size();
+  std::size_t outside = 0;
+  for (const Vertex& v : graph.vertices)
+    outside += map_detail::nearPointBit(*free_grid_, inside_, v.position) ? 0 : 1;
+  for (const Edge& e : graph.edges) {
+    const bool in = map_detail::segmentNearBits(
+        *free_grid_, inside_, graph.vertices[e.source].position, graph.vertices[e.target].position);
+    outside += in ? 0 : 1;
+  }
+  return outside;
+}
+
 bool SkeletonBuilder::insideStructure(const Vec3& p) const {
   return inside_.empty() || map_detail::nearPointBit(*free_grid_, inside_, p);
 }
 
 bool SkeletonBuilder::segmentInside(const Vec3& a, const Vec3& b) const {
   return inside_.empty() || map_detail::segmentNearBits(*free_grid_, inside_, a, b);
+}
+
+bool SkeletonBuilder::growthLinkAllowed(const Vec3& a, const Vec3& b) const {
+  return segmentClearOfObstacles(a, b) && (!seenSpace() || segmentInside(a, b));
 }
 
 bool SkeletonBuilder::connectionAllowed(const Vec3& a, const Vec3& b) const {

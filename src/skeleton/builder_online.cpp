@@ -64,13 +64,20 @@ class ChangedCells {
 
 }  // namespace
 
-bool SkeletonBuilder::updateOnline(const std::vector<Vec3>& added, const KdTreeMap& fresh) {
+bool SkeletonBuilder::updateOnline(const std::vector<Vec3>& added, const KdTreeMap& fresh,
+                                   const SeenFree& seen) {
   // time_limit_s bounds each update; what a cut update left pending grows in the next.
   started_ = std::chrono::steady_clock::now();
   if (!online_) {
     // Both can throw (too many cells, the memory limit): the next call starts over.
     buildFreeGrid(BuildOptions::kOnlineBytesPerCell);
-    if (params_.inside_fraction > 0) {
+    if (seen_space_) {
+      const std::size_t words = (free_grid_->cellCount() + 63) / 64;
+      inside_ = seen_initial_.size() == words ? std::move(seen_initial_)
+                                              : std::vector<std::uint64_t>(words, 0);
+      seen_initial_ = {};
+      markSeen(seen);
+    } else if (params_.inside_fraction > 0) {
       const map_detail::EnclosureFaces faces{true, params_.artificial_floor, {}};
       tracker_.emplace(*free_grid_, map_detail::enclosureHitsFor(params_.inside_fraction), faces);
       inside_ = tracker_->inside();
@@ -83,6 +90,8 @@ bool SkeletonBuilder::updateOnline(const std::vector<Vec3>& added, const KdTreeM
   if (tracker_) {
     entered = tracker_->occupied(*free_grid_, occupied);
     inside_ = tracker_->inside();
+  } else if (seen_space_) {
+    entered = markSeen(seen);
   }
   if (!online_rooted_) return startOnline();
   applyNewPoints(added, fresh, entered);
