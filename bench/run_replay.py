@@ -143,7 +143,8 @@ def markdown(rows, args):
         + (f"{args.step} m apart, " if args.step else "")
         + f"seed {args.seed}; "
         f"each step's times the least of {args.repeat} replays; "
-        f"evaluation inside the scanned structure, {args.queries} queries per step; "
+        f"evaluation inside the {'seen space' if args.observed else 'scanned structure'}, "
+        f"{args.queries} queries per step; "
         f"threads {args.threads}.",
         "",
         "| scene | steps | points (final) | new points per step, median | tiles rebuilt, median "
