@@ -12,6 +12,7 @@
 #include "shell_test_utils.hpp"
 
 #include <gtest/gtest.h>
+#include <octomap/OcTree.h>
 #include <nlohmann/json.hpp>
 
 #include <sys/wait.h>
@@ -732,10 +733,60 @@ TEST_F(CliTest, ReplayObservedKeepsToTheSeenSpaceAndNeedsTheSensors) {
   EXPECT_TRUE(contains(tiles.err, "local engine")) << tiles;
 }
 
+// A folder of OctoMap snapshots of a room 6 x 4 x 2.5 m (0.1 m voxels, every wall observed):
+// the first has observed the free space of x < 3 only, the second all of it. With --observed
+// the graph keeps to the first half, then grows into the second; without, it is refused.
+TEST_F(CliTest, ReplayOfOctomapSnapshotsFollowsTheirObservedSpace) {
+  fs::create_directories(out_ / "octo");
+  octomap::OcTree tree(0.1);
+  const auto centre = [](int i) { return float(0.05 + 0.1 * i); };
+  for (int i = -1; i <= 60; ++i)
+    for (int j = -1; j <= 40; ++j)
+      for (int k = -1; k <= 25; ++k) {
+        const bool wall = i < 0 || i == 60 || j < 0 || j == 40 || k < 0 || k == 25;
+        if (wall) tree.updateNode(octomap::point3d(centre(i), centre(j), centre(k)), true);
+      }
+  const auto observe = [&](int from, int to) {
+    for (int i = from; i < to; ++i)
+      for (int j = 0; j < 40; ++j)
+        for (int k = 0; k < 25; ++k)
+          tree.updateNode(octomap::point3d(centre(i), centre(j), centre(k)), false);
+    tree.updateInnerOccupancy();
+  };
+  observe(0, 30);
+  ASSERT_TRUE(tree.writeBinary(outPath("octo/step_0.bt")));
+  observe(30, 60);
+  ASSERT_TRUE(tree.writeBinary(outPath("octo/step_1.bt")));
+
+  const CliRun r =
+      runCli({"replay", outPath("octo"), "-o", outPath("octo-out"), "--observed", "--preset",
+              "machine_hall", "--bounds", "-0.2,-0.2,-0.2,6.2,4.2,2.7", "--no-timings"});
+  ASSERT_EQ(r.status, 0) << r;
+  const nlohmann::json report = loadJson(out_ / "octo-out" / "report.json");
+  ASSERT_EQ(report["steps"].size(), 2u);
+  const auto farthest_x = [&](const char* file) {
+    double x = -1;
+    for (const auto& v : skelgraph::loadGraph((out_ / "octo-out" / file).string()).vertices)
+      x = std::max(x, v.position.x());
+    return x;
+  };
+  for (const auto& step : report["steps"]) {
+    EXPECT_GT(step["vertices"].get<int>(), 0) << step;
+    EXPECT_EQ(step["outside_seen"], 0) << step;
+    EXPECT_EQ(step["valid_fraction"], 1.0) << step;
+  }
+  EXPECT_LT(farthest_x("graph_0001.json"), 3.5);
+  EXPECT_GT(farthest_x("graph_0002.json"), 4.5);
+
+  const CliRun plain = runCli({"replay", outPath("octo"), "-o", outPath("octo-out2")});
+  EXPECT_EQ(plain.status, 2) << plain;
+  EXPECT_TRUE(contains(plain.err, "--observed")) << plain;
+}
+
 TEST_F(CliTest, ReplayOfAFolderWithoutScansFails) {
   fs::create_directories(out_ / "empty");
   const CliRun r = runCli({"replay", (out_ / "empty").string(), "-o", outPath("rep")});
   EXPECT_EQ(r.status, 2) << r;
-  EXPECT_TRUE(contains(r.err, "no .pcd, .ply or .xyz scans")) << r;
+  EXPECT_TRUE(contains(r.err, "no .pcd, .ply, .xyz (scans) or .bt, .ot (OctoMaps)")) << r;
   EXPECT_FALSE(fs::exists(out_ / "rep"));
 }

@@ -26,8 +26,10 @@
 #include <tuple>
 
 namespace fs = std::filesystem;
+using skelgraph::Aabb;
 using skelgraph::LoadOptions;
 using skelgraph::LoadReport;
+using skelgraph::OctomapObservation;
 using skelgraph::PointCloud;
 using skelgraph::UnknownSpace;
 using skelgraph::Vec3;
@@ -272,6 +274,32 @@ std::set<KeyTuple> voxelSet(const PointCloud& cloud) {
 }
 
 }  // namespace
+
+// What the tree observed: its free leaves (pruned ones whole) cover exactly the free voxels,
+// and its occupied points are loadMap's with unknown space free.
+TEST_F(MapLoaderTest, OctomapObservationListsFreeLeavesAndOccupiedPoints) {
+  octomap::OcTree tree(0.1);
+  fillTree(tree);
+  ASSERT_TRUE(tree.writeBinary(path("obs.bt")));
+  LoadReport report;
+  const OctomapObservation seen = skelgraph::loadOctomapObservation(path("obs.bt"), {}, &report);
+  EXPECT_DOUBLE_EQ(seen.resolution, 0.1);
+  EXPECT_EQ(seen.free.size(), report.free_leaves);
+  LoadOptions unknown_free;
+  unknown_free.unknown = UnknownSpace::Free;
+  EXPECT_EQ(voxelSet(seen.occupied), voxelSet(skelgraph::loadMap(path("obs.bt"), unknown_free)));
+  for (int i = -1; i <= 20; ++i)
+    for (int j = -1; j <= 5; ++j)
+      for (int k = -1; k <= 4; ++k) {
+        const Vec3 c(0.05 + 0.1 * i, 0.05 + 0.1 * j, 0.05 + 0.1 * k);
+        const bool free =
+            i >= 0 && i < 6 && j >= 0 && j < 5 && k >= 0 && k < 4 && !(i == 2 && j == 2 && k == 1);
+        std::size_t holding = 0;
+        for (const Aabb& box : seen.free) holding += box.contains(c) ? 1 : 0;
+        EXPECT_EQ(holding, free ? 1u : 0u) << i << " " << j << " " << k;
+      }
+  EXPECT_THROW(skelgraph::loadOctomapObservation(path("missing.bt")), std::runtime_error);
+}
 
 TEST_F(MapLoaderTest, OctomapOccupiedLeavesAndUnknownBorder) {
   octomap::OcTree tree(0.1);

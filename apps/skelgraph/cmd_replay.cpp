@@ -65,6 +65,11 @@ struct ScanFile {
   std::optional<Vec3> sensor;  ///< where sequence.json gives it
 };
 
+bool isOctomap(const ScanFile& file) {
+  const std::string ext = lowercaseExtension(file.path.string());
+  return ext == ".bt" || ext == ".ot";
+}
+
 // The scans of the folder: those sequence.json lists, in its order, where there is one; else
 // its point-cloud files in name order.
 std::vector<ScanFile> scanFiles(const std::string& dir, const std::optional<Json>& sequence) {
@@ -89,13 +94,14 @@ std::vector<ScanFile> scanFiles(const std::string& dir, const std::optional<Json
     for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
       if (!entry.is_regular_file()) continue;
       const std::string ext = lowercaseExtension(entry.path().string());
-      if (ext == ".pcd" || ext == ".ply" || ext == ".xyz")
+      if (ext == ".pcd" || ext == ".ply" || ext == ".xyz" || ext == ".bt" || ext == ".ot")
         files.push_back({entry.path(), false, std::nullopt});
     }
     std::sort(files.begin(), files.end(),
               [](const ScanFile& a, const ScanFile& b) { return a.path < b.path; });
   }
-  if (files.empty()) throw std::invalid_argument(dir + ": no .pcd, .ply or .xyz scans in it");
+  if (files.empty())
+    throw std::invalid_argument(dir + ": no .pcd, .ply, .xyz (scans) or .bt, .ot (OctoMaps) in it");
   return files;
 }
 
@@ -148,13 +154,17 @@ void runReplay(const ReplayArgs& args) {
   }
   const std::optional<Json> sequence = readSequence(args.scans_dir);
   const std::vector<ScanFile> files = scanFiles(args.scans_dir, sequence);
-  if (args.observed) {
-    for (const ScanFile& file : files)
-      if (!file.sensor)
-        throw std::invalid_argument(
-            "--observed needs each scan's sensor position (sequence.json's \"sensor\", as "
-            "skelgraph gen --scans writes it); " +
-            file.path.filename().string() + " has none");
+  for (const ScanFile& file : files) {
+    if (isOctomap(file) && !args.observed)
+      throw std::invalid_argument(
+          file.path.filename().string() +
+          " is an OctoMap: replay it with --observed (its unknown space shrinks as the map "
+          "grows, which a map of points cannot follow)");
+    if (args.observed && !isOctomap(file) && !file.sensor)
+      throw std::invalid_argument(
+          "--observed needs each scan's sensor position (sequence.json's \"sensor\", as "
+          "skelgraph gen --scans writes it), or OctoMaps (.bt, .ot); " +
+          file.path.filename().string() + " has none");
   }
   ParamOptions param_options = args.params;
   if (param_options.preset.empty() && sequence && sequence->contains("preset"))
@@ -219,9 +229,16 @@ void runReplay(const ReplayArgs& args) {
   eval_options.inside = args.inside;
   eval_options.seed = args.seed;
   for (std::size_t k = 0; k < files.size(); ++k) {
-    PointCloud scan = preloaded.empty() ? loadScan(k) : std::move(preloaded[k]);
-    const OnlineUpdate update =
-        args.observed ? online.addScan(scan, *files[k].sensor) : online.addPoints(scan);
+    OnlineUpdate update;
+    if (isOctomap(files[k])) {
+      // The map as observed so far: what it adds to the last step's is new, the rest is
+      // seen already.
+      const OctomapObservation seen = loadOctomapObservation(files[k].path.string());
+      update = online.addObserved(seen.occupied, seen.free);
+    } else {
+      PointCloud scan = preloaded.empty() ? loadScan(k) : std::move(preloaded[k]);
+      update = args.observed ? online.addScan(scan, *files[k].sensor) : online.addPoints(scan);
+    }
     const SkeletonGraph& graph = online.graph();
     Json step;
     step["step"] = k + 1;
@@ -324,7 +341,9 @@ void registerReplayCommand(CLI::App& app) {
       "map).\n"
       "Example: skelgraph gen maze -o scans --scans 30 && skelgraph replay scans -o replay "
       "--compare");
-  cmd->add_option("SCANS_DIR", args->scans_dir, "folder of .pcd/.ply/.xyz scans")->required();
+  cmd->add_option("SCANS_DIR", args->scans_dir,
+                  "folder of .pcd/.ply/.xyz scans (with --observed also .bt/.ot OctoMap snapshots)")
+      ->required();
   cmd->add_option("-o,--output", args->output, "folder for the graphs and report.json")->required();
   args->params.addTo(*cmd);
   cmd->add_option("--bounds", args->bounds,
@@ -366,8 +385,9 @@ void registerReplayCommand(CLI::App& app) {
       ->check(CLI::Range(1, kMaxBuildThreads));
   cmd->add_flag("--observed", args->observed,
                 "keep the graph to the space the scans' rays saw free (each scan's sensor "
-                "position from sequence.json), not the space the points enclose; with "
-                "--compare the batch build keeps to the same space (local engine only)");
+                "position from sequence.json; an OctoMap snapshot's free leaves), not the space "
+                "the points enclose; with --compare the batch build keeps to the same space "
+                "(local engine only)");
   cmd->add_flag("--save-maps", args->save_maps,
                 "with each graph, the map as accumulated then (map_NNNN.pcd), to view or "
                 "render the graph on it");

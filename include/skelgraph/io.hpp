@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 namespace skelgraph {
 
@@ -63,6 +64,19 @@ struct LoadReport {
 /// MemoryLimitError when a mesh or octree would expand beyond the memory limit.
 PointCloud loadMap(const std::string& path, const LoadOptions& options = {},
                    LoadReport* report = nullptr);
+
+/// What an OctoMap observed: its occupied leaves as obstacle points (as loadMap reads them
+/// with unknown space free) and its free leaves as boxes, for OnlineSkeleton::addObserved.
+struct OctomapObservation {
+  PointCloud occupied;
+  std::vector<Aabb> free;
+  double resolution = 0;  ///< m, the tree's leaf size
+};
+
+/// Reads a .bt or .ot OctoMap as what it observed (LoadOptions::unknown is not used: unknown
+/// space is what neither list covers). Throws as loadMap does.
+OctomapObservation loadOctomapObservation(const std::string& path, const LoadOptions& options = {},
+                                          LoadReport* report = nullptr);
 
 /// Loads a point cloud from PCD (ascii, binary, binary_compressed) or PLY, by extension.
 /// NaN/inf points are skipped and counted. A PLY mesh gives its vertices (faces are ignored).

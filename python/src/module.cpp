@@ -101,6 +101,28 @@ min(resolution, search_margin / 2)), an OctoMap's unknown space "occupied" or "f
 )doc");
 
   m.def(
+      "load_octomap_observation",
+      [](const py::object& path) {
+        const std::string file = sp::pathArgument(path);
+        skelgraph::OctomapObservation seen;
+        sp::withFileErrors(file, true, [&] {
+          py::gil_scoped_release release;
+          seen = skelgraph::loadOctomapObservation(file);
+        });
+        skelgraph::PointCloud lo, hi;
+        for (const skelgraph::Aabb& box : seen.free) {
+          lo.points.push_back(box.min.cast<float>());
+          hi.points.push_back(box.max.cast<float>());
+        }
+        return py::make_tuple(sp::cloudCopy(seen.occupied), sp::cloudCopy(lo), sp::cloudCopy(hi));
+      },
+      py::arg("path"), R"doc(
+What a .bt or .ot OctoMap observed, for OnlineSkeleton.add_observed(): (occupied, free_min,
+free_max), the occupied leaves as an (N, 3) float32 array of obstacle points and the free
+leaves as two (M, 3) arrays of their lower and upper corners. OSError as load_map().
+)doc");
+
+  m.def(
       "save_map",
       [](const py::object& path, const py::object& points) {
         const std::string file = sp::pathArgument(path);

@@ -188,3 +188,27 @@ def test_a_map_file_given_to_a_graph_is_read_for_the_graph_s_parameters(maps, wo
     loaded.map = None
     loaded.map = path
     assert np.array_equal(loaded.map, expected)
+
+
+def test_octomap_snapshots_feed_the_observed_online_skeleton(workdir):
+    # The room with every wall observed, its free space first for x < 3 m only, then whole.
+    voxels = room_voxels()
+    half = {key: occupied for key, occupied in voxels.items()
+            if occupied or key[0] - 32768 < 15}
+    first, second = workdir / "room_half.bt", workdir / "room_whole.bt"
+    write_bt(first, half, ROOM_RES)
+    write_bt(second, voxels, ROOM_RES)
+    occupied, free_min, free_max = skelgraph.load_octomap_observation(first)
+    assert occupied.shape[1] == 3 and len(occupied) > 0
+    assert free_min.shape == free_max.shape and (free_max > free_min).all()
+    assert free_max[:, 0].max() <= 3.0 + 1e-4
+    online = skelgraph.OnlineSkeleton("indoor_corridor", ((-0.4, -0.4, -0.4), (6.4, 4.4, 2.8)),
+                                      observed_space=True)
+    online.add_observed(occupied, free_min, free_max)
+    assert len(online.graph.vertices) > 0
+    assert online.graph.vertices[:, 0].max() < 3.5
+    online.add_observed(*skelgraph.load_octomap_observation(second))
+    assert online.graph.vertices[:, 0].max() > 4.0
+    assert online.outside_seen_space() == 0
+    with pytest.raises(OSError):
+        skelgraph.load_octomap_observation(workdir / "missing.bt")

@@ -225,6 +225,24 @@ PointCloud loadMap(const std::string& path, const LoadOptions& options, LoadRepo
   }
 }
 
+OctomapObservation loadOctomapObservation(const std::string& path, const LoadOptions& options,
+                                          LoadReport* report) {
+  LoadReport local;
+  LoadReport& r = report ? *report : local;
+  r = LoadReport{};
+  const std::string ext = lowercaseExtension(path);
+  try {
+    checkFile(path);
+    if (ext != ".bt" && ext != ".ot")
+      throw std::runtime_error("not an OctoMap: expected .bt or .ot, got '" + ext + "'");
+    return readOctomapObservation(path, options, r);
+  } catch (const MemoryLimitError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+}
+
 PointCloud loadPointCloud(const std::string& path, LoadReport* report) {
   const QuietPcl quiet;
   LoadReport local;

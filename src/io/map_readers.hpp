@@ -15,5 +15,8 @@ PointCloud readXyz(const std::string& path, LoadReport& report);
 
 /// OctoMap .bt (binary) or .ot (full) file: see loadMap and read_octomap.cpp.
 PointCloud readOctomap(const std::string& path, const LoadOptions& options, LoadReport& report);
+/// The same file as loadOctomapObservation reads it.
+OctomapObservation readOctomapObservation(const std::string& path, const LoadOptions& options,
+                                          LoadReport& report);
 
 }  // namespace skelgraph::io_detail

@@ -303,9 +303,8 @@ TreeHeader validateTree(std::istream& in, bool binary) {
 // again and print to std::cerr about what they find, and the library never prints. On a new
 // tree and a good stream the node readers print nothing. The tree is made as liboctomap makes
 // it (the type's default resolution, then the file's).
-template <class Tree>
-PointCloud readTreeData(std::istream& in, const TreeHeader& h, bool binary,
-                        const LoadOptions& options, LoadReport& report) {
+template <class Tree, class Use>
+auto readTreeData(std::istream& in, const TreeHeader& h, bool binary, Use&& use) {
   Tree tree(0.1);
   tree.setResolution(h.resolution);
   in.seekg(std::streamoff(h.data_offset));
@@ -319,12 +318,34 @@ PointCloud readTreeData(std::istream& in, const TreeHeader& h, bool binary,
   }
   // A binary tree stores no payload bytes, so its node count is the one check left.
   if (binary && tree.size() != h.size) throw std::runtime_error("corrupt OctoMap binary data");
-  return octreeObstacles(tree, options, report);
+  return use(tree);
 }
 
-}  // namespace
+// The free leaves as boxes, the occupied ones as octreeObstacles gives them with unknown
+// space free (a growing map's unknown space shrinks: the observed space says where it is).
+template <class Tree>
+OctomapObservation octreeObservation(const Tree& tree, const LoadOptions& options,
+                                     LoadReport& report) {
+  LoadOptions occupied_only = options;
+  occupied_only.unknown = UnknownSpace::Free;
+  OctomapObservation out;
+  out.occupied = octreeObstacles(tree, occupied_only, report);
+  out.resolution = tree.getResolution();
+  checkMemoryLimit("the octree's free leaves as boxes", report.free_leaves * sizeof(Aabb),
+                   options.memory_limit_bytes);
+  out.free.reserve(report.free_leaves);
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (tree.isNodeOccupied(*it)) continue;
+    const double half = 0.5 * it.getSize();
+    const Vec3 c(it.getX(), it.getY(), it.getZ());
+    out.free.push_back(Aabb{c - Vec3::Constant(half), c + Vec3::Constant(half)});
+  }
+  return out;
+}
 
-PointCloud readOctomap(const std::string& path, const LoadOptions& options, LoadReport& report) {
+// Calls use(tree) on the file's tree, of the type its header names.
+template <class Use>
+auto withOctomap(const std::string& path, LoadReport& report, Use&& use) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot open for reading");
   const bool binary = path.size() >= 3 && (path.substr(path.size() - 3) == ".bt" ||
@@ -333,19 +354,30 @@ PointCloud readOctomap(const std::string& path, const LoadOptions& options, Load
     report.format = "octomap-bt";
     expectFirstLine(in, "# Octomap OcTree binary file", ".bt");
     // Binary files hold occupancy only, whatever their id says: read as an OcTree.
-    return readTreeData<octomap::OcTree>(in, validateTree(in, true), true, options, report);
+    return readTreeData<octomap::OcTree>(in, validateTree(in, true), true, use);
   }
   report.format = "octomap-ot";
   expectFirstLine(in, "# Octomap OcTree file", ".ot");
   const TreeHeader h = validateTree(in, false);
-  if (h.id == "OcTree") return readTreeData<octomap::OcTree>(in, h, false, options, report);
-  if (h.id == "ColorOcTree")
-    return readTreeData<octomap::ColorOcTree>(in, h, false, options, report);
-  if (h.id == "OcTreeStamped")
-    return readTreeData<octomap::OcTreeStamped>(in, h, false, options, report);
+  if (h.id == "OcTree") return readTreeData<octomap::OcTree>(in, h, false, use);
+  if (h.id == "ColorOcTree") return readTreeData<octomap::ColorOcTree>(in, h, false, use);
+  if (h.id == "OcTreeStamped") return readTreeData<octomap::OcTreeStamped>(in, h, false, use);
   throw std::runtime_error("octree type '" + h.id +
                            "' holds no occupancy we read (expected OcTree, ColorOcTree or "
                            "OcTreeStamped)");
+}
+
+}  // namespace
+
+PointCloud readOctomap(const std::string& path, const LoadOptions& options, LoadReport& report) {
+  return withOctomap(path, report,
+                     [&](const auto& tree) { return octreeObstacles(tree, options, report); });
+}
+
+OctomapObservation readOctomapObservation(const std::string& path, const LoadOptions& options,
+                                          LoadReport& report) {
+  return withOctomap(path, report,
+                     [&](const auto& tree) { return octreeObservation(tree, options, report); });
 }
 
 }  // namespace skelgraph::io_detail
