@@ -13,6 +13,7 @@
 #include "skelgraph/pipeline.hpp"
 #include "skelgraph/scan_sequence.hpp"
 #include "skelgraph/scenes.hpp"
+#include "skelgraph/tiled_build.hpp"
 
 #include <gtest/gtest.h>
 
@@ -72,7 +73,7 @@ TEST(SeenCells, ARayMarksTheCellsItCrossesBeforeItsEnd) {
   EXPECT_LT(double(grazed), 0.01 * double(sampled_cells));
 }
 
-TEST(SeenCells, AnEndInTheCellOfAnEarlierOneAddsNothingAndASeenCellIsNotNewAgain) {
+TEST(SeenCells, AnEndInTheCellOfAnEarlierOneIsSkippedAndASeenCellIsNotNewAgain) {
   const map_detail::OccupancyGrid grid = emptyGrid();
   std::vector<std::uint64_t> bits((grid.cellCount() + 63) / 64, 0);
   std::vector<std::size_t> newly;
@@ -289,6 +290,15 @@ TEST(ObservedOnline, RefusesWhatItCannotKeep) {
   EXPECT_FALSE(points_only.seenFree({5, 5, 1}));
   OnlineSkeleton observed(params, bounds, observedOptions());
   EXPECT_THROW(observed.addScan(PointCloud{}, Vec3(0, std::nan(""), 0)), std::invalid_argument);
+  EXPECT_THROW(observed.addScan(PointCloud{}, Vec3(-2e6, 0, 0)), std::invalid_argument);
+  // A tiled build cannot keep to a seen space: refused, not ignored.
+  PointCloud floor;
+  for (double u = 0; u <= 10; u += 0.1)
+    for (double v = 0; v <= 10; v += 0.1) floor.points.emplace_back(float(u), float(v), 0.0f);
+  TiledBuildOptions tiled;
+  tiled.tiles.tile_size = 5;
+  tiled.build.seen_free = [](const Vec3&) { return true; };
+  EXPECT_THROW(buildTiled(floor, bounds, params, tiled), std::invalid_argument);
   OnlineOptions tiles = observedOptions();
   tiles.engine = OnlineEngine::Tiles;
   EXPECT_THROW(OnlineSkeleton(params, bounds, tiles), std::invalid_argument);

@@ -59,9 +59,13 @@ struct OnlineOptions {
   int workers = 1;
   /// Local engine: keep the graph to the space the sensor has seen free, as addScan's rays
   /// and addObserved's free voxels (an OctoMap's) tell it, in place of the space the points
-  /// enclose (inside_fraction is then not used): a vertex stands in or beside a cell of the
-  /// grid (one search_margin) seen free, and an edge passes only such cells. Space no ray has
-  /// crossed holds no vertex, however open it is. Off: the map is its points alone.
+  /// enclose (inside_fraction is then not used): a vertex stands in or beside (one of the 26
+  /// neighbours of its cell) a cell of the grid (one search_margin) seen free, and every point
+  /// of an edge so; so nothing stands more than about a cell from space a ray crossed,
+  /// however open the space beyond. A cell counts as seen when a ray crossed any part of it:
+  /// a wall no scan has returned yet can stand within the margin of a vertex, as with points
+  /// alone (every vertex and edge keeps the margin from the points so far). Off: the map is
+  /// its points alone.
   bool observed_space = false;
   /// Each tile's build, or the local skeleton's: its threads (1..kMaxBuildThreads) and
   /// memory limit are used, the other fields not.
@@ -124,8 +128,9 @@ class OnlineSkeleton {
   /// without observed_space.
   OnlineUpdate addObserved(const PointCloud& occupied, const std::vector<Aabb>& free);
   /// Observed space: whether the cell of the skeleton's grid (one search_margin) holding p
-  /// was seen free. False outside the bounds, before the first update and without
-  /// observed_space.
+  /// was seen free. False outside the grid (which reaches up to a cell past the bounds'
+  /// upper corner), before the first update, without observed_space, and after an update
+  /// that threw until the next one succeeds (the cells seen are kept for it).
   bool seenFree(const Vec3& p) const;
   /// Observed space: the vertices and edges of `graph` outside the space seen free, as the
   /// skeleton keeps to it (a vertex in no seen cell and none beside it, an edge with a point

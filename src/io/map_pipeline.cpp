@@ -79,6 +79,7 @@ TiledBuildJob prepareTiledBuild(PreparedMap map, const SkeletonParams& params,
   job.tiled.build.threads = options.build.threads;
   job.tiled.build.memory_limit_bytes = options.setup.memory_limit_bytes;
   job.tiled.build.map_extent = boundingBox(map.cloud);
+  job.tiled.build.seen_free = options.build.seen_free;  // refused below: tiles cannot keep to it
   // What the tiles' builds would refuse, refused before any of them runs.
   try {
     checkTiledBuildOptions(job.tiled, job.params);

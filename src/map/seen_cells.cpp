@@ -40,16 +40,17 @@ bool clipToBox(const Vec3& a, const Vec3& d, const Vec3& lo, const Vec3& hi, dou
   return true;
 }
 
-void walkRay(const OccupancyGrid& grid, const Vec3& a, const Vec3& b,
-             std::vector<std::uint64_t>& bits, std::vector<std::size_t>& newly) {
+// Calls visit(cell) for each cell of the grid the segment a-b passes through, in order from
+// a, until visit returns false; returns whether it never did.
+template <class Visit>
+bool forEachCellOnSegment(const OccupancyGrid& grid, const Vec3& a, const Vec3& b, Visit&& visit) {
   const auto& dims = grid.dims();
   const double r = grid.resolution();
   const Vec3 lo = grid.bounds().min;
   const Vec3 hi = lo + r * Vec3(double(dims[0]), double(dims[1]), double(dims[2]));
   const Vec3 d = b - a;
   double t0 = 0, t1 = 1;
-  if (!clipToBox(a, d, lo, hi, t0, t1)) return;
-  const auto end = grid.cellOf(b);
+  if (!clipToBox(a, d, lo, hi, t0, t1)) return true;
   const Vec3 entry = a + t0 * d;
   std::array<std::ptrdiff_t, 3> c{}, step{};
   std::array<double, 3> next{}, delta{};
@@ -70,16 +71,24 @@ void walkRay(const OccupancyGrid& grid, const Vec3& a, const Vec3& b,
     }
   }
   for (;;) {
-    const std::size_t cell = grid.index(std::size_t(c[0]), std::size_t(c[1]), std::size_t(c[2]));
-    if (end && cell == *end) return;
-    setBit(bits, cell, newly);
+    if (!visit(grid.index(std::size_t(c[0]), std::size_t(c[1]), std::size_t(c[2])))) return false;
     const std::size_t axis =
         next[0] <= next[1] ? (next[0] <= next[2] ? 0 : 2) : (next[1] <= next[2] ? 1 : 2);
-    if (next[axis] > t1) return;
+    if (next[axis] > t1) return true;
     c[axis] += step[axis];
-    if (c[axis] < 0 || c[axis] >= std::ptrdiff_t(dims[axis])) return;
+    if (c[axis] < 0 || c[axis] >= std::ptrdiff_t(dims[axis])) return true;
     next[axis] += delta[axis];
   }
+}
+
+void walkRay(const OccupancyGrid& grid, const Vec3& a, const Vec3& b,
+             std::vector<std::uint64_t>& bits, std::vector<std::size_t>& newly) {
+  const auto end = grid.cellOf(b);
+  forEachCellOnSegment(grid, a, b, [&](std::size_t cell) {
+    if (end && cell == *end) return false;
+    setBit(bits, cell, newly);
+    return true;
+  });
 }
 
 }  // namespace

@@ -13,9 +13,10 @@
 namespace skelgraph::map_detail {
 
 /// Sets the bits of the cells that the segments from `sensor` to each of `ends` pass
-/// through, the cell of the end itself left out (it holds the surface the ray met). Ends in
-/// the cell of an earlier end add nothing: their rays differ from its ray only beside that
-/// cell. Appends the cells newly set to `newly` (unsorted).
+/// through, the cell of the end itself left out (it holds the surface the ray met). An end in
+/// the cell of an earlier end is skipped: its ray crosses nearly the cells that one's did, and
+/// the few it alone crosses (beside the end) stay unseen, so the seen space errs small.
+/// Appends the cells newly set to `newly` (unsorted).
 void markSeenAlongRays(const OccupancyGrid& grid, const Vec3& sensor, const std::vector<Vec3>& ends,
                        std::vector<std::uint64_t>& bits, std::vector<std::size_t>& newly);
 

@@ -202,8 +202,12 @@ OnlineUpdate OnlineSkeleton::addPoints(const PointCloud& points) {
 
 OnlineUpdate OnlineSkeleton::addScan(const PointCloud& points, const Vec3& sensor) {
   requireObservedSpace("addScan");
-  if (!sensor.allFinite())
-    throw std::invalid_argument("addScan: the sensor position is not finite");
+  // As the loaders refuse points: beyond, float coordinates (and the walk of a ray) lose
+  // the centimetres.
+  constexpr double kFarthestSensor = 1e6;
+  if (!sensor.allFinite() || sensor.cwiseAbs().maxCoeff() > kFarthestSensor)
+    throw std::invalid_argument(
+        "addScan: the sensor position must be finite and within 1e6 m of the origin");
   detail::SeenFree seen;
   detail::SeenFree::Rays& rays = seen.scans.emplace_back();
   rays.sensor = sensor;
@@ -241,6 +245,8 @@ void OnlineSkeleton::requireObservedSpace(const char* call) const {
 OnlineUpdate OnlineSkeleton::update(const PointCloud& points, detail::SeenFree&& seen) {
   State& s = *state_;
   const auto t0 = std::chrono::steady_clock::now();
+  // Taken before anything can throw: what a failed update saw is seen by the next.
+  s.seen_before_points.append(std::move(seen));
   OnlineUpdate update;
   update.points_given = points.points.size();
   const std::size_t first = s.cloud.points.size();
@@ -266,7 +272,7 @@ OnlineUpdate OnlineSkeleton::update(const PointCloud& points, detail::SeenFree&&
       build.memory_limit_bytes = s.options.build.memory_limit_bytes;
       s.local =
           std::make_unique<detail::SkeletonBuilder>(s.growing, s.settings.bounds, s.params, build);
-      if (s.options.observed_space) s.local->keepToSeenSpace(std::move(s.seen_cells_kept));
+      if (s.options.observed_space) s.local->keepToSeenSpace(s.seen_cells_kept);
     }
     std::vector<Vec3> added;
     added.reserve(update.points_added);
@@ -280,17 +286,20 @@ OnlineUpdate OnlineSkeleton::update(const PointCloud& points, detail::SeenFree&&
     try {
       // Space seen before the map has a point waits for the first one, which starts the
       // skeleton (its grid and the distances need a map).
-      s.seen_before_points.append(std::move(seen));
       if (!s.cloud.empty()) {
         rooted = s.local->updateOnline(added, fresh, s.seen_before_points);
         s.seen_before_points = {};
+        s.seen_cells_kept = {};  // the skeleton holds them
       }
     } catch (...) {
       // The skeleton stopped part-way, and these points will not be offered to it again:
       // the next update starts it over from every point of the map, and until then there
       // is no graph (the last one was not checked against them).
-      // The space seen so far stays seen: the next skeleton's grid has the same cells.
-      if (s.options.observed_space) s.seen_cells_kept = s.local->seenCells();
+      // The space seen so far stays seen: the next skeleton's grid has the same cells (none
+      // yet where it threw before its first update set them: the kept ones stay), and what
+      // this update saw is offered again.
+      if (s.options.observed_space && s.local && !s.local->seenCells().empty())
+        s.seen_cells_kept = s.local->seenCells();
       s.local.reset();
       s.graph = SkeletonGraph{};
       throw;

@@ -66,22 +66,25 @@ bool SkeletonBuilder::cellSeen(const Vec3& p) const {
 std::size_t SkeletonBuilder::outsideSeenSpace(const SkeletonGraph& graph) const {
   if (!seen_space_ || !free_grid_) return graph.vertices.size() + graph.edges.size();
   std::size_t outside = 0;
-  for (const Vertex& v : graph.vertices)
-    outside += map_detail::nearPointBit(*free_grid_, inside_, v.position) ? 0 : 1;
+  for (const Vertex& v : graph.vertices) outside += insideStructure(v.position) ? 0 : 1;
   for (const Edge& e : graph.edges) {
-    const bool in = map_detail::segmentNearBits(
-        *free_grid_, inside_, graph.vertices[e.source].position, graph.vertices[e.target].position);
+    const bool in =
+        segmentInside(graph.vertices[e.source].position, graph.vertices[e.target].position);
     outside += in ? 0 : 1;
   }
   return outside;
 }
 
 bool SkeletonBuilder::insideStructure(const Vec3& p) const {
-  return inside_.empty() || map_detail::nearPointBit(*free_grid_, inside_, p);
+  if (inside_.empty()) return true;
+  // A point beside a seen (enclosed) cell counts as in it: a vertex one cell from a wall, a
+  // gate in a doorway, where the cell's own centre is not free or no ray crossed it.
+  return map_detail::nearPointBit(*free_grid_, inside_, p);
 }
 
 bool SkeletonBuilder::segmentInside(const Vec3& a, const Vec3& b) const {
-  return inside_.empty() || map_detail::segmentNearBits(*free_grid_, inside_, a, b);
+  if (inside_.empty()) return true;
+  return map_detail::segmentNearBits(*free_grid_, inside_, a, b);
 }
 
 bool SkeletonBuilder::growthLinkAllowed(const Vec3& a, const Vec3& b) const {

@@ -45,8 +45,15 @@ std::vector<detail::TileOutcome> buildTiles(const TilePointsSource& points,
   return outcomes;
 }
 
+// Its threads and workers, and what a tile's build cannot take: a seen space (each tile's
+// build would need it cell by cell, and the stitch's checks know nothing of it).
 void checkThreads(const TiledBuildOptions& options) {
   detail::checkThreads(options.build.threads, options.tiles.workers);
+  if (options.build.seen_free) {
+    throw std::invalid_argument(
+        "a tiled build does not keep to a seen space (BuildOptions::seen_free): build it in one "
+        "piece");
+  }
 }
 
 double checkedOverlap(const TileOptions& tiles, const SkeletonParams& params) {
