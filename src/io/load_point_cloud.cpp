@@ -199,14 +199,31 @@ UnknownSpace parseUnknownSpace(const std::string& text) {
   throw std::invalid_argument("unknown space must be occupied or free, got '" + text + "'");
 }
 
-PointCloud loadMap(const std::string& path, const LoadOptions& options, LoadReport* report) {
-  const QuietPcl quiet;
+namespace {
+
+// Runs load(report) on an existing file: the report starts empty, and an error names the file
+// (a memory limit's names what needed the memory already: the CLI adds nothing).
+template <class Load>
+auto loadNamingTheFile(const std::string& path, LoadReport* report, Load&& load) {
   LoadReport local;
   LoadReport& r = report ? *report : local;
   r = LoadReport{};
-  const std::string ext = lowercaseExtension(path);
   try {
     checkFile(path);
+    return load(r);
+  } catch (const MemoryLimitError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+PointCloud loadMap(const std::string& path, const LoadOptions& options, LoadReport* report) {
+  const QuietPcl quiet;
+  const std::string ext = lowercaseExtension(path);
+  return loadNamingTheFile(path, report, [&](LoadReport& r) {
     if (ext == ".pcd") return loadPcd(path, r);
     if (ext == ".ply") {
       // A PLY with faces is a mesh: its vertices alone would leave holes between them.
@@ -218,29 +235,17 @@ PointCloud loadMap(const std::string& path, const LoadOptions& options, LoadRepo
     if (ext == ".bt" || ext == ".ot") return readOctomap(path, options, r);
     throw std::runtime_error("unsupported extension '" + ext +
                              "' (expected .pcd, .ply, .obj, .stl, .xyz, .txt, .bt or .ot)");
-  } catch (const MemoryLimitError&) {
-    throw;  // already names what needed the memory; the CLI adds nothing
-  } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
-  }
+  });
 }
 
 OctomapObservation loadOctomapObservation(const std::string& path, const LoadOptions& options,
                                           LoadReport* report) {
-  LoadReport local;
-  LoadReport& r = report ? *report : local;
-  r = LoadReport{};
   const std::string ext = lowercaseExtension(path);
-  try {
-    checkFile(path);
+  return loadNamingTheFile(path, report, [&](LoadReport& r) {
     if (ext != ".bt" && ext != ".ot")
       throw std::runtime_error("not an OctoMap: expected .bt or .ot, got '" + ext + "'");
     return readOctomapObservation(path, options, r);
-  } catch (const MemoryLimitError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
-  }
+  });
 }
 
 PointCloud loadPointCloud(const std::string& path, LoadReport* report) {
