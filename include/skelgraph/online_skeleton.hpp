@@ -120,7 +120,8 @@ class OnlineSkeleton {
   /// Observed space (OnlineOptions::observed_space): one scan taken from `sensor` (map frame).
   /// Its points are taken as addPoints takes them, and the space along each ray from the
   /// sensor to one of them is seen free (the cell of the point left out). Throws
-  /// std::invalid_argument without observed_space or for a sensor not finite.
+  /// std::invalid_argument without observed_space, or for a sensor not finite or beyond
+  /// 1e6 m of the origin (as the loaders refuse points).
   OnlineUpdate addScan(const PointCloud& points, const Vec3& sensor);
   /// Observed space, OctoMap-style: the points of the occupied voxels newly observed, taken as
   /// addPoints takes them, and the free voxels newly observed (an OctoMap's free leaves, as
