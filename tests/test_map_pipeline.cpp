@@ -147,6 +147,41 @@ TEST_F(MapPipelineTest, ErrorsNameTheMapAndNoFlag) {
   }
 }
 
+// A closed room of points 0.3 m apart: at a margin of 0.1 m free space leaks between them
+// and no start is found inside; the error says why and what margin closes the gaps, and
+// that margin builds.
+TEST_F(MapPipelineTest, NoStartOnACoarseMapNamesTheMarginThatClosesIt) {
+  PointCloud room;
+  const auto add = [&](double x, double y, double z) {
+    room.points.emplace_back(float(x), float(y), float(z));
+  };
+  for (double u = 0; u <= 6 + 1e-9; u += 0.3)
+    for (double v = 0; v <= 6 + 1e-9; v += 0.3) {
+      add(u, v, 0);
+      add(u, v, 3);
+    }
+  for (double s = 0; s <= 6 + 1e-9; s += 0.3)
+    for (double w = 0; w <= 3 + 1e-9; w += 0.3) {
+      add(s, 0, w);
+      add(s, 6, w);
+      add(0, s, w);
+      add(6, s, w);
+    }
+  skelgraph::SkeletonParams params = skelgraph::preset("machine_hall");
+  params.search_margin = 0.1;
+  try {
+    skelgraph::buildFromPoints(room, params, {}, "room");
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("no free start point"), std::string::npos) << message;
+    EXPECT_NE(message.find("0.3 m apart"), std::string::npos) << message;
+    EXPECT_NE(message.find("at least 0.22 m"), std::string::npos) << message;
+  }
+  params.search_margin = 0.22;
+  EXPECT_GT(skelgraph::buildFromPoints(room, params, {}, "room").graph.vertices.size(), 0u);
+}
+
 TEST_F(MapPipelineTest, ReadingMapsLeavesProcessStateAlone) {
   octomap::OcTree tree(0.1);
   for (int i = 0; i < 8; ++i)

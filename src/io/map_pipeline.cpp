@@ -6,6 +6,7 @@
 #include "io/tiles_backend.hpp"
 #include "skelgraph/pipeline.hpp"
 
+#include <cmath>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
@@ -19,6 +20,23 @@ std::string corners(const Aabb& box) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(2) << box.min.x() << "," << box.min.y() << "," << box.min.z()
     << " to " << box.max.x() << "," << box.max.y() << "," << box.max.z();
+  return s.str();
+}
+
+// A build that found no start on a map sampled more coarsely than the margin closes: free
+// cells then lie in the gaps between a wall's points (a point amid four on a square of side
+// s is s / sqrt 2 from them), so free space leaks through the walls and the inside test
+// sees out. The line says so, and what margin closes the gaps.
+std::string startHint(const std::string& error, const PointCloud& cloud, double margin) {
+  if (error.find("no free start point") == std::string::npos) return "";
+  const double spacing = estimateResolution(cloud);
+  const double closing = spacing / std::sqrt(2.0);
+  if (!(margin < closing)) return "";
+  std::ostringstream s;
+  s << std::setprecision(2) << " (the map's points are about " << spacing
+    << " m apart, too far for search_margin " << margin
+    << " m: free space leaks between them, through the walls; a search_margin of at least "
+    << std::ceil(closing * 100) / 100 << " m closes the gaps)";
   return s.str();
 }
 
@@ -154,7 +172,8 @@ MapBuildResult buildFromPrepared(PreparedMap map, const SkeletonParams& given_pa
     static_cast<BuildResult&>(out) =
         buildFromMap(*backend.map, boundingBox(map.cloud), params, pipeline);
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(prefix + e.what());
+    throw std::invalid_argument(prefix + e.what() +
+                                startHint(e.what(), map.cloud, params.search_margin));
   }
   addSetupTimings(out.graph.meta, map.load_s, backend.index_s);
   if (floor_note) out.notes.push_back(*floor_note);
