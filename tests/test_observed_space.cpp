@@ -3,6 +3,7 @@
 
 #include "map/occupancy_grid.hpp"
 #include "map/seen_cells.hpp"
+#include "maze_scans_fixture.hpp"
 #include "skeleton_checks.hpp"
 
 #include "skelgraph/evaluate.hpp"
@@ -113,24 +114,7 @@ bool nearSeen(const OnlineSkeleton& online, const Vec3& p, double cell) {
   return false;
 }
 
-class ObservedOnlineTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    SceneOptions scene_options;
-    scene_options.size = 24;
-    scene_ = new Scene(generateScene("maze", scene_options));
-    ScanOptions scan_options;
-    scan_options.scans = 8;
-    scan_options.sensor_range = 6;
-    scans_ = new std::vector<Scan>(simulateScans(*scene_, scan_options));
-  }
-  static void TearDownTestSuite() {
-    delete scans_;
-    delete scene_;
-  }
-  static inline Scene* scene_ = nullptr;
-  static inline std::vector<Scan>* scans_ = nullptr;
-};
+class ObservedOnlineTest : public skelgraph::testing::MazeScansTest {};
 
 // After every scan: clear of the map as it is then, and every vertex and every point of every
 // edge (at a quarter of a cell) in or beside a cell the scans' rays crossed.

@@ -2,6 +2,7 @@
 // every update against the map as it is then, the same graph as one update with all the points
 // (and at every thread count), and local: an update rebuilds only the tiles it reaches.
 
+#include "maze_scans_fixture.hpp"
 #include "skeleton/obstacle_field.hpp"
 #include "skeleton_checks.hpp"
 
@@ -28,22 +29,8 @@ using namespace skelgraph;
 
 constexpr double kTileSize = 8;
 
-class OnlineSkeletonTest : public ::testing::Test {
+class OnlineSkeletonTest : public skelgraph::testing::MazeScansTest {
  protected:
-  static void SetUpTestSuite() {
-    SceneOptions scene_options;
-    scene_options.size = 24;
-    scene_ = new Scene(generateScene("maze", scene_options));
-    ScanOptions scan_options;
-    scan_options.scans = 8;
-    scan_options.sensor_range = 6;
-    scans_ = new std::vector<Scan>(simulateScans(*scene_, scan_options));
-  }
-  static void TearDownTestSuite() {
-    delete scans_;
-    delete scene_;
-  }
-
   static OnlineOptions options(int workers = 1, int threads = 1) {
     OnlineOptions o;
     o.engine = OnlineEngine::Tiles;
@@ -54,9 +41,6 @@ class OnlineSkeletonTest : public ::testing::Test {
   }
 
   static std::string text(const SkeletonGraph& graph) { return graphToJson(graph, false); }
-
-  static inline Scene* scene_ = nullptr;
-  static inline std::vector<Scan>* scans_ = nullptr;
 };
 
 TEST_F(OnlineSkeletonTest, ScansSeeTheSceneFromAClearPathAndGrowTheMap) {

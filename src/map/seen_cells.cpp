@@ -146,4 +146,12 @@ void markSeenInBoxes(const OccupancyGrid& grid, const std::vector<Aabb>& boxes,
   }
 }
 
+std::vector<std::uint64_t> cellsSeenBy(const OccupancyGrid& grid,
+                                       const std::function<bool(const Vec3&)>& seen) {
+  std::vector<std::uint64_t> bits((grid.cellCount() + 63) / 64, 0);
+  for (std::size_t c = 0; c < grid.cellCount(); ++c)
+    if (seen(grid.center(c))) bits[c >> 6] |= std::uint64_t(1) << (c & 63);
+  return bits;
+}
+
 }  // namespace skelgraph::map_detail

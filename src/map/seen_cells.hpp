@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace skelgraph::map_detail {
@@ -24,5 +25,10 @@ void markSeenAlongRays(const OccupancyGrid& grid, const Vec3& sensor, const std:
 /// newly set to `newly` (unsorted).
 void markSeenInBoxes(const OccupancyGrid& grid, const std::vector<Aabb>& boxes,
                      std::vector<std::uint64_t>& bits, std::vector<std::size_t>& newly);
+
+/// The cells of `grid` whose centre `seen` calls seen free (a seen space given as a
+/// predicate: BuildOptions::seen_free, EvalOptions::seen_free), in freeBits()' layout.
+std::vector<std::uint64_t> cellsSeenBy(const OccupancyGrid& grid,
+                                       const std::function<bool(const Vec3&)>& seen);
 
 }  // namespace skelgraph::map_detail

@@ -1,6 +1,7 @@
 // The free space the evaluation samples from: the grid component the graph lives in.
 
 #include "map/enclosure.hpp"
+#include "map/seen_cells.hpp"
 #include "plan/evaluate_internal.hpp"
 #include "plan/random01.hpp"
 #include "skelgraph/planner.hpp"
@@ -32,13 +33,9 @@ FreeComponent findFreeComponent(const EvalContext& context) {
   out.enclosure_grid.emplace(*context.map, graph.meta.bounds, build_margin, build_margin,
                              context.options->max_grid_cells, context.options->memory_limit_bytes,
                              kEvalBytesPerCell);
-  if (const auto& seen_free = context.options->seen_free) {
+  if (context.options->seen_free) {
     // The space a sensor saw free, on the cells the build kept to.
-    const std::size_t cells = out.enclosure_grid->cellCount();
-    out.enclosed.assign((cells + 63) / 64, 0);
-    for (std::size_t c = 0; c < cells; ++c)
-      if (seen_free(out.enclosure_grid->center(c)))
-        out.enclosed[c >> 6] |= std::uint64_t(1) << (c & 63);
+    out.enclosed = map_detail::cellsSeenBy(*out.enclosure_grid, context.options->seen_free);
   } else {
     out.enclosed = map_detail::enclosedCells(
         *out.enclosure_grid, map_detail::enclosureHitsFor(context.inside_fraction),

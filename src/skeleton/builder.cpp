@@ -590,11 +590,10 @@ BuildResult SkeletonBuilder::run(std::optional<Vec3> start_given) {
       << field_.distance(start) << " m is below search_margin " << m << " m";
     throw std::invalid_argument(s.str());
   }
-  if (!insideStructure(start) && options_.seen_free) {
-    throw std::invalid_argument("start " + formatPoint(start) +
-                                " is not in the space seen free (BuildOptions::seen_free)");
-  }
   if (!insideStructure(start)) {
+    if (options_.seen_free)
+      throw std::invalid_argument("start " + formatPoint(start) +
+                                  " is not in the space seen free (BuildOptions::seen_free)");
     std::ostringstream s;
     s << "start " << formatPoint(start) << " is not inside the space the map encloses: fewer than "
       << map_detail::enclosureHitsFor(params_.inside_fraction) << " of "

@@ -43,7 +43,6 @@ struct SeenFree {
   std::vector<Rays> scans;
   std::vector<Aabb> boxes;  ///< free voxels (an OctoMap's leaves)
 
-  bool empty() const { return scans.empty() && boxes.empty(); }
   void append(SeenFree&& more) {
     for (Rays& r : more.scans) scans.push_back(std::move(r));
     boxes.insert(boxes.end(), more.boxes.begin(), more.boxes.end());

@@ -42,10 +42,7 @@ void SkeletonBuilder::markInside() {
 }
 
 void SkeletonBuilder::markSeenByOption() {
-  const map_detail::OccupancyGrid& grid = freeGrid();
-  inside_.assign((grid.cellCount() + 63) / 64, 0);
-  for (std::size_t c = 0; c < grid.cellCount(); ++c)
-    if (options_.seen_free(grid.center(c))) inside_[c >> 6] |= std::uint64_t(1) << (c & 63);
+  inside_ = map_detail::cellsSeenBy(freeGrid(), options_.seen_free);
 }
 
 std::vector<std::size_t> SkeletonBuilder::markSeen(const SeenFree& seen) {
