@@ -71,7 +71,9 @@ struct OnlineSkeleton::State {
   SkeletonGraph graph;
   std::size_t updates = 0;
   std::unique_ptr<detail::SkeletonBuilder> local;  ///< OnlineEngine::Local's skeleton
-  detail::SeenFree seen_before_points;         ///< observed space given while the map had no point
+  /// observed space the skeleton has not taken yet: given while the map had no point, or by
+  /// an update that threw
+  detail::SeenFree seen_pending;
   std::vector<std::uint64_t> seen_cells_kept;  ///< a failed skeleton's seen cells, for the next
 
   State(const SkeletonParams& p, const Aabb& bounds, OnlineOptions o, double ov, double size)
@@ -246,7 +248,7 @@ OnlineUpdate OnlineSkeleton::update(const PointCloud& points, detail::SeenFree&&
   State& s = *state_;
   const auto t0 = std::chrono::steady_clock::now();
   // Taken before anything can throw: what a failed update saw is seen by the next.
-  s.seen_before_points.append(std::move(seen));
+  s.seen_pending.append(std::move(seen));
   OnlineUpdate update;
   update.points_given = points.points.size();
   const std::size_t first = s.cloud.points.size();
@@ -287,8 +289,8 @@ OnlineUpdate OnlineSkeleton::update(const PointCloud& points, detail::SeenFree&&
       // Space seen before the map has a point waits for the first one, which starts the
       // skeleton (its grid and the distances need a map).
       if (!s.cloud.empty()) {
-        rooted = s.local->updateOnline(added, fresh, s.seen_before_points);
-        s.seen_before_points = {};
+        rooted = s.local->updateOnline(added, fresh, s.seen_pending);
+        s.seen_pending = {};
         s.seen_cells_kept = {};  // the skeleton holds them
       }
     } catch (...) {
