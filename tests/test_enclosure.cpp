@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdlib>
 #include <random>
 #include <vector>
@@ -154,6 +156,74 @@ TEST(Enclosure, OpenTunnelIsInsideAndItsSurroundingsAreNot) {
   const auto cropped = map_detail::enclosedCells(grid, map_detail::enclosureHitsFor(0.7),
                                                  {true, true, {true, true, true, true}});
   EXPECT_TRUE(map_detail::testCellBit(cropped, *grid.cellOf(Vec3(10, 1, 5))));
+}
+
+// A crop across the same tunnel: past its cut sides the map goes on, so the crop's enclosed
+// cells are the whole map's there, cell for cell, and the tunnel's surroundings stay outside;
+// the same crop with its sides blocking enclosed them.
+TEST(Enclosure, CropAcrossAnOpenTunnelIsDecidedPastItsCuts) {
+  PointCloud cloud;
+  for (double x = 2; x <= 18; x += 0.05)
+    for (double a = 0; a < 2 * M_PI; a += 0.05)
+      cloud.points.emplace_back(float(x), float(5 + 1.5 * std::cos(a)),
+                                float(5 + 1.5 * std::sin(a)));
+  const KdTreeMap map(cloud);
+  const int hits = map_detail::enclosureHitsFor(0.7);
+  const Aabb extent{{0, 0, 0}, {20, 10, 10}};
+  const OccupancyGrid whole(map, extent, 0.2, 0.2, 10'000'000);
+  const auto whole_inside = map_detail::enclosedCells(whole, hits, {true, false, {}});
+  const Aabb crop{{6, 2, 0}, {14, 10, 10}};  // x both sides and y min cut into the extent
+  const EnclosureFaces faces = EnclosureFaces::ofBuild(crop, false, extent, 0.2);
+  ASSERT_EQ(faces.sides, (std::array<bool, 4>{true, true, true, false}));
+  const OccupancyGrid grid(map, crop, 0.2, 0.2, 10'000'000);
+  const auto inside = map_detail::enclosedCellsPastCuts(
+      map, grid, hits, faces, map_detail::pastCuts(crop, extent, faces, 100),
+      kDefaultMemoryLimitBytes);
+  std::size_t enclosed = 0;
+  for (std::size_t c = 0; c < grid.cellCount(); ++c) {
+    const bool in = map_detail::testCellBit(inside, c);
+    ASSERT_EQ(in, grid.isFree(c) && map_detail::testPointBit(whole, whole_inside, grid.center(c)))
+        << "cell " << c;
+    enclosed += in ? 1 : 0;
+  }
+  EXPECT_GT(enclosed, 1000u);
+  const auto at = [&](const std::vector<std::uint64_t>& bits, double x, double y, double z) {
+    return map_detail::testCellBit(bits, *grid.cellOf(Vec3(x, y, z)));
+  };
+  EXPECT_TRUE(at(inside, 10, 5, 5));
+  EXPECT_FALSE(at(inside, 10, 2.5, 5));
+  EXPECT_TRUE(at(map_detail::enclosedCells(grid, hits, faces), 10, 2.5, 5));
+  // A reach short of the extent stops at the crop grown by it.
+  const Aabb grown = map_detail::pastCuts(crop, extent, faces, 3);
+  EXPECT_EQ(grown.min, Vec3(3, 0, 0));
+  EXPECT_EQ(grown.max, Vec3(17, 10, 10));
+}
+
+// A room (walls and a floor; the top is the ceiling plane) that the crop cuts in half: its
+// far wall lies past the cut, and the half in the crop stays enclosed.
+TEST(Enclosure, RoomCutByACropStaysEnclosed) {
+  PointCloud cloud;
+  const auto wall = [&](auto at) {
+    for (double u = 0; u <= 10; u += 0.05)
+      for (double v = 0; v <= 3; v += 0.05) cloud.points.push_back(at(u, v).template cast<float>());
+  };
+  wall([](double u, double v) { return Vec3(0, u, v); });
+  wall([](double u, double v) { return Vec3(10, u, v); });
+  wall([](double u, double v) { return Vec3(u, 0, v); });
+  wall([](double u, double v) { return Vec3(u, 10, v); });
+  for (double x = 0; x <= 10; x += 0.05)
+    for (double y = 0; y <= 10; y += 0.05) cloud.points.emplace_back(float(x), float(y), 0.f);
+  const KdTreeMap map(cloud);
+  const Aabb extent = boundingBox(cloud);
+  const Aabb crop{{-0.1, -0.1, 0}, {5, 10.1, 3}};
+  const EnclosureFaces faces = EnclosureFaces::ofBuild(crop, false, extent, 0.2);
+  ASSERT_EQ(faces.sides, (std::array<bool, 4>{false, true, false, false}));
+  const OccupancyGrid grid(map, crop, 0.2, 0.2, 10'000'000);
+  const auto inside = map_detail::enclosedCellsPastCuts(
+      map, grid, map_detail::enclosureHitsFor(0.7), faces,
+      map_detail::pastCuts(crop, extent, faces, 20), kDefaultMemoryLimitBytes);
+  for (const double x : {1.0, 3.0, 4.8})
+    EXPECT_TRUE(map_detail::testCellBit(inside, *grid.cellOf(Vec3(x, 5, 1.5)))) << x;
 }
 
 TEST(Enclosure, CutSidesAreThoseInsideTheMap) {

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace skelgraph {
@@ -73,6 +74,30 @@ TEST(InsideStructure, GrowthStaysInAnOpenTunnel) {
   EXPECT_GT(everywhere.graph.vertices.size(), 2 * inside.graph.vertices.size());
   // Both modes of the evaluation see the same enclosed space.
   EXPECT_EQ(inside.report.grid_inside_cells, everywhere.report.grid_inside_cells);
+}
+
+// Bounds that crop the tunnel on all four sides, which has a hole in its wall (as scans
+// have gaps) inside them: the scan goes on past the cuts, so the space around the tube
+// stays outside and the graph keeps to the tube. Cut sides that blocked enclosed that space
+// and re-seeded it through the hole.
+TEST(InsideStructure, GrowthStaysInAnOpenTunnelCutByTheBounds) {
+  PointCloud cloud;
+  for (const Vec3f& p : bentTunnel().points) {
+    const bool hole = p.x() > 6 && p.x() < 8 && p.y() > 6 && p.z() > 4.5 && p.z() < 5.5;
+    if (!hole) cloud.points.push_back(p);
+  }
+  PipelineOptions options;
+  options.bounds = Aabb{Vec3(3, 3.8, 0), Vec3(12, 9, 10)};
+  options.start = Vec3(6, 5, 5);
+  const BuildResult result = buildFromCloud(cloud, preset("cave"), options);
+  ASSERT_GE(result.graph.vertices.size(), 2u);
+  double reach = 0;
+  for (const Vertex& v : result.graph.vertices) {
+    const Vec3& p = v.position;
+    EXPECT_LT(std::hypot(p.y() - 5, p.z() - 5), 1.5) << p.transpose();
+    reach = std::max(reach, p.x());
+  }
+  EXPECT_GT(reach, 10.0);  // along the tube towards the crop's end
 }
 
 TEST(InsideStructure, AStartOutsideTheScanIsRefusedWithTheParameterNamed) {

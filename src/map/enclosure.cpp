@@ -1,5 +1,7 @@
 #include "map/enclosure.hpp"
 
+#include "map/cell_bits.hpp"
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -115,6 +117,58 @@ EnclosureFaces EnclosureFaces::ofBuild(const Aabb& bounds, bool artificial_floor
     faces.bottom = faces.bottom || bounds.min.z() > map_extent->min.z() + tolerance;
   }
   return faces;
+}
+
+Aabb pastCuts(const Aabb& bounds, const Aabb& map_extent, const EnclosureFaces& faces,
+              double reach) {
+  Aabb out = bounds;
+  for (int a = 0; a < 2; ++a) {
+    const auto axis = std::size_t(a);
+    if (faces.sides[2 * axis]) out.min[a] = std::max(map_extent.min[a], bounds.min[a] - reach);
+    if (faces.sides[2 * axis + 1]) out.max[a] = std::min(map_extent.max[a], bounds.max[a] + reach);
+  }
+  return out;
+}
+
+std::vector<std::uint64_t> enclosedCellsPastCuts(const DistanceMap& obstacles,
+                                                 const OccupancyGrid& grid, int min_hits,
+                                                 EnclosureFaces faces, const Aabb& beyond,
+                                                 std::size_t memory_limit_bytes) {
+  const auto& sides = faces.sides;
+  if (std::none_of(sides.begin(), sides.end(), [](bool s) { return s; }) || min_hits <= 0)
+    return enclosedCells(grid, min_hits, faces);
+  // Whole cells past each cut side, so that the grown grid's cells are this grid's.
+  const double r = grid.resolution();
+  const Aabb& own = grid.bounds();
+  Aabb grown = own;
+  for (std::size_t axis = 0; axis < 2; ++axis) {
+    const auto a = int(axis);
+    const double top = own.min[a] + double(grid.dims()[axis]) * r;
+    if (sides[2 * axis])
+      grown.min[a] -= std::max(0.0, std::ceil((own.min[a] - beyond.min[a]) / r)) * r;
+    if (sides[2 * axis + 1])
+      grown.max[a] = top + std::max(0.0, std::ceil((beyond.max[a] - top) / r)) * r;
+  }
+  // The enclosure's own bit planes: two bytes a cell are ample.
+  const OccupancyGrid wide(obstacles, grown, r, grid.margin(), std::size_t(1) << 31,
+                           memory_limit_bytes, OccupancyGrid::kOwnBytesPerCell + 2);
+  EnclosureFaces open_sides = faces;
+  open_sides.sides = {};
+  const std::vector<std::uint64_t> wide_bits = enclosedCells(wide, min_hits, open_sides);
+  // Row by row: a row of this grid is a run of one row of the grown grid.
+  std::vector<std::uint64_t> out = grid.freeBits();
+  const auto& dims = grid.dims();
+  for (std::size_t z = 0; z < dims[2]; ++z)
+    for (std::size_t y = 0; y < dims[1]; ++y) {
+      const std::size_t first = grid.index(0, y, z);
+      const auto from = wide.cellOf(grid.center(first));
+      for (std::size_t x = 0; x < dims[0]; x += 64) {
+        const std::size_t count = std::min<std::size_t>(64, dims[0] - x);
+        const std::uint64_t in = from ? cellBitsAt(wide_bits, *from + x, count) : 0;
+        clearCellBits(out, first + x, count, ~in);
+      }
+    }
+  return out;
 }
 
 bool nearPointBit(const OccupancyGrid& grid, const std::vector<std::uint64_t>& bits,

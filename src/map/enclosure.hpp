@@ -57,6 +57,30 @@ constexpr int kMinHorizontalHits = 4;
 std::vector<std::uint64_t> enclosedCells(const OccupancyGrid& grid, int min_hits,
                                          EnclosureFaces faces = {});
 
+/// How far past a side of the bounds that crops the map the enclosure of a crop looks, in
+/// the skeleton's max_ray_length. On a tunnel scan cropped across its drift, one ray length
+/// left pieces unreached (coverage 97.9 % against 99.5 % inside the crop); two or more gave
+/// the graph of the map's whole extent.
+inline constexpr double kCropEnclosureRays = 4;
+
+/// The box a crop's enclosure is decided on: `bounds` grown past each side that cuts into
+/// `map_extent` by `reach` (within the extent); z as the bounds'.
+Aabb pastCuts(const Aabb& bounds, const Aabb& map_extent, const EnclosureFaces& faces,
+              double reach);
+
+/// enclosedCells for a grid whose bounds crop the sides of the map (`faces.sides`): the scan
+/// goes on beyond a cut side, so the enclosure is decided as if the bounds reached `beyond`
+/// there (pastCuts): on a grid of the same cells grown past each cut side to `beyond`, whose
+/// sides are open (as a tile's are), and read back at `grid`'s free cells. A cut side that
+/// blocked would close in the empty space around an open scan (a tunnel's rock, free in
+/// the map) wherever the bounds cut the tunnel. `obstacles` is what `grid` was computed
+/// from; the grown grid is held to `memory_limit_bytes` and throws as
+/// OccupancyGrid does. Without a cut side, enclosedCells(grid, min_hits, faces).
+std::vector<std::uint64_t> enclosedCellsPastCuts(const DistanceMap& obstacles,
+                                                 const OccupancyGrid& grid, int min_hits,
+                                                 EnclosureFaces faces, const Aabb& beyond,
+                                                 std::size_t memory_limit_bytes);
+
 /// Whether bit `cell` is set in bits of freeBits()' layout.
 inline bool testCellBit(const std::vector<std::uint64_t>& bits, std::size_t cell) {
   return ((bits[cell >> 6] >> (cell & 63)) & 1u) != 0;

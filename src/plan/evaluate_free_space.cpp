@@ -4,6 +4,7 @@
 #include "map/seen_cells.hpp"
 #include "plan/evaluate_internal.hpp"
 #include "plan/random01.hpp"
+#include "skelgraph/params.hpp"
 #include "skelgraph/planner.hpp"
 
 namespace skelgraph::plan {
@@ -37,10 +38,21 @@ FreeComponent findFreeComponent(const EvalContext& context) {
     // The space a sensor saw free, on the cells the build kept to.
     out.enclosed = map_detail::cellsSeenBy(*out.enclosure_grid, context.options->seen_free);
   } else {
-    out.enclosed = map_detail::enclosedCells(
-        *out.enclosure_grid, map_detail::enclosureHitsFor(context.inside_fraction),
-        map_detail::EnclosureFaces::ofBuild(graph.meta.bounds, floor_plane,
-                                            context.options->map_extent, build_margin));
+    const map_detail::EnclosureFaces faces = map_detail::EnclosureFaces::ofBuild(
+        graph.meta.bounds, floor_plane, context.options->map_extent, build_margin);
+    const int hits = map_detail::enclosureHitsFor(context.inside_fraction);
+    if (const auto& extent = context.options->map_extent) {
+      // A crop's enclosure looks past its cut sides as the build's did.
+      const double reach =
+          map_detail::kCropEnclosureRays *
+          graphParam(graph, "max_ray_length").value_or(SkeletonParams{}.max_ray_length);
+      out.enclosed = map_detail::enclosedCellsPastCuts(
+          *context.map, *out.enclosure_grid, hits, faces,
+          map_detail::pastCuts(graph.meta.bounds, *extent, faces, reach),
+          context.options->memory_limit_bytes);
+    } else {
+      out.enclosed = map_detail::enclosedCells(*out.enclosure_grid, hits, faces);
+    }
   }
   out.inside = out.grid.freeBits();
   for (std::size_t cell = 0; cell < out.grid.cellCount(); ++cell) {
