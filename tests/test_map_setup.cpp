@@ -219,6 +219,21 @@ TEST(MapSetup, OutlierRemovalDropsIsolatedPointsOnly) {
   EXPECT_GE(kept.size(), surface - surface / 100);  // the surfaces stay
 }
 
+// A pole in the room: its points have half the near neighbours a wall's have, and mean + 2
+// stddev alone (the spacing varies little) took it for outliers.
+TEST(MapSetup, OutlierRemovalKeepsThinStructure) {
+  PointCloud c = room();
+  c.points.resize(c.size() - 20);  // not its far strays, which alone widen the spread
+  std::vector<Vec3f> pole;
+  for (float z = 0.05f; z < 2.9f; z += 0.1f) pole.emplace_back(3.0f, 3.0f, z);
+  c.points.insert(c.points.end(), pole.begin(), pole.end());
+  c.points.emplace_back(6.0f, 5.0f, 1.5f);  // a lone point
+  const PointCloud kept = skelgraph::removeOutliers(c);
+  for (const Vec3f& p : pole)
+    EXPECT_EQ(std::count(kept.points.begin(), kept.points.end(), p), 1) << p.transpose();
+  EXPECT_EQ(std::count(kept.points.begin(), kept.points.end(), Vec3f(6.0f, 5.0f, 1.5f)), 0);
+}
+
 TEST(MapSetup, ResolutionIsTheMedianSpacing) {
   EXPECT_NEAR(skelgraph::estimateResolution(room()), 0.1, 1e-3);
 }

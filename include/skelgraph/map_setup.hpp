@@ -68,8 +68,13 @@ double estimateResolution(const PointCloud& cloud, std::size_t samples = 20000);
 PointCloud voxelDownsample(const PointCloud& cloud, double voxel);
 
 /// Statistical outlier removal: drops points whose mean distance to their k nearest
-/// neighbours exceeds mean + std_ratio * stddev of that quantity over the cloud (k-d tree
-/// from nanoflann). Isolated points (people walking through a scan, dust) go; surfaces stay.
-PointCloud removeOutliers(const PointCloud& cloud, int k = 8, double std_ratio = 2.0);
+/// neighbours exceeds both mean + std_ratio * stddev of that quantity over the cloud and
+/// median_factor times its median (k-d tree from nanoflann). Isolated points (people walking
+/// through a scan, dust) go; surfaces stay. The median's share matters where the spacing
+/// varies little: mean + 2 stddev is then barely above the median and cuts into thin
+/// structure (a pole's points have half the near neighbours a wall's have) and sparse far
+/// walls, and a graph of what is left passes through the points it dropped.
+PointCloud removeOutliers(const PointCloud& cloud, int k = 8, double std_ratio = 2.0,
+                          double median_factor = 4.0);
 
 }  // namespace skelgraph

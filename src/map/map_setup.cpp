@@ -239,7 +239,7 @@ PointCloud voxelDownsample(const PointCloud& cloud, double voxel) {
   return out;
 }
 
-PointCloud removeOutliers(const PointCloud& cloud, int k, double std_ratio) {
+PointCloud removeOutliers(const PointCloud& cloud, int k, double std_ratio, double median_factor) {
   if (k < 1) throw std::invalid_argument("removeOutliers: k must be at least 1");
   const auto n = std::size_t(k) + 1;  // the point itself comes first
   if (cloud.size() <= n) return cloud;
@@ -261,7 +261,11 @@ PointCloud removeOutliers(const PointCloud& cloud, int k, double std_ratio) {
       std::accumulate(mean_distance.begin(), mean_distance.end(), 0.0) / double(cloud.size());
   double variance = 0;
   for (double d : mean_distance) variance += (d - mean) * (d - mean);
-  const double limit = mean + std_ratio * std::sqrt(variance / double(cloud.size()));
+  std::vector<double> sorted = mean_distance;
+  const auto middle = sorted.begin() + std::ptrdiff_t(sorted.size() / 2);
+  std::nth_element(sorted.begin(), middle, sorted.end());
+  const double limit = std::max(mean + std_ratio * std::sqrt(variance / double(cloud.size())),
+                                median_factor * *middle);
   PointCloud out;
   for (std::size_t i = 0; i < cloud.size(); ++i)
     if (mean_distance[i] <= limit) out.points.push_back(cloud.points[i]);
