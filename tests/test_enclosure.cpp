@@ -177,7 +177,7 @@ TEST(Enclosure, CropAcrossAnOpenTunnelIsDecidedPastItsCuts) {
   ASSERT_EQ(faces.sides, (std::array<bool, 4>{true, true, true, false}));
   const OccupancyGrid grid(map, crop, 0.2, 0.2, 10'000'000);
   const auto inside = map_detail::enclosedCellsPastCuts(
-      map, grid, hits, faces, map_detail::pastCuts(crop, extent, faces, 100),
+      map, grid, hits, faces, map_detail::pastCuts(crop, extent, faces, 100, 0.2),
       kDefaultMemoryLimitBytes);
   std::size_t enclosed = 0;
   for (std::size_t c = 0; c < grid.cellCount(); ++c) {
@@ -194,9 +194,49 @@ TEST(Enclosure, CropAcrossAnOpenTunnelIsDecidedPastItsCuts) {
   EXPECT_FALSE(at(inside, 10, 2.5, 5));
   EXPECT_TRUE(at(map_detail::enclosedCells(grid, hits, faces), 10, 2.5, 5));
   // A reach short of the extent stops at the crop grown by it.
-  const Aabb grown = map_detail::pastCuts(crop, extent, faces, 3);
+  const Aabb grown = map_detail::pastCuts(crop, extent, faces, 3, 0.2);
   EXPECT_EQ(grown.min, Vec3(3, 0, 0));
   EXPECT_EQ(grown.max, Vec3(17, 10, 10));
+}
+
+// Bounds far taller than the scan: a walk rising through a gap in the tunnel's roof ran on
+// through the empty layer above and, on a diagonal, out through a side. The enclosure ends
+// at the scan's top instead, as with bounds that end there, and nothing above it is inside.
+TEST(Enclosure, BoundsAboveTheScanEndAtItsTop) {
+  PointCloud cloud;
+  for (double x = 2; x <= 18; x += 0.05)
+    for (double a = 0; a < 2 * M_PI; a += 0.05) {
+      const bool gap = std::sin(a) > 0.5 && std::fmod(x, 1.0) < 0.5;  // slots in the roof
+      if (!gap)
+        cloud.points.emplace_back(float(x), float(5 + 1.5 * std::cos(a)),
+                                  float(5 + 1.5 * std::sin(a)));
+    }
+  const KdTreeMap map(cloud);
+  const int hits = map_detail::enclosureHitsFor(0.7);
+  const Aabb extent = boundingBox(cloud);
+  const Aabb tall{{0, 0, 3.4}, {20, 10, 30}};
+  const EnclosureFaces faces = EnclosureFaces::ofBuild(tall, false, extent, 0.2);
+  const OccupancyGrid grid(map, tall, 0.2, 0.2, 10'000'000);
+  const Aabb beyond = map_detail::pastCuts(tall, extent, faces, 24, 0.2);
+  EXPECT_NEAR(beyond.max.z(), extent.max.z() + 0.2, 1e-9);
+  const auto inside =
+      map_detail::enclosedCellsPastCuts(map, grid, hits, faces, beyond, kDefaultMemoryLimitBytes);
+  const Aabb low{tall.min, {20, 10, beyond.max.z()}};
+  const OccupancyGrid low_grid(map, low, 0.2, 0.2, 10'000'000);
+  const auto low_inside = map_detail::enclosedCells(low_grid, hits, faces);
+  std::size_t in_tube = 0, in_tube_tall = 0;
+  const auto plain = map_detail::enclosedCells(grid, hits, faces);
+  for (std::size_t c = 0; c < grid.cellCount(); ++c) {
+    const Vec3 p = grid.center(c);
+    const bool expected = p.z() < beyond.max.z() && grid.isFree(c) &&
+                          map_detail::testPointBit(low_grid, low_inside, p);
+    ASSERT_EQ(map_detail::testCellBit(inside, c), expected) << p.transpose();
+    const bool tube = std::hypot(p.y() - 5, p.z() - 5) < 1.2 && p.x() > 3 && p.x() < 17;
+    in_tube += tube && expected ? 1 : 0;
+    in_tube_tall += tube && map_detail::testCellBit(plain, c) ? 1 : 0;
+  }
+  EXPECT_GT(in_tube, 1000u);
+  EXPECT_LT(in_tube_tall, in_tube);  // what the tall bounds cost the tube
 }
 
 // A room (walls and a floor; the top is the ceiling plane) that the crop cuts in half: its
@@ -221,7 +261,7 @@ TEST(Enclosure, RoomCutByACropStaysEnclosed) {
   const OccupancyGrid grid(map, crop, 0.2, 0.2, 10'000'000);
   const auto inside = map_detail::enclosedCellsPastCuts(
       map, grid, map_detail::enclosureHitsFor(0.7), faces,
-      map_detail::pastCuts(crop, extent, faces, 20), kDefaultMemoryLimitBytes);
+      map_detail::pastCuts(crop, extent, faces, 20, 0.2), kDefaultMemoryLimitBytes);
   for (const double x : {1.0, 3.0, 4.8})
     EXPECT_TRUE(map_detail::testCellBit(inside, *grid.cellOf(Vec3(x, 5, 1.5)))) << x;
 }

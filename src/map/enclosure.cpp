@@ -119,14 +119,15 @@ EnclosureFaces EnclosureFaces::ofBuild(const Aabb& bounds, bool artificial_floor
   return faces;
 }
 
-Aabb pastCuts(const Aabb& bounds, const Aabb& map_extent, const EnclosureFaces& faces,
-              double reach) {
+Aabb pastCuts(const Aabb& bounds, const Aabb& map_extent, const EnclosureFaces& faces, double reach,
+              double tolerance) {
   Aabb out = bounds;
   for (int a = 0; a < 2; ++a) {
     const auto axis = std::size_t(a);
     if (faces.sides[2 * axis]) out.min[a] = std::max(map_extent.min[a], bounds.min[a] - reach);
     if (faces.sides[2 * axis + 1]) out.max[a] = std::min(map_extent.max[a], bounds.max[a] + reach);
   }
+  if (bounds.max.z() > map_extent.max.z() + tolerance) out.max.z() = map_extent.max.z() + tolerance;
   return out;
 }
 
@@ -135,12 +136,17 @@ std::vector<std::uint64_t> enclosedCellsPastCuts(const DistanceMap& obstacles,
                                                  EnclosureFaces faces, const Aabb& beyond,
                                                  std::size_t memory_limit_bytes) {
   const auto& sides = faces.sides;
-  if (std::none_of(sides.begin(), sides.end(), [](bool s) { return s; }) || min_hits <= 0)
-    return enclosedCells(grid, min_hits, faces);
-  // Whole cells past each cut side, so that the grown grid's cells are this grid's.
-  const double r = grid.resolution();
   const Aabb& own = grid.bounds();
+  const bool lower_top = beyond.max.z() < own.max.z();
+  if ((std::none_of(sides.begin(), sides.end(), [](bool s) { return s; }) && !lower_top) ||
+      min_hits <= 0)
+    return enclosedCells(grid, min_hits, faces);
+  // Whole cells past each cut side (and up to the lower top), so that the grown grid's cells
+  // are this grid's.
+  const double r = grid.resolution();
   Aabb grown = own;
+  if (lower_top)
+    grown.max.z() = own.min.z() + std::max(1.0, std::ceil((beyond.max.z() - own.min.z()) / r)) * r;
   for (std::size_t axis = 0; axis < 2; ++axis) {
     const auto a = int(axis);
     const double top = own.min[a] + double(grid.dims()[axis]) * r;

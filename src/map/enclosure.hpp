@@ -64,18 +64,23 @@ std::vector<std::uint64_t> enclosedCells(const OccupancyGrid& grid, int min_hits
 inline constexpr double kCropEnclosureRays = 4;
 
 /// The box a crop's enclosure is decided on: `bounds` grown past each side that cuts into
-/// `map_extent` by `reach` (within the extent); z as the bounds'.
-Aabb pastCuts(const Aabb& bounds, const Aabb& map_extent, const EnclosureFaces& faces,
-              double reach);
+/// `map_extent` by `reach` (within the extent); its top is the map's (plus `tolerance`)
+/// where the bounds rise above that by more than `tolerance`. Above the scan lies nothing it
+/// saw: a lattice walk rising through a gap in a cave's roof then ran on through the empty
+/// layer up to the bounds' top and, on a diagonal, out through a side, and bounds a few
+/// metres taller than the scan left the cave's inside in pieces.
+Aabb pastCuts(const Aabb& bounds, const Aabb& map_extent, const EnclosureFaces& faces, double reach,
+              double tolerance);
 
-/// enclosedCells for a grid whose bounds crop the sides of the map (`faces.sides`): the scan
-/// goes on beyond a cut side, so the enclosure is decided as if the bounds reached `beyond`
-/// there (pastCuts): on a grid of the same cells grown past each cut side to `beyond`, whose
-/// sides are open (as a tile's are), and read back at `grid`'s free cells. A cut side that
+/// enclosedCells for a grid whose bounds crop the sides of the map (`faces.sides`), or rise
+/// above it: the scan goes on beyond a cut side, so the enclosure is decided as if the bounds
+/// reached `beyond` there (pastCuts): on a grid of the same cells grown past each cut side to
+/// `beyond` and ending at its top (a blocking face), whose sides are open (as a tile's are),
+/// and read back at `grid`'s free cells (none enclosed above that top). A cut side that
 /// blocked would close in the empty space around an open scan (a tunnel's rock, free in
 /// the map) wherever the bounds cut the tunnel. `obstacles` is what `grid` was computed
 /// from; the grown grid is held to `memory_limit_bytes` and throws as
-/// OccupancyGrid does. Without a cut side, enclosedCells(grid, min_hits, faces).
+/// OccupancyGrid does. Without a cut side or a lower top, enclosedCells(grid, min_hits, faces).
 std::vector<std::uint64_t> enclosedCellsPastCuts(const DistanceMap& obstacles,
                                                  const OccupancyGrid& grid, int min_hits,
                                                  EnclosureFaces faces, const Aabb& beyond,

@@ -43,7 +43,8 @@ void SkeletonBuilder::markInside() {
     return;
   }
   const Aabb beyond = map_detail::pastCuts(field_.bounds(), *options_.map_extent, faces,
-                                           map_detail::kCropEnclosureRays * params_.max_ray_length);
+                                           map_detail::kCropEnclosureRays * params_.max_ray_length,
+                                           params_.search_margin);
   inside_ = map_detail::enclosedCellsPastCuts(field_, freeGrid(), hits, faces, beyond,
                                               options_.memory_limit_bytes);
 }
