@@ -160,7 +160,7 @@ TEST(Enclosure, OpenTunnelIsInsideAndItsSurroundingsAreNot) {
 
 // A crop across the same tunnel: past its cut sides the map goes on, so the crop's enclosed
 // cells are the whole map's there, cell for cell, and the tunnel's surroundings stay outside;
-// the same crop with its sides blocking enclosed them.
+// the same crop with its sides blocking encloses them.
 TEST(Enclosure, CropAcrossAnOpenTunnelIsDecidedPastItsCuts) {
   PointCloud cloud;
   for (double x = 2; x <= 18; x += 0.05)
@@ -177,7 +177,7 @@ TEST(Enclosure, CropAcrossAnOpenTunnelIsDecidedPastItsCuts) {
   ASSERT_EQ(faces.sides, (std::array<bool, 4>{true, true, true, false}));
   const OccupancyGrid grid(map, crop, 0.2, 0.2, 10'000'000);
   const auto inside = map_detail::enclosedCellsPastCuts(
-      map, grid, hits, faces, map_detail::pastCuts(crop, extent, faces, 100, 0.2),
+      map, grid, hits, faces, map_detail::pastCuts(crop, extent, faces, 100, 0.2), 10'000'000,
       kDefaultMemoryLimitBytes);
   std::size_t enclosed = 0;
   for (std::size_t c = 0; c < grid.cellCount(); ++c) {
@@ -199,9 +199,9 @@ TEST(Enclosure, CropAcrossAnOpenTunnelIsDecidedPastItsCuts) {
   EXPECT_EQ(grown.max, Vec3(17, 10, 10));
 }
 
-// Bounds far taller than the scan: a walk rising through a gap in the tunnel's roof ran on
-// through the empty layer above and, on a diagonal, out through a side. The enclosure ends
-// at the scan's top instead, as with bounds that end there, and nothing above it is inside.
+// Bounds far taller than the scan: a walk rising through a gap in the tunnel's roof would run
+// on through the empty layer above and, on a diagonal, out through a side. The enclosure
+// ends at the scan's top, as with bounds that end there, and nothing above it is inside.
 TEST(Enclosure, BoundsAboveTheScanEndAtItsTop) {
   PointCloud cloud;
   for (double x = 2; x <= 18; x += 0.05)
@@ -219,8 +219,8 @@ TEST(Enclosure, BoundsAboveTheScanEndAtItsTop) {
   const OccupancyGrid grid(map, tall, 0.2, 0.2, 10'000'000);
   const Aabb beyond = map_detail::pastCuts(tall, extent, faces, 24, 0.2);
   EXPECT_NEAR(beyond.max.z(), extent.max.z() + 0.2, 1e-9);
-  const auto inside =
-      map_detail::enclosedCellsPastCuts(map, grid, hits, faces, beyond, kDefaultMemoryLimitBytes);
+  const auto inside = map_detail::enclosedCellsPastCuts(map, grid, hits, faces, beyond, 10'000'000,
+                                                        kDefaultMemoryLimitBytes);
   const Aabb low{tall.min, {20, 10, beyond.max.z()}};
   const OccupancyGrid low_grid(map, low, 0.2, 0.2, 10'000'000);
   const auto low_inside = map_detail::enclosedCells(low_grid, hits, faces);
@@ -261,7 +261,7 @@ TEST(Enclosure, RoomCutByACropStaysEnclosed) {
   const OccupancyGrid grid(map, crop, 0.2, 0.2, 10'000'000);
   const auto inside = map_detail::enclosedCellsPastCuts(
       map, grid, map_detail::enclosureHitsFor(0.7), faces,
-      map_detail::pastCuts(crop, extent, faces, 20, 0.2), kDefaultMemoryLimitBytes);
+      map_detail::pastCuts(crop, extent, faces, 20, 0.2), 10'000'000, kDefaultMemoryLimitBytes);
   for (const double x : {1.0, 3.0, 4.8})
     EXPECT_TRUE(map_detail::testCellBit(inside, *grid.cellOf(Vec3(x, 5, 1.5)))) << x;
 }

@@ -78,8 +78,8 @@ TEST(InsideStructure, GrowthStaysInAnOpenTunnel) {
 
 // Bounds that crop the tunnel on all four sides, which has a hole in its wall (as scans
 // have gaps) inside them: the scan goes on past the cuts, so the space around the tube
-// stays outside and the graph keeps to the tube. Cut sides that blocked enclosed that space
-// and re-seeded it through the hole.
+// stays outside and the graph keeps to the tube. Cut sides that blocked would enclose that
+// space, and re-seeding would fill it through the hole.
 TEST(InsideStructure, GrowthStaysInAnOpenTunnelCutByTheBounds) {
   PointCloud cloud;
   for (const Vec3f& p : bentTunnel().points) {
@@ -87,7 +87,8 @@ TEST(InsideStructure, GrowthStaysInAnOpenTunnelCutByTheBounds) {
     if (!hole) cloud.points.push_back(p);
   }
   PipelineOptions options;
-  options.bounds = Aabb{Vec3(3, 3.8, 0), Vec3(12, 9, 10)};
+  // In z the tube's own extent: the bounds crop its sides only.
+  options.bounds = Aabb{Vec3(3, 3.8, 3.4), Vec3(12, 9, 6.6)};
   options.start = Vec3(6, 5, 5);
   const BuildResult result = buildFromCloud(cloud, preset("cave"), options);
   ASSERT_GE(result.graph.vertices.size(), 2u);

@@ -220,7 +220,7 @@ TEST(MapSetup, OutlierRemovalDropsIsolatedPointsOnly) {
 }
 
 // A pole in the room: its points have half the near neighbours a wall's have, and mean + 2
-// stddev alone (the spacing varies little) took it for outliers.
+// stddev alone (the spacing varies little) would take it for outliers.
 TEST(MapSetup, OutlierRemovalKeepsThinStructure) {
   PointCloud c = room();
   c.points.resize(c.size() - 20);  // not its far strays, which alone widen the spread

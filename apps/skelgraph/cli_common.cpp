@@ -104,7 +104,8 @@ void MapOptions::addTo(CLI::App& cmd, const std::string& default_backend, bool o
       ->type_name("MB");
   if (outliers)
     cmd.add_flag("--remove-outliers", remove_outliers,
-                 "drop isolated points first (statistical outlier removal, 8 neighbours, 2 sigma)");
+                 "drop isolated points first (statistical outlier removal: mean distance to the 8 "
+                 "nearest over both 2 sigma above the mean and 4 medians)");
 }
 
 std::size_t MapOptions::memoryLimitBytes() const {

@@ -63,6 +63,12 @@ class DistanceMap {
   /// Nearest obstacle to p. Must be exact, or a lower bound on the distance (conservative).
   virtual NearestObstacle nearest(const Vec3& p) const = 0;
 
+  /// The box within which the answers describe the map itself (a grid's cells), nullopt if
+  /// they do everywhere. Outside it they stay lower bounds but need not follow the map
+  /// (a grid projects the points beyond its box onto it): tests that look at the space
+  /// around the bounds (the inside test past a crop's cut sides) keep to it.
+  virtual std::optional<Aabb> region() const { return std::nullopt; }
+
   /// Distance only; backends may override it with something cheaper.
   virtual double distance(const Vec3& p) const { return nearest(p).distance; }
 

@@ -40,8 +40,11 @@ struct EvalOptions {
   /// default's (0.7) where that is 0 or absent. The rule is the build's, applied on the
   /// evaluation's grid (cells of grid_resolution, where the build's are one margin).
   std::optional<double> inside_fraction;
-  /// The map's bounding box, where known: sides of the graph's bounds that cut into it
-  /// are closed for the enclosure test, as the build takes them (BuildOptions::map_extent).
+  /// The map's bounding box, where known: the enclosure test looks past the sides of the
+  /// graph's bounds that cut into it and ends at its top, as the build's does
+  /// (BuildOptions::map_extent). Unset: the bounds are taken as the map's extent, every side
+  /// open and the test up to the bounds' top, which is not the build's rule where the bounds
+  /// crop the map or rise above it (the CLI and Python set it from the map's points).
   std::optional<Aabb> map_extent;
   /// The space a sensor saw free (OnlineSkeleton::seenFree), where the map knows it: set,
   /// "inside" is the cells of one build margin over the graph's bounds whose centre it calls

@@ -23,7 +23,8 @@ struct MapSetupOptions {
   UnknownSpace unknown = UnknownSpace::Occupied;  ///< OctoMap: what unknown space counts as
   /// OctoMap: the largest enclosed pocket of unknown voxels left free (LoadOptions).
   double unknown_gap_volume = LoadOptions{}.unknown_gap_volume;
-  /// removeOutliers() (8 neighbours, 2 sigma) before anything else looks at the points.
+  /// removeOutliers() (8 neighbours, 2 sigma and 4 medians) before anything else looks at
+  /// the points.
   bool remove_outliers = false;
   /// Cap (bytes) on what reading the map, its distance backend and the build allocate.
   std::size_t memory_limit_bytes = kDefaultMemoryLimitBytes;

@@ -62,10 +62,10 @@ struct SkeletonParams {
   /// re-seeding grid from which at least this fraction of the 26 lattice directions (axes,
   /// edge and corner diagonals; 0.7 is 19 of them, rounded up) meet an obstacle before they
   /// leave the bounds. The map, the ceiling plane at the bounds' top and an artificial floor
-  /// are obstacles; a side of the bounds is one only where it crops the map (BuildOptions::
-  /// map_extent). An open scan (a tunnel's open ends, the gaps in a cave's walls) then gets a
-  /// skeleton of its interior only, not of the empty box around it. 0 = off: all free space
-  /// in the bounds (a drone around a building).
+  /// are obstacles, the sides of the bounds are not; where the bounds crop the map the test
+  /// looks past the cut sides into it (BuildOptions::map_extent). An open scan (a tunnel's open
+  /// ends, the gaps in a cave's walls) then gets a skeleton of its interior only, not of the empty
+  /// box around it. 0 = off: all free space in the bounds (a drone around a building).
   double inside_fraction = 0.7;
 
   // --- limits ---

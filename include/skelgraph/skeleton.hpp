@@ -52,9 +52,10 @@ struct BuildOptions {
   /// is the one counted above, and the enclosed and passable bits. An update's lists of
   /// changed cells (occupied, newly enclosed) are not counted.
   static constexpr std::size_t kOnlineBytesPerCell = 41;
-  /// The map's bounding box, where known: the sides of the bounds that cut into it are a
-  /// crop, and the inside test (inside_fraction) takes them as closed. Unset: every side
-  /// is open (the bounds are the scan's own extent, beyond which it saw nothing).
+  /// The map's bounding box, where known: where the bounds cut into it (a crop) the inside
+  /// test (inside_fraction) looks past the cut sides into the map, and where they rise above
+  /// it the test ends at its top (map_detail::enclosedCellsPastCuts). Unset: the bounds are
+  /// taken as the scan's own extent, every side open.
   std::optional<Aabb> map_extent;
   /// The space a sensor saw free (an online skeleton's, OnlineSkeleton::seenFree), where the
   /// map knows it: set, the graph keeps to the cells of the build's grid (one search_margin)
@@ -88,8 +89,9 @@ BuildResult buildSkeleton(const DistanceMap& map, const Aabb& bounds,
 /// rays hit something within max_ray_length: not outside a scanned cave or building)
 /// and, when floor checks are on, has a floor below it within max_ray_length; with
 /// inside_fraction, also in the largest piece of the space the map encloses as the build
-/// defines it, every side of the bounds open (the build, knowing the map's extent, closes
-/// the sides that crop it). Returns nullopt if no lattice point qualifies; throws
+/// defines it, every side of the bounds open and the test up to the bounds' top (the build,
+/// knowing the map's extent, also looks past the sides that crop it and ends the test at the
+/// map's top). Returns nullopt if no lattice point qualifies; throws
 /// MemoryLimitError where the enclosure's grid of one-margin cells would exceed the default
 /// memory limit.
 std::optional<Vec3> findStart(const DistanceMap& map, const Aabb& bounds,

@@ -36,6 +36,8 @@ class VoxelDistanceMap final : public DistanceMap {
   /// at voxel centres). `point` is a real obstacle point: one in the nearest occupied voxel.
   NearestObstacle nearest(const Vec3& p) const override;
   double distance(const Vec3& p) const override;
+  /// The grid's box: beyond it the points are projected onto it.
+  std::optional<Aabb> region() const override;
 
   /// D(c) of voxel (i, j, k) (exact, m; infinity if there is no obstacle).
   double centreDistance(int i, int j, int k) const;

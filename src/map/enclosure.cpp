@@ -120,12 +120,18 @@ EnclosureFaces EnclosureFaces::ofBuild(const Aabb& bounds, bool artificial_floor
 }
 
 Aabb pastCuts(const Aabb& bounds, const Aabb& map_extent, const EnclosureFaces& faces, double reach,
-              double tolerance) {
+              double tolerance, const std::optional<Aabb>& answered) {
   Aabb out = bounds;
   for (int a = 0; a < 2; ++a) {
     const auto axis = std::size_t(a);
-    if (faces.sides[2 * axis]) out.min[a] = std::max(map_extent.min[a], bounds.min[a] - reach);
-    if (faces.sides[2 * axis + 1]) out.max[a] = std::min(map_extent.max[a], bounds.max[a] + reach);
+    double low = std::max(map_extent.min[a], bounds.min[a] - reach);
+    double high = std::min(map_extent.max[a], bounds.max[a] + reach);
+    if (answered) {
+      low = std::max(low, answered->min[a]);
+      high = std::min(high, answered->max[a]);
+    }
+    if (faces.sides[2 * axis]) out.min[a] = std::min(bounds.min[a], low);
+    if (faces.sides[2 * axis + 1]) out.max[a] = std::max(bounds.max[a], high);
   }
   if (bounds.max.z() > map_extent.max.z() + tolerance) out.max.z() = map_extent.max.z() + tolerance;
   return out;
@@ -134,6 +140,7 @@ Aabb pastCuts(const Aabb& bounds, const Aabb& map_extent, const EnclosureFaces& 
 std::vector<std::uint64_t> enclosedCellsPastCuts(const DistanceMap& obstacles,
                                                  const OccupancyGrid& grid, int min_hits,
                                                  EnclosureFaces faces, const Aabb& beyond,
+                                                 std::size_t max_cells,
                                                  std::size_t memory_limit_bytes) {
   const auto& sides = faces.sides;
   const Aabb& own = grid.bounds();
@@ -155,22 +162,36 @@ std::vector<std::uint64_t> enclosedCellsPastCuts(const DistanceMap& obstacles,
     if (sides[2 * axis + 1])
       grown.max[a] = top + std::max(0.0, std::ceil((beyond.max[a] - top) / r)) * r;
   }
-  // The enclosure's own bit planes: two bytes a cell are ample.
-  const OccupancyGrid wide(obstacles, grown, r, grid.margin(), std::size_t(1) << 31,
-                           memory_limit_bytes, OccupancyGrid::kOwnBytesPerCell + 2);
+  // The enclosure's own bit planes: two bytes a cell are ample. Named, as the user never
+  // asked for this grid.
+  const std::size_t bytes_per_cell = OccupancyGrid::kOwnBytesPerCell + 2;
+  OccupancyGrid::checkMemory(
+      "the inside test's grid around the bounds (past a cut side or up to the map's top)", grown, r,
+      bytes_per_cell, memory_limit_bytes);
+  const OccupancyGrid wide(obstacles, grown, r, grid.margin(), max_cells, memory_limit_bytes,
+                           bytes_per_cell);
   EnclosureFaces open_sides = faces;
   open_sides.sides = {};
   const std::vector<std::uint64_t> wide_bits = enclosedCells(wide, min_hits, open_sides);
-  // Row by row: a row of this grid is a run of one row of the grown grid.
+  // Row by row: a row of this grid is a run of one row of the grown grid (checked at both
+  // ends; cell by cell where rounding made it not so).
   std::vector<std::uint64_t> out = grid.freeBits();
   const auto& dims = grid.dims();
   for (std::size_t z = 0; z < dims[2]; ++z)
     for (std::size_t y = 0; y < dims[1]; ++y) {
-      const std::size_t first = grid.index(0, y, z);
-      const auto from = wide.cellOf(grid.center(first));
+      const std::size_t first = grid.index(0, y, z), last = first + dims[0] - 1;
+      const auto from = wide.cellOf(grid.center(first)), to = wide.cellOf(grid.center(last));
+      const bool run = from && to && *to == *from + dims[0] - 1;
       for (std::size_t x = 0; x < dims[0]; x += 64) {
         const std::size_t count = std::min<std::size_t>(64, dims[0] - x);
-        const std::uint64_t in = from ? cellBitsAt(wide_bits, *from + x, count) : 0;
+        std::uint64_t in = 0;
+        if (run) {
+          in = cellBitsAt(wide_bits, *from + x, count);
+        } else {
+          for (std::size_t i = 0; i < count; ++i)
+            if (testPointBit(wide, wide_bits, grid.center(first + x + i)))
+              in |= std::uint64_t(1) << i;
+        }
         clearCellBits(out, first + x, count, ~in);
       }
     }

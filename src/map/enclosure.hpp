@@ -23,9 +23,9 @@ int enclosureHitsFor(double fraction);
 /// Which faces of the grid block a direction that leaves through them: the bounds' top is
 /// the skeleton's ceiling plane, its bottom a floor plane where artificial_floor is on. A
 /// grid over a map with those planes has them as occupied cells already; one over the bare
-/// map (the evaluation's) needs them said here. A side, and the bottom, block where the
-/// bounds cut the map (the scan goes on beyond it: a crop), not where they enclose it
-/// (beyond the scan's own extent lies what it did not see).
+/// map (the evaluation's) needs them said here. The bottom blocks where the bounds cut the
+/// map in z; `sides` mark where they cut its sides (a crop: the scan goes on beyond), which
+/// enclosedCellsPastCuts looks past and enclosedCells would take as blocking.
 struct EnclosureFaces {
   bool top = true;
   bool bottom = false;
@@ -58,32 +58,33 @@ std::vector<std::uint64_t> enclosedCells(const OccupancyGrid& grid, int min_hits
                                          EnclosureFaces faces = {});
 
 /// How far past a side of the bounds that crops the map the enclosure of a crop looks, in
-/// the skeleton's max_ray_length. On a tunnel scan cropped across its drift, one ray length
-/// left pieces unreached (coverage 97.9 % against 99.5 % inside the crop); two or more gave
-/// the graph of the map's whole extent.
+/// the skeleton's max_ray_length: one ray length leaves pieces of a tunnel cropped across its
+/// drift unreached, two or more give the graph of the map's whole extent (docs/algorithm.md).
 inline constexpr double kCropEnclosureRays = 4;
 
 /// The box a crop's enclosure is decided on: `bounds` grown past each side that cuts into
-/// `map_extent` by `reach` (within the extent); its top is the map's (plus `tolerance`)
-/// where the bounds rise above that by more than `tolerance`. Above the scan lies nothing it
-/// saw: a lattice walk rising through a gap in a cave's roof then ran on through the empty
-/// layer up to the bounds' top and, on a diagonal, out through a side, and bounds a few
-/// metres taller than the scan left the cave's inside in pieces.
+/// `map_extent` by `reach` (within the extent, and within `answered`, the box where the
+/// distances describe the map: DistanceMap::region); its top is the map's (plus
+/// `tolerance`) where the bounds rise above that by more than `tolerance`. Above the scan
+/// lies nothing it saw: a lattice walk rising through a gap in a cave's roof would run on
+/// through the empty layer up to the bounds' top and, on a diagonal, out through a side,
+/// and bounds a few metres taller than the scan would leave the cave's inside in pieces.
 Aabb pastCuts(const Aabb& bounds, const Aabb& map_extent, const EnclosureFaces& faces, double reach,
-              double tolerance);
+              double tolerance, const std::optional<Aabb>& answered = std::nullopt);
 
 /// enclosedCells for a grid whose bounds crop the sides of the map (`faces.sides`), or rise
 /// above it: the scan goes on beyond a cut side, so the enclosure is decided as if the bounds
 /// reached `beyond` there (pastCuts): on a grid of the same cells grown past each cut side to
 /// `beyond` and ending at its top (a blocking face), whose sides are open (as a tile's are),
-/// and read back at `grid`'s free cells (none enclosed above that top). A cut side that
-/// blocked would close in the empty space around an open scan (a tunnel's rock, free in
-/// the map) wherever the bounds cut the tunnel. `obstacles` is what `grid` was computed
-/// from; the grown grid is held to `memory_limit_bytes` and throws as
+/// and read back at `grid`'s free cells (none enclosed above that top, for min_hits > 0).
+/// A cut side that blocked would close in the empty space around an open scan (a tunnel's rock,
+/// free in the map) wherever the bounds cut the tunnel. `obstacles` is what `grid` was computed
+/// from; the grown grid is held to `max_cells` and `memory_limit_bytes` and throws as
 /// OccupancyGrid does. Without a cut side or a lower top, enclosedCells(grid, min_hits, faces).
 std::vector<std::uint64_t> enclosedCellsPastCuts(const DistanceMap& obstacles,
                                                  const OccupancyGrid& grid, int min_hits,
                                                  EnclosureFaces faces, const Aabb& beyond,
+                                                 std::size_t max_cells,
                                                  std::size_t memory_limit_bytes);
 
 /// Whether bit `cell` is set in bits of freeBits()' layout.

@@ -107,6 +107,10 @@ std::uint32_t VoxelDistanceMap::feature(int i, int j, int k) const {
   return feature_[index(i, j, k)];
 }
 
+std::optional<Aabb> VoxelDistanceMap::region() const {
+  return Aabb{origin_, origin_ + resolution_ * Vec3(dims_[0], dims_[1], dims_[2])};
+}
+
 double VoxelDistanceMap::distance(const Vec3& p) const {
   Vec3 projected;
   const auto [i, j, k] = voxelOf(p, projected);

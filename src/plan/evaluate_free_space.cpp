@@ -48,8 +48,9 @@ FreeComponent findFreeComponent(const EvalContext& context) {
           graphParam(graph, "max_ray_length").value_or(SkeletonParams{}.max_ray_length);
       out.enclosed = map_detail::enclosedCellsPastCuts(
           *context.map, *out.enclosure_grid, hits, faces,
-          map_detail::pastCuts(graph.meta.bounds, *extent, faces, reach, build_margin),
-          context.options->memory_limit_bytes);
+          map_detail::pastCuts(graph.meta.bounds, *extent, faces, reach, build_margin,
+                               context.map->region()),
+          context.options->max_grid_cells, context.options->memory_limit_bytes);
     } else {
       out.enclosed = map_detail::enclosedCells(*out.enclosure_grid, hits, faces);
     }

@@ -44,9 +44,9 @@ void SkeletonBuilder::markInside() {
   }
   const Aabb beyond = map_detail::pastCuts(field_.bounds(), *options_.map_extent, faces,
                                            map_detail::kCropEnclosureRays * params_.max_ray_length,
-                                           params_.search_margin);
+                                           params_.search_margin, field_.region());
   inside_ = map_detail::enclosedCellsPastCuts(field_, freeGrid(), hits, faces, beyond,
-                                              options_.memory_limit_bytes);
+                                              std::size_t(1) << 31, options_.memory_limit_bytes);
 }
 
 void SkeletonBuilder::markSeenByOption() {

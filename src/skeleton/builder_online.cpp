@@ -78,6 +78,8 @@ bool SkeletonBuilder::updateOnline(const std::vector<Vec3>& added, const KdTreeM
       seen_initial_ = {};
       markSeen(seen);
     } else if (params_.inside_fraction > 0) {
+      // The bounds as given, every side open: a growing map's extent is not final, so the
+      // batch build's look past a crop's sides and its lower top do not apply.
       const map_detail::EnclosureFaces faces{true, params_.artificial_floor, {}};
       tracker_.emplace(*free_grid_, map_detail::enclosureHitsFor(params_.inside_fraction), faces);
       inside_ = tracker_->inside();

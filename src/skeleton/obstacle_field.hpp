@@ -28,6 +28,8 @@ class ObstacleField final : public DistanceMap {
   NearestObstacle nearest(const Vec3& p) const override;
   double distance(const Vec3& p) const override;
   double distanceUpTo(const Vec3& p, double cap) const override;
+  /// The map's (the planes hold everywhere).
+  std::optional<Aabb> region() const override { return map_.region(); }
   /// The map's cast, and the planes' exactly.
   std::optional<RayContact> castSphere(const Vec3& origin, const Vec3& dir, double max_t,
                                        double radius, double tolerance) const override;

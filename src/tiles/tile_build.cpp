@@ -96,14 +96,16 @@ TileOutcome buildTile(const PointCloud& near, const Aabb& own, const SkeletonPar
   if (near.empty()) return out;
   const Aabb tile_bounds = tileBuildBounds(own, settings);
   // A tile's sides are open for the inside test, as a single build's beyond the map are: a
-  // side that cuts into the map's box counted as blocking, and around an open scan (a
-  // tunnel through an empty box) it closed in the space outside the scan near every seam,
-  // which the tile then filled. What lies beyond a side within the overlap still counts.
-  // The bottom blocks where the bounds crop the map in z, as in a single build.
+  // side that blocked would, around an open scan (a tunnel through an empty box), close in
+  // the space outside the scan near every seam, which the tile would fill. What lies beyond
+  // a side within the overlap still counts; the tile does not look past the sides of the
+  // bounds that crop the map, as a single build does (its points end a ray past them). In
+  // z the map's own extent: the bottom blocks where the bounds crop the map in z, and bounds
+  // above the map end the test at its top, as in a single build.
   Aabb map_extent = tile_bounds;
   if (settings.map_extent) {
-    map_extent.min.z() = std::min(map_extent.min.z(), settings.map_extent->min.z());
-    map_extent.max.z() = std::max(map_extent.max.z(), settings.map_extent->max.z());
+    map_extent.min.z() = settings.map_extent->min.z();
+    map_extent.max.z() = settings.map_extent->max.z();
   }
   const DistanceBackend backend =
       makeDistanceBackend(near, tile_bounds, params, settings.backend, settings.memory_limit_bytes);
