@@ -13,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <random>
 #include <vector>
 
@@ -121,6 +122,18 @@ TEST(Enclosure, CountsMatchAWalkAlongEveryDirection) {
   EXPECT_GT(checked, 100000u);
 }
 
+// A tube of radius 1.5 m along x from 2 to 18 m, axis at y = z = 5, open at both ends:
+// points every 0.05 m along it and 0.05 rad around it, but where gap(x, angle) holds.
+PointCloud openTunnel(const std::function<bool(double, double)>& gap = {}) {
+  PointCloud cloud;
+  for (double x = 2; x <= 18; x += 0.05)
+    for (double a = 0; a < 2 * M_PI; a += 0.05)
+      if (!gap || !gap(x, a))
+        cloud.points.emplace_back(float(x), float(5 + 1.5 * std::cos(a)),
+                                  float(5 + 1.5 * std::sin(a)));
+  return cloud;
+}
+
 TEST(Enclosure, ZeroHitsIsEveryFreeCellAndTooManyIsNone) {
   const Aabb bounds{{0, 0, 0}, {6, 4, 3}};
   const RandomGrid g(randomClutter(3, bounds, 80), bounds);
@@ -135,11 +148,7 @@ TEST(Enclosure, ZeroHitsIsEveryFreeCellAndTooManyIsNone) {
 // A tunnel open at both ends, in a box four times its width: the tunnel is inside, the space
 // around it is not; with the box's sides closed (a crop) the space beside it is enclosed too.
 TEST(Enclosure, OpenTunnelIsInsideAndItsSurroundingsAreNot) {
-  PointCloud cloud;
-  for (double x = 2; x <= 18; x += 0.05)
-    for (double a = 0; a < 2 * M_PI; a += 0.05)
-      cloud.points.emplace_back(float(x), float(5 + 1.5 * std::cos(a)),
-                                float(5 + 1.5 * std::sin(a)));
+  const PointCloud cloud = openTunnel();
   const Aabb bounds{{0, 0, 0}, {20, 10, 10}};
   const KdTreeMap map(cloud);
   const OccupancyGrid grid(map, bounds, 0.2, 0.2, 10'000'000);
@@ -162,11 +171,7 @@ TEST(Enclosure, OpenTunnelIsInsideAndItsSurroundingsAreNot) {
 // cells are the whole map's there, cell for cell, and the tunnel's surroundings stay outside;
 // the same crop with its sides blocking encloses them.
 TEST(Enclosure, CropAcrossAnOpenTunnelIsDecidedPastItsCuts) {
-  PointCloud cloud;
-  for (double x = 2; x <= 18; x += 0.05)
-    for (double a = 0; a < 2 * M_PI; a += 0.05)
-      cloud.points.emplace_back(float(x), float(5 + 1.5 * std::cos(a)),
-                                float(5 + 1.5 * std::sin(a)));
+  const PointCloud cloud = openTunnel();
   const KdTreeMap map(cloud);
   const int hits = map_detail::enclosureHitsFor(0.7);
   const Aabb extent{{0, 0, 0}, {20, 10, 10}};
@@ -203,14 +208,9 @@ TEST(Enclosure, CropAcrossAnOpenTunnelIsDecidedPastItsCuts) {
 // on through the empty layer above and, on a diagonal, out through a side. The enclosure
 // ends at the scan's top, as with bounds that end there, and nothing above it is inside.
 TEST(Enclosure, BoundsAboveTheScanEndAtItsTop) {
-  PointCloud cloud;
-  for (double x = 2; x <= 18; x += 0.05)
-    for (double a = 0; a < 2 * M_PI; a += 0.05) {
-      const bool gap = std::sin(a) > 0.5 && std::fmod(x, 1.0) < 0.5;  // slots in the roof
-      if (!gap)
-        cloud.points.emplace_back(float(x), float(5 + 1.5 * std::cos(a)),
-                                  float(5 + 1.5 * std::sin(a)));
-    }
+  const PointCloud cloud = openTunnel([](double x, double a) {
+    return std::sin(a) > 0.5 && std::fmod(x, 1.0) < 0.5;  // slots in the roof
+  });
   const KdTreeMap map(cloud);
   const int hits = map_detail::enclosureHitsFor(0.7);
   const Aabb extent = boundingBox(cloud);

@@ -198,6 +198,22 @@ std::vector<std::uint64_t> enclosedCellsPastCuts(const DistanceMap& obstacles,
   return out;
 }
 
+std::vector<std::uint64_t> enclosedCellsOfBuild(const DistanceMap& obstacles,
+                                                const OccupancyGrid& grid, int min_hits,
+                                                bool artificial_floor,
+                                                const std::optional<Aabb>& map_extent, double reach,
+                                                std::size_t max_cells,
+                                                std::size_t memory_limit_bytes) {
+  const Aabb& bounds = grid.bounds();
+  const EnclosureFaces faces =
+      EnclosureFaces::ofBuild(bounds, artificial_floor, map_extent, grid.margin());
+  if (!map_extent) return enclosedCells(grid, min_hits, faces);
+  const Aabb beyond =
+      pastCuts(bounds, *map_extent, faces, reach, grid.margin(), obstacles.region());
+  return enclosedCellsPastCuts(obstacles, grid, min_hits, faces, beyond, max_cells,
+                               memory_limit_bytes);
+}
+
 bool nearPointBit(const OccupancyGrid& grid, const std::vector<std::uint64_t>& bits,
                   const Vec3& p) {
   const auto cell = grid.cellOf(p);

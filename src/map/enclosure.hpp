@@ -87,6 +87,18 @@ std::vector<std::uint64_t> enclosedCellsPastCuts(const DistanceMap& obstacles,
                                                  std::size_t max_cells,
                                                  std::size_t memory_limit_bytes);
 
+/// The enclosed cells of a build's grid, over its bounds (grid.bounds()), by the rule the
+/// build and the evaluation share: with the map's extent known, enclosedCellsPastCuts up to
+/// pastCuts(bounds, map_extent, faces, reach, grid.margin(), obstacles.region()); without,
+/// enclosedCells. The faces are EnclosureFaces::ofBuild's (the bottom blocks with
+/// `artificial_floor`). Throws as enclosedCellsPastCuts does.
+std::vector<std::uint64_t> enclosedCellsOfBuild(const DistanceMap& obstacles,
+                                                const OccupancyGrid& grid, int min_hits,
+                                                bool artificial_floor,
+                                                const std::optional<Aabb>& map_extent, double reach,
+                                                std::size_t max_cells,
+                                                std::size_t memory_limit_bytes);
+
 /// Whether bit `cell` is set in bits of freeBits()' layout.
 inline bool testCellBit(const std::vector<std::uint64_t>& bits, std::size_t cell) {
   return ((bits[cell >> 6] >> (cell & 63)) & 1u) != 0;

@@ -38,22 +38,12 @@ FreeComponent findFreeComponent(const EvalContext& context) {
     // The space a sensor saw free, on the cells the build kept to.
     out.enclosed = map_detail::cellsSeenBy(*out.enclosure_grid, context.options->seen_free);
   } else {
-    const map_detail::EnclosureFaces faces = map_detail::EnclosureFaces::ofBuild(
-        graph.meta.bounds, floor_plane, context.options->map_extent, build_margin);
-    const int hits = map_detail::enclosureHitsFor(context.inside_fraction);
-    if (const auto& extent = context.options->map_extent) {
-      // A crop's enclosure looks past its cut sides as the build's did.
-      const double reach =
-          map_detail::kCropEnclosureRays *
-          graphParam(graph, "max_ray_length").value_or(SkeletonParams{}.max_ray_length);
-      out.enclosed = map_detail::enclosedCellsPastCuts(
-          *context.map, *out.enclosure_grid, hits, faces,
-          map_detail::pastCuts(graph.meta.bounds, *extent, faces, reach, build_margin,
-                               context.map->region()),
-          context.options->max_grid_cells, context.options->memory_limit_bytes);
-    } else {
-      out.enclosed = map_detail::enclosedCells(*out.enclosure_grid, hits, faces);
-    }
+    const double ray =
+        graphParam(graph, "max_ray_length").value_or(SkeletonParams{}.max_ray_length);
+    out.enclosed = map_detail::enclosedCellsOfBuild(
+        *context.map, *out.enclosure_grid, map_detail::enclosureHitsFor(context.inside_fraction),
+        floor_plane, context.options->map_extent, map_detail::kCropEnclosureRays * ray,
+        context.options->max_grid_cells, context.options->memory_limit_bytes);
   }
   out.inside = out.grid.freeBits();
   for (std::size_t cell = 0; cell < out.grid.cellCount(); ++cell) {

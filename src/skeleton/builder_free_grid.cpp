@@ -35,18 +35,11 @@ void SkeletonBuilder::buildFreeGrid(std::size_t bytes_per_cell) {
 }
 
 void SkeletonBuilder::markInside() {
-  const map_detail::EnclosureFaces faces = map_detail::EnclosureFaces::ofBuild(
-      field_.bounds(), params_.artificial_floor, options_.map_extent, params_.search_margin);
-  const int hits = map_detail::enclosureHitsFor(params_.inside_fraction);
-  if (!options_.map_extent) {
-    inside_ = map_detail::enclosedCells(freeGrid(), hits, faces);
-    return;
-  }
-  const Aabb beyond = map_detail::pastCuts(field_.bounds(), *options_.map_extent, faces,
-                                           map_detail::kCropEnclosureRays * params_.max_ray_length,
-                                           params_.search_margin, field_.region());
-  inside_ = map_detail::enclosedCellsPastCuts(field_, freeGrid(), hits, faces, beyond,
-                                              std::size_t(1) << 31, options_.memory_limit_bytes);
+  inside_ = map_detail::enclosedCellsOfBuild(
+      field_, freeGrid(), map_detail::enclosureHitsFor(params_.inside_fraction),
+      params_.artificial_floor, options_.map_extent,
+      map_detail::kCropEnclosureRays * params_.max_ray_length, std::size_t(1) << 31,
+      options_.memory_limit_bytes);
 }
 
 void SkeletonBuilder::markSeenByOption() {
